@@ -1,0 +1,3 @@
+# afford — the headless command line (no Qt).
+add_executable(afford cli/main.cpp)
+target_link_libraries(afford PRIVATE afford::core CLI11::CLI11 afford::warnings)

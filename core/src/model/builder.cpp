@@ -1,0 +1,419 @@
+#include "afford/model/builder.hpp"
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace afford {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string sourceOf(const RobotDescription& robot) {
+  return robot.sourcePath.empty() ? "model '" + robot.name + "'" : robot.sourcePath;
+}
+
+[[noreturn]] void fail(const RobotDescription& robot, const std::string& message) {
+  throw std::invalid_argument(sourceOf(robot) + ": " + message);
+}
+
+// Rotation taking z onto the unit vector a (used to place planar joints given by their normal).
+Matrix3 alignZ(const Vector3& a) {
+  const Vector3 z = Vector3::UnitZ();
+  const double c = z.dot(a);
+  if (c > 1.0 - 1e-12) return Matrix3::Identity();
+  if (c < -1.0 + 1e-12) return exp3(M_PI * Vector3::UnitX());
+  const Vector3 axis = z.cross(a).normalized();
+  return exp3(std::acos(c) * axis);
+}
+
+}  // namespace
+
+void ModelBuilder::ensureStarted() {
+  if (model_) return;
+  model_ = std::make_unique<Model>();
+  Joint universe;
+  universe.name = "universe";
+  universe.type = JointType::Fixed;
+  universe.parent = -1;
+  model_->joints.push_back(universe);
+  model_->jointByName["universe"] = 0;
+  Frame world;
+  world.name = "world";
+  world.type = FrameType::Fixed;
+  world.parentJoint = 0;
+  model_->frames.push_back(world);
+  model_->frameByName["world"] = 0;
+}
+
+namespace {
+// Limits are accumulated in the model's vectors directly as joints are appended.
+void appendLimits(Model& m, const std::vector<double>& lo, const std::vector<double>& hi,
+                  int nv, double vel, double acc, double eff) {
+  const Eigen::Index q0 = m.lowerPositionLimit.size(), v0 = m.velocityLimit.size();
+  m.lowerPositionLimit.conservativeResize(q0 + lo.size());
+  m.upperPositionLimit.conservativeResize(q0 + hi.size());
+  for (std::size_t k = 0; k < lo.size(); ++k) {
+    m.lowerPositionLimit[q0 + k] = lo[k];
+    m.upperPositionLimit[q0 + k] = hi[k];
+  }
+  m.velocityLimit.conservativeResize(v0 + nv);
+  m.accelerationLimit.conservativeResize(v0 + nv);
+  m.effortLimit.conservativeResize(v0 + nv);
+  for (int k = 0; k < nv; ++k) {
+    m.velocityLimit[v0 + k] = vel;
+    m.accelerationLimit[v0 + k] = acc;
+    m.effortLimit[v0 + k] = eff;
+  }
+}
+
+void checkFinite(const RobotDescription& robot, const std::string& what, double x) {
+  if (std::isnan(x)) fail(robot, what + " is NaN");
+}
+
+void checkFinitePose(const RobotDescription& robot, const std::string& what, const SE3& M) {
+  if (!M.R.allFinite() || !M.t.allFinite()) fail(robot, what + " has a non-finite value");
+}
+}  // namespace
+
+ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescription& robot,
+                                const SemanticDescription* semantics,
+                                const PartOptions& options) {
+  ensureStarted();
+  Model& m = *model_;
+  if (prefix.empty()) fail(robot, "a part needs a non-empty prefix");
+  for (const Part& p : m.parts)
+    if (p.prefix == prefix) fail(robot, "prefix '" + prefix + "' is already used by another part");
+  if (options.rootJoint != JointType::Fixed && options.rootJoint != JointType::Planar &&
+      options.rootJoint != JointType::Floating) {
+    fail(robot, std::string("root joint must be fixed, planar or floating, not ") +
+                    toString(options.rootJoint));
+  }
+  checkFinitePose(robot, "base pose", options.basePose);
+
+  // Index the description and check its tree structure.
+  std::map<std::string, const LinkDescription*> links;
+  for (const auto& l : robot.links) {
+    if (!links.emplace(l.name, &l).second) fail(robot, "link '" + l.name + "' is defined twice");
+  }
+  std::set<std::string> jointNames;
+  std::map<std::string, std::vector<const JointDescription*>> children;
+  std::map<std::string, const JointDescription*> parentJointOf;
+  for (const auto& j : robot.joints) {
+    if (!jointNames.insert(j.name).second) fail(robot, "joint '" + j.name + "' is defined twice");
+    if (!links.count(j.parentLink))
+      fail(robot, "joint '" + j.name + "' names unknown parent link '" + j.parentLink + "'");
+    if (!links.count(j.childLink))
+      fail(robot, "joint '" + j.name + "' names unknown child link '" + j.childLink + "'");
+    if (parentJointOf.count(j.childLink))
+      fail(robot, "link '" + j.childLink + "' is the child of two joints ('" +
+                      parentJointOf[j.childLink]->name + "' and '" + j.name + "')");
+    parentJointOf[j.childLink] = &j;
+    children[j.parentLink].push_back(&j);
+    checkFinitePose(robot, "origin of joint '" + j.name + "'", j.origin);
+    if (!j.axis.allFinite()) fail(robot, "axis of joint '" + j.name + "' is not finite");
+    for (double x : j.limits.lower) checkFinite(robot, "lower limit of joint '" + j.name + "'", x);
+    for (double x : j.limits.upper) checkFinite(robot, "upper limit of joint '" + j.name + "'", x);
+  }
+  std::string root = robot.rootLink;
+  if (root.empty()) {
+    for (const auto& l : robot.links)
+      if (!parentJointOf.count(l.name)) {
+        if (!root.empty()) fail(robot, "links '" + root + "' and '" + l.name + "' both lack a parent joint");
+        root = l.name;
+      }
+  }
+  if (root.empty() || !links.count(root)) fail(robot, "no root link (the joints form a cycle)");
+  if (options.kind == PartKind::Environment) {
+    for (const auto& j : robot.joints)
+      if (j.type != JointType::Fixed)
+        fail(robot, "environment parts are fixed, but joint '" + j.name + "' is " +
+                        toString(j.type) + "; add this model as an object instead");
+  }
+
+  const int partIndex = static_cast<int>(m.parts.size());
+  Part part;
+  part.prefix = prefix;
+  part.kind = options.kind;
+  part.rootJoint = options.rootJoint;
+  part.basePose = options.basePose;
+  part.sourcePath = robot.sourcePath;
+
+  auto addFrame = [&](const std::string& name, FrameType type, JointIndex parent,
+                      const SE3& placement) {
+    if (m.frameByName.count(name)) fail(robot, "frame name '" + name + "' is already used");
+    Frame f;
+    f.name = name;
+    f.type = type;
+    f.parentJoint = parent;
+    f.placement = placement;
+    f.part = partIndex;
+    m.frames.push_back(f);
+    const FrameIndex idx = static_cast<FrameIndex>(m.frames.size()) - 1;
+    m.frameByName[name] = idx;
+    return idx;
+  };
+
+  auto addJoint = [&](Joint j, const std::vector<double>& lo, const std::vector<double>& hi,
+                      double vel, double acc, double eff) {
+    if (m.jointByName.count(j.name)) fail(robot, "joint name '" + j.name + "' is already used");
+    j.part = partIndex;
+    j.idxQ = m.nq;
+    j.idxV = m.nv;
+    m.nq += j.nq;
+    m.nv += j.nv;
+    appendLimits(m, lo, hi, j.nv, vel, acc, eff);
+    for (int k = 0; k < j.nq; ++k) m.jointOfQ.push_back(static_cast<JointIndex>(m.joints.size()));
+    for (int k = 0; k < j.nv; ++k) m.jointOfV.push_back(static_cast<JointIndex>(m.joints.size()));
+    m.joints.push_back(j);
+    const JointIndex idx = static_cast<JointIndex>(m.joints.size()) - 1;
+    m.jointByName[j.name] = idx;
+    part.joints.push_back(idx);
+    return idx;
+  };
+
+  // Where each link is attached: (joint, joint_M_link).
+  std::map<std::string, std::pair<JointIndex, SE3>> attach;
+  if (options.rootJoint == JointType::Fixed) {
+    attach[root] = {0, options.basePose};
+  } else {
+    Joint rj;
+    rj.name = prefix + "/root_joint";
+    rj.type = options.rootJoint;
+    rj.parent = 0;
+    rj.placement = options.basePose;
+    const bool planar = options.rootJoint == JointType::Planar;
+    rj.nq = planar ? 4 : 7;
+    rj.nv = planar ? 3 : 6;
+    std::vector<double> lo, hi;
+    const int nt = planar ? 2 : 3;
+    for (int k = 0; k < nt; ++k) {
+      lo.push_back(options.rootLower[k]);
+      hi.push_back(options.rootUpper[k]);
+    }
+    for (int k = nt; k < rj.nq; ++k) {
+      lo.push_back(-1.0);
+      hi.push_back(1.0);
+    }
+    attach[root] = {addJoint(rj, lo, hi, kInf, kInf, kInf), SE3()};
+  }
+
+  struct PendingMimic {
+    JointIndex joint;
+    MimicDescription mimic;
+  };
+  std::vector<PendingMimic> mimics;
+
+  // Depth-first over the link tree, visiting children in file order for a stable layout.
+  std::vector<std::string> stack{root};
+  std::set<std::string> visited;
+  std::vector<std::string> order;
+  while (!stack.empty()) {
+    const std::string link = stack.back();
+    stack.pop_back();
+    if (!visited.insert(link).second) fail(robot, "the joints form a cycle at link '" + link + "'");
+    order.push_back(link);
+    const auto [parentJoint, jointMlink] = attach.at(link);
+    auto it = children.find(link);
+    if (it == children.end()) continue;
+    for (auto c = it->second.rbegin(); c != it->second.rend(); ++c) {
+      const JointDescription& jd = **c;
+      const SE3 jointMorigin = jointMlink * jd.origin;
+      if (jd.type == JointType::Fixed) {
+        attach[jd.childLink] = {parentJoint, jointMorigin};
+      } else {
+        Joint j;
+        j.name = prefix + "/" + jd.name;
+        j.type = jd.type;
+        j.parent = parentJoint;
+        j.placement = jointMorigin;
+        SE3 jointMchild;
+        if (jd.type == JointType::Planar || jd.type == JointType::Floating) {
+          if (jd.mimic) fail(robot, "joint '" + jd.name + "' is " + toString(jd.type) +
+                                        " and cannot mimic another joint");
+          if (jd.type == JointType::Planar) {
+            // URDF gives a planar joint by the normal of its plane; the tree uses z.
+            const Matrix3 A = alignZ(jd.axis.normalized());
+            j.placement = jointMorigin * SE3(A, Vector3::Zero());
+            jointMchild = SE3(A.transpose(), Vector3::Zero());
+          }
+          const bool planar = jd.type == JointType::Planar;
+          j.nq = planar ? 4 : 7;
+          j.nv = planar ? 3 : 6;
+          const int nt = planar ? 2 : 3;
+          std::vector<double> lo(j.nq, -1.0), hi(j.nq, 1.0);
+          for (int k = 0; k < nt; ++k) {
+            lo[k] = k < static_cast<int>(jd.limits.lower.size()) ? jd.limits.lower[k] : -kInf;
+            hi[k] = k < static_cast<int>(jd.limits.upper.size()) ? jd.limits.upper[k] : kInf;
+          }
+          attach[jd.childLink] = {addJoint(j, lo, hi, kInf, kInf, kInf), jointMchild};
+        } else {
+          const double n = jd.axis.norm();
+          if (!(n > 1e-12)) fail(robot, "joint '" + jd.name + "' has a zero axis");
+          j.axis = jd.axis / n;
+          std::vector<double> lo, hi;
+          if (jd.mimic) {
+            j.nq = j.nv = 0;
+          } else if (jd.type == JointType::Continuous) {
+            j.nq = 2;
+            j.nv = 1;
+            lo = {-1.0, -1.0};
+            hi = {1.0, 1.0};
+          } else {
+            j.nq = j.nv = 1;
+            const double l = jd.limits.lower.empty() ? -kInf : jd.limits.lower[0];
+            const double u = jd.limits.upper.empty() ? kInf : jd.limits.upper[0];
+            if (l > u)
+              fail(robot, "joint '" + jd.name + "' has lower limit " + std::to_string(l) +
+                              " above its upper limit " + std::to_string(u));
+            lo = {l};
+            hi = {u};
+          }
+          const JointIndex idx = addJoint(j, lo, hi, jd.limits.velocity, jd.limits.acceleration,
+                                          jd.limits.effort);
+          if (jd.mimic) mimics.push_back({idx, *jd.mimic});
+          attach[jd.childLink] = {idx, SE3()};
+        }
+      }
+      stack.push_back(jd.childLink);
+    }
+  }
+  if (visited.size() != robot.links.size()) {
+    for (const auto& l : robot.links)
+      if (!visited.count(l.name)) fail(robot, "link '" + l.name + "' is not connected to the root '" + root + "'");
+  }
+
+  for (const PendingMimic& pm : mimics) {
+    Joint& j = m.joints[pm.joint];
+    const auto master = m.jointByName.find(prefix + "/" + pm.mimic.joint);
+    if (master == m.jointByName.end())
+      fail(robot, "joint '" + j.name + "' mimics unknown joint '" + pm.mimic.joint + "'");
+    const Joint& mj = m.joints[master->second];
+    const bool oneDof = mj.type == JointType::Revolute || mj.type == JointType::Prismatic ||
+                        mj.type == JointType::Continuous;
+    if (!oneDof || mj.mimicMaster >= 0)
+      fail(robot, "joint '" + j.name + "' mimics '" + pm.mimic.joint +
+                      "', which is not a one-DoF joint with its own configuration");
+    j.mimicMaster = master->second;
+    j.mimicMultiplier = pm.mimic.multiplier;
+    j.mimicOffset = pm.mimic.offset;
+  }
+
+  // Bodies and their geometry, in traversal order.
+  for (const std::string& linkName : order) {
+    const LinkDescription& link = *links.at(linkName);
+    const auto [joint, jointMlink] = attach.at(linkName);
+    const FrameIndex body = addFrame(prefix + "/" + linkName, FrameType::Body, joint, jointMlink);
+    part.bodies.push_back(body);
+    auto addGeometry = [&](const GeometryDescription& g, std::size_t k, bool collision) {
+      GeometryObject o;
+      o.name = prefix + "/" + linkName + (collision ? "/collision_" : "/visual_") +
+               std::to_string(k);
+      o.body = body;
+      o.parentJoint = joint;
+      o.placement = jointMlink * g.origin;
+      o.shape = g.shape;
+      o.rgba = g.rgba;
+      if (collision) {
+        if (const auto* mesh = std::get_if<MeshShape>(&o.shape); mesh && !mesh->mesh)
+          fail(robot, "collision mesh '" + mesh->uri + "' of link '" + linkName + "' is missing");
+        m.collisionGeometries.push_back(std::move(o));
+      } else {
+        m.visualGeometries.push_back(std::move(o));
+      }
+    };
+    for (std::size_t k = 0; k < link.collisions.size(); ++k)
+      addGeometry(link.collisions[k], k, true);
+    for (std::size_t k = 0; k < link.visuals.size(); ++k) addGeometry(link.visuals[k], k, false);
+  }
+
+  for (const auto& w : robot.warnings) m.warnings.push_back(w);
+
+  if (semantics) {
+    const std::string src =
+        semantics->sourcePath.empty() ? "semantics of '" + prefix + "'" : semantics->sourcePath;
+    auto linkOf = [&](const std::string& what, const std::string& link) {
+      if (!links.count(link))
+        throw std::invalid_argument(src + ": " + what + " names unknown link '" + link +
+                                    "' (not in " + sourceOf(robot) + ")");
+      return prefix + "/" + link;
+    };
+    for (const auto& d : semantics->disabledCollisions) {
+      DisabledCollision p = d;
+      p.link1 = linkOf("disable_collisions", d.link1);
+      p.link2 = linkOf("disable_collisions", d.link2);
+      m.disabledCollisions.push_back(p);
+    }
+    for (const auto& g : semantics->grippers) {
+      GripperAnnotation a = g;
+      a.name = prefix + "/" + g.name;
+      a.link = linkOf("gripper '" + g.name + "'", g.link);
+      for (auto& l : a.disabledCollisionLinks) l = linkOf("gripper '" + g.name + "'", l);
+      const Frame& lf = m.frames[m.frameIndex(a.link)];
+      addFrame(a.name, FrameType::Operational, lf.parentJoint, lf.placement * g.position);
+      m.grippers.push_back(a);
+    }
+    for (const auto& h : semantics->handles) {
+      HandleAnnotation a = h;
+      a.name = prefix + "/" + h.name;
+      a.link = linkOf("handle '" + h.name + "'", h.link);
+      const Frame& lf = m.frames[m.frameIndex(a.link)];
+      addFrame(a.name, FrameType::Operational, lf.parentJoint, lf.placement * h.position);
+      m.handles.push_back(a);
+    }
+    for (const auto& c : semantics->contacts) {
+      ContactAnnotation a = c;
+      a.name = prefix + "/" + c.name;
+      a.link = linkOf("contact '" + c.name + "'", c.link);
+      for (const auto& poly : c.polygons)
+        for (int i : poly)
+          if (i < 0 || i >= static_cast<int>(c.points.size()))
+            throw std::invalid_argument(src + ": contact '" + c.name + "' uses point index " +
+                                        std::to_string(i) + " but has " +
+                                        std::to_string(c.points.size()) + " points");
+      m.contacts.push_back(a);
+    }
+    for (const auto& gs : semantics->groupStates) {
+      GroupStateDescription s = gs;
+      s.name = prefix + "/" + gs.name;
+      for (auto& [joint, values] : s.jointValues) joint = prefix + "/" + joint;
+      m.groupStates.push_back(s);
+    }
+    for (const auto& w : semantics->warnings) m.warnings.push_back(w);
+  }
+  m.parts.push_back(std::move(part));
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::addOperationalFrame(const std::string& name,
+                                                const std::string& parentFrame,
+                                                const SE3& parentMframe) {
+  ensureStarted();
+  Model& m = *model_;
+  const auto parent = m.findFrame(parentFrame);
+  if (!parent) throw std::invalid_argument("operational frame '" + name +
+                                           "': no parent frame named '" + parentFrame + "'");
+  if (m.frameByName.count(name))
+    throw std::invalid_argument("operational frame '" + name + "': the name is already used");
+  const Frame& pf = m.frames[*parent];
+  Frame f;
+  f.name = name;
+  f.type = FrameType::Operational;
+  f.parentJoint = pf.parentJoint;
+  f.placement = pf.placement * parentMframe;
+  f.part = pf.part;
+  m.frames.push_back(f);
+  m.frameByName[name] = static_cast<FrameIndex>(m.frames.size()) - 1;
+  return *this;
+}
+
+std::shared_ptr<const Model> ModelBuilder::build() {
+  ensureStarted();
+  std::shared_ptr<const Model> out(std::move(model_));
+  return out;
+}
+
+}  // namespace afford

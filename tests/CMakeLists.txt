@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests find third-party models in ../shared/data beside the project root, or where
+# AFFORD_SHARED_DATA points; they skip with a message when it is absent.
+add_library(afford_test_support STATIC support/test_support.cpp)
+target_include_directories(afford_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(afford_test_support PUBLIC
+  AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(afford_test_support PUBLIC afford::core GTest::gtest PRIVATE afford::warnings)
+
+add_executable(afford_core_tests
+  core/se3_test.cpp
+  core/configuration_test.cpp
+  core/kinematics_test.cpp
+)
+target_link_libraries(afford_core_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_core_tests DISCOVERY_MODE PRE_TEST)

@@ -1,0 +1,120 @@
+#include "test_support.hpp"
+
+#include <cstdlib>
+
+namespace afford::test {
+
+std::optional<std::filesystem::path> sharedDataDir() {
+  if (const char* env = std::getenv("AFFORD_SHARED_DATA"); env && *env) {
+    std::filesystem::path p(env);
+    if (std::filesystem::is_directory(p)) return p;
+    return std::nullopt;
+  }
+  const std::filesystem::path p = std::filesystem::path(AFFORD_SOURCE_DIR) / ".." / "shared" / "data";
+  if (std::filesystem::is_directory(p)) return std::filesystem::canonical(p);
+  return std::nullopt;
+}
+
+LinkDescription boxLink(const std::string& name, const Vector3& size, const SE3& origin) {
+  LinkDescription l;
+  l.name = name;
+  GeometryDescription g;
+  g.name = name + "_box";
+  g.origin = origin;
+  g.shape = Box{size};
+  l.collisions.push_back(g);
+  l.visuals.push_back(g);
+  return l;
+}
+
+RobotDescription serialChain(const std::string& name, const std::vector<JointType>& types,
+                             const std::vector<SE3>& origins, const std::vector<Vector3>& axes) {
+  RobotDescription r;
+  r.name = name;
+  for (std::size_t k = 0; k <= types.size(); ++k)
+    r.links.push_back(boxLink("link" + std::to_string(k), Vector3(0.1, 0.1, 0.1)));
+  for (std::size_t k = 0; k < types.size(); ++k) {
+    JointDescription j;
+    j.name = "joint" + std::to_string(k + 1);
+    j.type = types[k];
+    j.parentLink = "link" + std::to_string(k);
+    j.childLink = "link" + std::to_string(k + 1);
+    j.origin = origins[k];
+    j.axis = axes[k];
+    if (types[k] == JointType::Revolute) {
+      j.limits.lower = {-3.0};
+      j.limits.upper = {3.0};
+    } else if (types[k] == JointType::Prismatic) {
+      j.limits.lower = {-0.5};
+      j.limits.upper = {0.5};
+    } else if (types[k] == JointType::Planar || types[k] == JointType::Floating) {
+      j.limits.lower = {-2.0, -2.0, -2.0};
+      j.limits.upper = {2.0, 2.0, 2.0};
+    }
+    r.joints.push_back(j);
+  }
+  return r;
+}
+
+std::shared_ptr<const Model> allJointTypesModel() {
+  const std::vector<JointType> types{JointType::Revolute, JointType::Continuous,
+                                     JointType::Prismatic, JointType::Revolute,
+                                     JointType::Fixed, JointType::Revolute};
+  const std::vector<SE3> origins{
+      SE3::fromRpy(Vector3(0.1, 0.0, 0.3), Vector3(0.0, 0.0, 0.2)),
+      SE3::fromRpy(Vector3(0.0, 0.2, 0.1), Vector3(0.3, -0.2, 0.0)),
+      SE3::fromRpy(Vector3(0.3, 0.0, 0.0), Vector3(0.0, 0.5, 0.0)),
+      SE3::fromRpy(Vector3(0.0, 0.0, 0.25), Vector3(0.1, 0.0, -0.4)),
+      SE3::fromRpy(Vector3(0.05, 0.0, 0.1), Vector3(0.0, 0.0, 1.0)),
+      SE3::fromRpy(Vector3(0.0, 0.1, 0.0), Vector3(0.0, 0.3, 0.0))};
+  const std::vector<Vector3> axes{Vector3(0, 0, 1), Vector3(1, 1, 0).normalized(),
+                                  Vector3(1, 0, 0), Vector3(0, 1, 0), Vector3(1, 0, 0),
+                                  Vector3(0.2, 0.3, 1).normalized()};
+  RobotDescription arm = serialChain("arm", types, origins, axes);
+  MimicDescription mimic;
+  mimic.joint = "joint4";
+  mimic.multiplier = -0.7;
+  mimic.offset = 0.1;
+  arm.joints[5].mimic = mimic;
+
+  PartOptions armOptions;
+  armOptions.rootJoint = JointType::Planar;
+  armOptions.basePose = SE3::fromRpy(Vector3(0.2, -0.1, 0.05), Vector3(0, 0, 0.3));
+  armOptions.rootLower = Vector3(-1, -1, 0);
+  armOptions.rootUpper = Vector3(1, 1, 0);
+
+  RobotDescription box;
+  box.name = "box";
+  box.links.push_back(boxLink("base_link", Vector3(0.1, 0.2, 0.05)));
+  PartOptions boxOptions;
+  boxOptions.kind = PartKind::Object;
+  boxOptions.rootJoint = JointType::Floating;
+  boxOptions.rootLower = Vector3(-1, -1, 0);
+  boxOptions.rootUpper = Vector3(1, 1, 1);
+
+  ModelBuilder b;
+  b.add("arm", arm, nullptr, armOptions);
+  b.add("box", box, nullptr, boxOptions);
+  b.addOperationalFrame("arm/tool", "arm/link6", SE3::fromRpy(Vector3(0.0, 0.0, 0.1), Vector3(0.3, 0.2, 0.1)));
+  return b.build();
+}
+
+Matrix6X finiteDifferenceLocalJacobian(const Model& model, FrameIndex frame, const Vector& q,
+                                       double h) {
+  Data data(model);
+  Matrix6X J(6, model.nv);
+  forwardKinematics(model, data, q);
+  const SE3 M0 = framePlacement(model, data, frame);
+  for (int k = 0; k < model.nv; ++k) {
+    Vector v = Vector::Zero(model.nv);
+    v[k] = h;
+    forwardKinematics(model, data, integrate(model, q, v));
+    const SE3 Mp = framePlacement(model, data, frame);
+    forwardKinematics(model, data, integrate(model, q, -v));
+    const SE3 Mm = framePlacement(model, data, frame);
+    J.col(k) = (log6(M0.inverse() * Mp) - log6(M0.inverse() * Mm)) / (2 * h);
+  }
+  return J;
+}
+
+}  // namespace afford::test

@@ -1,0 +1,67 @@
+/// @file cell.hpp
+/// The plain description of a cell: which models are placed where, from which sources, and
+/// the initial configuration. It is what the project database persists and the editor edits;
+/// `buildCell` turns it into the kinematic Model every algorithm uses.
+///
+/// Thread safety: plain values; buildCell is reentrant.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "afford/model/model.hpp"
+
+namespace afford {
+
+namespace io {
+struct ImportOptions;
+}
+
+/// A model's source texts. Meshes are resolved through the import options' package roots and
+/// relative to `baseDirectory`.
+struct ModelSource {
+  std::string urdfName;  ///< file name or identity shown in messages, e.g. "pick_place/arm.urdf"
+  std::string urdf;      ///< URDF text
+  std::string srdfName;
+  std::string srdf;           ///< SRDF text, may be empty
+  std::string baseDirectory;  ///< for relative mesh paths; empty when the model has no meshes
+};
+
+/// One robot, object or environment model placed in the cell.
+struct CellPart {
+  std::string prefix;
+  PartKind kind = PartKind::Robot;
+  JointType rootJoint = JointType::Fixed;
+  SE3 basePose;
+  /// Translation bounds of a planar/floating root (needed to sample object poses).
+  Vector3 rootLower = Vector3::Constant(-std::numeric_limits<double>::infinity());
+  Vector3 rootUpper = Vector3::Constant(std::numeric_limits<double>::infinity());
+  ModelSource source;
+};
+
+struct CellDescription {
+  std::string name;
+  std::string summary;
+  std::vector<CellPart> parts;
+  /// Initial values by prefixed joint name, in that joint's configuration layout (1 value for
+  /// revolute/prismatic, angle for continuous, x y theta for planar, x y z qx qy qz qw for
+  /// floating). Joints not listed start at the neutral configuration.
+  std::map<std::string, std::vector<double>> initialJointValues;
+};
+
+struct Cell {
+  std::shared_ptr<const Model> model;
+  Vector initialConfiguration;
+};
+
+/// Parses every part's sources and assembles them. Throws io::ImportError or
+/// std::invalid_argument (naming the part, file and value) for bad input.
+Cell buildCell(const CellDescription& cell, const io::ImportOptions& options);
+
+/// Writes `values` (layout as in CellDescription::initialJointValues) for one joint into q.
+/// Throws std::invalid_argument naming the joint when the count is wrong or a value is NaN.
+void setJointConfiguration(const Model& model, JointIndex joint, const std::vector<double>& values,
+                           Vector& q);
+
+}  // namespace afford

@@ -1,3 +1,6 @@
 # afford — the headless command line (no Qt).
-add_executable(afford cli/main.cpp)
-target_link_libraries(afford PRIVATE afford::core CLI11::CLI11 afford::warnings)
+add_executable(afford
+  cli/main.cpp
+  cli/inspect.cpp
+)
+target_link_libraries(afford PRIVATE afford::core CLI11::CLI11 nlohmann_json::nlohmann_json afford::warnings)

@@ -59,14 +59,14 @@ void setJointConfiguration(const Model& model, JointIndex joint, const std::vect
   }
 }
 
-Cell buildCell(const CellDescription& cell, const io::ImportOptions& options) {
+Cell buildCell(const CellDescription& cell, const ImportOptions& options) {
   ModelBuilder builder;
   for (const CellPart& part : cell.parts) {
-    const RobotDescription robot = io::parseUrdfString(part.source.urdf, part.source.urdfName,
+    const RobotDescription robot = parseUrdfString(part.source.urdf, part.source.urdfName,
                                                        part.source.baseDirectory, options);
     SemanticDescription semantics;
     const bool hasSrdf = !part.source.srdf.empty();
-    if (hasSrdf) semantics = io::parseSrdfString(part.source.srdf, part.source.srdfName);
+    if (hasSrdf) semantics = parseSrdfString(part.source.srdf, part.source.srdfName);
     PartOptions po;
     po.kind = part.kind;
     po.rootJoint = part.rootJoint;

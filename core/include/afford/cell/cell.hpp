@@ -14,9 +14,7 @@
 
 namespace afford {
 
-namespace io {
 struct ImportOptions;
-}
 
 /// A model's source texts. Meshes are resolved through the import options' package roots and
 /// relative to `baseDirectory`.
@@ -55,9 +53,9 @@ struct Cell {
   Vector initialConfiguration;
 };
 
-/// Parses every part's sources and assembles them. Throws io::ImportError or
+/// Parses every part's sources and assembles them. Throws ImportError or
 /// std::invalid_argument (naming the part, file and value) for bad input.
-Cell buildCell(const CellDescription& cell, const io::ImportOptions& options);
+Cell buildCell(const CellDescription& cell, const ImportOptions& options);
 
 /// Writes `values` (layout as in CellDescription::initialJointValues) for one joint into q.
 /// Throws std::invalid_argument naming the joint when the count is wrong or a value is NaN.

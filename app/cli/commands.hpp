@@ -1,0 +1,13 @@
+// The afford subcommands: each adds itself to the CLI11 app and runs when selected.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace afford::cli {
+
+void addInspectCommand(CLI::App& app);
+void addExampleCommand(CLI::App& app);
+/// Runs the selected subcommand; returns the process exit status. Throws on bad input.
+int runSelected(const CLI::App& app);
+
+}  // namespace afford::cli

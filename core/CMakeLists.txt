@@ -5,9 +5,12 @@ add_library(afford_core STATIC
   src/model/configuration.cpp
   src/model/kinematics.cpp
   src/model/builder.cpp
+  # collision
+  src/collision/collision.cpp
+  src/collision/allowed_collision_matrix.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(afford_core
   PUBLIC Eigen3::Eigen
-  PRIVATE afford::warnings)
+  PRIVATE afford::warnings fcl)

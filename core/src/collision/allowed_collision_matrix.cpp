@@ -146,13 +146,14 @@ AllowedCollisionMatrix computeAllowedCollisionMatrix(const Model& model,
   std::map<std::pair<FrameIndex, FrameIndex>, std::string> srdfReason;
   for (const DisabledCollision& d : model.disabledCollisions) {
     const auto a = model.findFrame(d.link1), b = model.findFrame(d.link2);
-    if (a && b && *a != *b) srdfReason[std::minmax(*a, *b)] = d.reason;
+    if (a && b && *a != *b) srdfReason[{std::min(*a, *b), std::max(*a, *b)}] = d.reason;
   }
   const int n = static_cast<int>(impl.geometries.size());
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
       const PairFilter f = impl.classify(model, unfiltered, i, j);
-      const auto key = std::minmax(impl.geometries[i].body, impl.geometries[j].body);
+      const FrameIndex bi = impl.geometries[i].body, bj = impl.geometries[j].body;
+      const std::pair<FrameIndex, FrameIndex> key(std::min(bi, bj), std::max(bi, bj));
       if (f == PairFilter::Adjacent) {
         acm.set(name(key.first), name(key.second), AcmVerdict::Adjacent,
                 "parent and child bodies in the kinematic tree");

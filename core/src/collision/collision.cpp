@@ -510,17 +510,24 @@ void computeDistance(const CollisionModel& cmodel, CollisionData& cdata, const M
   for (const CollisionPair& p : impl.active) {
     const Geometry& a = impl.geometries[p.geometry1];
     const Geometry& b = impl.geometries[p.geometry2];
-    fcl::DistanceRequestd dreq(request.nearestPoints, true);
+    // FCL 0.7's signed distance (libccd EPA) asserts on degenerate box pairs and on mesh
+    // contacts of zero depth: ask for the unsigned distance, and for intersecting pairs take
+    // the penetration depth of an FCL contact (0 for meshes, whose depth FCL does not give).
+    fcl::DistanceRequestd dreq(request.nearestPoints, false);
     fcl::DistanceResultd dres;
     double dist = fcl::distance(a.fcl.get(), d.transforms[p.geometry1], b.fcl.get(),
                                 d.transforms[p.geometry2], dreq, dres);
-    if (dist < 0.0 && (a.isMesh || b.isMesh)) dist = 0.0;  // FCL: -1 = "in collision"
     if (dist <= 0.0) {
-      fcl::CollisionRequestd creq;
+      fcl::CollisionRequestd creq(1, !a.isMesh && !b.isMesh);
       fcl::CollisionResultd cres;
-      if (!fcl::collide(a.fcl.get(), d.transforms[p.geometry1], b.fcl.get(),
-                        d.transforms[p.geometry2], creq, cres))
-        dist = std::max(dist, 0.0);
+      dist = 0.0;
+      if (fcl::collide(a.fcl.get(), d.transforms[p.geometry1], b.fcl.get(),
+                       d.transforms[p.geometry2], creq, cres) &&
+          creq.enable_contact && cres.numContacts() > 0) {
+        const auto& c = cres.getContact(0);
+        dist = -c.penetration_depth;
+        dres.nearest_points[0] = dres.nearest_points[1] = c.pos;
+      }
     }
     PairDistance pd;
     pd.geometry1 = p.geometry1;

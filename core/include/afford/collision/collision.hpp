@@ -181,8 +181,9 @@ struct PairDistance {
   FrameIndex body1 = -1, body2 = -1;
   PairType type = PairType::RobotRobot;
   double margin = 0.0;
-  /// Euclidean distance between the geometries; <= 0 when they intersect (a negative value is
-  /// a penetration estimate where FCL provides one, 0 otherwise).
+  /// Euclidean distance between the geometries; <= 0 when they intersect: minus FCL's
+  /// penetration depth for two primitives, 0 when a mesh is involved (closest points are then
+  /// both the contact point).
   double distance = 0.0;
   /// distance - margin: the clearance left before the pair counts as colliding; a lower
   /// bound on how far any point of either geometry must move to make the pair collide.

@@ -13,3 +13,7 @@ function(afford_add_benchmark name)
 endfunction()
 
 # Each benchmark source is added below by the module it measures.
+
+# collision
+afford_add_benchmark(collision_bench collision_bench.cpp)
+target_link_libraries(collision_bench PRIVATE fcl)

@@ -65,7 +65,7 @@ struct CollisionModel::Impl {
   std::vector<std::pair<FrameIndex, FrameIndex>> adjacent;
   std::vector<std::pair<FrameIndex, FrameIndex>> srdf;  ///< sorted, b1 < b2
 
-  /// The filter verdict of (g1, g2), ignoring options that disable a filter when `all`.
+  /// The filter verdict of (g1, g2) under `options` (g1 < g2).
   PairFilter classify(const Model& model, const CollisionOptions& options, int g1, int g2) const;
   PairType pairType(int g1, int g2) const;
 };

@@ -152,6 +152,8 @@ struct CollisionContact {
 
 struct CollisionResult {
   bool collision = false;
+  /// The first colliding pair found, or (collecting all) every colliding active pair sorted by
+  /// (geometry1, geometry2).
   std::vector<CollisionContact> contacts;
   /// Statistics of the call: pairs whose AABBs were compared, and FCL narrow-phase calls.
   std::size_t aabbTests = 0, narrowphaseTests = 0;

@@ -7,14 +7,14 @@
 /// removed. The URDF `scale` is applied last, per axis, in the file's frame (a negative
 /// product of the scales flips the triangles so that normals still point out).
 ///
-/// COLLADA units and up axis: `<unit meter="s">` is always honoured (vertices are multiplied by
-/// s). assimp 5.2 also turns every COLLADA scene into Y-up by default. URDF tools of the ROS
-/// world (rviz, MoveIt, Gazebo's URDF path, hpp-fcl) do not rotate meshes by their
-/// `<up_axis>`, and real files depend on it: Baxter's torso mesh is tagged Y_UP but drawn
-/// Z-up. Afford therefore ignores `<up_axis>` by default (MeshLoadOptions::honourColladaUpAxis
-/// = false: vertices as written, in metres). With the option set, the file's up axis is mapped
-/// onto +Z (Y_UP: (x, y, z) -> (x, -z, y); X_UP: (x, y, z) -> (-y, z, -x)... as assimp rotates
-/// it to Y-up and Afford then from Y-up to Z-up); Z_UP files are unchanged either way.
+/// COLLADA units and up axis (checked against assimp 5.2 in tests/io/mesh_loader_test.cpp):
+/// assimp multiplies by `<unit meter="s">` and, by default, also rotates every COLLADA scene
+/// to Y-up. URDF tools of the ROS world (rviz, MoveIt, hpp-fcl) apply the unit but do not
+/// rotate meshes by their `<up_axis>`, and real files depend on it: Baxter's torso mesh is
+/// tagged Y_UP yet drawn Z-up (its height is along z). Afford therefore always applies the
+/// unit and by default ignores `<up_axis>` (vertices as written, in metres). With
+/// MeshLoadOptions::honourColladaUpAxis the file's up axis is mapped onto +Z (a Y_UP file:
+/// (x, y, z) -> (x, -z, y)); Z_UP files are the same either way.
 /// Other formats are read as written (glTF stays in its own axes, like in rviz).
 ///
 /// Thread safety: loadMesh is reentrant; MeshCache is internally synchronized.

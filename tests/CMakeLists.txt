@@ -26,6 +26,8 @@ endif()
 add_executable(afford_io_tests
   io/mesh_loader_test.cpp
   io/conformance_test.cpp
+  io/bad_input_test.cpp
+  io/ur5_dh_test.cpp
 )
 target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)

@@ -21,42 +21,69 @@ struct Case {
 
 const Case kCases[] = {
     {"ur3", "example-robot-data/robots/ur_description/urdf/ur3_gripper.urdf",
-     "example-robot-data/robots/ur_description/srdf/ur3_gripper.srdf", PartKind::Robot, 11, 10, 6, 6, 6},
+     "example-robot-data/robots/ur_description/srdf/ur3_gripper.srdf", PartKind::Robot, 11, 10, 6,
+     6, 6},
     {"ur5g", "example-robot-data/robots/ur_description/urdf/ur5_gripper.urdf",
-     "example-robot-data/robots/ur_description/srdf/ur5_gripper.srdf", PartKind::Robot, 11, 10, 6, 6, 6},
+     "example-robot-data/robots/ur_description/srdf/ur5_gripper.srdf", PartKind::Robot, 11, 10, 6,
+     6, 6},
     {"ur5", "example-robot-data/robots/ur_description/urdf/ur5_robot.urdf",
      "example-robot-data/robots/ur_description/srdf/ur5.srdf", PartKind::Robot, 11, 10, 6, 6, 6},
     // PR2: 4 continuous (nq 2 each), 25 revolute of which 10 mimic (no q), 1 prismatic.
     {"pr2", "example-robot-data/robots/pr2_description/urdf/pr2.urdf",
-     "example-robot-data/robots/pr2_description/srdf/pr2_manipulation.srdf", PartKind::Robot, 82, 81, 30, 24, 20},
+     "example-robot-data/robots/pr2_description/srdf/pr2_manipulation.srdf", PartKind::Robot, 82,
+     81, 30, 24, 20},
     {"baxter", "example-robot-data/robots/baxter_description/urdf/baxter.urdf",
-     "example-robot-data/robots/baxter_description/srdf/baxter_manipulation.srdf", PartKind::Robot, 57, 56, 19, 17, 17},
+     "example-robot-data/robots/baxter_description/srdf/baxter_manipulation.srdf", PartKind::Robot,
+     57, 56, 19, 17, 17},
     {"panda", "example-robot-data/robots/panda_description/urdf/panda.urdf",
-     "example-robot-data/robots/panda_description/srdf/panda.srdf", PartKind::Robot, 13, 12, 9, 8, 8},
+     "example-robot-data/robots/panda_description/srdf/panda.srdf", PartKind::Robot, 13, 12, 9, 8,
+     8},
     {"panda_c", "example-robot-data/robots/panda_description/urdf/panda_collision.urdf",
-     "example-robot-data/robots/panda_description/srdf/panda.srdf", PartKind::Robot, 13, 12, 9, 8, 8},
-    {"kitchen", "hpp_tutorial/urdf/kitchen_area.urdf", "hpp_tutorial/srdf/kitchen_area.srdf", PartKind::Object, 174, 173, 22, 22, 22},
-    {"door", "hpp_tutorial/urdf/door.urdf", "hpp_tutorial/srdf/door.srdf", PartKind::Object, 4, 3, 1, 1, 1},
-    {"desk", "hpp_environments/urdf/drawer_desk/desk.urdf", "hpp_environments/srdf/drawer_desk/desk.srdf", PartKind::Object, 17, 16, 1, 1, 1},
-    {"tbox", "hpp_tutorial/urdf/box.urdf", "hpp_tutorial/srdf/box.srdf", PartKind::Object, 1, 0, 0, 0, 0},
+     "example-robot-data/robots/panda_description/srdf/panda.srdf", PartKind::Robot, 13, 12, 9, 8,
+     8},
+    {"kitchen", "hpp_tutorial/urdf/kitchen_area.urdf", "hpp_tutorial/srdf/kitchen_area.srdf",
+     PartKind::Object, 174, 173, 22, 22, 22},
+    {"door", "hpp_tutorial/urdf/door.urdf", "hpp_tutorial/srdf/door.srdf", PartKind::Object, 4, 3,
+     1, 1, 1},
+    {"desk", "hpp_environments/urdf/drawer_desk/desk.urdf",
+     "hpp_environments/srdf/drawer_desk/desk.srdf", PartKind::Object, 17, 16, 1, 1, 1},
+    {"tbox", "hpp_tutorial/urdf/box.urdf", "hpp_tutorial/srdf/box.srdf", PartKind::Object, 1, 0, 0,
+     0, 0},
     {"tbox_color", "hpp_tutorial/urdf/box_color.urdf", nullptr, PartKind::Object, 1, 0, 0, 0, 0},
-    {"ttable", "hpp_tutorial/urdf/table.urdf", "hpp_tutorial/srdf/table.srdf", PartKind::Environment, 7, 6, 0, 0, 0},
-    {"cup", "hpp_tutorial/urdf/cup.urdf", "hpp_tutorial/srdf/cup.srdf", PartKind::Object, 1, 0, 0, 0, 0},
-    {"rod", "hpp_tutorial/urdf/rod.urdf", "hpp_tutorial/srdf/rod.srdf", PartKind::Object, 1, 0, 0, 0, 0},
-    {"bbox", "hpp-baxter/urdf/box.urdf", "hpp-baxter/srdf/box.srdf", PartKind::Object, 1, 0, 0, 0, 0},
-    {"sphere", "hpp_environments/urdf/construction_set/sphere.urdf", "hpp_environments/srdf/construction_set/sphere.srdf", PartKind::Object, 1, 0, 0, 0, 0},
-    {"cyl08", "hpp_environments/urdf/construction_set/cylinder_08.urdf", "hpp_environments/srdf/construction_set/cylinder_08.srdf", PartKind::Object, 1, 0, 0, 0, 0},
-    {"cyl13", "hpp_environments/urdf/construction_set/cylinder_13.urdf", "hpp_environments/srdf/construction_set/cylinder_13.srdf", PartKind::Object, 1, 0, 0, 0, 0},
-    {"cground", "hpp_environments/urdf/construction_set/ground.urdf", "hpp_environments/srdf/construction_set/ground.srdf", PartKind::Environment, 1, 0, 0, 0, 0},
-    {"placard", "hpp_environments/urdf/placard.urdf", "hpp_environments/srdf/placard.srdf", PartKind::Object, 1, 0, 0, 0, 0},
-    {"placard_v", "hpp_environments/urdf/placard-vertical.urdf", nullptr, PartKind::Object, 5, 4, 4, 4, 4},
-    {"ubox", "hpp_environments/urdf/ur_benchmark/box.urdf", "hpp_environments/srdf/ur_benchmark/box.srdf", PartKind::Object, 1, 0, 0, 0, 0},
-    {"uground", "hpp_environments/urdf/ur_benchmark/ground.urdf", "hpp_environments/srdf/ur_benchmark/ground.srdf", PartKind::Environment, 1, 0, 0, 0, 0},
-    {"pokeball", "hpp_environments/urdf/ur_benchmark/pokeball.urdf", "hpp_environments/srdf/ur_benchmark/pokeball.srdf", PartKind::Object, 1, 0, 0, 0, 0},
-    {"utable", "hpp_environments/urdf/ur_benchmark/table.urdf", nullptr, PartKind::Environment, 2, 1, 0, 0, 0},
-    {"wall", "hpp_environments/urdf/ur_benchmark/wall.urdf", nullptr, PartKind::Environment, 4, 3, 0, 0, 0},
-    {"obstacles", "hpp_environments/urdf/ur_benchmark/obstacles.urdf", nullptr, PartKind::Environment, 2, 1, 0, 0, 0},
-    {"obstacle_sphere", "hpp_environments/urdf/ur_benchmark/obstacle_sphere.urdf", nullptr, PartKind::Environment, 2, 1, 0, 0, 0},
+    {"ttable", "hpp_tutorial/urdf/table.urdf", "hpp_tutorial/srdf/table.srdf",
+     PartKind::Environment, 7, 6, 0, 0, 0},
+    {"cup", "hpp_tutorial/urdf/cup.urdf", "hpp_tutorial/srdf/cup.srdf", PartKind::Object, 1, 0, 0,
+     0, 0},
+    {"rod", "hpp_tutorial/urdf/rod.urdf", "hpp_tutorial/srdf/rod.srdf", PartKind::Object, 1, 0, 0,
+     0, 0},
+    {"bbox", "hpp-baxter/urdf/box.urdf", "hpp-baxter/srdf/box.srdf", PartKind::Object, 1, 0, 0, 0,
+     0},
+    {"sphere", "hpp_environments/urdf/construction_set/sphere.urdf",
+     "hpp_environments/srdf/construction_set/sphere.srdf", PartKind::Object, 1, 0, 0, 0, 0},
+    {"cyl08", "hpp_environments/urdf/construction_set/cylinder_08.urdf",
+     "hpp_environments/srdf/construction_set/cylinder_08.srdf", PartKind::Object, 1, 0, 0, 0, 0},
+    {"cyl13", "hpp_environments/urdf/construction_set/cylinder_13.urdf",
+     "hpp_environments/srdf/construction_set/cylinder_13.srdf", PartKind::Object, 1, 0, 0, 0, 0},
+    {"cground", "hpp_environments/urdf/construction_set/ground.urdf",
+     "hpp_environments/srdf/construction_set/ground.srdf", PartKind::Environment, 1, 0, 0, 0, 0},
+    {"placard", "hpp_environments/urdf/placard.urdf", "hpp_environments/srdf/placard.srdf",
+     PartKind::Object, 1, 0, 0, 0, 0},
+    {"placard_v", "hpp_environments/urdf/placard-vertical.urdf", nullptr, PartKind::Object, 5, 4, 4,
+     4, 4},
+    {"ubox", "hpp_environments/urdf/ur_benchmark/box.urdf",
+     "hpp_environments/srdf/ur_benchmark/box.srdf", PartKind::Object, 1, 0, 0, 0, 0},
+    {"uground", "hpp_environments/urdf/ur_benchmark/ground.urdf",
+     "hpp_environments/srdf/ur_benchmark/ground.srdf", PartKind::Environment, 1, 0, 0, 0, 0},
+    {"pokeball", "hpp_environments/urdf/ur_benchmark/pokeball.urdf",
+     "hpp_environments/srdf/ur_benchmark/pokeball.srdf", PartKind::Object, 1, 0, 0, 0, 0},
+    {"utable", "hpp_environments/urdf/ur_benchmark/table.urdf", nullptr, PartKind::Environment, 2,
+     1, 0, 0, 0},
+    {"wall", "hpp_environments/urdf/ur_benchmark/wall.urdf", nullptr, PartKind::Environment, 4, 3,
+     0, 0, 0},
+    {"obstacles", "hpp_environments/urdf/ur_benchmark/obstacles.urdf", nullptr,
+     PartKind::Environment, 2, 1, 0, 0, 0},
+    {"obstacle_sphere", "hpp_environments/urdf/ur_benchmark/obstacle_sphere.urdf", nullptr,
+     PartKind::Environment, 2, 1, 0, 0, 0},
 };
 
 ImportOptions optionsFor(const fs::path& data, MeshCache* cache = nullptr) {
@@ -121,7 +148,6 @@ TEST(Conformance, EveryThirdPartyModelImportsAndBuilds) {
   EXPECT_GT(cache.size(), 0u);
 }
 
-
 const Case& caseNamed(const std::string& name) {
   for (const Case& c : kCases)
     if (name == c.name) return c;
@@ -142,8 +168,10 @@ TEST(Conformance, Ur5NeutralPlacementsAndGripper) {
   // 1.570796325 is pi/2 to 9 digits, hence 1e-8.
   const double tol = 1e-8;
   EXPECT_LT((neutralFrame(m, "ur5g/shoulder_link").t - Vector3(0, 0, 0.089159)).norm(), tol);
-  EXPECT_LT((neutralFrame(m, "ur5g/forearm_link").t - Vector3(0.425, 0.01615, 0.089159)).norm(), tol);
-  EXPECT_LT((neutralFrame(m, "ur5g/wrist_3_link").t - Vector3(0.81725, 0.10915, -0.005491)).norm(), tol);
+  EXPECT_LT((neutralFrame(m, "ur5g/forearm_link").t - Vector3(0.425, 0.01615, 0.089159)).norm(),
+            tol);
+  EXPECT_LT((neutralFrame(m, "ur5g/wrist_3_link").t - Vector3(0.81725, 0.10915, -0.005491)).norm(),
+            tol);
   const SE3 tool0 = neutralFrame(m, "ur5g/tool0");
   EXPECT_LT((tool0.t - Vector3(0.81725, 0.19145, -0.005491)).norm(), tol);
 

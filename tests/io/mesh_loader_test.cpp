@@ -16,7 +16,7 @@ using test::TempDir;
 const int kCubeFaces[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
                                {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
 std::vector<Vector3> boxCorners(double sx, double sy, double sz) {
-  return {{0, 0, 0}, {sx, 0, 0}, {sx, sy, 0}, {0, sy, 0},
+  return {{0, 0, 0},  {sx, 0, 0},  {sx, sy, 0},  {0, sy, 0},
           {0, 0, sz}, {sx, 0, sz}, {sx, sy, sz}, {0, sy, sz}};
 }
 
@@ -115,8 +115,8 @@ double volume(const Mesh& m) {
 
 TEST(MeshLoader, AsciiAndBinaryStlUnitCube) {
   TempDir dir;
-  for (const auto& [name, text] : {std::pair{"ascii.stl", asciiStl(1, 1, 1)},
-                                   std::pair{"binary.stl", binaryStl(1, 1, 1)}}) {
+  for (const auto& [name, text] :
+       {std::pair{"ascii.stl", asciiStl(1, 1, 1)}, std::pair{"binary.stl", binaryStl(1, 1, 1)}}) {
     const auto mesh = loadMesh(dir.write(name, text));
     EXPECT_EQ(mesh->triangles.size(), 12u) << name;
     expectBounds(*mesh, Vector3::Zero(), Vector3::Ones());

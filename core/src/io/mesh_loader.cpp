@@ -82,7 +82,8 @@ std::shared_ptr<const Mesh> loadMesh(const fs::path& file, const Vector3& scale,
   const bool collada = lowerExtension(file) == ".dae";
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION,
                            !options.honourColladaUpAxis);
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
   const aiScene* scene =
       importer.ReadFile(name, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
@@ -100,7 +101,8 @@ std::shared_ptr<const Mesh> loadMesh(const fs::path& file, const Vector3& scale,
   const bool flip = scale.prod() < 0.0;
   flatten(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), post, scale, flip, *mesh);
   if (mesh->triangles.empty())
-    throw fail("mesh file '" + name + "' holds no triangle (only points, lines or degenerate faces)");
+    throw fail("mesh file '" + name +
+               "' holds no triangle (only points, lines or degenerate faces)");
   return mesh;
 }
 

@@ -27,9 +27,9 @@ class SrdfReader {
       fail(robot, std::string("the root element is <") + robot->Name() +
                       ">, expected <robot>; is this an SRDF file?");
     if (const char* n = robot->Attribute("name")) s.robotName = n;
-    static const std::set<std::string> ignored = {
-        "virtual_joint",     "end_effector",      "passive_joint",
-        "disable_default_collisions", "enable_collisions", "link_sphere_approximation"};
+    static const std::set<std::string> ignored = {"virtual_joint",     "end_effector",
+                                                  "passive_joint",     "disable_default_collisions",
+                                                  "enable_collisions", "link_sphere_approximation"};
     for (const XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string tag = e->Name();
       if (tag == "disable_collisions") {
@@ -49,8 +49,8 @@ class SrdfReader {
       } else if (tag == "contact") {
         s.contacts.push_back(contact(e));
       } else if (!ignored.count(tag)) {
-        s.warnings.push_back(ImportError::format(xml::at(file_, e),
-                                                 "unknown SRDF tag <" + tag + "> ignored"));
+        s.warnings.push_back(
+            ImportError::format(xml::at(file_, e), "unknown SRDF tag <" + tag + "> ignored"));
       }
     }
     return s;
@@ -127,10 +127,10 @@ class SrdfReader {
       return SE3(quaternion(p, v[3], v[4], v[5], v[6], "position"), Vector3(v[0], v[1], v[2]));
     }
     if (!hasXyz && rotations == 0)
-      fail(p, "empty position; write text 'x y z qw qx qy qz' or attributes xyz=\"...\" with "
-              "one of rpy, wxyz, xyzw");
-    if (rotations > 1)
-      fail(p, "position has more than one of rpy, wxyz, xyzw; keep exactly one");
+      fail(p,
+           "empty position; write text 'x y z qw qx qy qz' or attributes xyz=\"...\" with "
+           "one of rpy, wxyz, xyzw");
+    if (rotations > 1) fail(p, "position has more than one of rpy, wxyz, xyzw; keep exactly one");
     Vector3 t = Vector3::Zero();
     if (hasXyz) {
       const auto v = numbers(p, "xyz", 3);
@@ -164,12 +164,12 @@ class SrdfReader {
                   "; write six booleans (true = constrained): translations x y z, "
                   "rotations x y z");
     };
-    if (tokens.size() != 6)
-      bad("has " + std::to_string(tokens.size()) + " values, expected 6");
+    if (tokens.size() != 6) bad("has " + std::to_string(tokens.size()) + " values, expected 6");
     DofMask out{};
     for (std::size_t k = 0; k < 6; ++k) {
       std::string t = tokens[k];
-      std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
+      std::transform(t.begin(), t.end(), t.begin(),
+                     [](unsigned char c) { return std::tolower(c); });
       if (t == "true" || t == "1")
         out[k] = true;
       else if (t == "false" || t == "0")
@@ -201,7 +201,8 @@ class SrdfReader {
     GroupStateDescription s;
     s.name = required(e, "name");
     s.group = required(e, "group");
-    for (const XMLElement* j = e->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    for (const XMLElement* j = e->FirstChildElement("joint"); j;
+         j = j->NextSiblingElement("joint")) {
       const std::string name = required(j, "name");
       auto values = xml::parseNumbers(required(j, "value"), xml::at(file_, j), "attribute value");
       if (values.empty()) fail(j, "attribute value is empty; give the joint's value(s)");
@@ -267,9 +268,9 @@ class SrdfReader {
       for (std::size_t i = 0; i < n; ++i) {
         const double v = idx[k + 1 + i];
         if (v != std::floor(v) || v < 0 || v >= nPoints)
-          fail(s, "shape: point index " + xml::formatNumber(v) + " is out of range (the contact has " +
-                      std::to_string(nPoints) + " points, indices 0.." +
-                      std::to_string(nPoints - 1) + ")");
+          fail(s, "shape: point index " + xml::formatNumber(v) +
+                      " is out of range (the contact has " + std::to_string(nPoints) +
+                      " points, indices 0.." + std::to_string(nPoints - 1) + ")");
         poly.push_back(static_cast<int>(v));
       }
       c.polygons.push_back(std::move(poly));

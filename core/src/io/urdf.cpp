@@ -45,9 +45,9 @@ struct Scan {
 };
 
 const std::map<std::string, JointType> kJointTypes = {
-    {"revolute", JointType::Revolute}, {"continuous", JointType::Continuous},
+    {"revolute", JointType::Revolute},   {"continuous", JointType::Continuous},
     {"prismatic", JointType::Prismatic}, {"fixed", JointType::Fixed},
-    {"floating", JointType::Floating}, {"planar", JointType::Planar}};
+    {"floating", JointType::Floating},   {"planar", JointType::Planar}};
 
 class Scanner {
  public:
@@ -107,8 +107,8 @@ class Scanner {
     const char* v = e->Attribute(attr);
     if (!v) {
       if (isRequired)
-        fail(e, std::string("missing required attribute '") + attr + "' (" +
-                    std::to_string(count) + " number" + (count == 1 ? "" : "s") + ")");
+        fail(e, std::string("missing required attribute '") + attr + "' (" + std::to_string(count) +
+                    " number" + (count == 1 ? "" : "s") + ")");
       return std::nullopt;
     }
     return xml::parseNumbers(v, count, xml::at(file_, e), std::string("attribute ") + attr);
@@ -198,8 +198,9 @@ class Scanner {
     s.where = xml::at(file_, e);
     const char* typeAttr = e->Attribute("type");
     if (!typeAttr)
-      fail(e, "missing required attribute 'type' (revolute, continuous, prismatic, fixed, "
-              "floating, planar)");
+      fail(e,
+           "missing required attribute 'type' (revolute, continuous, prismatic, fixed, "
+           "floating, planar)");
     const std::string type = typeAttr;
     const auto t = kJointTypes.find(type);
     if (t == kJointTypes.end())
@@ -279,7 +280,9 @@ urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& text, std::str
   return model;
 }
 
-Vector3 toEigen(const urdf::Vector3& v) { return Vector3(v.x, v.y, v.z); }
+Vector3 toEigen(const urdf::Vector3& v) {
+  return Vector3(v.x, v.y, v.z);
+}
 
 }  // namespace
 
@@ -288,7 +291,8 @@ RobotDescription parseUrdfString(const std::string& text, const std::string& sou
   tinyxml2::XMLDocument doc;
   xml::parseDocument(doc, text, sourceName);
   const XMLElement* root = doc.RootElement();
-  if (!root) throw ImportError(SourceLocation{sourceName, 0, ""}, "empty document; expected <robot>");
+  if (!root)
+    throw ImportError(SourceLocation{sourceName, 0, ""}, "empty document; expected <robot>");
   const Scan scan = Scanner(sourceName).run(root);
 
   std::string log;
@@ -388,13 +392,26 @@ RobotDescription parseUrdfString(const std::string& text, const std::string& sou
     joint.origin = js.origin;
     joint.axis = toEigen(j->axis);
     switch (j->type) {
-      case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
-      case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
-      case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
-      case urdf::Joint::FLOATING: joint.type = JointType::Floating; break;
-      case urdf::Joint::PLANAR: joint.type = JointType::Planar; break;
-      case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
-      default: throw ImportError(js.where, "unknown joint type");
+      case urdf::Joint::REVOLUTE:
+        joint.type = JointType::Revolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        joint.type = JointType::Continuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        joint.type = JointType::Prismatic;
+        break;
+      case urdf::Joint::FLOATING:
+        joint.type = JointType::Floating;
+        break;
+      case urdf::Joint::PLANAR:
+        joint.type = JointType::Planar;
+        break;
+      case urdf::Joint::FIXED:
+        joint.type = JointType::Fixed;
+        break;
+      default:
+        throw ImportError(js.where, "unknown joint type");
     }
     if (j->limits) {
       if (joint.type == JointType::Revolute || joint.type == JointType::Prismatic) {

@@ -61,8 +61,8 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t count,
                                  const SourceLocation& where, const std::string& what) {
   std::vector<double> v = parseNumbers(text, where, what);
   if (v.size() != count)
-    throw ImportError(where, what + " '" + text + "' has " + std::to_string(v.size()) +
-                                 " number" + (v.size() == 1 ? "" : "s") + ", expected " +
+    throw ImportError(where, what + " '" + text + "' has " + std::to_string(v.size()) + " number" +
+                                 (v.size() == 1 ? "" : "s") + ", expected " +
                                  std::to_string(count));
   return v;
 }

@@ -266,7 +266,6 @@ TEST(BadSrdf, BadPositionForms) {
 TEST(Srdf, EveryPositionFormGivesTheSameFrame) {
   TempDir dir;
   // 90 degrees about z at (1, 2, 3).
-  const double h = std::sqrt(0.5);
   const std::string hs = "0.7071067811865476";
   const auto s = srdf(
       dir,
@@ -297,7 +296,6 @@ TEST(Srdf, EveryPositionFormGivesTheSameFrame) {
     EXPECT_LT((g.position.t - Vector3(1, 2, 3)).norm(), 1e-15) << g.name;
     EXPECT_LT((g.position.R * Vector3::UnitX() - Vector3(0, 1, 0)).norm(), 1e-12) << g.name;
   }
-  (void)h;
   ASSERT_EQ(s.handles.size(), 1u);
   EXPECT_EQ(s.handles[0].mask, (DofMask{true, true, true, false, false, true}));
   EXPECT_EQ(*s.handles[0].maskComplement, (DofMask{false, false, false, true, true, false}));

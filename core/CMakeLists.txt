@@ -1,16 +1,52 @@
 # afford::core — cell description, math, kinematic model, import, collision. No Qt.
+
+# The built-in examples' model files, embedded as C++ strings (see examples/embed.cmake).
+set(AFFORD_EXAMPLE_FILES
+  pick_place/arm.urdf pick_place/arm.srdf
+  pick_place/table.urdf pick_place/table.srdf
+  pick_place/box.urdf pick_place/box.srdf
+)
+set(_example_deps "")
+foreach(f IN LISTS AFFORD_EXAMPLE_FILES)
+  list(APPEND _example_deps ${CMAKE_CURRENT_SOURCE_DIR}/examples/${f})
+endforeach()
+set(AFFORD_EXAMPLE_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/example_sources.hpp)
+add_custom_command(
+  OUTPUT ${AFFORD_EXAMPLE_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${AFFORD_EXAMPLE_HEADER}
+          -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/examples "-DFILES=${AFFORD_EXAMPLE_FILES}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/embed.cmake
+  DEPENDS ${_example_deps} ${CMAKE_CURRENT_SOURCE_DIR}/examples/embed.cmake
+  COMMENT "Embedding the built-in example models")
+
 add_library(afford_core STATIC
   src/math/se3.cpp
   src/model/model.cpp
   src/model/configuration.cpp
   src/model/kinematics.cpp
   src/model/builder.cpp
+  # io
+  src/io/import_error.cpp
+  src/io/xml_util.cpp
+  src/io/package_resolver.cpp
+  src/io/mesh_loader.cpp
+  src/io/urdf.cpp
+  src/io/srdf.cpp
+  src/io/import.cpp
   # collision
   src/collision/collision.cpp
   src/collision/allowed_collision_matrix.cpp
+  # cell
+  src/cell/cell.cpp
+  src/cell/examples.cpp
+  ${AFFORD_EXAMPLE_HEADER}
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(afford_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(afford_core
   PUBLIC Eigen3::Eigen
   PRIVATE afford::warnings fcl)
+# io
+target_include_directories(afford_core PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(afford_core PRIVATE ${urdfdom_TARGETS} tinyxml2::tinyxml2 assimp::assimp)

@@ -17,3 +17,4 @@ endfunction()
 # collision
 afford_add_benchmark(collision_bench collision_bench.cpp)
 target_link_libraries(collision_bench PRIVATE fcl)
+afford_add_benchmark(kinematics_bench kinematics_bench.cpp)

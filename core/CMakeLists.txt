@@ -10,14 +10,16 @@ set(_example_deps "")
 foreach(f IN LISTS AFFORD_EXAMPLE_FILES)
   list(APPEND _example_deps ${CMAKE_CURRENT_SOURCE_DIR}/examples/${f})
 endforeach()
+string(REPLACE ";" "," _example_list "${AFFORD_EXAMPLE_FILES}")
 set(AFFORD_EXAMPLE_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/example_sources.hpp)
 add_custom_command(
   OUTPUT ${AFFORD_EXAMPLE_HEADER}
   COMMAND ${CMAKE_COMMAND} -DOUT=${AFFORD_EXAMPLE_HEADER}
-          -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/examples "-DFILES=${AFFORD_EXAMPLE_FILES}"
+          -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/examples -DFILES=${_example_list}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/embed.cmake
   DEPENDS ${_example_deps} ${CMAKE_CURRENT_SOURCE_DIR}/examples/embed.cmake
-  COMMENT "Embedding the built-in example models")
+  COMMENT "Embedding the built-in example models"
+  VERBATIM)
 
 add_library(afford_core STATIC
   src/math/se3.cpp

@@ -142,8 +142,7 @@ int runInspect(const InspectOptions& o) {
                             {"clearance", h.clearance},
                             {"mask", maskString(h.mask)}});
   for (const auto& c : model.contacts)
-    j["contacts"].push_back(
-        {{"name", c.name}, {"link", c.link}, {"polygons", c.polygons.size()}});
+    j["contacts"].push_back({{"name", c.name}, {"link", c.link}, {"polygons", c.polygons.size()}});
 
   // Collision: geometry, filtering, a sampled allowed-collision matrix, validation.
   std::map<std::string, int> shapes;
@@ -171,7 +170,22 @@ int runInspect(const InspectOptions& o) {
   CollisionData cdata(cmodel);
   Data data(model);
   CollisionResult result;
-  checkCollision(cmodel, cdata, model, data, cell.initialConfiguration, CollisionRequest(), result);
+  // Every colliding pair of the initial configuration, with depths: objects standing on a
+  // support touch it (depth ~ 0), which is a resting contact, not a collision to fix.
+  CollisionRequest allPairs;
+  allPairs.stopAtFirstCollision = false;
+  allPairs.enableContact = true;
+  checkCollision(cmodel, cdata, model, data, cell.initialConfiguration, allPairs, result);
+  constexpr double kRestingDepth = 1e-6;
+  nlohmann::json initialCollisions = nlohmann::json::array(),
+                 restingContacts = nlohmann::json::array();
+  for (const auto& c : result.contacts) {
+    const bool resting =
+        !c.withinMarginOnly && c.penetrationDepth <= kRestingDepth &&
+        (c.type == PairType::ObjectEnvironment || c.type == PairType::ObjectObject);
+    nlohmann::json e{{"body1", c.bodyName1}, {"body2", c.bodyName2}, {"depth", c.penetrationDepth}};
+    (resting ? restingContacts : initialCollisions).push_back(e);
+  }
   nlohmann::json col;
   col["geometries"] = ng;
   col["shapes"] = shapes;
@@ -188,12 +202,9 @@ int runInspect(const InspectOptions& o) {
   } else {
     col["acm"] = {{"skipped", acmSkipped}};
   }
-  if (result.collision) {
-    const auto& c = result.contacts.front();
-    col["initial"] = {{"collision", true}, {"body1", c.bodyName1}, {"body2", c.bodyName2}};
-  } else {
-    col["initial"] = {{"collision", false}};
-  }
+  col["initial"] = {{"collision", !initialCollisions.empty()},
+                    {"collisions", initialCollisions},
+                    {"resting_contacts", restingContacts}};
   if (acm) {
     std::mt19937_64 rng(o.seed);
     int free = 0;
@@ -215,16 +226,16 @@ int runInspect(const InspectOptions& o) {
   std::cout << "Parts\n";
   for (const auto& p : j["parts"])
     std::cout << "  " << std::left << std::setw(14) << p["prefix"].get<std::string>()
-              << std::setw(12) << p["kind"].get<std::string>() << "root "
-              << std::setw(9) << p["root"].get<std::string>() << "joints "
-              << std::setw(4) << p["joints"].get<int>() << "bodies " << std::setw(4)
-              << p["bodies"].get<int>() << p["source"].get<std::string>() << "\n";
+              << std::setw(12) << p["kind"].get<std::string>() << "root " << std::setw(9)
+              << p["root"].get<std::string>() << "joints " << std::setw(4) << p["joints"].get<int>()
+              << "bodies " << std::setw(4) << p["bodies"].get<int>()
+              << p["source"].get<std::string>() << "\n";
   std::cout << "\nConfiguration space: nq = " << model.nq << ", nv = " << model.nv << "\n";
   std::cout << "Joints\n";
   for (const auto& e : j["joints"]) {
-    std::cout << "  " << std::left << std::setw(34) << e["name"].get<std::string>()
-              << std::setw(11) << e["type"].get<std::string>() << "nq " << e["nq"].get<int>()
-              << " nv " << e["nv"].get<int>();
+    std::cout << "  " << std::left << std::setw(34) << e["name"].get<std::string>() << std::setw(11)
+              << e["type"].get<std::string>() << "nq " << e["nq"].get<int>() << " nv "
+              << e["nv"].get<int>();
     if (e.contains("lower"))
       std::cout << "  [" << number(e["lower"]) << ", " << number(e["upper"]) << "]";
     if (e.contains("velocity")) std::cout << "  vmax " << number(e["velocity"]);
@@ -245,9 +256,11 @@ int runInspect(const InspectOptions& o) {
               << " polygon(s)\n";
   std::cout << "\nCollision\n  " << ng << " geometries (";
   bool first = true;
-  for (const auto& [k, v] : shapes) std::cout << (first ? "" : ", ") << v << " " << k, first = false;
+  for (const auto& [k, v] : shapes)
+    std::cout << (first ? "" : ", ") << v << " " << k, first = false;
   std::cout << "), " << col["geometry_pairs"].get<int>() << " geometry pairs\n  filtered:";
-  for (const auto& [k, v] : filters) std::cout << " " << k << " " << v;
+  for (const auto& [k, v] : filters)
+    if (k != toString(PairFilter::None)) std::cout << " " << k << " " << v;
   std::cout << "\n";
   if (acm) {
     std::cout << "  allowed-collision matrix from " << o.acmSamples << " samples (seed " << o.seed
@@ -257,17 +270,25 @@ int runInspect(const InspectOptions& o) {
   } else {
     std::cout << "  allowed-collision matrix not computed: " << acmSkipped << "\n";
   }
-  std::cout << "  active pairs: " << cmodel.activePairs().size() << " (without the matrix: "
-            << unfiltered->activePairs().size() << ")\n";
-  if (col["initial"]["collision"].get<bool>())
-    std::cout << "  initial configuration: IN COLLISION, "
-              << col["initial"]["body1"].get<std::string>() << " with "
-              << col["initial"]["body2"].get<std::string>() << "\n";
+  std::cout << "  active pairs: " << cmodel.activePairs().size()
+            << " (without the matrix: " << unfiltered->activePairs().size() << ")\n";
+  auto pairList = [](const nlohmann::json& pairs) {
+    std::string out;
+    for (const auto& p : pairs)
+      out += (out.empty() ? "" : ", ") + p["body1"].get<std::string>() + " / " +
+             p["body2"].get<std::string>();
+    return out;
+  };
+  if (!initialCollisions.empty())
+    std::cout << "  initial configuration: IN COLLISION (" << pairList(initialCollisions) << ")\n";
   else
     std::cout << "  initial configuration: collision-free\n";
+  if (!restingContacts.empty())
+    std::cout << "  resting contacts (objects touching their support): "
+              << pairList(restingContacts) << "\n";
   if (col.contains("random"))
-    std::cout << "  random configurations: " << col["random"]["collision_free"].get<int>()
-              << " of " << o.validationSamples << " collision-free\n";
+    std::cout << "  random configurations: " << col["random"]["collision_free"].get<int>() << " of "
+              << o.validationSamples << " collision-free\n";
   if (!model.warnings.empty()) {
     std::cout << "\nWarnings\n";
     for (const auto& w : model.warnings) std::cout << "  " << w << "\n";
@@ -281,11 +302,14 @@ void addInspectCommand(CLI::App& app) {
   auto* c = app.add_subcommand(
       "inspect", "Import a cell and print its kinematic model, annotations and collision summary");
   c->add_option("urdf", inspectOptions.urdf, "URDF file of one model (instead of --example)");
-  c->add_option("--example", inspectOptions.example, "A built-in example cell (see 'example --list')");
+  c->add_option("--example", inspectOptions.example,
+                "A built-in example cell (see 'example --list')");
   c->add_option("--srdf", inspectOptions.srdf, "SRDF file with semantics and annotations");
-  c->add_option("--root", inspectOptions.root, "Root joint of the URDF model: fixed, planar, floating")
+  c->add_option("--root", inspectOptions.root,
+                "Root joint of the URDF model: fixed, planar, floating")
       ->capture_default_str();
-  c->add_option("--kind", inspectOptions.kind, "robot, object or environment")->capture_default_str();
+  c->add_option("--kind", inspectOptions.kind, "robot, object or environment")
+      ->capture_default_str();
   c->add_option("--package-path", inspectOptions.packagePaths,
                 "Folder holding ROS-style packages for package:// URIs (repeatable)");
   c->add_option("--acm-samples", inspectOptions.acmSamples,

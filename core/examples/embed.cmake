@@ -1,5 +1,6 @@
 # Generates example_sources.hpp: each example model file as a C++ raw string, so the library
-# carries its own examples. Usage: cmake -DOUT=... -DROOT=... -DFILES="a;b" -P embed.cmake
+# carries its own examples. Usage: cmake -DOUT=... -DROOT=... -DFILES=a,b -P embed.cmake
+string(REPLACE "," ";" FILES "${FILES}")
 set(content "// Generated from core/examples by embed.cmake; do not edit.\n#pragma once\n")
 set(current_ns "")
 foreach(rel IN LISTS FILES)

@@ -85,10 +85,10 @@ TEST(SE3, CompositionInverseAndAdjoint) {
 
 TEST(SE3, RpyFollowsUrdfConvention) {
   const SE3 M = SE3::fromRpy(Vector3(1, 2, 3), Vector3(0.1, 0.2, 0.3));
-  const Matrix3 expected = (Eigen::AngleAxisd(0.3, Vector3::UnitZ()) *
-                            Eigen::AngleAxisd(0.2, Vector3::UnitY()) *
-                            Eigen::AngleAxisd(0.1, Vector3::UnitX()))
-                               .toRotationMatrix();
+  const Matrix3 expected =
+      (Eigen::AngleAxisd(0.3, Vector3::UnitZ()) * Eigen::AngleAxisd(0.2, Vector3::UnitY()) *
+       Eigen::AngleAxisd(0.1, Vector3::UnitX()))
+          .toRotationMatrix();
   EXPECT_LT((M.R - expected).norm(), 1e-15);
   EXPECT_EQ(M.t, Vector3(1, 2, 3));
 }

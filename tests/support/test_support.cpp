@@ -10,7 +10,8 @@ std::optional<std::filesystem::path> sharedDataDir() {
     if (std::filesystem::is_directory(p)) return p;
     return std::nullopt;
   }
-  const std::filesystem::path p = std::filesystem::path(AFFORD_SOURCE_DIR) / ".." / "shared" / "data";
+  const std::filesystem::path p =
+      std::filesystem::path(AFFORD_SOURCE_DIR) / ".." / "shared" / "data";
   if (std::filesystem::is_directory(p)) return std::filesystem::canonical(p);
   return std::nullopt;
 }
@@ -57,19 +58,18 @@ RobotDescription serialChain(const std::string& name, const std::vector<JointTyp
 }
 
 std::shared_ptr<const Model> allJointTypesModel() {
-  const std::vector<JointType> types{JointType::Revolute, JointType::Continuous,
+  const std::vector<JointType> types{JointType::Revolute,  JointType::Continuous,
                                      JointType::Prismatic, JointType::Revolute,
-                                     JointType::Fixed, JointType::Revolute};
-  const std::vector<SE3> origins{
-      SE3::fromRpy(Vector3(0.1, 0.0, 0.3), Vector3(0.0, 0.0, 0.2)),
-      SE3::fromRpy(Vector3(0.0, 0.2, 0.1), Vector3(0.3, -0.2, 0.0)),
-      SE3::fromRpy(Vector3(0.3, 0.0, 0.0), Vector3(0.0, 0.5, 0.0)),
-      SE3::fromRpy(Vector3(0.0, 0.0, 0.25), Vector3(0.1, 0.0, -0.4)),
-      SE3::fromRpy(Vector3(0.05, 0.0, 0.1), Vector3(0.0, 0.0, 1.0)),
-      SE3::fromRpy(Vector3(0.0, 0.1, 0.0), Vector3(0.0, 0.3, 0.0))};
+                                     JointType::Fixed,     JointType::Revolute};
+  const std::vector<SE3> origins{SE3::fromRpy(Vector3(0.1, 0.0, 0.3), Vector3(0.0, 0.0, 0.2)),
+                                 SE3::fromRpy(Vector3(0.0, 0.2, 0.1), Vector3(0.3, -0.2, 0.0)),
+                                 SE3::fromRpy(Vector3(0.3, 0.0, 0.0), Vector3(0.0, 0.5, 0.0)),
+                                 SE3::fromRpy(Vector3(0.0, 0.0, 0.25), Vector3(0.1, 0.0, -0.4)),
+                                 SE3::fromRpy(Vector3(0.05, 0.0, 0.1), Vector3(0.0, 0.0, 1.0)),
+                                 SE3::fromRpy(Vector3(0.0, 0.1, 0.0), Vector3(0.0, 0.3, 0.0))};
   const std::vector<Vector3> axes{Vector3(0, 0, 1), Vector3(1, 1, 0).normalized(),
-                                  Vector3(1, 0, 0), Vector3(0, 1, 0), Vector3(1, 0, 0),
-                                  Vector3(0.2, 0.3, 1).normalized()};
+                                  Vector3(1, 0, 0), Vector3(0, 1, 0),
+                                  Vector3(1, 0, 0), Vector3(0.2, 0.3, 1).normalized()};
   RobotDescription arm = serialChain("arm", types, origins, axes);
   MimicDescription mimic;
   mimic.joint = "joint4";
@@ -95,7 +95,8 @@ std::shared_ptr<const Model> allJointTypesModel() {
   ModelBuilder b;
   b.add("arm", arm, nullptr, armOptions);
   b.add("box", box, nullptr, boxOptions);
-  b.addOperationalFrame("arm/tool", "arm/link6", SE3::fromRpy(Vector3(0.0, 0.0, 0.1), Vector3(0.3, 0.2, 0.1)));
+  b.addOperationalFrame("arm/tool", "arm/link6",
+                        SE3::fromRpy(Vector3(0.0, 0.0, 0.1), Vector3(0.3, 0.2, 0.1)));
   return b.build();
 }
 

@@ -19,17 +19,16 @@ namespace afford::test {
 std::optional<std::filesystem::path> sharedDataDir();
 
 /// Skips the current test with a clear message when ../shared/data is absent.
-#define AFFORD_REQUIRE_SHARED_DATA(var)                                                     \
-  const auto var##_opt = ::afford::test::sharedDataDir();                                   \
-  if (!var##_opt)                                                                           \
-    GTEST_SKIP() << "third-party models not found: ../shared/data (beside the project "     \
-                    "root) or $AFFORD_SHARED_DATA is absent, so this conformance test is "  \
-                    "skipped";                                                              \
+#define AFFORD_REQUIRE_SHARED_DATA(var)                                                    \
+  const auto var##_opt = ::afford::test::sharedDataDir();                                  \
+  if (!var##_opt)                                                                          \
+    GTEST_SKIP() << "third-party models not found: ../shared/data (beside the project "    \
+                    "root) or $AFFORD_SHARED_DATA is absent, so this conformance test is " \
+                    "skipped";                                                             \
   const std::filesystem::path var = *var##_opt
 
 /// A link with one box collision geometry of the given size centred at `origin`.
-LinkDescription boxLink(const std::string& name, const Vector3& size,
-                        const SE3& origin = SE3());
+LinkDescription boxLink(const std::string& name, const Vector3& size, const SE3& origin = SE3());
 
 /// A serial chain: joints[k] connects link_k to link_{k+1}, with the given origins and axes.
 RobotDescription serialChain(const std::string& name, const std::vector<JointType>& types,

@@ -62,8 +62,8 @@ void setJointConfiguration(const Model& model, JointIndex joint, const std::vect
 Cell buildCell(const CellDescription& cell, const ImportOptions& options) {
   ModelBuilder builder;
   for (const CellPart& part : cell.parts) {
-    const RobotDescription robot = parseUrdfString(part.source.urdf, part.source.urdfName,
-                                                       part.source.baseDirectory, options);
+    const RobotDescription robot =
+        parseUrdfString(part.source.urdf, part.source.urdfName, part.source.baseDirectory, options);
     SemanticDescription semantics;
     const bool hasSrdf = !part.source.srdf.empty();
     if (hasSrdf) semantics = parseSrdfString(part.source.srdf, part.source.srdfName);

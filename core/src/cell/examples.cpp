@@ -34,26 +34,26 @@ CellDescription pickPlace() {
   namespace ex = examples::pick_place;
   CellDescription c;
   c.name = "pick-place";
-  c.summary = "a six-axis arm, a table and two boxes standing on it (the boxes are to be "
-              "swapped)";
-  c.parts.push_back(part("arm", PartKind::Robot, JointType::Fixed, SE3(),
-                         embedded("pick_place/arm.urdf", ex::arm_urdf, "pick_place/arm.srdf",
-                                  ex::arm_srdf)));
-  c.parts.push_back(part("table", PartKind::Environment, JointType::Fixed,
-                         SE3::translation(Vector3(0.55, 0.0, 0.0)),
-                         embedded("pick_place/table.urdf", ex::table_urdf,
-                                  "pick_place/table.srdf", ex::table_srdf)));
+  c.summary =
+      "a six-axis arm, a table and two boxes standing on it (the boxes are to be "
+      "swapped)";
+  c.parts.push_back(
+      part("arm", PartKind::Robot, JointType::Fixed, SE3(),
+           embedded("pick_place/arm.urdf", ex::arm_urdf, "pick_place/arm.srdf", ex::arm_srdf)));
+  c.parts.push_back(part(
+      "table", PartKind::Environment, JointType::Fixed, SE3::translation(Vector3(0.55, 0.0, 0.0)),
+      embedded("pick_place/table.urdf", ex::table_urdf, "pick_place/table.srdf", ex::table_srdf)));
   for (const char* name : {"box_a", "box_b"}) {
-    CellPart box = part(name, PartKind::Object, JointType::Floating, SE3(),
-                        embedded("pick_place/box.urdf", ex::box_urdf, "pick_place/box.srdf",
-                                 ex::box_srdf));
+    CellPart box =
+        part(name, PartKind::Object, JointType::Floating, SE3(),
+             embedded("pick_place/box.urdf", ex::box_urdf, "pick_place/box.srdf", ex::box_srdf));
     box.rootLower = Vector3(0.0, -0.6, 0.0);
     box.rootUpper = Vector3(1.0, 0.6, 1.2);
     c.parts.push_back(std::move(box));
   }
-  c.initialJointValues["arm/shoulder_lift_joint"] = {0.5};
+  c.initialJointValues["arm/shoulder_lift_joint"] = {0.3};
   c.initialJointValues["arm/elbow_joint"] = {1.2};
-  c.initialJointValues["arm/wrist_2_joint"] = {1.4};
+  c.initialJointValues["arm/wrist_2_joint"] = {1.6};
   c.initialJointValues["arm/left_finger_joint"] = {0.04};
   // Standing on the table top (z = 0.4) with their bottom faces: centres 4 cm above it.
   c.initialJointValues["box_a/root_joint"] = {0.45, 0.2, 0.44, 0, 0, 0, 1};

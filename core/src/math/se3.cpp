@@ -12,10 +12,10 @@ Matrix3 skew(const Vector3& a) {
 }
 
 SE3 SE3::fromRpy(const Vector3& xyz, const Vector3& rpy) {
-  const Matrix3 R = (Eigen::AngleAxisd(rpy.z(), Vector3::UnitZ()) *
-                     Eigen::AngleAxisd(rpy.y(), Vector3::UnitY()) *
-                     Eigen::AngleAxisd(rpy.x(), Vector3::UnitX()))
-                        .toRotationMatrix();
+  const Matrix3 R =
+      (Eigen::AngleAxisd(rpy.z(), Vector3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vector3::UnitY()) *
+       Eigen::AngleAxisd(rpy.x(), Vector3::UnitX()))
+          .toRotationMatrix();
   return SE3(R, xyz);
 }
 

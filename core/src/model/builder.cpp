@@ -51,8 +51,8 @@ void ModelBuilder::ensureStarted() {
 
 namespace {
 // Limits are accumulated in the model's vectors directly as joints are appended.
-void appendLimits(Model& m, const std::vector<double>& lo, const std::vector<double>& hi,
-                  int nv, double vel, double acc, double eff) {
+void appendLimits(Model& m, const std::vector<double>& lo, const std::vector<double>& hi, int nv,
+                  double vel, double acc, double eff) {
   const Eigen::Index q0 = m.lowerPositionLimit.size(), v0 = m.velocityLimit.size();
   m.lowerPositionLimit.conservativeResize(q0 + lo.size());
   m.upperPositionLimit.conservativeResize(q0 + hi.size());
@@ -80,8 +80,7 @@ void checkFinitePose(const RobotDescription& robot, const std::string& what, con
 }  // namespace
 
 ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescription& robot,
-                                const SemanticDescription* semantics,
-                                const PartOptions& options) {
+                                const SemanticDescription* semantics, const PartOptions& options) {
   ensureStarted();
   Model& m = *model_;
   if (prefix.empty()) fail(robot, "a part needs a non-empty prefix");
@@ -122,7 +121,8 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
   if (root.empty()) {
     for (const auto& l : robot.links)
       if (!parentJointOf.count(l.name)) {
-        if (!root.empty()) fail(robot, "links '" + root + "' and '" + l.name + "' both lack a parent joint");
+        if (!root.empty())
+          fail(robot, "links '" + root + "' and '" + l.name + "' both lack a parent joint");
         root = l.name;
       }
   }
@@ -219,8 +219,11 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
     const auto [parentJoint, jointMlink] = attach.at(link);
     auto it = children.find(link);
     if (it == children.end()) continue;
-    for (auto c = it->second.rbegin(); c != it->second.rend(); ++c) {
-      const JointDescription& jd = **c;
+    // Joints are created in file order; subtrees are visited in file order too (the stack
+    // receives the children reversed below).
+    std::vector<std::string> childLinks;
+    for (const JointDescription* c : it->second) {
+      const JointDescription& jd = *c;
       const SE3 jointMorigin = jointMlink * jd.origin;
       if (jd.type == JointType::Fixed) {
         attach[jd.childLink] = {parentJoint, jointMorigin};
@@ -232,8 +235,9 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
         j.placement = jointMorigin;
         SE3 jointMchild;
         if (jd.type == JointType::Planar || jd.type == JointType::Floating) {
-          if (jd.mimic) fail(robot, "joint '" + jd.name + "' is " + toString(jd.type) +
-                                        " and cannot mimic another joint");
+          if (jd.mimic)
+            fail(robot, "joint '" + jd.name + "' is " + toString(jd.type) +
+                            " and cannot mimic another joint");
           if (jd.type == JointType::Planar) {
             // URDF gives a planar joint by the normal of its plane; the tree uses z.
             const Matrix3 A = alignZ(jd.axis.normalized());
@@ -272,18 +276,20 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
             lo = {l};
             hi = {u};
           }
-          const JointIndex idx = addJoint(j, lo, hi, jd.limits.velocity, jd.limits.acceleration,
-                                          jd.limits.effort);
+          const JointIndex idx =
+              addJoint(j, lo, hi, jd.limits.velocity, jd.limits.acceleration, jd.limits.effort);
           if (jd.mimic) mimics.push_back({idx, *jd.mimic});
           attach[jd.childLink] = {idx, SE3()};
         }
       }
-      stack.push_back(jd.childLink);
+      childLinks.push_back(jd.childLink);
     }
+    stack.insert(stack.end(), childLinks.rbegin(), childLinks.rend());
   }
   if (visited.size() != robot.links.size()) {
     for (const auto& l : robot.links)
-      if (!visited.count(l.name)) fail(robot, "link '" + l.name + "' is not connected to the root '" + root + "'");
+      if (!visited.count(l.name))
+        fail(robot, "link '" + l.name + "' is not connected to the root '" + root + "'");
   }
 
   for (const PendingMimic& pm : mimics) {
@@ -310,8 +316,8 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
     part.bodies.push_back(body);
     auto addGeometry = [&](const GeometryDescription& g, std::size_t k, bool collision) {
       GeometryObject o;
-      o.name = prefix + "/" + linkName + (collision ? "/collision_" : "/visual_") +
-               std::to_string(k);
+      o.name =
+          prefix + "/" + linkName + (collision ? "/collision_" : "/visual_") + std::to_string(k);
       o.body = body;
       o.parentJoint = joint;
       o.placement = jointMlink * g.origin;
@@ -394,8 +400,9 @@ ModelBuilder& ModelBuilder::addOperationalFrame(const std::string& name,
   ensureStarted();
   Model& m = *model_;
   const auto parent = m.findFrame(parentFrame);
-  if (!parent) throw std::invalid_argument("operational frame '" + name +
-                                           "': no parent frame named '" + parentFrame + "'");
+  if (!parent)
+    throw std::invalid_argument("operational frame '" + name + "': no parent frame named '" +
+                                parentFrame + "'");
   if (m.frameByName.count(name))
     throw std::invalid_argument("operational frame '" + name + "': the name is already used");
   const Frame& pf = m.frames[*parent];

@@ -117,8 +117,8 @@ Vector difference(const Model& model, const Vector& q0, const Vector& q1) {
         const double c0 = q0[iq + 2], s0 = q0[iq + 3];
         const double dx = q1[iq] - q0[iq], dy = q1[iq + 1] - q0[iq + 1];
         const double tx = c0 * dx + s0 * dy, ty = -s0 * dx + c0 * dy;
-        const double theta = std::atan2(c0 * q1[iq + 3] - s0 * q1[iq + 2],
-                                        c0 * q1[iq + 2] + s0 * q1[iq + 3]);
+        const double theta =
+            std::atan2(c0 * q1[iq + 3] - s0 * q1[iq + 2], c0 * q1[iq + 2] + s0 * q1[iq + 3]);
         log2(tx, ty, theta, v[iv], v[iv + 1]);
         v[iv + 2] = theta;
         break;
@@ -209,7 +209,8 @@ Vector randomConfiguration(const Model& model, std::mt19937_64& rng) {
         break;
       }
       case JointType::Floating: {
-        for (int k = 0; k < 3; ++k) q[i + k] = uniformIn(rng, lo[i + k], hi[i + k], j, "translation");
+        for (int k = 0; k < 3; ++k)
+          q[i + k] = uniformIn(rng, lo[i + k], hi[i + k], j, "translation");
         const double u1 = unit(rng), u2 = unit(rng), u3 = unit(rng);
         const Quaternion quat = uniformQuaternion(u1, u2, u3);
         q[i + 3] = quat.x();

@@ -21,10 +21,9 @@ Matrix3 axisRotation(const Vector3& a, double c, double s) {
 SE3 jointMotion(const Model& model, const Joint& j, const Vector& q) {
   switch (j.type) {
     case JointType::Revolute: {
-      const double x = j.mimicMaster >= 0 ? jointValue(model, j.mimicMaster, q) *
-                                                    j.mimicMultiplier +
-                                                j.mimicOffset
-                                          : q[j.idxQ];
+      const double x = j.mimicMaster >= 0
+                           ? jointValue(model, j.mimicMaster, q) * j.mimicMultiplier + j.mimicOffset
+                           : q[j.idxQ];
       return SE3(axisRotation(j.axis, std::cos(x), std::sin(x)), Vector3::Zero());
     }
     case JointType::Continuous:
@@ -34,10 +33,9 @@ SE3 jointMotion(const Model& model, const Joint& j, const Vector& q) {
       }
       return SE3(axisRotation(j.axis, q[j.idxQ], q[j.idxQ + 1]), Vector3::Zero());
     case JointType::Prismatic: {
-      const double x = j.mimicMaster >= 0 ? jointValue(model, j.mimicMaster, q) *
-                                                    j.mimicMultiplier +
-                                                j.mimicOffset
-                                          : q[j.idxQ];
+      const double x = j.mimicMaster >= 0
+                           ? jointValue(model, j.mimicMaster, q) * j.mimicMultiplier + j.mimicOffset
+                           : q[j.idxQ];
       return SE3(Matrix3::Identity(), x * j.axis);
     }
     case JointType::Planar: {

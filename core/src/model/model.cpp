@@ -7,21 +7,30 @@ namespace afford {
 
 const char* toString(JointType type) {
   switch (type) {
-    case JointType::Fixed: return "fixed";
-    case JointType::Revolute: return "revolute";
-    case JointType::Continuous: return "continuous";
-    case JointType::Prismatic: return "prismatic";
-    case JointType::Planar: return "planar";
-    case JointType::Floating: return "floating";
+    case JointType::Fixed:
+      return "fixed";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Continuous:
+      return "continuous";
+    case JointType::Prismatic:
+      return "prismatic";
+    case JointType::Planar:
+      return "planar";
+    case JointType::Floating:
+      return "floating";
   }
   return "?";
 }
 
 const char* toString(PartKind kind) {
   switch (kind) {
-    case PartKind::Robot: return "robot";
-    case PartKind::Object: return "object";
-    case PartKind::Environment: return "environment";
+    case PartKind::Robot:
+      return "robot";
+    case PartKind::Object:
+      return "object";
+    case PartKind::Environment:
+      return "environment";
   }
   return "?";
 }

@@ -42,10 +42,10 @@ struct Sphere {
   double radius = 1.0;
 };
 struct MeshShape {
-  std::string uri;                         ///< as written in the file
-  std::string resolvedPath;                ///< absolute path after package:// resolution
-  Vector3 scale = Vector3::Ones();         ///< URDF scale (already applied to `mesh`)
-  std::shared_ptr<const Mesh> mesh;        ///< null when the file is absent (visual only)
+  std::string uri;                   ///< as written in the file
+  std::string resolvedPath;          ///< absolute path after package:// resolution
+  Vector3 scale = Vector3::Ones();   ///< URDF scale (already applied to `mesh`)
+  std::shared_ptr<const Mesh> mesh;  ///< null when the file is absent (visual only)
 };
 using Shape = std::variant<Box, Cylinder, Sphere, MeshShape>;
 
@@ -85,7 +85,7 @@ struct JointDescription {
   JointType type = JointType::Fixed;
   std::string parentLink;
   std::string childLink;
-  SE3 origin;  ///< parentLink_M_childLink at q = 0
+  SE3 origin;                       ///< parentLink_M_childLink at q = 0
   Vector3 axis = Vector3::UnitX();  ///< unit, in the child link frame
   JointLimitsDescription limits;
   std::optional<MimicDescription> mimic;
@@ -138,8 +138,8 @@ struct HandleAnnotation {
 struct ContactAnnotation {
   std::string name;
   std::string link;
-  std::vector<Vector3> points;               ///< in the link frame
-  std::vector<std::vector<int>> polygons;    ///< indices into `points`
+  std::vector<Vector3> points;             ///< in the link frame
+  std::vector<std::vector<int>> polygons;  ///< indices into `points`
 };
 
 struct DisabledCollision {

@@ -38,6 +38,15 @@ struct CellPart {
   ModelSource source;
 };
 
+/// Allows or forbids grasps of handles by grippers, by regular expressions on their prefixed
+/// names (full match, ECMAScript syntax). Rules are tried in order; the first whose two
+/// patterns both match decides. Grasps no rule matches are allowed.
+struct GraphRule {
+  std::string grippers = ".*";
+  std::string handles = ".*";
+  bool allow = true;
+};
+
 struct CellDescription {
   std::string name;
   std::string summary;
@@ -46,6 +55,12 @@ struct CellDescription {
   /// revolute/prismatic, angle for continuous, x y theta for planar, x y z qx qy qz qw for
   /// floating). Joints not listed start at the neutral configuration.
   std::map<std::string, std::vector<double>> initialJointValues;
+  /// The goal, in the same layout: object root joints give target poses, joints of
+  /// articulated objects (a drawer) target values. Robot joints are usually left free; a
+  /// robot joint listed here is part of the goal too.
+  std::map<std::string, std::vector<double>> goalJointValues;
+  /// Which gripper/handle pairs the constraint graph may use.
+  std::vector<GraphRule> graphRules;
 };
 
 struct Cell {

@@ -1,0 +1,112 @@
+// Runs the real `afford` executable and checks its output and exit status.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "afford/cell/examples.hpp"
+#include "afford/io/urdf.hpp"
+#include "test_support.hpp"
+
+namespace afford {
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out;  // stdout and stderr
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(AFFORD_CLI) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+TEST(Cli, InspectExampleAsJsonDescribesTheBuiltModel) {
+  const CliRun r = run("inspect --example pick-place --json --acm-samples 200 --samples 100");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const Cell cell = buildCell(exampleCell("pick-place"), ImportOptions());
+  EXPECT_EQ(j["nq"].get<int>(), cell.model->nq);
+  EXPECT_EQ(j["nv"].get<int>(), cell.model->nv);
+  EXPECT_EQ(j["parts"].size(), cell.model->parts.size());
+  EXPECT_EQ(j["joints"].size(), cell.model->joints.size() - 1);
+  EXPECT_EQ(j["collision"]["geometries"].get<int>(),
+            static_cast<int>(cell.model->collisionGeometries.size()));
+  EXPECT_FALSE(j["collision"]["initial"]["collision"].get<bool>())
+      << j["collision"]["initial"].dump();
+  const auto& random = j["collision"]["random"];
+  EXPECT_EQ(random["samples"].get<int>(), 100);
+  EXPECT_LE(random["collision_free"].get<int>(), 100);
+}
+
+TEST(Cli, InspectIsDeterministicForASeed) {
+  const CliRun a = run("inspect --example pick-place --json --acm-samples 300 --seed 4");
+  const CliRun b = run("inspect --example pick-place --json --acm-samples 300 --seed 4");
+  ASSERT_EQ(a.status, 0) << a.out;
+  EXPECT_EQ(a.out, b.out);
+}
+
+TEST(Cli, TextSummaryNamesEveryPart) {
+  const CliRun r = run("inspect --example pick-place --acm-samples 100 --samples 10");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const Part& p : buildCell(exampleCell("pick-place"), ImportOptions()).model->parts)
+    EXPECT_NE(r.out.find(p.prefix), std::string::npos) << p.prefix;
+  EXPECT_NE(r.out.find("Collision"), std::string::npos);
+}
+
+TEST(Cli, ExampleListMatchesTheLibrary) {
+  const CliRun r = run("example --list");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const auto& e : listExamples()) EXPECT_NE(r.out.find(e.name), std::string::npos);
+}
+
+TEST(Cli, BadInputExitsWithStatusTwoAndNamesIt) {
+  const CliRun unknown = run("inspect --example no-such-cell");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.out.find("no-such-cell"), std::string::npos) << unknown.out;
+  EXPECT_NE(unknown.out.find("pick-place"), std::string::npos) << unknown.out;
+
+  const CliRun missing = run("inspect /nonexistent/robot.urdf");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.out.find("/nonexistent/robot.urdf"), std::string::npos) << missing.out;
+
+  const auto dir = std::filesystem::temp_directory_path() / "afford_cli_test";
+  std::filesystem::create_directories(dir);
+  const auto bad = dir / "broken.urdf";
+  std::ofstream(bad) << "<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n";
+  const CliRun malformed = run("inspect " + bad.string());
+  EXPECT_EQ(malformed.status, 2);
+  EXPECT_NE(malformed.out.find(bad.string()), std::string::npos) << malformed.out;
+
+  const CliRun noArgs = run("inspect");
+  EXPECT_EQ(noArgs.status, 2) << noArgs.out;
+  const CliRun badRoot = run("inspect " + bad.string() + " --root sideways");
+  EXPECT_EQ(badRoot.status, 2) << badRoot.out;
+}
+
+TEST(Cli, InspectsARealRobotFromSharedData) {
+  AFFORD_REQUIRE_SHARED_DATA(data);
+  const auto robots = data / "example-robot-data/robots/ur_description";
+  const CliRun r = run("inspect " + (robots / "urdf/ur5_gripper.urdf").string() + " --srdf " +
+                    (robots / "srdf/ur5_gripper.srdf").string() + " --package-path " +
+                    data.string() + " --json --acm-samples 200 --samples 50");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["nq"].get<int>(), 6);
+  ASSERT_EQ(j["grippers"].size(), 1u);
+  EXPECT_EQ(j["grippers"][0]["name"].get<std::string>(), "ur5/gripper");
+}
+
+}  // namespace
+}  // namespace afford

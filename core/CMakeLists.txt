@@ -5,6 +5,12 @@ add_library(afford_core STATIC
   src/model/configuration.cpp
   src/model/kinematics.cpp
   src/model/builder.cpp
+  # constraints
+  src/constraints/function.cpp
+  src/constraints/functions.cpp
+  src/constraints/constraint.cpp
+  src/constraints/solver.cpp
+  src/constraints/continuity.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

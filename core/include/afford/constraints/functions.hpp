@@ -1,0 +1,111 @@
+/// @file functions.hpp
+/// The numerical functions of manipulation planning: relative transformation (with position
+/// and orientation as special cases), locked joint, and placement of a contact polygon on
+/// support polygons. Each computes its value and its analytic Jacobian (conventions in
+/// function.hpp; derivations in docs/constraints.md).
+///
+/// Thread safety: immutable after construction; see DifferentiableFunction.
+#pragma once
+
+#include "afford/constraints/function.hpp"
+
+namespace afford {
+
+/// A frame rigidly attached to a joint: joint_M_point.
+struct AttachedFrame {
+  JointIndex joint = 0;
+  SE3 placement;  ///< joint_M_frame
+  /// The frame `frame` of the model composed with frame_M_offset.
+  static AttachedFrame of(const Model& model, FrameIndex frame, const SE3& offset = SE3());
+  static AttachedFrame of(const Model& model, const std::string& frame, const SE3& offset = SE3());
+};
+
+/// M(q) = ref1(q)⁻¹ ref2(q): the pose of frame 2 in frame 1.
+/// Output (what):
+///  - Full: R^3 x SO(3), tangent rows (tx, ty, tz, rx, ry, rz): translation of frame 2's origin
+///    in frame 1's axes, rotation in the right tangent of SO(3); the error to a rhs is
+///    (t - t*, log3(R*ᵀ R)).
+///  - Position: R^3 (tx, ty, tz).
+///  - Orientation: SO(3) (rx, ry, rz).
+/// Frame 1 on the universe (joint 0) gives world positions/orientations.
+class RelativeTransformation : public DifferentiableFunction {
+ public:
+  enum class Part { Full, Position, Orientation };
+  RelativeTransformation(std::string name, AttachedFrame frame1, AttachedFrame frame2,
+                         Part part = Part::Full);
+  const AttachedFrame& frame1() const { return f1_; }
+  const AttachedFrame& frame2() const { return f2_; }
+  Part part() const { return part_; }
+
+ protected:
+  void doValue(const Model& model, Data& data, const Vector& q, Vector& out) const override;
+  void doJacobian(const Model& model, Data& data, const Vector& q, Matrix& J) const override;
+
+ private:
+  AttachedFrame f1_, f2_;
+  Part part_;
+};
+
+/// The configuration of one joint, on the joint's own group: R (revolute, prismatic), SO(2)
+/// (continuous), SE(2) (planar), SE(3) (floating). J is the identity on the joint's columns.
+class JointValue : public DifferentiableFunction {
+ public:
+  JointValue(const Model& model, JointIndex joint);
+  JointIndex joint() const { return joint_; }
+  std::optional<double> hessianBound() const override;
+
+ protected:
+  void doValue(const Model& model, Data& data, const Vector& q, Vector& out) const override;
+  void doJacobian(const Model& model, Data& data, const Vector& q, Matrix& J) const override;
+
+ private:
+  JointIndex joint_;
+  int idxQ_, nq_, idxV_, nv_;
+};
+
+/// Placement of an object's contact polygon on one of a set of support polygons.
+///
+/// Each polygon gets a frame: origin at its centroid, z along its normal (out of its body),
+/// x along its first edge. The object frame is flipped (rotation π about x) so that its z points
+/// into the object; at a placement it coincides in z with the support frame's z. Among all
+/// (object polygon, support polygon) pairs, the function uses the one whose object centroid is
+/// closest to the support polygon (height above the plane plus distance outside the polygon) —
+/// a piecewise-smooth choice, stable while the object stays above one polygon.
+///
+/// Output R^3 x SO(3) x R, tangent rows:
+///  0 tx, 1 ty (contact centroid in the support frame: the placement parameter x, y),
+///  2 tz (height above the plane minus `lift`),
+///  3 rx, 4 ry (tilt: normals opposed when 0), 5 rz (θ: placement parameter),
+///  6 inside: max over the support polygon's edges of the outward signed distance of the
+///    centroid, plus `margin` (≤ 0 when the centroid is inside with the margin).
+/// Placement = rows {2, 3, 4} equal to zero and row 6 ≤ 0; complement = rows {0, 1, 5}.
+class ContactPlacement : public DifferentiableFunction {
+ public:
+  /// Throws std::invalid_argument when a polygon has fewer than three points or is degenerate,
+  /// or a link is unknown.
+  ContactPlacement(std::string name, const Model& model, const ContactAnnotation& object,
+                   const std::vector<ContactAnnotation>& supports, double margin = 0.0,
+                   double lift = 0.0);
+
+  struct Polygon {
+    AttachedFrame frame;                    ///< joint_M_polygon frame (z = normal out of the body)
+    std::vector<Eigen::Vector2d> vertices;  ///< in the polygon frame, counter-clockwise
+  };
+  const std::vector<Polygon>& objectPolygons() const { return object_; }
+  const std::vector<Polygon>& supportPolygons() const { return supports_; }
+  /// The (object, support) pair the function uses at the current data.
+  std::pair<int, int> selectPair(const Data& data) const;
+
+  static constexpr int kTx = 0, kTy = 1, kTz = 2, kRx = 3, kRy = 4, kRz = 5, kInside = 6;
+
+ protected:
+  void doValue(const Model& model, Data& data, const Vector& q, Vector& out) const override;
+  void doJacobian(const Model& model, Data& data, const Vector& q, Matrix& J) const override;
+
+ private:
+  double insideValue(const Polygon& s, const Eigen::Vector2d& p, int* edge) const;
+  std::vector<Polygon> object_, supports_;
+  double margin_, lift_;
+};
+
+}  // namespace afford

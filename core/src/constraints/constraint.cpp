@@ -1,0 +1,352 @@
+#include "afford/constraints/constraint.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace afford {
+
+const char* toString(Comparison c) {
+  switch (c) {
+    case Comparison::EqualToZero:
+      return "equal-to-zero";
+    case Comparison::Equality:
+      return "equality";
+    case Comparison::LessOrEqual:
+      return "less-or-equal";
+    case Comparison::GreaterOrEqual:
+      return "greater-or-equal";
+  }
+  return "?";
+}
+
+ImplicitConstraint::ImplicitConstraint(FunctionPtr function, std::vector<int> rows,
+                                       std::vector<Comparison> comparison)
+    : function_(std::move(function)), rows_(std::move(rows)), comparison_(std::move(comparison)) {
+  if (!function_) throw std::invalid_argument("ImplicitConstraint: null function");
+  const int nv = function_->outputSpace().nv();
+  for (std::size_t k = 0; k < rows_.size(); ++k) {
+    if (rows_[k] < 0 || rows_[k] >= nv || (k > 0 && rows_[k] <= rows_[k - 1]))
+      throw std::invalid_argument("constraint '" + name() + "': rows must be increasing in [0, " +
+                                  std::to_string(nv) + ")");
+  }
+  if (comparison_.size() == 1 && rows_.size() != 1)
+    comparison_.assign(rows_.size(), comparison_.front());
+  if (comparison_.size() != rows_.size())
+    throw std::invalid_argument("constraint '" + name() +
+                                "': " + std::to_string(comparison_.size()) +
+                                " comparison types for " + std::to_string(rows_.size()) + " rows");
+}
+
+ImplicitConstraint::ImplicitConstraint(FunctionPtr function, Comparison comparison)
+    : ImplicitConstraint(
+          function,
+          [&] {
+            std::vector<int> r(function ? function->outputSpace().nv() : 0);
+            for (std::size_t k = 0; k < r.size(); ++k) r[k] = static_cast<int>(k);
+            return r;
+          }(),
+          std::vector<Comparison>{comparison}) {}
+
+bool ImplicitConstraint::hasParameter() const {
+  return std::find(comparison_.begin(), comparison_.end(), Comparison::Equality) !=
+         comparison_.end();
+}
+
+bool ImplicitConstraint::hasInequality() const {
+  for (Comparison c : comparison_)
+    if (c == Comparison::LessOrEqual || c == Comparison::GreaterOrEqual) return true;
+  return false;
+}
+
+Vector ImplicitConstraint::rightHandSideFromConfiguration(const Model& model, Data& data,
+                                                          const Vector& q) const {
+  const OutputSpace& space = function_->outputSpace();
+  if (!hasParameter()) return space.neutral();
+  forwardKinematics(model, data, q);
+  Vector value;
+  function_->value(model, data, q, value);
+  Vector e = space.difference(space.neutral(), value);
+  for (std::size_t k = 0; k < rows_.size(); ++k)
+    if (comparison_[k] != Comparison::Equality) e[rows_[k]] = 0.0;
+  return space.integrate(space.neutral(), e);
+}
+
+void ImplicitConstraint::error(const Model& model, Data& data, const Vector& q, const Vector& rhs,
+                               Vector& e) const {
+  Vector value;
+  function_->value(model, data, q, value);
+  const Vector full = function_->outputSpace().difference(rhs, value);
+  e.resize(dimension());
+  for (int k = 0; k < dimension(); ++k) e[k] = full[rows_[k]];
+}
+
+void ImplicitConstraint::errorAndJacobian(const Model& model, Data& data, const Vector& q,
+                                          const Vector& rhs, Vector& e, Matrix& J) const {
+  const OutputSpace& space = function_->outputSpace();
+  Vector value;
+  function_->value(model, data, q, value);
+  const Vector full = space.difference(rhs, value);
+  Matrix Jf;
+  function_->jacobian(model, data, q, Jf);
+  e.resize(dimension());
+  J.resize(dimension(), model.nv);
+  if (space.isVectorSpace()) {
+    for (int k = 0; k < dimension(); ++k) {
+      e[k] = full[rows_[k]];
+      J.row(k) = Jf.row(rows_[k]);
+    }
+    return;
+  }
+  Matrix D;
+  space.dDifference(rhs, value, D);
+  const Matrix DJ = D * Jf;
+  for (int k = 0; k < dimension(); ++k) {
+    e[k] = full[rows_[k]];
+    J.row(k) = DJ.row(rows_[k]);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+std::vector<int> supportingVelocities(const Model& model, JointIndex joint) {
+  std::vector<int> v;
+  for (JointIndex k = joint; k > 0; k = model.joints[k].parent) {
+    const Joint& j = model.joints[k];
+    const Joint& src = j.mimicMaster >= 0 ? model.joints[j.mimicMaster] : j;
+    for (int i = 0; i < src.nv; ++i) v.push_back(src.idxV + i);
+  }
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+ImplicitPtr fullRelativePose(const std::string& name, const AttachedFrame& handle,
+                             const AttachedFrame& gripper) {
+  auto f = std::make_shared<RelativeTransformation>(name, handle, gripper);
+  return std::make_shared<ImplicitConstraint>(f, Comparison::EqualToZero);
+}
+
+SE3 floatingPose(const Vector& q, int i) {
+  return SE3(Quaternion(q[i + 6], q[i + 3], q[i + 4], q[i + 5]), Vector3(q[i], q[i + 1], q[i + 2]));
+}
+
+SE3 rhsPose(const Vector& rhs) {
+  return SE3(Quaternion(rhs[6], rhs[3], rhs[4], rhs[5]), Vector3(rhs[0], rhs[1], rhs[2]));
+}
+
+}  // namespace
+
+ExplicitRelativePose::ExplicitRelativePose(const Model& model, std::string name,
+                                           AttachedFrame handle, AttachedFrame gripper)
+    : ExplicitConstraint(name, handle.joint, supportingVelocities(model, gripper.joint),
+                         fullRelativePose(name, handle, gripper)),
+      handle_(handle),
+      gripper_(gripper) {
+  const Joint& j = model.joints.at(handle.joint);
+  if (j.type != JointType::Floating || j.parent != 0 || j.mimicMaster >= 0)
+    throw std::invalid_argument("explicit grasp '" + this->name() + "': joint '" + j.name +
+                                "' is not a free-flying root joint");
+  if (model.supports(handle.joint, gripper.joint))
+    throw std::invalid_argument("explicit grasp '" + this->name() +
+                                "': the gripper moves with the grasped object");
+}
+
+void ExplicitRelativePose::doComputeOutput(const Model& model, Data& data, Vector& q,
+                                           const Vector& rhs) const {
+  const Joint& j = model.joints[handle_.joint];
+  const SE3 oMg = data.oMi[gripper_.joint] * gripper_.placement;
+  // world_M_handle = world_M_gripper * rhs⁻¹ and world_M_handle = P M(q) jMh.
+  const SE3 M = j.placement.inverse() * oMg * rhsPose(rhs).inverse() * handle_.placement.inverse();
+  const int i = j.idxQ;
+  q.segment<3>(i) = M.t;
+  Quaternion quat(M.R);
+  quat.normalize();
+  if (quat.w() < 0) quat.coeffs() = -quat.coeffs();
+  q[i + 3] = quat.x();
+  q[i + 4] = quat.y();
+  q[i + 5] = quat.z();
+  q[i + 6] = quat.w();
+  (void)floatingPose;
+}
+
+void ExplicitRelativePose::doOutputJacobian(const Model& model, Data& data, const Vector&,
+                                            const Vector& rhs, Matrix& G) const {
+  // M = A X C with X the gripper pose: body twist of M = Ad(C⁻¹) (body twist of X),
+  // C⁻¹ = jMh * rhs.
+  Matrix6X Jg;
+  computeJointPointJacobian(model, data, gripper_.joint, gripper_.placement, ReferenceFrame::Local,
+                            Jg);
+  G = (handle_.placement * rhsPose(rhs)).adjoint() * Jg;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ConstraintSet& ConstraintSet::add(ImplicitPtr c) {
+  if (std::find(implicitConstraints.begin(), implicitConstraints.end(), c) ==
+      implicitConstraints.end())
+    implicitConstraints.push_back(std::move(c));
+  return *this;
+}
+
+ConstraintSet& ConstraintSet::add(ExplicitPtr c) {
+  if (std::find(explicitConstraints.begin(), explicitConstraints.end(), c) ==
+      explicitConstraints.end())
+    explicitConstraints.push_back(std::move(c));
+  return *this;
+}
+
+ConstraintSet& ConstraintSet::merge(const ConstraintSet& other) {
+  for (const auto& c : other.implicitConstraints) add(c);
+  for (const auto& c : other.explicitConstraints) add(c);
+  return *this;
+}
+
+ConstraintSet ConstraintSet::merged(const ConstraintSet& a, const ConstraintSet& b) {
+  ConstraintSet out = a;
+  out.merge(b);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+const GripperAnnotation& findGripper(const Model& model, const std::string& name) {
+  for (const auto& g : model.grippers)
+    if (g.name == name) return g;
+  throw std::invalid_argument("no gripper named '" + name + "'");
+}
+const HandleAnnotation& findHandle(const Model& model, const std::string& name) {
+  for (const auto& h : model.handles)
+    if (h.name == name) return h;
+  throw std::invalid_argument("no handle named '" + name + "'");
+}
+const ContactAnnotation& findContact(const Model& model, const std::string& name) {
+  for (const auto& c : model.contacts)
+    if (c.name == name) return c;
+  throw std::invalid_argument("no contact surface named '" + name + "'");
+}
+std::vector<ContactAnnotation> findContacts(const Model& model,
+                                            const std::vector<std::string>& names) {
+  std::vector<ContactAnnotation> out;
+  for (const auto& n : names) out.push_back(findContact(model, n));
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> maskRows(const DofMask& mask) {
+  std::vector<int> rows;
+  for (int i = 0; i < 6; ++i)
+    if (mask[i]) rows.push_back(i);
+  return rows;
+}
+
+FunctionPtr graspFunction(const Model& model, const std::string& gripper, const std::string& handle,
+                          double shift) {
+  findGripper(model, gripper);
+  findHandle(model, handle);
+  const std::string name = (shift == 0.0 ? "grasp " : "pregrasp ") + gripper + " > " + handle;
+  return std::make_shared<RelativeTransformation>(
+      name, AttachedFrame::of(model, handle),
+      AttachedFrame::of(model, gripper, SE3::translation(Vector3(shift, 0, 0))));
+}
+
+ConstraintSet grasp(const Model& model, const std::string& gripper, const std::string& handle,
+                    bool implicit) {
+  const HandleAnnotation& h = findHandle(model, handle);
+  const std::vector<int> rows = maskRows(h.mask);
+  ConstraintSet set;
+  if (rows.empty()) return set;
+  const AttachedFrame hf = AttachedFrame::of(model, handle);
+  const AttachedFrame gf = AttachedFrame::of(model, gripper);
+  const Joint& j = model.joints[hf.joint];
+  const bool explicitPossible = rows.size() == 6 && j.type == JointType::Floating &&
+                                j.parent == 0 && !model.supports(hf.joint, gf.joint);
+  if (explicitPossible && !implicit) {
+    set.add(
+        std::make_shared<ExplicitRelativePose>(model, "grasp " + gripper + " > " + handle, hf, gf));
+    return set;
+  }
+  set.add(std::make_shared<ImplicitConstraint>(graspFunction(model, gripper, handle), rows,
+                                               std::vector<Comparison>{Comparison::EqualToZero}));
+  return set;
+}
+
+ConstraintSet graspComplement(const Model& model, const std::string& gripper,
+                              const std::string& handle) {
+  const HandleAnnotation& h = findHandle(model, handle);
+  const std::vector<int> rows = maskRows(h.complement());
+  ConstraintSet set;
+  if (rows.empty()) return set;
+  auto f = std::make_shared<RelativeTransformation>("grasp complement " + gripper + " > " + handle,
+                                                    AttachedFrame::of(model, handle),
+                                                    AttachedFrame::of(model, gripper));
+  set.add(
+      std::make_shared<ImplicitConstraint>(f, rows, std::vector<Comparison>{Comparison::Equality}));
+  return set;
+}
+
+ConstraintSet pregrasp(const Model& model, const std::string& gripper, const std::string& handle) {
+  const GripperAnnotation& g = findGripper(model, gripper);
+  const HandleAnnotation& h = findHandle(model, handle);
+  ConstraintSet set;
+  const std::vector<int> rows = maskRows(h.mask);
+  if (rows.empty()) return set;
+  set.add(std::make_shared<ImplicitConstraint>(
+      graspFunction(model, gripper, handle, g.clearance + h.clearance), rows,
+      std::vector<Comparison>{Comparison::EqualToZero}));
+  return set;
+}
+
+namespace {
+ConstraintSet placementRows(const Model& model, const std::string& objectContact,
+                            const std::vector<std::string>& supportContacts, double margin,
+                            double lift, const char* prefix) {
+  auto f = std::make_shared<ContactPlacement>(std::string(prefix) + objectContact, model,
+                                              findContact(model, objectContact),
+                                              findContacts(model, supportContacts), margin, lift);
+  ConstraintSet set;
+  set.add(std::make_shared<ImplicitConstraint>(
+      f,
+      std::vector<int>{ContactPlacement::kTz, ContactPlacement::kRx, ContactPlacement::kRy,
+                       ContactPlacement::kInside},
+      std::vector<Comparison>{Comparison::EqualToZero, Comparison::EqualToZero,
+                              Comparison::EqualToZero, Comparison::LessOrEqual}));
+  return set;
+}
+}  // namespace
+
+ConstraintSet placement(const Model& model, const std::string& objectContact,
+                        const std::vector<std::string>& supportContacts, double margin) {
+  return placementRows(model, objectContact, supportContacts, margin, 0.0, "placement ");
+}
+
+ConstraintSet preplacement(const Model& model, const std::string& objectContact,
+                           const std::vector<std::string>& supportContacts, double distance,
+                           double margin) {
+  return placementRows(model, objectContact, supportContacts, margin, distance, "preplacement ");
+}
+
+ConstraintSet placementComplement(const Model& model, const std::string& objectContact,
+                                  const std::vector<std::string>& supportContacts) {
+  auto f = std::make_shared<ContactPlacement>("placement complement " + objectContact, model,
+                                              findContact(model, objectContact),
+                                              findContacts(model, supportContacts));
+  ConstraintSet set;
+  set.add(std::make_shared<ImplicitConstraint>(
+      f, std::vector<int>{ContactPlacement::kTx, ContactPlacement::kTy, ContactPlacement::kRz},
+      std::vector<Comparison>{Comparison::Equality}));
+  return set;
+}
+
+ConstraintSet lockedJoint(const Model& model, const std::string& joint) {
+  auto f = std::make_shared<JointValue>(model, model.jointIndex(joint));
+  ConstraintSet set;
+  set.add(std::make_shared<ImplicitConstraint>(f, Comparison::Equality));
+  return set;
+}
+
+}  // namespace afford

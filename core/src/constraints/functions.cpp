@@ -1,0 +1,271 @@
+#include "afford/constraints/functions.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace afford {
+namespace {
+
+void setQuaternion(Vector& out, int i, const Matrix3& R) {
+  Quaternion q(R);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  out[i] = q.x();
+  out[i + 1] = q.y();
+  out[i + 2] = q.z();
+  out[i + 3] = q.w();
+}
+
+SE3 placementOf(const Data& data, const AttachedFrame& f) {
+  return data.oMi[f.joint] * f.placement;
+}
+
+// Rows (tx, ty, tz, rx, ry, rz) of d(ref1⁻¹ ref2): translation in ref1 axes, rotation in the
+// right tangent of ref1_R_ref2 (see docs/constraints.md).
+void relativeJacobian(const Model& model, Data& data, const AttachedFrame& f1,
+                      const AttachedFrame& f2, Eigen::Ref<Matrix> J) {
+  const SE3 M1 = placementOf(data, f1), M2 = placementOf(data, f2);
+  Matrix6X J2;
+  computeJointPointJacobian(model, data, f2.joint, f2.placement, ReferenceFrame::LocalWorldAligned,
+                            J2);
+  if (f1.joint == 0) {
+    J.topRows<3>() = M1.R.transpose() * J2.topRows<3>();
+    J.bottomRows<3>() = M2.R.transpose() * J2.bottomRows<3>();
+    return;
+  }
+  Matrix6X J1;
+  computeJointPointJacobian(model, data, f1.joint, f1.placement, ReferenceFrame::LocalWorldAligned,
+                            J1);
+  const Matrix3 S = skew(M2.t - M1.t);
+  J.topRows<3>() = M1.R.transpose() * (J2.topRows<3>() - J1.topRows<3>() + S * J1.bottomRows<3>());
+  J.bottomRows<3>() = M2.R.transpose() * (J2.bottomRows<3>() - J1.bottomRows<3>());
+}
+
+OutputSpace relativeSpace(RelativeTransformation::Part part) {
+  OutputSpace s;
+  if (part != RelativeTransformation::Part::Orientation) s.append(OutputFactor::Rn, 3);
+  if (part != RelativeTransformation::Part::Position) s.append(OutputFactor::SO3);
+  return s;
+}
+
+OutputSpace jointSpace(const Model& model, JointIndex j) {
+  const Joint& jt = model.joints.at(j);
+  if (jt.nv == 0) throw std::invalid_argument("joint '" + jt.name + "' has no configuration");
+  OutputSpace s;
+  switch (jt.type) {
+    case JointType::Revolute:
+    case JointType::Prismatic:
+      s.append(OutputFactor::Rn, 1);
+      break;
+    case JointType::Continuous:
+      s.append(OutputFactor::SO2);
+      break;
+    case JointType::Planar:
+      s.append(OutputFactor::SE2);
+      break;
+    case JointType::Floating:
+      s.append(OutputFactor::SE3);
+      break;
+    case JointType::Fixed:
+      throw std::invalid_argument("joint '" + jt.name + "' is fixed");
+  }
+  return s;
+}
+
+OutputSpace placementSpace() {
+  OutputSpace s;
+  s.append(OutputFactor::Rn, 3).append(OutputFactor::SO3).append(OutputFactor::Rn, 1);
+  return s;
+}
+
+}  // namespace
+
+AttachedFrame AttachedFrame::of(const Model& model, FrameIndex frame, const SE3& offset) {
+  const Frame& f = model.frames.at(frame);
+  return AttachedFrame{f.parentJoint, f.placement * offset};
+}
+
+AttachedFrame AttachedFrame::of(const Model& model, const std::string& frame, const SE3& offset) {
+  return of(model, model.frameIndex(frame), offset);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+RelativeTransformation::RelativeTransformation(std::string name, AttachedFrame frame1,
+                                               AttachedFrame frame2, Part part)
+    : DifferentiableFunction(std::move(name), relativeSpace(part)),
+      f1_(frame1),
+      f2_(frame2),
+      part_(part) {}
+
+void RelativeTransformation::doValue(const Model&, Data& data, const Vector&, Vector& out) const {
+  const SE3 M = placementOf(data, f1_).inverse() * placementOf(data, f2_);
+  out.resize(outputSpace().nq());
+  switch (part_) {
+    case Part::Full:
+      out.head<3>() = M.t;
+      setQuaternion(out, 3, M.R);
+      break;
+    case Part::Position:
+      out = M.t;
+      break;
+    case Part::Orientation:
+      setQuaternion(out, 0, M.R);
+      break;
+  }
+}
+
+void RelativeTransformation::doJacobian(const Model& model, Data& data, const Vector&,
+                                        Matrix& J) const {
+  if (part_ == Part::Full) {
+    J.resize(6, model.nv);
+    relativeJacobian(model, data, f1_, f2_, J);
+    return;
+  }
+  Matrix J6(6, model.nv);
+  relativeJacobian(model, data, f1_, f2_, J6);
+  J = part_ == Part::Position ? Matrix(J6.topRows<3>()) : Matrix(J6.bottomRows<3>());
+}
+
+// ---------------------------------------------------------------------------------------------
+
+JointValue::JointValue(const Model& model, JointIndex joint)
+    : DifferentiableFunction(model.joints.at(joint).name, jointSpace(model, joint)),
+      joint_(joint),
+      idxQ_(model.joints[joint].idxQ),
+      nq_(model.joints[joint].nq),
+      idxV_(model.joints[joint].idxV),
+      nv_(model.joints[joint].nv) {}
+
+std::optional<double> JointValue::hessianBound() const {
+  // R^n and SO(2): the error is affine in the tangent coordinates.
+  const OutputFactor f = outputSpace().segments().front().factor;
+  if (f == OutputFactor::Rn || f == OutputFactor::SO2) return 0.0;
+  return std::nullopt;
+}
+
+void JointValue::doValue(const Model&, Data&, const Vector& q, Vector& out) const {
+  out = q.segment(idxQ_, nq_);
+}
+
+void JointValue::doJacobian(const Model& model, Data&, const Vector&, Matrix& J) const {
+  J.setZero(nv_, model.nv);
+  J.block(0, idxV_, nv_, nv_).setIdentity();
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+ContactPlacement::Polygon makePolygon(const Model& model, const ContactAnnotation& c,
+                                      const std::vector<int>& idx, bool flip) {
+  const std::string what = "contact '" + c.name + "'";
+  if (idx.size() < 3) throw std::invalid_argument(what + ": a polygon needs three points");
+  std::vector<Vector3> p;
+  for (int i : idx) {
+    if (i < 0 || i >= static_cast<int>(c.points.size()))
+      throw std::invalid_argument(what + ": point index " + std::to_string(i) + " out of range");
+    p.push_back(c.points[i]);
+  }
+  Vector3 centroid = Vector3::Zero(), normal = Vector3::Zero();
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    centroid += p[k];
+    normal += p[k].cross(p[(k + 1) % p.size()]);  // Newell
+  }
+  centroid /= static_cast<double>(p.size());
+  if (normal.norm() < 1e-12) throw std::invalid_argument(what + ": degenerate polygon");
+  normal.normalize();
+  Vector3 x = p[1] - p[0];
+  x -= x.dot(normal) * normal;
+  if (x.norm() < 1e-12) throw std::invalid_argument(what + ": degenerate first edge");
+  x.normalize();
+  Matrix3 R;
+  R.col(0) = x;
+  R.col(1) = normal.cross(x);
+  R.col(2) = normal;
+  SE3 linkMpoly(R, centroid);
+  ContactPlacement::Polygon out;
+  for (const Vector3& v : p) out.vertices.push_back(linkMpoly.actInv(v).head<2>());
+  if (flip) linkMpoly = linkMpoly * SE3(exp3(M_PI * Vector3::UnitX()), Vector3::Zero());
+  out.frame = AttachedFrame::of(model, c.link, linkMpoly);
+  return out;
+}
+
+}  // namespace
+
+ContactPlacement::ContactPlacement(std::string name, const Model& model,
+                                   const ContactAnnotation& object,
+                                   const std::vector<ContactAnnotation>& supports, double margin,
+                                   double lift)
+    : DifferentiableFunction(std::move(name), placementSpace()), margin_(margin), lift_(lift) {
+  for (const auto& poly : object.polygons)
+    object_.push_back(makePolygon(model, object, poly, true));
+  for (const auto& s : supports)
+    for (const auto& poly : s.polygons) supports_.push_back(makePolygon(model, s, poly, false));
+  if (object_.empty()) throw std::invalid_argument("contact '" + object.name + "' has no polygon");
+  if (supports_.empty())
+    throw std::invalid_argument("placement of '" + object.name + "': no support polygon");
+}
+
+double ContactPlacement::insideValue(const Polygon& s, const Eigen::Vector2d& p, int* edge) const {
+  double best = -std::numeric_limits<double>::infinity();
+  const std::size_t n = s.vertices.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector2d e = s.vertices[(k + 1) % n] - s.vertices[k];
+    const Eigen::Vector2d nrm = Eigen::Vector2d(e.y(), -e.x()).normalized();
+    const double d = nrm.dot(p - s.vertices[k]);
+    if (d > best) {
+      best = d;
+      if (edge) *edge = static_cast<int>(k);
+    }
+  }
+  return best;
+}
+
+std::pair<int, int> ContactPlacement::selectPair(const Data& data) const {
+  std::pair<int, int> best{0, 0};
+  double bestCost = std::numeric_limits<double>::infinity();
+  for (std::size_t o = 0; o < object_.size(); ++o) {
+    const SE3 Mo = placementOf(data, object_[o].frame);
+    for (std::size_t s = 0; s < supports_.size(); ++s) {
+      const SE3 Ms = placementOf(data, supports_[s].frame);
+      const Vector3 p = Ms.actInv(Mo.t);
+      const double out = insideValue(supports_[s], p.head<2>(), nullptr);
+      const double cost =
+          std::abs(p.z()) + std::max(0.0, out) + 0.1 * (1.0 - Ms.R.col(2).dot(Mo.R.col(2)));
+      if (cost < bestCost) {
+        bestCost = cost;
+        best = {static_cast<int>(o), static_cast<int>(s)};
+      }
+    }
+  }
+  return best;
+}
+
+void ContactPlacement::doValue(const Model&, Data& data, const Vector&, Vector& out) const {
+  const auto [o, s] = selectPair(data);
+  const SE3 M =
+      placementOf(data, supports_[s].frame).inverse() * placementOf(data, object_[o].frame);
+  out.resize(8);
+  out.head<3>() = M.t;
+  out[2] -= lift_;
+  setQuaternion(out, 3, M.R);
+  out[7] = insideValue(supports_[s], M.t.head<2>(), nullptr) + margin_;
+}
+
+void ContactPlacement::doJacobian(const Model& model, Data& data, const Vector&, Matrix& J) const {
+  const auto [o, s] = selectPair(data);
+  J.resize(7, model.nv);
+  relativeJacobian(model, data, supports_[s].frame, object_[o].frame, J.topRows<6>());
+  const SE3 M =
+      placementOf(data, supports_[s].frame).inverse() * placementOf(data, object_[o].frame);
+  int k = 0;
+  insideValue(supports_[s], M.t.head<2>(), &k);
+  const auto& v = supports_[s].vertices;
+  const Eigen::Vector2d e = v[(k + 1) % v.size()] - v[k];
+  const Eigen::Vector2d nrm = Eigen::Vector2d(e.y(), -e.x()).normalized();
+  J.row(6) = nrm.x() * J.row(0) + nrm.y() * J.row(1);
+}
+
+}  // namespace afford

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Tests find third-party models in ../shared/data beside the project root, or where
 # AFFORD_SHARED_DATA points; they skip with a message when it is absent.
-add_library(afford_test_support STATIC support/test_support.cpp)
+add_library(afford_test_support STATIC support/test_support.cpp support/ur5_model.cpp)
 target_include_directories(afford_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(afford_test_support PUBLIC
   AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -16,6 +16,14 @@ add_executable(afford_core_tests
 )
 target_link_libraries(afford_core_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_core_tests DISCOVERY_MODE PRE_TEST)
+
+add_executable(afford_constraints_tests
+  constraints/functions_test.cpp
+  constraints/solver_test.cpp
+  constraints/continuity_test.cpp
+)
+target_link_libraries(afford_constraints_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_constraints_tests DISCOVERY_MODE PRE_TEST)
 
 if(AFFORD_BUILD_BENCHMARKS)
   add_subdirectory(bench)

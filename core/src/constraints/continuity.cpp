@@ -85,6 +85,72 @@ double estimateHessianBound(const Solver& solver, SolverData& data, std::mt19937
   return std::max(options.safetyFactor * best, 1e-9);
 }
 
+namespace {
+
+ProjectedPath progressiveTowardsEnd(const Solver& solver, SolverData& data, const Vector& q0,
+                                    const Vector& q1, const ProjectorOptions& o,
+                                    ProjectedPath path) {
+  const Model& m = solver.model();
+  const double D0 = solver.freeDistance(q0, q1);
+  Vector p = q0;
+  double D = D0;
+  while (D > 0.0) {
+    if (static_cast<int>(path.configurations.size()) >= o.maxSamples) {
+      path.status = ProjectionStatus::MaxSamples;
+      return path;
+    }
+    const double sigma = solver.smallestSingularValue(data, p);
+    const double r = std::isinf(sigma) ? std::numeric_limits<double>::infinity()
+                                       : o.radiusFactor * sigma / o.hessianBound;
+    if (r < o.minRadius) {
+      path.status = ProjectionStatus::Singular;
+      return path;
+    }
+    // Direction towards q1 in the free coordinates (explicit outputs are recomputed).
+    Vector w = difference(m, p, q1);
+    Vector wf = Vector::Zero(m.nv);
+    for (int v : solver.freeVelocities()) wf[v] = w[v];
+    double s = std::min(D, r);
+    const double minS = std::min(D, o.minRelativeStep * std::min(r, D0));
+    bool accepted = false, solverFailed = false;
+    Vector qp;
+    while (s >= minS && s > 0.0) {
+      qp = s >= D ? q1 : integrate(m, p, (s / D) * wf);
+      if (!solver.solve(data, qp).converged()) {
+        solverFailed = true;
+        s *= 0.5;
+        continue;
+      }
+      if (solver.freeDistance(p, qp) > r) {
+        s *= 0.5;
+        continue;
+      }
+      accepted = true;
+      break;
+    }
+    if (!accepted) {
+      path.status =
+          solverFailed ? ProjectionStatus::ProjectionFailed : ProjectionStatus::NotContinuous;
+      return path;
+    }
+    const bool reached = s >= D;  // the sample was q1 itself: qp is its projection
+    const double Dn = reached ? 0.0 : solver.freeDistance(qp, q1);
+    if (!reached && Dn >= D - 0.5 * minS) {  // no progress towards q1: cannot go on
+      path.status = ProjectionStatus::NotContinuous;
+      return path;
+    }
+    path.maxStep = std::max(path.maxStep, solver.freeDistance(p, qp));
+    path.configurations.push_back(qp);
+    path.parameters.push_back(1.0 - Dn / D0);
+    path.radii.push_back(r);
+    p = qp;
+    D = Dn;
+  }
+  return path;
+}
+
+}  // namespace
+
 ProjectedPath projectProgressive(const Solver& solver, SolverData& data, const Vector& q0,
                                  const Vector& q1, const ProjectorOptions& o) {
   const Model& m = solver.model();
@@ -98,6 +164,8 @@ ProjectedPath projectProgressive(const Solver& solver, SolverData& data, const V
   const Vector v = difference(m, q0, q1);
   const double L = solver.freeDistance(q0, q1);
   if (L == 0.0) return path;
+  if (o.mode == ProgressiveMode::TowardsEnd)
+    return progressiveTowardsEnd(solver, data, q0, q1, o, std::move(path));
   auto gamma = [&](double t) { return t >= 1.0 ? q1 : integrate(m, q0, t * v); };
   Vector p = q0;
   double t = 0.0;

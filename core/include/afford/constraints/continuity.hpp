@@ -44,7 +44,9 @@ const char* toString(ProjectionStatus s);
 
 struct ProjectedPath {
   std::vector<Vector> configurations;  ///< projected samples, configurations.front() == q0
-  std::vector<double> parameters;      ///< t of the straight-path sample each one projects
+  /// t of the straight-path sample each one projects (FollowPath, dichotomy, point-wise), or
+  /// the progress 1 − d(p_k, q1) / d(q0, q1) (TowardsEnd).
+  std::vector<double> parameters;
   /// radii[k]: continuity radius σ/M (times the safety factor λ) at configurations[k], for the
   /// step k → k+1 (progressive and dichotomy); empty for point-wise.
   std::vector<double> radii;
@@ -54,7 +56,21 @@ struct ProjectedPath {
   bool complete() const { return status == ProjectionStatus::Complete; }
 };
 
+/// Where the progressive projector takes its next sample.
+enum class ProgressiveMode {
+  /// On the input straight path γ(t): the projected path follows γ, and is cut as soon as γ
+  /// leaves the continuity ball of the last projected sample (strict; long paths whose
+  /// interpolation leaves the manifold are cut early).
+  FollowPath,
+  /// On the straight segment from the last projected sample p_k towards q1, at most r_k away
+  /// (HPP's progressive projector): the projected path is the image of a piecewise-straight
+  /// path each piece of which lies in a continuity ball; cut when the distance to q1 stops
+  /// decreasing.
+  TowardsEnd,
+};
+
 struct ProjectorOptions {
+  ProgressiveMode mode = ProgressiveMode::TowardsEnd;
   double hessianBound = 1.0;      ///< M
   double radiusFactor = 0.9;      ///< λ ∈ (0, 1]: steps use λ σ / M
   double minRadius = 1e-6;        ///< below this the path is cut (Singular)
@@ -64,10 +80,11 @@ struct ProjectorOptions {
   double pointwiseStep = 0.05;  ///< point-wise sample spacing (free distance)
 };
 
-/// Progressive projection: from p_k (projected, at t_k), the next sample γ(t_{k+1}) is taken as
-/// far as possible with d(p_k, γ(t)) ≤ r_k = λ σ(p_k)/M, projected, and accepted when the
-/// projection also lies within r_k; the step is halved otherwise. The path is cut when no step
-/// of at least minRelativeStep fits.
+/// Progressive projection: from p_k (projected), the next sample is taken as far as possible
+/// within r_k = λ σ(p_k)/M of p_k (on γ or towards q1, see ProgressiveMode), projected, and
+/// accepted when the projection also lies within r_k; the step is halved otherwise. The path is
+/// cut when no step of at least minRelativeStep (relative to the path length, FollowPath; to
+/// r_k, TowardsEnd) fits.
 ProjectedPath projectProgressive(const Solver& solver, SolverData& data, const Vector& q0,
                                  const Vector& q1, const ProjectorOptions& options);
 /// Dichotomy: projects both ends, then recursively projects midpoints until consecutive

@@ -13,3 +13,18 @@ function(afford_add_benchmark name)
 endfunction()
 
 # Each benchmark source is added below by the module it measures.
+
+# constraints: projection and continuity benchmarks; OMPL (benchmark-only dependency) gives the
+# comparison with ompl::base::Constraint::project.
+afford_add_benchmark(constraints_bench constraints_bench.cpp)
+# Only libompl itself: OMPL_LIBRARIES also names Boost development libraries that the headers
+# used here do not need (and that are not installed).
+find_package(ompl QUIET)
+find_library(AFFORD_OMPL_LIBRARY NAMES ompl)
+if(OMPL_FOUND AND AFFORD_OMPL_LIBRARY)
+  target_include_directories(constraints_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(constraints_bench PRIVATE ${AFFORD_OMPL_LIBRARY})
+  target_compile_definitions(constraints_bench PRIVATE AFFORD_HAVE_OMPL=1)
+else()
+  message(STATUS "OMPL not found: constraints_bench runs without the OMPL comparison")
+endif()

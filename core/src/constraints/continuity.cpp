@@ -78,7 +78,7 @@ double estimateHessianBound(const Solver& solver, SolverData& data, std::mt19937
       solver.reducedJacobian(data, qm, e, Jm);
       const Matrix dJ = (Jp - Jm) / (2.0 * options.step);
       if (dJ.size() == 0) continue;
-      Eigen::JacobiSVD<Matrix> svd(dJ);
+      Eigen::JacobiSVD<Matrix, Eigen::HouseholderQRPreconditioner> svd(dJ);
       best = std::max(best, svd.singularValues()[0]);
     }
   }

@@ -72,7 +72,9 @@ struct SolverData {
   Vector ec;
   std::vector<char> active;  ///< per implicit row: not an inactive inequality
   Eigen::CompleteOrthogonalDecomposition<Matrix> cod;
-  Eigen::JacobiSVD<Matrix> svd;
+  /// Householder-preconditioned: a distinct instantiation from the one OMPL ships (see the
+  /// benchmark), so the two never interpose.
+  Eigen::JacobiSVD<Matrix, Eigen::HouseholderQRPreconditioner> svd;
 };
 
 class Solver {

@@ -2,7 +2,8 @@
 # Google Benchmark's table and writes one CSV per executable to build/bench/.
 find_package(benchmark REQUIRED)
 
-set(AFFORD_BENCH_OUT ${CMAKE_BINARY_DIR}/bench)
+# Cached so that bench_targets.cmake, included from the parent directory, sees it.
+set(AFFORD_BENCH_OUT ${CMAKE_BINARY_DIR}/bench CACHE INTERNAL "")
 set(AFFORD_BENCHMARKS "" CACHE INTERNAL "")
 
 # afford_add_benchmark(NAME src...) — an executable tests/bench/NAME.

@@ -18,6 +18,13 @@ namespace {
 
 constexpr int kSamples = 2000;
 
+// Google Benchmark's CSV reporter needs the same counters in every run: all start at 0.
+void declareCounters(benchmark::State& state) {
+  for (const char* c : {"success", "newton_it", "ompl_over_afford", "certified", "paths",
+                        "samples_per_path", "us_per_path", "M"})
+    state.counters[c] = 0.0;
+}
+
 const std::shared_ptr<const Model>& model() {
   static const auto m = test::ur5BoxTableModel();
   return m;
@@ -48,6 +55,7 @@ void projectGrasp(benchmark::State& state, bool implicit) {
     iterations += r.iterations;
     ++n;
   }
+  declareCounters(state);
   state.counters["success"] = static_cast<double>(ok) / n;
   state.counters["newton_it"] = static_cast<double>(iterations) / n;
 }
@@ -140,6 +148,7 @@ void BM_GraspProjectionImplicitOmpl(benchmark::State& state) {
   }
   const double affordTime =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count() / m;
+  declareCounters(state);
   state.counters["success"] = static_cast<double>(ok) / n;
   state.counters["ompl_over_afford"] = omplTime / affordTime;
 }
@@ -180,6 +189,7 @@ void progressivePaths(benchmark::State& state, ProgressiveMode mode) {
       ++n;
     }
   }
+  declareCounters(state);
   state.counters["paths"] = static_cast<double>(pairs.size());
   state.counters["certified"] = static_cast<double>(complete) / n;
   state.counters["samples_per_path"] = static_cast<double>(samples) / n;

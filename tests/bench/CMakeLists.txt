@@ -2,7 +2,8 @@
 # Google Benchmark's table and writes one CSV per executable to build/bench/.
 find_package(benchmark REQUIRED)
 
-set(AFFORD_BENCH_OUT ${CMAKE_BINARY_DIR}/bench)
+# Cached so that bench_targets.cmake, included from the parent directory, sees it.
+set(AFFORD_BENCH_OUT ${CMAKE_BINARY_DIR}/bench CACHE INTERNAL "")
 set(AFFORD_BENCHMARKS "" CACHE INTERNAL "")
 
 # afford_add_benchmark(NAME src...) — an executable tests/bench/NAME.
@@ -18,3 +19,17 @@ endfunction()
 afford_add_benchmark(collision_bench collision_bench.cpp)
 target_link_libraries(collision_bench PRIVATE fcl)
 afford_add_benchmark(kinematics_bench kinematics_bench.cpp)
+# constraints: projection and continuity benchmarks; OMPL (benchmark-only dependency) gives the
+# comparison with ompl::base::Constraint::project.
+afford_add_benchmark(constraints_bench constraints_bench.cpp)
+# Only libompl itself: OMPL_LIBRARIES also names Boost development libraries that the headers
+# used here do not need (and that are not installed).
+find_package(ompl QUIET)
+find_library(AFFORD_OMPL_LIBRARY NAMES ompl)
+if(OMPL_FOUND AND AFFORD_OMPL_LIBRARY)
+  target_include_directories(constraints_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(constraints_bench PRIVATE ${AFFORD_OMPL_LIBRARY})
+  target_compile_definitions(constraints_bench PRIVATE AFFORD_HAVE_OMPL=1)
+else()
+  message(STATUS "OMPL not found: constraints_bench runs without the OMPL comparison")
+endif()

@@ -60,7 +60,8 @@ TEST(Cli, InspectIsDeterministicForASeed) {
 TEST(Cli, TextSummaryNamesEveryPart) {
   const CliRun r = run("inspect --example pick-place --acm-samples 100 --samples 10");
   ASSERT_EQ(r.status, 0) << r.out;
-  for (const Part& p : buildCell(exampleCell("pick-place"), ImportOptions()).model->parts)
+  const Cell cell = buildCell(exampleCell("pick-place"), ImportOptions());
+  for (const Part& p : cell.model->parts)
     EXPECT_NE(r.out.find(p.prefix), std::string::npos) << p.prefix;
   EXPECT_NE(r.out.find("Collision"), std::string::npos);
 }

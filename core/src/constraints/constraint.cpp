@@ -1,4 +1,5 @@
 #include "afford/constraints/constraint.hpp"
+#include "afford/model/configuration.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -128,12 +129,9 @@ ImplicitPtr fullRelativePose(const std::string& name, const AttachedFrame& handl
   return std::make_shared<ImplicitConstraint>(f, Comparison::EqualToZero);
 }
 
-SE3 floatingPose(const Vector& q, int i) {
-  return SE3(Quaternion(q[i + 6], q[i + 3], q[i + 4], q[i + 5]), Vector3(q[i], q[i + 1], q[i + 2]));
-}
-
+// A rhs on R^3 x SO(3) is stored like a floating joint's configuration.
 SE3 rhsPose(const Vector& rhs) {
-  return SE3(Quaternion(rhs[6], rhs[3], rhs[4], rhs[5]), Vector3(rhs[0], rhs[1], rhs[2]));
+  return floatingPose(rhs, 0);
 }
 
 }  // namespace
@@ -159,16 +157,7 @@ void ExplicitRelativePose::doComputeOutput(const Model& model, Data& data, Vecto
   const SE3 oMg = data.oMi[gripper_.joint] * gripper_.placement;
   // world_M_handle = world_M_gripper * rhs⁻¹ and world_M_handle = P M(q) jMh.
   const SE3 M = j.placement.inverse() * oMg * rhsPose(rhs).inverse() * handle_.placement.inverse();
-  const int i = j.idxQ;
-  q.segment<3>(i) = M.t;
-  Quaternion quat(M.R);
-  quat.normalize();
-  if (quat.w() < 0) quat.coeffs() = -quat.coeffs();
-  q[i + 3] = quat.x();
-  q[i + 4] = quat.y();
-  q[i + 5] = quat.z();
-  q[i + 6] = quat.w();
-  (void)floatingPose;
+  setFloatingPose(q, j.idxQ, M);
 }
 
 void ExplicitRelativePose::doOutputJacobian(const Model& model, Data& data, const Vector&,

@@ -15,6 +15,8 @@ void checkSize(const char* what, Eigen::Index got, int expected) {
   }
 }
 
+}  // namespace
+
 SE3 floatingPose(const Vector& q, int i) {
   Quaternion quat(q[i + 6], q[i + 3], q[i + 4], q[i + 5]);
   return SE3(quat, Vector3(q[i], q[i + 1], q[i + 2]));
@@ -31,6 +33,8 @@ void setFloatingPose(Vector& q, int i, const SE3& M) {
   q[i + 5] = quat.z();
   q[i + 6] = quat.w();
 }
+
+namespace {
 
 // SE(2) exponential of a body twist (vx, vy, w): translation and angle.
 void exp2(double vx, double vy, double w, double& tx, double& ty) {

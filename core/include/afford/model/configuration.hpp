@@ -35,6 +35,12 @@ bool withinBounds(const Model& model, const Vector& q, double tolerance = 0.0);
 /// Clamps bounded coordinates into their limits (rotation coordinates untouched).
 void clampToBounds(const Model& model, Vector& q);
 
+/// The pose stored in the 7 coordinates of a floating joint starting at q[i] (x y z qx qy qz qw).
+SE3 floatingPose(const Vector& q, int i);
+/// Writes a pose into the 7 coordinates at q[i], with qw >= 0 so a rotation has one
+/// representation.
+void setFloatingPose(Vector& q, int i, const SE3& M);
+
 /// The value of a 1-DoF joint (revolute, prismatic, continuous angle; mimic joints resolved).
 double jointValue(const Model& model, JointIndex joint, const Vector& q);
 

@@ -21,7 +21,9 @@ add_custom_command(
   COMMENT "Embedding the built-in example models"
   VERBATIM)
 
-add_library(afford_core STATIC
+# Shared: planner plugins loaded at run time and the executables must use one copy of core
+# (one set of type_info, one urdfdom log handler).
+add_library(afford_core SHARED
   src/math/se3.cpp
   src/model/model.cpp
   src/model/configuration.cpp

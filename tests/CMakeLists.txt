@@ -19,6 +19,7 @@ gtest_discover_tests(afford_core_tests DISCOVERY_MODE PRE_TEST)
 
 add_executable(afford_collision_tests
   collision/collision_test.cpp
+  collision/real_models_test.cpp
 )
 target_link_libraries(afford_collision_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_collision_tests DISCOVERY_MODE PRE_TEST)

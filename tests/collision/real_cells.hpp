@@ -110,18 +110,6 @@ inline std::shared_ptr<const Model> pr2Kitchen(const std::filesystem::path& data
   return b.build();
 }
 
-/// Copies the neutral values of every joint of the part `prefix` into q (e.g. keeps the
-/// kitchen's drawers closed while the robot is sampled).
-inline void holdPartNeutral(const Model& model, const std::string& prefix, Vector& q) {
-  const Vector q0 = model.neutralConfiguration();
-  for (const Part& p : model.parts)
-    if (p.prefix == prefix)
-      for (JointIndex j : p.joints) {
-        const Joint& joint = model.joints[j];
-        q.segment(joint.idxQ, joint.nq) = q0.segment(joint.idxQ, joint.nq);
-      }
-}
-
 /// Planar root pose (x, y, yaw) of the part `prefix` written into q.
 inline void setPlanarRoot(const Model& model, const std::string& prefix, double x, double y,
                           double yaw, Vector& q) {

@@ -1,4 +1,6 @@
 # Included last by tests/CMakeLists.txt: one `bench` target running every benchmark.
+# AFFORD_BENCH_OUT is set in tests/bench (a subdirectory scope): set it again here.
+set(AFFORD_BENCH_OUT ${CMAKE_BINARY_DIR}/bench)
 set(_commands "")
 foreach(b IN LISTS AFFORD_BENCHMARKS)
   list(APPEND _commands COMMAND $<TARGET_FILE:${b}>

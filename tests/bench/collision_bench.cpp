@@ -5,7 +5,8 @@
 //    with two boxes (target >= 50,000 configurations/s for the UR5 with its STL meshes);
 //  - Kitchen: a mobile manipulator (planar base, torso, mesh arm, head) in a kitchen of 289
 //    boxes and 8 cylinders (target >= 10,000/s for PR2 in the kitchen).
-// Counters: naive_cfg_per_s, speedup (checker / naive), colliding (fraction of samples).
+// Counters: naive_cfg_per_s, speedup (checker / naive), free (fraction of collision-free
+// samples).
 //
 // The same measurement on the real models of ../shared/data (tests/collision/real_cells.hpp),
 // skipped when they are absent, with the allowed-collision matrix a user would compute by
@@ -185,7 +186,9 @@ void runChecker(benchmark::State& state, bool kitchen, int naiveSamples, bool co
                  *cell.cmodel, qs, naiveSamples, req);
   state.counters["geometries"] = cell.cmodel->numGeometries();
   state.counters["active_pairs"] = static_cast<double>(cell.cmodel->activePairs().size());
-  state.counters["colliding"] = colliding;
+  // The same counter names as the real-model benchmarks: the CSV reporter needs one header.
+  state.counters["acm_allowed"] = 0;
+  state.counters["free"] = 1.0 - colliding;
   state.counters["naive_cfg_per_s"] = ratio.naivePerSecond;
   state.counters["speedup"] = ratio.speedup;
 }
@@ -233,9 +236,10 @@ void BM_MeshArmCell_Acm1000(benchmark::State& state) {
   o.samples = 1000;
   for (auto _ : state) {
     const auto acm = computeAllowedCollisionMatrix(*model, cmodel, o);
-    state.counters["never"] = static_cast<double>(acm.count(AcmVerdict::NeverColliding));
-    state.counters["always"] = static_cast<double>(acm.count(AcmVerdict::AlwaysColliding));
-    state.counters["default"] = static_cast<double>(acm.count(AcmVerdict::Default));
+    // A label, not counters: every run of one executable must share the CSV header.
+    state.SetLabel("never=" + std::to_string(acm.count(AcmVerdict::NeverColliding)) +
+                   " always=" + std::to_string(acm.count(AcmVerdict::AlwaysColliding)) +
+                   " default=" + std::to_string(acm.count(AcmVerdict::Default)));
   }
 }
 

@@ -477,10 +477,31 @@ std::shared_ptr<const Model> acmModel() {
   return b.build();
 }
 
+TEST(AllowedCollisionMatrix, DefaultScopeSamplesOnlyPairsWithinOneRobot) {
+  const auto model = acmModel();
+  const CollisionModel cm(model);
+  AcmOptions o;
+  o.samples = 300;
+  o.seed = 11;
+  const AllowedCollisionMatrix acm = computeAllowedCollisionMatrix(*model, cm, o);
+  EXPECT_EQ(acm.verdict("arm/link1", "arm/tip"), AcmVerdict::AlwaysColliding);
+  for (const AcmEntry& e : acm.entries()) {
+    const int p1 = model->frames[model->frameIndex(e.body1)].part;
+    const int p2 = model->frames[model->frameIndex(e.body2)].part;
+    if (e.verdict == AcmVerdict::NeverColliding || e.verdict == AcmVerdict::AlwaysColliding) {
+      EXPECT_EQ(p1, p2) << e.body1 << " / " << e.body2;
+      EXPECT_EQ(model->parts[p1].kind, PartKind::Robot);
+    }
+  }
+  // The arm against the cell is never sampled, so stays checked.
+  EXPECT_EQ(acm.verdict("arm/link1", "cell/base"), AcmVerdict::Default);
+}
+
 TEST(AllowedCollisionMatrix, SampledVerdicts) {
   const auto model = acmModel();
   const CollisionModel cm(model);
   AcmOptions o;
+  o.scope = AcmScope::AllParts;  // these tests sample pairs against the cell too
   o.samples = 300;
   o.seed = 11;
   const AllowedCollisionMatrix acm = computeAllowedCollisionMatrix(*model, cm, o);
@@ -536,6 +557,7 @@ TEST(AllowedCollisionMatrix, UserPairsStartConfigurationAndBadOptions) {
   user.acm->set("arm/tip", "cell/base", AcmVerdict::User, "my choice");
   const CollisionModel cm(model, user);
   AcmOptions o;
+  o.scope = AcmScope::AllParts;  // these tests sample pairs against the cell too
   o.samples = 50;
   // Around a start where the arm points straight up, the tip never reaches the table.
   Vector start = Vector::Zero(3);

@@ -76,17 +76,8 @@ inline std::shared_ptr<const Model> ur5TableCell(const std::filesystem::path& da
   return b.build();
 }
 
-/// The description with every moving joint made fixed at its zero value (for the kitchen: its
-/// 21 drawers and its door closed), so that it can be added as an Environment part, whose
-/// joints must be fixed.
-inline RobotDescription frozen(RobotDescription robot) {
-  for (JointDescription& j : robot.joints) {
-    j.type = JointType::Fixed;
-    j.mimic.reset();
-  }
-  return robot;
-}
-
+/// The kitchen's 21 drawers and its door are frozen closed by ModelBuilder (environment parts
+/// never move).
 /// PR2 on a planar root whose (x, y) is bounded to [-5.5, -1.5] x [-7.5, -2.5], the kitchen's
 /// floor plus half a metre: the kitchen_area file puts the sink, oven and fridge wall at
 /// x = -5.3 .. -4.7, the island at x = -2.8 .. -2.1, y = -7.2 .. -4.95 and the table at
@@ -106,7 +97,7 @@ inline std::shared_ptr<const Model> pr2Kitchen(const std::filesystem::path& data
   b.add("pr2", pr2.robot, &pr2.semantics, robot);
   PartOptions env;
   env.kind = PartKind::Environment;
-  b.add("kitchen", frozen(kitchen.robot), &kitchen.semantics, env);
+  b.add("kitchen", kitchen.robot, &kitchen.semantics, env);
   return b.build();
 }
 

@@ -117,6 +117,7 @@ TEST(RealModelsUr5, SampledAcmHasEveryAdjacentPairAndNeverCollidingPairsNeverCol
   const Model& m = *model;
   const CollisionModel cmodel(model);
   AcmOptions options;
+  options.scope = AcmScope::AllParts;  // the statistic below is about cross-part verdicts
   options.samples = 5000;
   options.seed = 1;
   const AllowedCollisionMatrix acm = computeAllowedCollisionMatrix(m, cmodel, options);

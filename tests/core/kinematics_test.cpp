@@ -170,3 +170,32 @@ TEST(Builder, NamesArePrefixedAndPartsRecorded) {
 
 }  // namespace
 }  // namespace afford
+
+namespace afford {
+namespace {
+
+TEST(Builder, EnvironmentJointsAreFrozenAtTheirNeutralValueWithAWarning) {
+  // A cabinet whose drawer slides along x in [0.1, 0.4]: frozen at the bound nearest to 0.
+  auto cabinet = test::serialChain("cabinet", {JointType::Prismatic},
+                                   {SE3::translation(Vector3(0, 0, 0.5))}, {Vector3::UnitX()});
+  cabinet.joints[0].limits.lower = {0.1};
+  cabinet.joints[0].limits.upper = {0.4};
+  PartOptions env;
+  env.kind = PartKind::Environment;
+  env.basePose = SE3::translation(Vector3(1, 0, 0));
+  ModelBuilder b;
+  b.add("cabinet", cabinet, nullptr, env);
+  const auto model = b.build();
+  EXPECT_EQ(model->nq, 0);
+  EXPECT_FALSE(model->findJoint("cabinet/joint1").has_value());
+  Data data(*model);
+  framesForwardKinematics(*model, data, Vector());
+  const SE3& drawer = data.oMf[model->frameIndex("cabinet/link1")];
+  EXPECT_LT((drawer.t - Vector3(1.1, 0, 0.5)).norm(), 1e-15);
+  ASSERT_EQ(model->warnings.size(), 1u);
+  EXPECT_NE(model->warnings[0].find("joint1"), std::string::npos) << model->warnings[0];
+  EXPECT_NE(model->warnings[0].find("frozen"), std::string::npos) << model->warnings[0];
+}
+
+}  // namespace
+}  // namespace afford

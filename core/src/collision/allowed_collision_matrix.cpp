@@ -160,6 +160,10 @@ AllowedCollisionMatrix computeAllowedCollisionMatrix(const Model& model,
         continue;
       }
       if (f != PairFilter::None) continue;
+      if (options.scope == AcmScope::SameRobot) {
+        const int pa = model.frames[bi].part, pb = model.frames[bj].part;
+        if (pa != pb || pa < 0 || model.parts[pa].kind != PartKind::Robot) continue;
+      }
       if (const auto s = srdfReason.find(key); s != srdfReason.end()) {
         acm.set(name(key.first), name(key.second), AcmVerdict::User,
                 "disabled by the SRDF" + (s->second.empty() ? "" : " (reason: " + s->second + ")"));

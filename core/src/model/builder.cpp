@@ -1,5 +1,6 @@
 #include "afford/model/builder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -127,12 +128,27 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
       }
   }
   if (root.empty() || !links.count(root)) fail(robot, "no root link (the joints form a cycle)");
-  if (options.kind == PartKind::Environment) {
-    for (const auto& j : robot.joints)
-      if (j.type != JointType::Fixed)
-        fail(robot, "environment parts are fixed, but joint '" + j.name + "' is " +
-                        toString(j.type) + "; add this model as an object instead");
-  }
+  // An environment never moves: its movable joints (a kitchen's drawers and doors) are frozen
+  // at their neutral value, so a model can be imported as it is and still be checked.
+  const bool freezeJoints = options.kind == PartKind::Environment;
+  std::vector<std::string> frozenJoints;
+  auto neutralValue = [](const JointDescription& jd) {
+    const double lo = jd.limits.lower.empty() ? -kInf : jd.limits.lower[0];
+    const double hi = jd.limits.upper.empty() ? kInf : jd.limits.upper[0];
+    return std::clamp(0.0, lo, hi);
+  };
+  auto frozenMotion = [&](const JointDescription& jd) {
+    double x = neutralValue(jd);
+    if (jd.mimic) {
+      const JointDescription* master = robot.findJoint(jd.mimic->joint);
+      x = jd.mimic->multiplier * (master ? neutralValue(*master) : 0.0) + jd.mimic->offset;
+    }
+    const Vector3 axis = jd.axis.norm() > 1e-12 ? Vector3(jd.axis.normalized()) : Vector3::UnitZ();
+    if (jd.type == JointType::Revolute || jd.type == JointType::Continuous)
+      return SE3(exp3(x * axis), Vector3::Zero());
+    if (jd.type == JointType::Prismatic) return SE3(Matrix3::Identity(), x * axis);
+    return SE3();
+  };
 
   const int partIndex = static_cast<int>(m.parts.size());
   Part part;
@@ -227,6 +243,9 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
       const SE3 jointMorigin = jointMlink * jd.origin;
       if (jd.type == JointType::Fixed) {
         attach[jd.childLink] = {parentJoint, jointMorigin};
+      } else if (freezeJoints) {
+        attach[jd.childLink] = {parentJoint, jointMorigin * frozenMotion(jd)};
+        frozenJoints.push_back(jd.name);
       } else {
         Joint j;
         j.name = prefix + "/" + jd.name;
@@ -337,6 +356,16 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
   }
 
   for (const auto& w : robot.warnings) m.warnings.push_back(w);
+  if (!frozenJoints.empty()) {
+    std::string names;
+    for (std::size_t k = 0; k < frozenJoints.size() && k < 5; ++k)
+      names += (k ? ", " : "") + frozenJoints[k];
+    if (frozenJoints.size() > 5) names += ", ...";
+    m.warnings.push_back(sourceOf(robot) + ": environment '" + prefix + "' has " +
+                         std::to_string(frozenJoints.size()) +
+                         " movable joint(s) frozen at their neutral value (" + names +
+                         "); add the model as an object to move them");
+  }
 
   if (semantics) {
     const std::string src =

@@ -26,7 +26,9 @@ struct PartOptions {
 
 class ModelBuilder {
  public:
-  /// Adds a URDF-described part with its optional SRDF semantics. Throws std::invalid_argument
+  /// Adds a URDF-described part with its optional SRDF semantics. Environment parts never
+  /// move: their movable joints are frozen at the neutral value (0 clamped into the limits)
+  /// and a warning names them. Throws std::invalid_argument
   /// for a duplicate prefix, a link or joint name used twice, an SRDF naming an unknown link,
   /// a mimic joint whose master is not a 1-DoF joint of the same part, or a cycle.
   /// The message names the part's source file.

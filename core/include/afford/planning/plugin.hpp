@@ -1,0 +1,128 @@
+/// @file plugin.hpp
+/// Planner and optimizer plugins (DESIGN §6): a plugin is a shared module exporting one C
+/// symbol, `afford_plugin_entry`, that returns its ABI version, the Afford version it was
+/// built against, and a table of factories (name, kind, version, description, create).
+///
+/// A module is refused, with a message naming its file, when it cannot be opened, lacks the
+/// symbol, was built for another ABI or Afford version, or declares a name already loaded.
+/// Modules are searched in the folders of AFFORD_PLUGIN_PATH (colon-separated), then beside
+/// the running executable (../lib/afford/plugins: the build tree and the install), then the
+/// install's plugin folder; never in a path stored in a project.
+///
+/// Writing a plugin: see docs/plugins.md and AFFORD_DEFINE_PLUGIN below.
+///
+/// Thread safety: a PluginRegistry is filled by one thread, then may be queried by many.
+/// Objects it creates keep their module loaded until they are destroyed.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "afford/planning/planner.hpp"
+
+/// Bumped whenever Planner, Optimizer, Problem or the table below change incompatibly.
+#define AFFORD_PLUGIN_ABI_VERSION 1u
+#define AFFORD_PLUGIN_ENTRY_SYMBOL "afford_plugin_entry"
+
+extern "C" {
+
+enum AffordPluginKind : std::uint32_t { AFFORD_PLUGIN_PLANNER = 1, AFFORD_PLUGIN_OPTIMIZER = 2 };
+
+struct AffordPluginFactory {
+  const char* name;
+  AffordPluginKind kind;
+  const char* version;
+  const char* description;
+  /// Exactly one is non-null, per kind. The caller owns the returned object.
+  afford::Planner* (*createPlanner)();
+  afford::Optimizer* (*createOptimizer)();
+};
+
+struct AffordPluginTable {
+  std::uint32_t abiVersion;    ///< AFFORD_PLUGIN_ABI_VERSION at build time
+  const char* affordVersion;   ///< afford::version() at build time
+  const char* moduleName;
+  std::uint32_t count;
+  const AffordPluginFactory* factories;
+};
+
+typedef const AffordPluginTable* (*AffordPluginEntry)();
+}
+
+namespace afford {
+
+/// The version string plugins are checked against ("0.1.0").
+const char* version();
+
+/// A module could not be loaded; what() names the file and the reason.
+class PluginError : public std::runtime_error {
+ public:
+  PluginError(std::filesystem::path file, const std::string& reason);
+  const std::filesystem::path& file() const { return file_; }
+
+ private:
+  std::filesystem::path file_;
+};
+
+struct PluginInfo {
+  std::string name;
+  AffordPluginKind kind = AFFORD_PLUGIN_PLANNER;
+  std::string version;
+  std::string description;
+  std::filesystem::path file;
+};
+
+class PluginRegistry {
+ public:
+  PluginRegistry();
+  ~PluginRegistry();
+  PluginRegistry(const PluginRegistry&) = delete;
+  PluginRegistry& operator=(const PluginRegistry&) = delete;
+
+  /// AFFORD_PLUGIN_PATH's folders, then <executable>/../lib/afford/plugins, then the
+  /// install's plugin folder; existing folders only, without duplicates.
+  static std::vector<std::filesystem::path> defaultSearchPath();
+
+  /// Loads one module. Throws PluginError (naming the file) when it is refused; nothing of a
+  /// refused module is registered.
+  void loadModule(const std::filesystem::path& file);
+  /// Loads every "*.so" of the folders, in name order. Refused modules are reported in
+  /// `errors` (one message each, naming the file) and skipped. Returns the number loaded.
+  std::size_t loadFolders(const std::vector<std::filesystem::path>& folders,
+                          std::vector<std::string>* errors = nullptr);
+  /// loadFolders(defaultSearchPath()).
+  std::size_t loadDefault(std::vector<std::string>* errors = nullptr);
+
+  std::vector<PluginInfo> planners() const;
+  std::vector<PluginInfo> optimizers() const;
+  bool hasPlanner(const std::string& name) const;
+
+  /// Throws std::invalid_argument listing the known names when `name` is not loaded.
+  std::shared_ptr<Planner> createPlanner(const std::string& name) const;
+  std::shared_ptr<Optimizer> createOptimizer(const std::string& name) const;
+
+ private:
+  struct Module;
+  struct Entry;
+  std::vector<std::shared_ptr<Module>> modules_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace afford
+
+/// Defines the entry point of a plugin module from a static array of AffordPluginFactory:
+///   static const AffordPluginFactory factories[] = {{"mrrt", AFFORD_PLUGIN_PLANNER, ...}};
+///   AFFORD_DEFINE_PLUGIN("afford-mrrt", factories)
+#define AFFORD_DEFINE_PLUGIN(module_name, factory_array)                                    \
+  extern "C" __attribute__((visibility("default"))) const AffordPluginTable*                \
+  afford_plugin_entry() {                                                                   \
+    static const AffordPluginTable table{                                                   \
+        AFFORD_PLUGIN_ABI_VERSION, AFFORD_VERSION_STRING, module_name,                      \
+        static_cast<std::uint32_t>(sizeof(factory_array) / sizeof(factory_array[0])),       \
+        factory_array};                                                                     \
+    return &table;                                                                          \
+  }

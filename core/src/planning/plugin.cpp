@@ -1,0 +1,185 @@
+#include "afford/planning/plugin.hpp"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <sstream>
+
+namespace afford {
+
+const char* version() { return AFFORD_VERSION_STRING; }
+
+PluginError::PluginError(std::filesystem::path file, const std::string& reason)
+    : std::runtime_error("plugin " + file.string() + ": " + reason), file_(std::move(file)) {}
+
+struct PluginRegistry::Module {
+  std::filesystem::path file;
+  void* handle = nullptr;
+  ~Module() {
+    if (handle) dlclose(handle);
+  }
+};
+
+struct PluginRegistry::Entry {
+  PluginInfo info;
+  const AffordPluginFactory* factory = nullptr;
+  std::shared_ptr<Module> module;
+};
+
+PluginRegistry::PluginRegistry() = default;
+PluginRegistry::~PluginRegistry() = default;
+
+std::vector<std::filesystem::path> PluginRegistry::defaultSearchPath() {
+  std::vector<std::filesystem::path> out;
+  auto add = [&](const std::filesystem::path& p) {
+    std::error_code ec;
+    if (p.empty() || !std::filesystem::is_directory(p, ec)) return;
+    const auto c = std::filesystem::weakly_canonical(p, ec);
+    if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
+  };
+  if (const char* env = std::getenv("AFFORD_PLUGIN_PATH"); env && *env) {
+    std::stringstream ss(env);
+    std::string dir;
+    while (std::getline(ss, dir, ':')) add(dir);
+  }
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) add(exe.parent_path() / ".." / "lib" / "afford" / "plugins");
+  add(AFFORD_INSTALL_PLUGIN_DIR);
+  return out;
+}
+
+void PluginRegistry::loadModule(const std::filesystem::path& file) {
+  auto module = std::make_shared<Module>();
+  module->file = file;
+  // RTLD_LOCAL: a plugin's own symbols stay private; afford_core is shared by NEEDED.
+  module->handle = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!module->handle) {
+    const char* err = dlerror();
+    throw PluginError(file, std::string("cannot be opened: ") + (err ? err : "unknown error"));
+  }
+  dlerror();
+  void* symbol = dlsym(module->handle, AFFORD_PLUGIN_ENTRY_SYMBOL);
+  if (!symbol)
+    throw PluginError(file, "has no symbol '" AFFORD_PLUGIN_ENTRY_SYMBOL
+                            "': it is not an Afford plugin (see docs/plugins.md)");
+  const auto entry = reinterpret_cast<AffordPluginEntry>(symbol);
+  const AffordPluginTable* table = entry();
+  if (!table) throw PluginError(file, "its entry point returned no table");
+  if (table->abiVersion != AFFORD_PLUGIN_ABI_VERSION)
+    throw PluginError(file, "was built for plugin ABI " + std::to_string(table->abiVersion) +
+                                ", this Afford uses ABI " +
+                                std::to_string(AFFORD_PLUGIN_ABI_VERSION) + "; rebuild it");
+  if (!table->affordVersion || std::string(table->affordVersion) != version())
+    throw PluginError(file, std::string("was built against Afford ") +
+                                (table->affordVersion ? table->affordVersion : "?") +
+                                ", this is Afford " + version() + "; rebuild it");
+  if (table->count == 0 || !table->factories) throw PluginError(file, "declares no factory");
+  std::vector<Entry> added;
+  for (std::uint32_t i = 0; i < table->count; ++i) {
+    const AffordPluginFactory& f = table->factories[i];
+    if (!f.name || !*f.name) throw PluginError(file, "factory " + std::to_string(i) + " has no name");
+    const bool planner = f.kind == AFFORD_PLUGIN_PLANNER, optimizer = f.kind == AFFORD_PLUGIN_OPTIMIZER;
+    if ((!planner && !optimizer) || (planner && !f.createPlanner) ||
+        (optimizer && !f.createOptimizer))
+      throw PluginError(file, std::string("factory '") + f.name +
+                                  "' has an unknown kind or no create function");
+    auto clash = [&](const Entry& e) { return e.info.name == f.name && e.info.kind == f.kind; };
+    if (auto it = std::find_if(entries_.begin(), entries_.end(), clash); it != entries_.end())
+      throw PluginError(file, std::string("declares '") + f.name + "', already loaded from " +
+                                  it->info.file.string());
+    if (std::find_if(added.begin(), added.end(), clash) != added.end())
+      throw PluginError(file, std::string("declares '") + f.name + "' twice");
+    Entry e;
+    e.info = {f.name, f.kind, f.version ? f.version : "", f.description ? f.description : "",
+              file};
+    e.factory = &f;
+    e.module = module;
+    added.push_back(std::move(e));
+  }
+  for (auto& e : added) entries_.push_back(std::move(e));
+  modules_.push_back(std::move(module));
+}
+
+std::size_t PluginRegistry::loadFolders(const std::vector<std::filesystem::path>& folders,
+                                        std::vector<std::string>* errors) {
+  std::size_t loaded = 0;
+  for (const auto& dir : folders) {
+    std::error_code ec;
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+      if (e.is_regular_file() && e.path().extension() == ".so") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      try {
+        loadModule(f);
+        ++loaded;
+      } catch (const PluginError& e) {
+        if (errors) errors->push_back(e.what());
+      }
+    }
+  }
+  return loaded;
+}
+
+std::size_t PluginRegistry::loadDefault(std::vector<std::string>* errors) {
+  return loadFolders(defaultSearchPath(), errors);
+}
+
+namespace {
+template <class Entries>
+std::vector<PluginInfo> infosOf(const Entries& entries, AffordPluginKind kind) {
+  std::vector<PluginInfo> out;
+  for (const auto& e : entries)
+    if (e.info.kind == kind) out.push_back(e.info);
+  return out;
+}
+
+template <class Entries>
+std::string knownNames(const Entries& entries, AffordPluginKind kind) {
+  std::string s;
+  for (const auto& e : entries)
+    if (e.info.kind == kind) s += (s.empty() ? "" : ", ") + e.info.name;
+  return s.empty() ? "none loaded: check AFFORD_PLUGIN_PATH" : s;
+}
+}  // namespace
+
+std::vector<PluginInfo> PluginRegistry::planners() const {
+  return infosOf(entries_, AFFORD_PLUGIN_PLANNER);
+}
+std::vector<PluginInfo> PluginRegistry::optimizers() const {
+  return infosOf(entries_, AFFORD_PLUGIN_OPTIMIZER);
+}
+
+bool PluginRegistry::hasPlanner(const std::string& name) const {
+  for (const auto& e : entries_)
+    if (e.info.kind == AFFORD_PLUGIN_PLANNER && e.info.name == name) return true;
+  return false;
+}
+
+std::shared_ptr<Planner> PluginRegistry::createPlanner(const std::string& name) const {
+  for (const auto& e : entries_) {
+    if (e.info.kind != AFFORD_PLUGIN_PLANNER || e.info.name != name) continue;
+    auto module = e.module;
+    // The deleter keeps the module loaded while the object lives (its vtable is there).
+    return std::shared_ptr<Planner>(e.factory->createPlanner(),
+                                    [module](Planner* p) { delete p; });
+  }
+  throw std::invalid_argument("no planner named '" + name +
+                              "' (known: " + knownNames(entries_, AFFORD_PLUGIN_PLANNER) + ")");
+}
+
+std::shared_ptr<Optimizer> PluginRegistry::createOptimizer(const std::string& name) const {
+  for (const auto& e : entries_) {
+    if (e.info.kind != AFFORD_PLUGIN_OPTIMIZER || e.info.name != name) continue;
+    auto module = e.module;
+    return std::shared_ptr<Optimizer>(e.factory->createOptimizer(),
+                                      [module](Optimizer* p) { delete p; });
+  }
+  throw std::invalid_argument("no optimizer named '" + name +
+                              "' (known: " + knownNames(entries_, AFFORD_PLUGIN_OPTIMIZER) + ")");
+}
+
+}  // namespace afford

@@ -1,10 +1,17 @@
 # afford::core — cell description, math, kinematic model, import, collision. No Qt.
 
 # The built-in examples' model files, embedded as C++ strings (see examples/embed.cmake).
+# Shared models live in common/, models specific to one example in that example's folder.
 set(AFFORD_EXAMPLE_FILES
-  pick_place/arm.urdf pick_place/arm.srdf
-  pick_place/table.urdf pick_place/table.srdf
-  pick_place/box.urdf pick_place/box.srdf
+  common/arm.urdf common/arm.srdf
+  common/table.urdf common/table.srdf
+  common/box.urdf common/box.srdf
+  swap/table.srdf
+  flip/block.urdf flip/block.srdf
+  drawer/cabinet.urdf drawer/cabinet.srdf
+  handover/table.srdf
+  handover/bar.urdf handover/bar.srdf
+  stack/cube.urdf stack/cube.srdf
 )
 set(_example_deps "")
 foreach(f IN LISTS AFFORD_EXAMPLE_FILES)

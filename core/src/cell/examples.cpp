@@ -1,11 +1,20 @@
 #include "afford/cell/examples.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "example_sources.hpp"
 
+// The built-in example cells (issue 4). Every model is our own (core/examples/): the six-axis
+// arm with a parallel gripper, the work table, and per example the objects. Geometry in
+// metres; the arm reaches about 0.9 m from its shoulder, the table top is at z = 0.4.
+// Initial and goal configurations put every object exactly on a support (its bottom contact
+// polygon in the plane of a support polygon, normals opposed) and the arms at "home".
+
 namespace afford {
 namespace {
+
+constexpr double kPi = 3.141592653589793;
 
 ModelSource embedded(const char* urdfName, const char* urdf, const char* srdfName,
                      const char* srdf) {
@@ -28,36 +37,170 @@ CellPart part(const std::string& prefix, PartKind kind, JointType root, const SE
   return p;
 }
 
-// One arm, a table, two boxes standing on it; the boxes are free-flying objects whose poses
-// are sampled over the table's footprint.
+SE3 placeAt(double x, double y, double yaw = 0.0) {
+  return SE3::fromRpy(Vector3(x, y, 0.0), Vector3(0.0, 0.0, yaw));
+}
+
+// The arm at `pose`, with its home pose and open fingers as initial values.
+CellPart arm(CellDescription& c, const std::string& prefix, const SE3& pose) {
+  namespace ex = examples::common;
+  c.initialJointValues[prefix + "/shoulder_pan_joint"] = {0.0};
+  c.initialJointValues[prefix + "/shoulder_lift_joint"] = {0.0};
+  c.initialJointValues[prefix + "/elbow_joint"] = {1.0};
+  c.initialJointValues[prefix + "/wrist_1_joint"] = {0.0};
+  c.initialJointValues[prefix + "/wrist_2_joint"] = {2.14};
+  c.initialJointValues[prefix + "/wrist_3_joint"] = {0.0};
+  c.initialJointValues[prefix + "/left_finger_joint"] = {0.04};
+  return part(prefix, PartKind::Robot, JointType::Fixed, pose,
+              embedded("common/arm.urdf", ex::arm_urdf, "common/arm.srdf", ex::arm_srdf));
+}
+
+// The work table (0.6 x 0.8 m, top at z = 0.4) with the given support annotations.
+CellPart table(const SE3& pose, const char* srdfName, const char* srdf) {
+  return part("table", PartKind::Environment, JointType::Fixed, pose,
+              embedded("common/table.urdf", examples::common::table_urdf, srdfName, srdf));
+}
+
+CellPart table(const SE3& pose) {
+  return table(pose, "common/table.srdf", examples::common::table_srdf);
+}
+
+// A free-flying object whose translation is bounded by [lower, upper].
+CellPart object(const std::string& prefix, ModelSource source, const Vector3& lower,
+                const Vector3& upper) {
+  CellPart p = part(prefix, PartKind::Object, JointType::Floating, SE3(), std::move(source));
+  p.rootLower = lower;
+  p.rootUpper = upper;
+  return p;
+}
+
+// Floating-joint values (x y z qx qy qz qw) for a pose turned by `yaw` about the vertical.
+std::vector<double> standing(double x, double y, double z, double yaw = 0.0) {
+  return {x, y, z, 0.0, 0.0, std::sin(yaw / 2), std::cos(yaw / 2)};
+}
+
+// Root bounds of objects in the one-arm cells: the table's footprint and the space above it.
+const Vector3 kOneArmLower(0.0, -0.6, 0.0);
+const Vector3 kOneArmUpper(1.0, 0.6, 1.2);
+
+ModelSource boxSource() {
+  namespace ex = examples::common;
+  return embedded("common/box.urdf", ex::box_urdf, "common/box.srdf", ex::box_srdf);
+}
+
+// One arm, the table, one box with a top handle and four side handles; the box goes to
+// another spot of the table, turned a quarter turn.
 CellDescription pickPlace() {
-  namespace ex = examples::pick_place;
   CellDescription c;
   c.name = "pick-place";
-  c.summary =
-      "a six-axis arm, a table and two boxes standing on it (the boxes are to be "
-      "swapped)";
-  c.parts.push_back(
-      part("arm", PartKind::Robot, JointType::Fixed, SE3(),
-           embedded("pick_place/arm.urdf", ex::arm_urdf, "pick_place/arm.srdf", ex::arm_srdf)));
+  c.summary = "one arm moves a box with five handles to another spot of the table";
+  c.parts.push_back(arm(c, "arm", SE3()));
+  c.parts.push_back(table(placeAt(0.55, 0.0)));
+  c.parts.push_back(object("box", boxSource(), kOneArmLower, kOneArmUpper));
+  // The box stands on its bottom face: centre 5 cm above the table top.
+  c.initialJointValues["box/root_joint"] = standing(0.45, 0.2, 0.45);
+  c.goalJointValues["box/root_joint"] = standing(0.6, -0.2, 0.45, kPi / 2);
+  return c;
+}
+
+// Three pads on the table, two boxes on pads A and B: exchanging them needs the third pad C
+// as a buffer, the only other place where a box can be put down (the boxes have no top
+// contact, so they cannot be stacked).
+CellDescription swapBoxes() {
+  namespace ex = examples::swap;
+  CellDescription c;
+  c.name = "swap";
+  c.summary = "one arm exchanges two boxes standing on pads A and B through the free pad C";
+  c.parts.push_back(arm(c, "arm", SE3()));
+  c.parts.push_back(table(placeAt(0.55, 0.0), "swap/table.srdf", ex::table_srdf));
+  c.parts.push_back(object("box_a", boxSource(), kOneArmLower, kOneArmUpper));
+  c.parts.push_back(object("box_b", boxSource(), kOneArmLower, kOneArmUpper));
+  // Pad centres: A (0.5, -0.22), B (0.5, 0), C (0.5, 0.22) in the world.
+  c.initialJointValues["box_a/root_joint"] = standing(0.5, -0.22, 0.45);
+  c.initialJointValues["box_b/root_joint"] = standing(0.5, 0.0, 0.45);
+  c.goalJointValues["box_a/root_joint"] = standing(0.5, 0.0, 0.45);
+  c.goalJointValues["box_b/root_joint"] = standing(0.5, -0.22, 0.45);
+  return c;
+}
+
+// A block that must end upside down. Its handles are on the top and bottom faces only: the
+// hand holding "top" is outside the top face, which is against the table when the block is
+// upside down, and "bottom" is against the table at the start; so no single grasp turns it
+// over. It must be laid on an end face (contacts x_minus, x_plus), released and regrasped by
+// "bottom" (see flip/block.srdf).
+CellDescription flip() {
+  namespace ex = examples::flip;
+  CellDescription c;
+  c.name = "flip";
+  c.summary = "one arm turns a block upside down, laying it on an end face to regrasp it";
+  c.parts.push_back(arm(c, "arm", SE3()));
+  c.parts.push_back(table(placeAt(0.55, 0.0)));
+  c.parts.push_back(object(
+      "block", embedded("flip/block.urdf", ex::block_urdf, "flip/block.srdf", ex::block_srdf),
+      kOneArmLower, kOneArmUpper));
+  c.initialJointValues["block/root_joint"] = standing(0.5, 0.15, 0.44);
+  // Half a turn about x: the top face down on the table, centre still 4 cm above it.
+  c.goalJointValues["block/root_joint"] = {0.5, -0.15, 0.44, 1.0, 0.0, 0.0, 0.0};
+  return c;
+}
+
+// A cabinet (an object fixed to the world) whose drawer slides on a prismatic joint; the arm
+// opens it by its bar handle.
+CellDescription drawer() {
+  namespace ex = examples::drawer;
+  CellDescription c;
+  c.name = "drawer";
+  c.summary = "one arm opens the drawer of a cabinet by pulling its handle 0.25 m";
+  c.parts.push_back(arm(c, "arm", SE3()));
+  // Front face at x = 0.7, offset to the left so that the open drawer stays clear of the base.
   c.parts.push_back(part(
-      "table", PartKind::Environment, JointType::Fixed, SE3::translation(Vector3(0.55, 0.0, 0.0)),
-      embedded("pick_place/table.urdf", ex::table_urdf, "pick_place/table.srdf", ex::table_srdf)));
-  for (const char* name : {"box_a", "box_b"}) {
-    CellPart box =
-        part(name, PartKind::Object, JointType::Floating, SE3(),
-             embedded("pick_place/box.urdf", ex::box_urdf, "pick_place/box.srdf", ex::box_srdf));
-    box.rootLower = Vector3(0.0, -0.6, 0.0);
-    box.rootUpper = Vector3(1.0, 0.6, 1.2);
-    c.parts.push_back(std::move(box));
+      "cabinet", PartKind::Object, JointType::Fixed, placeAt(0.9, 0.25),
+      embedded("drawer/cabinet.urdf", ex::cabinet_urdf, "drawer/cabinet.srdf", ex::cabinet_srdf)));
+  c.initialJointValues["cabinet/drawer_joint"] = {0.0};
+  c.goalJointValues["cabinet/drawer_joint"] = {0.25};
+  return c;
+}
+
+// Two arms at the ends of the table, facing each other. The table supports objects only at
+// its ends (|y| in [0.2, 0.38]) and each arm reaches only its own end, so the bar must pass
+// from the right gripper to the left one in the air, held by both for a moment.
+CellDescription handover() {
+  namespace ex = examples::handover;
+  CellDescription c;
+  c.name = "handover";
+  c.summary = "two arms pass a bar from one end of the table to the other, gripper to gripper";
+  c.parts.push_back(arm(c, "left_arm", placeAt(0.0, 0.75, -kPi / 2)));
+  c.parts.push_back(arm(c, "right_arm", placeAt(0.0, -0.75, kPi / 2)));
+  c.parts.push_back(table(SE3(), "handover/table.srdf", ex::table_srdf));
+  c.parts.push_back(
+      object("bar", embedded("handover/bar.urdf", ex::bar_urdf, "handover/bar.srdf", ex::bar_srdf),
+             Vector3(-0.5, -0.6, 0.0), Vector3(0.5, 0.6, 1.2)));
+  // Lying along y (a quarter turn), centre 2 cm above the table top.
+  c.initialJointValues["bar/root_joint"] = standing(0.0, -0.28, 0.42, kPi / 2);
+  c.goalJointValues["bar/root_joint"] = standing(0.0, 0.28, 0.42, kPi / 2);
+  return c;
+}
+
+// Four cubes on the table, to be stacked into one tower; each cube's top face supports the
+// next.
+CellDescription stack() {
+  namespace ex = examples::stack;
+  CellDescription c;
+  c.name = "stack";
+  c.summary = "one arm stacks four cubes into a tower (each cube's top face supports the next)";
+  c.parts.push_back(arm(c, "arm", SE3()));
+  c.parts.push_back(table(placeAt(0.55, 0.0)));
+  const char* names[] = {"cube_a", "cube_b", "cube_c", "cube_d"};
+  const double start[][2] = {{0.45, -0.25}, {0.6, -0.25}, {0.45, -0.1}, {0.6, -0.1}};
+  for (int k = 0; k < 4; ++k) {
+    c.parts.push_back(object(
+        names[k], embedded("stack/cube.urdf", ex::cube_urdf, "stack/cube.srdf", ex::cube_srdf),
+        kOneArmLower, kOneArmUpper));
+    const std::string joint = std::string(names[k]) + "/root_joint";
+    c.initialJointValues[joint] = standing(start[k][0], start[k][1], 0.425);
+    // cube_a at the bottom of the tower, cube_d on top.
+    c.goalJointValues[joint] = standing(0.5, 0.2, 0.425 + 0.05 * k);
   }
-  c.initialJointValues["arm/shoulder_lift_joint"] = {0.3};
-  c.initialJointValues["arm/elbow_joint"] = {1.2};
-  c.initialJointValues["arm/wrist_2_joint"] = {1.6};
-  c.initialJointValues["arm/left_finger_joint"] = {0.04};
-  // Standing on the table top (z = 0.4) with their bottom faces: centres 4 cm above it.
-  c.initialJointValues["box_a/root_joint"] = {0.45, 0.2, 0.44, 0, 0, 0, 1};
-  c.initialJointValues["box_b/root_joint"] = {0.45, -0.2, 0.44, 0, 0, 0, 1};
   return c;
 }
 
@@ -65,7 +208,8 @@ struct Entry {
   const char* name;
   CellDescription (*make)();
 };
-const Entry kExamples[] = {{"pick-place", pickPlace}};
+const Entry kExamples[] = {{"pick-place", pickPlace}, {"swap", swapBoxes},    {"flip", flip},
+                           {"drawer", drawer},        {"handover", handover}, {"stack", stack}};
 
 }  // namespace
 

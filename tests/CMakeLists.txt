@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # Tests find third-party models in ../shared/data beside the project root, or where
 # AFFORD_SHARED_DATA points; they skip with a message when it is absent.
-add_library(afford_test_support STATIC support/test_support.cpp support/ur5_model.cpp)
+add_library(afford_test_support STATIC support/test_support.cpp support/ur5_model.cpp
+  support/grasp_ik.cpp)
 target_include_directories(afford_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(afford_test_support PUBLIC
   AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -53,3 +54,10 @@ target_link_libraries(afford_cli_tests PRIVATE afford_test_support nlohmann_json
   GTest::gtest_main afford::warnings)
 add_dependencies(afford_cli_tests afford)
 gtest_discover_tests(afford_cli_tests DISCOVERY_MODE PRE_TEST)
+
+# cell: the built-in example cells (build, resting contacts, reachable grasps)
+add_executable(afford_cell_tests
+  cell/examples_test.cpp
+)
+target_link_libraries(afford_cell_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_cell_tests DISCOVERY_MODE PRE_TEST)

@@ -19,7 +19,7 @@ struct ImportOptions;
 /// A model's source texts. Meshes are resolved through the import options' package roots and
 /// relative to `baseDirectory`.
 struct ModelSource {
-  std::string urdfName;  ///< file name or identity shown in messages, e.g. "pick_place/arm.urdf"
+  std::string urdfName;  ///< file name or identity shown in messages, e.g. "common/arm.urdf"
   std::string urdf;      ///< URDF text
   std::string srdfName;
   std::string srdf;           ///< SRDF text, may be empty

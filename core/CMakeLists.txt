@@ -48,6 +48,10 @@ add_library(afford_core STATIC
   src/constraints/constraint.cpp
   src/constraints/solver.cpp
   src/constraints/continuity.cpp
+  # graph
+  src/graph/graph.cpp
+  src/graph/factory.cpp
+  src/graph/export.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

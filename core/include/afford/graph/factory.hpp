@@ -1,0 +1,50 @@
+/// @file factory.hpp
+/// Generates the constraint graph of a Model from its annotations (seed 000, "Constraint graph
+/// generation"): every gripper (on robots and on objects, e.g. magnets) × handle combination
+/// allowed by the rules, with placements on the cell's contact surfaces. See docs/graph.md for
+/// the states, waypoints, level sets and names it produces.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <utility>
+
+#include "afford/cell/cell.hpp"
+#include "afford/graph/graph.hpp"
+
+namespace afford {
+
+struct GraphOptions {
+  /// Tried in order; the first whose two patterns fully match (gripper name, handle name)
+  /// decides. Unmatched pairs are allowed.
+  std::vector<GraphRule> rules;
+  /// When set, only these (gripper, handle) pairs are allowed (and the rules must allow them
+  /// too). Names are the Model's prefixed names; unknown names throw std::invalid_argument.
+  std::optional<std::vector<std::pair<std::string, std::string>>> allowedGrasps;
+  /// Weight per transition or chain name (a chain's weight is on its first edge). Unknown
+  /// names throw std::invalid_argument (a typo would otherwise be silently ignored).
+  std::map<std::string, double> weights;
+  double loopWeight = 1.0;      ///< transit and transfer loops
+  double graspWeight = 1.0;     ///< grasp and release chains
+  double levelSetWeight = 1.0;  ///< level-set transitions
+  /// Pregrasp / grasp-while-placed / preplace waypoint states; false gives single-edge chains.
+  bool waypoints = true;
+  /// Height of the preplace waypoint above the support (0: no preplace waypoint).
+  double preplacementDistance = 0.05;
+  /// Margin of the placement 'inside' row (the contact centroid this far inside the support).
+  double placementMargin = 0.0;
+  /// Level-set transitions for the crossed foliation (grasps with a free grasp parameter, and
+  /// releases onto a support).
+  bool levelSets = true;
+};
+
+/// Whether the rules and the explicit list allow `gripper` to hold `handle` (names prefixed).
+bool graspAllowed(const GraphOptions& options, const std::string& gripper,
+                  const std::string& handle);
+
+/// Builds the graph. Throws std::invalid_argument for an invalid rule regex, an unknown name in
+/// allowedGrasps or weights, or a negative weight.
+std::shared_ptr<const Graph> buildGraph(std::shared_ptr<const Model> model,
+                                        const GraphOptions& options = GraphOptions());
+
+}  // namespace afford

@@ -52,3 +52,11 @@ target_link_libraries(afford_cli_tests PRIVATE afford_test_support nlohmann_json
   GTest::gtest_main afford::warnings)
 add_dependencies(afford_cli_tests afford)
 gtest_discover_tests(afford_cli_tests DISCOVERY_MODE PRE_TEST)
+
+# graph: the constraint graph (cgraph parses the DOT export back; linked to this test only)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CGRAPH REQUIRED IMPORTED_TARGET libcgraph)
+add_executable(afford_graph_tests graph/graph_test.cpp)
+target_link_libraries(afford_graph_tests PRIVATE afford_test_support PkgConfig::CGRAPH
+  GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_graph_tests DISCOVERY_MODE PRE_TEST)

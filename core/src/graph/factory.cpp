@@ -344,7 +344,12 @@ void Factory::addGraspTransitions(StateIndex s, StateIndex t, int g, int h) {
                       ConstraintSet::merged(states_[s].constraints, graspSet(g, h)), paramS);
       nodes.push_back(gwp);
       links.push_back({s, s, paramS, paramS, true});  // approach / retreat, object placed
-      if (!object->preplacement.implicitConstraints.empty()) {
+      // The lift needs a gripper that moves away from the supports: one on a robot, or on an
+      // object held in T (a magnet on a placed object holds its object where it stands).
+      const int gp = gripperPart_[g];
+      const bool gripperMoves = model_.parts[gp].kind == PartKind::Robot ||
+                                (objects_.count(gp) && held(states_[t].assignment, gp));
+      if (gripperMoves && !object->preplacement.implicitConstraints.empty()) {
         const StateIndex pp = addWaypoint(
             WaypointKind::Preplace,
             ConstraintSet::merged(states_[t].constraints, object->preplacement), paramT);
@@ -371,7 +376,7 @@ void Factory::addGraspTransitions(StateIndex s, StateIndex t, int g, int h) {
   const ChainIndex fwdIndex = static_cast<ChainIndex>(chains_.size());
   for (int k = 0; k < n; ++k) {
     const std::string name =
-        n == 1 ? fwd.name : fwd.name + "_" + std::to_string(k) + std::to_string(k + 1);
+        n == 1 ? fwd.name : fwd.name + " #" + std::to_string(k) + std::to_string(k + 1);
     const TransitionIndex e =
         addTransition(name, TransitionKind::Grasp, nodes[k], nodes[k + 1], links[k].fwdIn,
                       links[k].fwdParam, k == 0 ? fwd.weight : 1.0, links[k].isShort);
@@ -393,7 +398,7 @@ void Factory::addGraspTransitions(StateIndex s, StateIndex t, int g, int h) {
   const ChainIndex revIndex = static_cast<ChainIndex>(chains_.size());
   for (int k = n - 1; k >= 0; --k) {
     const std::string name =
-        n == 1 ? rev.name : rev.name + "_" + std::to_string(k + 1) + std::to_string(k);
+        n == 1 ? rev.name : rev.name + " #" + std::to_string(k + 1) + std::to_string(k);
     const TransitionIndex e =
         addTransition(name, TransitionKind::Release, nodes[k + 1], nodes[k], links[k].revIn,
                       links[k].revParam, k == n - 1 ? rev.weight : 1.0, links[k].isShort);

@@ -21,6 +21,7 @@ std::string quoted(const std::string& s) {
 }
 
 std::string joined(const std::vector<std::string>& items, const std::string& sep) {
+  if (items.empty()) return "(none)";
   std::string out;
   for (std::size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
   return out;

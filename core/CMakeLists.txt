@@ -38,6 +38,7 @@ add_library(afford_core STATIC
   # collision
   src/collision/collision.cpp
   src/collision/allowed_collision_matrix.cpp
+  src/collision/pair_distance.cpp
   # cell
   src/cell/cell.cpp
   src/cell/examples.cpp
@@ -48,6 +49,10 @@ add_library(afford_core STATIC
   src/constraints/constraint.cpp
   src/constraints/solver.cpp
   src/constraints/continuity.cpp
+  # planning
+  src/planning/path.cpp
+  src/planning/velocity_bound.cpp
+  src/planning/validation.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

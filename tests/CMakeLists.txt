@@ -52,3 +52,11 @@ target_link_libraries(afford_cli_tests PRIVATE afford_test_support nlohmann_json
   GTest::gtest_main afford::warnings)
 add_dependencies(afford_cli_tests afford)
 gtest_discover_tests(afford_cli_tests DISCOVERY_MODE PRE_TEST)
+
+# planning: paths and continuous validation
+add_executable(afford_planning_tests
+  planning/path_test.cpp
+  planning/validation_test.cpp
+)
+target_link_libraries(afford_planning_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_planning_tests DISCOVERY_MODE PRE_TEST)

@@ -289,8 +289,9 @@ TEST(ConstrainedPath, CertifyRunsTheProgressiveProjectorOnEachPiece) {
     EXPECT_TRUE(c.path->certified());
     EXPECT_EQ(c.path->transition(), 5);
     EXPECT_LT(gap(*f.model, c.path->initial(), p->initial()), 1e-9);
-    if (c.status == ProjectionStatus::Complete)
+    if (c.status == ProjectionStatus::Complete) {
       EXPECT_LT(f.solver.freeDistance(c.path->end(), q1), 1e-6);
+    }
   }
   EXPECT_GE(tested, 2);
 }

@@ -47,7 +47,11 @@ const char* toString(ValidationMethod m) {
 ValidationModel::ValidationModel(std::shared_ptr<const CollisionModel> collision)
     : collision_(collision ? std::move(collision)
                            : throw std::invalid_argument("ValidationModel: null collision model")),
-      bounds_(collision_->sharedModel()) {}
+      bounds_(collision_->sharedModel()) {
+  for (const CollisionPair& p : collision_->activePairs())
+    pairChains_.emplace_back(bounds_.jointsBelowCommonAncestor(p.geometry1, p.geometry2),
+                             bounds_.jointsBelowCommonAncestor(p.geometry2, p.geometry1));
+}
 
 ValidationData::ValidationData(const ValidationModel& model)
     : collision(model.collision()), kinematics(model.model()) {}
@@ -140,8 +144,11 @@ class ChordValidator {
     return integrate(m_, qa_, s * v_);
   }
 
-  double speed(const CollisionPair& p) const {
-    return d_.velocityBounds[p.geometry1] + d_.velocityBounds[p.geometry2];
+  // Relative bound: joints supporting both geometries do not change their distance.
+  double speed(int index) const {
+    const CollisionPair& p = cm_.activePairs()[index];
+    const auto& [n1, n2] = vm_.pairChains()[index];
+    return vm_.velocityBounds().pairBound(d_.velocityBounds, p.geometry1, n1, p.geometry2, n2);
   }
 
   // Places geometry at s; returns false (filling out) when q(s) is invalid as a value.
@@ -169,7 +176,7 @@ class ChordValidator {
   double exactClearance(int index) {
     ++res_.distanceQueries;
     computePairDistance(cm_, d_.collision, index, false, pd_);
-    return pd_.clearance;
+    return pd_.clearance - req_.relativeDistanceError * std::max(pd_.distance, 0.0);
   }
 
   void collide(int index, double s, double clearance, ChordOutcome& out) {
@@ -187,7 +194,7 @@ class ChordValidator {
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
     for (int k = 0; k < static_cast<int>(pairs.size()); ++k) heap.emplace(s0, k);
     std::vector<int> due;
-    const double tol = req_.tolerance;
+    const double tol = req_.tolerance, half = 0.5 * tol;
     while (!heap.empty() && heap.top().first < 1.0) {
       const double u = heap.top().first;
       due.clear();
@@ -198,10 +205,12 @@ class ChordValidator {
       if (!place(u, out)) return out;
       for (int k : due) {
         const CollisionPair& p = pairs[k];
-        const double V = speed(p);
+        const double V = speed(k);
         const double rest = 1.0 - u;
         const double box = aabbDistance(cm_, d_.collision, k) - p.margin;
-        if (box > tol && (V == 0.0 || box >= V * rest)) {  // cannot meet before s = 1
+        // Advance to where the clearance may have dropped to tol / 2 (never to 0: the
+        // configuration reported at the end of the valid prefix is strictly collision-free).
+        if (box > tol && (V == 0.0 || box - half >= V * rest)) {  // cannot meet before s = 1
           ++res_.aabbCertified;
           continue;
         }
@@ -210,8 +219,8 @@ class ChordValidator {
           collide(k, u, c, out);
           return out;
         }
-        if (V == 0.0 || c >= V * rest) continue;
-        heap.emplace(u + c / V, k);
+        if (V == 0.0 || c - half >= V * rest) continue;
+        heap.emplace(u + (c - half) / V, k);
       }
     }
     return out;
@@ -225,9 +234,9 @@ class ChordValidator {
     const double tol = req_.tolerance;
     for (int k = 0; k < static_cast<int>(pairs.size()); ++k) {
       const CollisionPair& p = pairs[k];
-      const double V = speed(p);
+      const double V = speed(k);
       const double box = aabbDistance(cm_, d_.collision, k) - p.margin;
-      if (box > tol && box >= V * r) {
+      if (box > tol && box - 0.5 * tol >= V * r) {
         ++res_.aabbCertified;
         continue;
       }
@@ -236,7 +245,7 @@ class ChordValidator {
         collide(k, s, c, out);
         return -1.0;
       }
-      if (V > 0.0) r = std::min(r, c / V);
+      if (V > 0.0) r = std::min(r, (c - 0.5 * tol) / V);
     }
     return r;
   }

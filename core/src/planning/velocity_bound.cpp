@@ -64,10 +64,35 @@ double boundOf(const Model& model, const Joint& j, int k, double fallback) {
 BodyVelocityBounds::BodyVelocityBounds(std::shared_ptr<const Model> model)
     : model_(std::move(model)) {
   if (!model_) throw std::invalid_argument("BodyVelocityBounds: the model is null");
-  for (const GeometryObject& g : model_->collisionGeometries) radius_.push_back(shapeRadius(g));
+  for (const GeometryObject& g : model_->collisionGeometries) {
+    radius_.push_back(shapeRadius(g));
+    std::vector<JointIndex> chain;
+    for (JointIndex k = g.parentJoint; k > 0; k = model_->joints[k].parent) chain.push_back(k);
+    offset_.push_back(partialSize_);
+    partialSize_ += static_cast<int>(chain.size()) + 1;
+    chain_.push_back(std::move(chain));
+  }
+}
+
+int BodyVelocityBounds::jointsBelowCommonAncestor(int g, int other) const {
+  const auto& a = chain_.at(g);
+  const auto& b = chain_.at(other);
+  // Chains end at the root: compare from the top down.
+  std::size_t common = 0;
+  while (common < a.size() && common < b.size() &&
+         a[a.size() - 1 - common] == b[b.size() - 1 - common])
+    ++common;
+  return static_cast<int>(a.size() - common);
 }
 
 void BodyVelocityBounds::compute(const Vector& qa, const Vector& v, Vector& bounds) const {
+  SegmentVelocityBounds b;
+  compute(qa, v, b);
+  bounds = std::move(b.perGeometry);
+}
+
+void BodyVelocityBounds::compute(const Vector& qa, const Vector& v,
+                                 SegmentVelocityBounds& out) const {
   const Model& m = *model_;
   if (qa.size() != m.nq || v.size() != m.nv) {
     std::ostringstream os;
@@ -120,14 +145,18 @@ void BodyVelocityBounds::compute(const Vector& qa, const Vector& v, Vector& boun
     }
   }
   const int ng = static_cast<int>(m.collisionGeometries.size());
-  bounds.setZero(ng);
+  out.perGeometry.setZero(ng);
+  out.partial.assign(partialSize_, 0.0);
   for (int g = 0; g < ng; ++g) {
     double rho = radius_[g], V = 0.0;
-    for (JointIndex k = m.collisionGeometries[g].parentJoint; k > 0; k = m.joints[k].parent) {
+    double* partial = out.partial.data() + offset_[g];
+    int i = 0;
+    for (JointIndex k : chain_[g]) {
       V += lin[k] + ang[k] * rho;
+      partial[++i] = V;
       rho += m.joints[k].placement.t.norm() + tau[k];
     }
-    bounds[g] = V;
+    out.perGeometry[g] = V;
   }
 }
 

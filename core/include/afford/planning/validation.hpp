@@ -8,12 +8,14 @@
 /// every point of g_i moves at most V_i per unit s, the pair cannot collide on
 /// [s, s + d(s) / (V_1 + V_2)] — no fixed step, so thin obstacles are never skipped. It is
 /// conservative by `tolerance`: a pair whose clearance is at most `tolerance` is reported as
-/// colliding (the guarantee that keeps the number of steps finite). Progressive advances each
-/// pair on its own (conservative advancement, HPP's "progressive" continuous validation);
-/// Dichotomy certifies balls around midpoints in breadth-first order (finds a collision in the
-/// middle of a long path fast), then finds the first collision progressively. Pairs whose world
-/// AABBs, inflated by how far both geometries can move over the rest of the segment, cannot
-/// meet are certified from the AABB distance alone (no narrow phase).
+/// colliding, and steps advance to where the clearance may have dropped to tolerance / 2, so
+/// every step is at least tolerance / (2 V) long (finite) and the configuration at the end of
+/// the valid prefix keeps a clearance of at least tolerance / 2 (strictly collision-free).
+/// Progressive advances each pair on its own (conservative advancement, HPP's "progressive"
+/// continuous validation); Dichotomy certifies balls around midpoints in breadth-first order (finds
+/// a collision in the middle of a long path fast), then finds the first collision progressively.
+/// Pairs whose world AABBs, inflated by how far both geometries can move over the rest of the
+/// segment, cannot meet are certified from the AABB distance alone (no narrow phase).
 ///
 /// Constrained paths (and any non-straight Path): validated as the chords between projected
 /// configurations at breakpoints — every waypoint of a ConstrainedPath plus a uniform
@@ -27,6 +29,8 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "afford/collision/collision.hpp"
 #include "afford/planning/path.hpp"
@@ -43,10 +47,13 @@ class ValidationModel {
   const std::shared_ptr<const CollisionModel>& sharedCollision() const { return collision_; }
   const Model& model() const { return collision_->model(); }
   const BodyVelocityBounds& velocityBounds() const { return bounds_; }
+  /// Per active pair: jointsBelowCommonAncestor of each geometry (for relative bounds).
+  const std::vector<std::pair<int, int>>& pairChains() const { return pairChains_; }
 
  private:
   std::shared_ptr<const CollisionModel> collision_;
   BodyVelocityBounds bounds_;
+  std::vector<std::pair<int, int>> pairChains_;
 };
 
 /// Per-thread scratch. Never shared between threads.
@@ -56,7 +63,7 @@ struct ValidationData {
   Data kinematics;
   PathWorkspace workspace;
   CollisionResult collisionResult;
-  Vector velocityBounds;
+  SegmentVelocityBounds velocityBounds;
 };
 
 enum class Validity {
@@ -108,6 +115,10 @@ struct PathValidationRequest {
   ValidationMethod method = ValidationMethod::Progressive;
   /// Continuous methods: metres; a pair with clearance ≤ tolerance is reported as colliding.
   double tolerance = 1e-4;
+  /// Continuous methods: FCL's GJK distance (libccd) is not guaranteed to be a lower bound;
+  /// the clearance used is reduced by this fraction of the distance. 1 % covers what the tests
+  /// observed (about 1 % over 4 m between boxes; far smaller at short range).
+  double relativeDistanceError = 0.01;
   /// Discretized: sample spacing in path parameter (the end is always checked).
   double step = 0.05;
   /// Continuous methods on constrained (non-straight) paths: largest parameter spacing of the

@@ -22,7 +22,22 @@
 
 namespace afford {
 
+/// Per-segment bounds: V_g per geometry, and partial sums along each geometry's chain for
+/// relative (pair) bounds. Filled by BodyVelocityBounds::compute.
+struct SegmentVelocityBounds {
+  Vector perGeometry;
+  /// partial[offset_g + i]: the contributions of the first i joints of g's chain (from g's
+  /// joint up), partial[offset_g] = 0.
+  std::vector<double> partial;
+};
+
 /// Immutable per-geometry constants (radii, ancestor chains) of a Model. Thread-safe.
+///
+/// Relative bound of a pair: joints that support both geometries (the common ancestor c and
+/// above) move them as one rigid body, which leaves their distance unchanged; so only the
+/// joints below c count: V_{g1,g2} = Σ_{k below c on g1's chain} (|ν_k| + |ω_k| ρ_{k,g1}) +
+/// the same for g2 (ρ measured about each joint as before). For two bodies of one arm this
+/// drops the shoulder's large lever arm.
 class BodyVelocityBounds {
  public:
   /// Throws std::invalid_argument for a null model or a mesh geometry without vertices.
@@ -36,10 +51,22 @@ class BodyVelocityBounds {
   /// universe joint and for geometry none of whose supporting joints moves). Sizes are
   /// checked (std::invalid_argument).
   void compute(const Vector& qa, const Vector& v, Vector& bounds) const;
+  void compute(const Vector& qa, const Vector& v, SegmentVelocityBounds& out) const;
+  /// Number of joints on g's chain strictly below the deepest joint supporting both g and
+  /// `other` (all of g's chain when they share only the universe).
+  int jointsBelowCommonAncestor(int g, int other) const;
+  /// Upper bound on |d(s') − d(s)| / |s' − s| for the distance d between g1 and g2 (the
+  /// relative bound above), from counts given by jointsBelowCommonAncestor.
+  double pairBound(const SegmentVelocityBounds& b, int g1, int n1, int g2, int n2) const {
+    return b.partial[offset_[g1] + n1] + b.partial[offset_[g2] + n2];
+  }
 
  private:
   std::shared_ptr<const Model> model_;
   std::vector<double> radius_;
+  std::vector<std::vector<JointIndex>> chain_;  ///< per geometry: its joint, its parent, ... (> 0)
+  std::vector<int> offset_;                     ///< per geometry: index in partial
+  int partialSize_ = 0;
 };
 
 }  // namespace afford

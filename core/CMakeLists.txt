@@ -47,6 +47,7 @@ add_library(afford_core SHARED
   # collision
   src/collision/collision.cpp
   src/collision/allowed_collision_matrix.cpp
+  src/collision/pair_distance.cpp
   # cell
   src/cell/cell.cpp
   src/cell/examples.cpp
@@ -61,6 +62,10 @@ add_library(afford_core SHARED
   src/graph/graph.cpp
   src/graph/factory.cpp
   src/graph/export.cpp
+  # planning
+  src/planning/path.cpp
+  src/planning/velocity_bound.cpp
+  src/planning/validation.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

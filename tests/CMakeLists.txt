@@ -68,3 +68,10 @@ add_executable(afford_graph_tests graph/graph_test.cpp)
 target_link_libraries(afford_graph_tests PRIVATE afford_test_support PkgConfig::CGRAPH
   GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_graph_tests DISCOVERY_MODE PRE_TEST)
+# planning: paths and continuous validation
+add_executable(afford_planning_tests
+  planning/path_test.cpp
+  planning/validation_test.cpp
+)
+target_link_libraries(afford_planning_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_planning_tests DISCOVERY_MODE PRE_TEST)

@@ -66,6 +66,9 @@ add_library(afford_core SHARED
   src/planning/path.cpp
   src/planning/velocity_bound.cpp
   src/planning/validation.cpp
+  src/planning/parameters.cpp
+  src/planning/planner.cpp
+  src/planning/plugin.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -76,3 +79,9 @@ target_link_libraries(afford_core
 # io
 target_include_directories(afford_core PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(afford_core PRIVATE ${urdfdom_TARGETS} tinyxml2::tinyxml2 assimp::assimp)
+
+# Plugins check the Afford version they were built against (plugin.hpp).
+target_compile_definitions(afford_core PUBLIC AFFORD_VERSION_STRING="${PROJECT_VERSION}")
+target_compile_definitions(afford_core PRIVATE
+  AFFORD_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/afford/plugins")
+target_link_libraries(afford_core PRIVATE ${CMAKE_DL_LIBS})

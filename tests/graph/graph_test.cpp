@@ -274,12 +274,14 @@ TEST(GraphFactory, MagnetModelStatesTransitionsAndNames) {
     EXPECT_EQ(e.chainStep, k);
   }
   // The lift keeps the placement parameter.
+  // The box may rest on either of its two contact surfaces: one placement over both.
   EXPECT_TRUE(hasName(graph->transition(chain.edges[2]).parametrization,
-                      "placement complement box/bottom"));
+                      "placement complement box/bottom+box/top"))
+      << constraintNames(graph->transition(chain.edges[2]).parametrization).front();
   // Outgoing from free: loop, 3 chain heads, 1 grasp level set.
   EXPECT_EQ(graph->outgoing(free).size(), 5u);
-  // Object contacts: box has two, the first is used.
-  EXPECT_FALSE(graph->warnings().empty());
+  // Both of the box's contact surfaces are used, so there is nothing to warn about.
+  EXPECT_TRUE(graph->warnings().empty());
 }
 
 TEST(GraphFactory, WeightsOverridableByName) {

@@ -11,8 +11,13 @@ ParameterSet sample() {
   p.declare({"range", ParameterType::Double, 0.5, 0.0, 10.0, {}, "extension step"});
   p.declare({"max_nodes", ParameterType::Int, std::int64_t{1000}, 1, 1e6, {}, "roadmap size"});
   p.declare({"leaf_tracking", ParameterType::Bool, true, 0, 0, {}, "crossed foliation"});
-  p.declare({"projector", ParameterType::Choice, std::string("progressive"), 0, 0,
-             {"progressive", "dichotomy", "pointwise"}, "path projector"});
+  p.declare({"projector",
+             ParameterType::Choice,
+             std::string("progressive"),
+             0,
+             0,
+             {"progressive", "dichotomy", "pointwise"},
+             "path projector"});
   return p;
 }
 
@@ -77,7 +82,8 @@ TEST(Parameters, BadValuesAreRefusedNamingParameterValueAndRange) {
 
 TEST(Parameters, DeclarationsAreChecked) {
   ParameterSet p = sample();
-  EXPECT_THROW(p.declare({"range", ParameterType::Double, 1.0, 0, 1, {}, ""}), std::invalid_argument);
+  EXPECT_THROW(p.declare({"range", ParameterType::Double, 1.0, 0, 1, {}, ""}),
+               std::invalid_argument);
   EXPECT_THROW(p.declare({"x", ParameterType::Double, 5.0, 0, 1, {}, ""}), std::invalid_argument);
   EXPECT_THROW(p.declare({"c", ParameterType::Choice, std::string("a"), 0, 0, {}, ""}),
                std::invalid_argument);

@@ -291,11 +291,17 @@ ConstraintSet pregrasp(const Model& model, const std::string& gripper, const std
 }
 
 namespace {
-ConstraintSet placementRows(const Model& model, const std::string& objectContact,
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : "+") + n;
+  return s;
+}
+
+ConstraintSet placementRows(const Model& model, const std::vector<std::string>& objectContacts,
                             const std::vector<std::string>& supportContacts, double margin,
                             double lift, const char* prefix) {
-  auto f = std::make_shared<ContactPlacement>(std::string(prefix) + objectContact, model,
-                                              findContact(model, objectContact),
+  auto f = std::make_shared<ContactPlacement>(std::string(prefix) + joined(objectContacts), model,
+                                              findContacts(model, objectContacts),
                                               findContacts(model, supportContacts), margin, lift);
   ConstraintSet set;
   set.add(std::make_shared<ImplicitConstraint>(
@@ -310,19 +316,37 @@ ConstraintSet placementRows(const Model& model, const std::string& objectContact
 
 ConstraintSet placement(const Model& model, const std::string& objectContact,
                         const std::vector<std::string>& supportContacts, double margin) {
-  return placementRows(model, objectContact, supportContacts, margin, 0.0, "placement ");
+  return placement(model, std::vector<std::string>{objectContact}, supportContacts, margin);
+}
+
+ConstraintSet placement(const Model& model, const std::vector<std::string>& objectContacts,
+                        const std::vector<std::string>& supportContacts, double margin) {
+  return placementRows(model, objectContacts, supportContacts, margin, 0.0, "placement ");
 }
 
 ConstraintSet preplacement(const Model& model, const std::string& objectContact,
                            const std::vector<std::string>& supportContacts, double distance,
                            double margin) {
-  return placementRows(model, objectContact, supportContacts, margin, distance, "preplacement ");
+  return preplacement(model, std::vector<std::string>{objectContact}, supportContacts, distance,
+                      margin);
+}
+
+ConstraintSet preplacement(const Model& model, const std::vector<std::string>& objectContacts,
+                           const std::vector<std::string>& supportContacts, double distance,
+                           double margin) {
+  return placementRows(model, objectContacts, supportContacts, margin, distance, "preplacement ");
 }
 
 ConstraintSet placementComplement(const Model& model, const std::string& objectContact,
                                   const std::vector<std::string>& supportContacts) {
-  auto f = std::make_shared<ContactPlacement>("placement complement " + objectContact, model,
-                                              findContact(model, objectContact),
+  return placementComplement(model, std::vector<std::string>{objectContact}, supportContacts);
+}
+
+ConstraintSet placementComplement(const Model& model,
+                                  const std::vector<std::string>& objectContacts,
+                                  const std::vector<std::string>& supportContacts) {
+  auto f = std::make_shared<ContactPlacement>("placement complement " + joined(objectContacts),
+                                              model, findContacts(model, objectContacts),
                                               findContacts(model, supportContacts));
   ConstraintSet set;
   set.add(std::make_shared<ImplicitConstraint>(

@@ -198,14 +198,25 @@ ContactPlacement::ContactPlacement(std::string name, const Model& model,
                                    const ContactAnnotation& object,
                                    const std::vector<ContactAnnotation>& supports, double margin,
                                    double lift)
+    : ContactPlacement(std::move(name), model, std::vector<ContactAnnotation>{object}, supports,
+                       margin, lift) {}
+
+ContactPlacement::ContactPlacement(std::string name, const Model& model,
+                                   const std::vector<ContactAnnotation>& objects,
+                                   const std::vector<ContactAnnotation>& supports, double margin,
+                                   double lift)
     : DifferentiableFunction(std::move(name), placementSpace()), margin_(margin), lift_(lift) {
-  for (const auto& poly : object.polygons)
-    object_.push_back(makePolygon(model, object, poly, true));
+  std::string names;
+  for (const auto& object : objects) {
+    names += (names.empty() ? "" : ", ") + object.name;
+    for (const auto& poly : object.polygons)
+      object_.push_back(makePolygon(model, object, poly, true));
+  }
   for (const auto& s : supports)
     for (const auto& poly : s.polygons) supports_.push_back(makePolygon(model, s, poly, false));
-  if (object_.empty()) throw std::invalid_argument("contact '" + object.name + "' has no polygon");
+  if (object_.empty()) throw std::invalid_argument("contact '" + names + "' has no polygon");
   if (supports_.empty())
-    throw std::invalid_argument("placement of '" + object.name + "': no support polygon");
+    throw std::invalid_argument("placement of '" + names + "': no support polygon");
 }
 
 double ContactPlacement::insideValue(const Polygon& s, const Eigen::Vector2d& p, int* edge) const {

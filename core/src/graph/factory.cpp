@@ -165,15 +165,13 @@ void Factory::analyseParts() {
                                         model_.joints[root].type == JointType::Planar);
     if (!own.empty() && freeRoot && !supports.empty()) {
       info.placeable = true;
+      // The object may rest on any of its documented faces (a cube on its top or bottom).
       info.contact = own.front();
-      if (own.size() > 1)
-        warnings_.push_back("object '" + part.prefix + "' has " + std::to_string(own.size()) +
-                            " contact surfaces; placements use the first, '" + own.front() + "'");
-      info.placement = placement(model_, info.contact, supports, options_.placementMargin);
-      info.placementComplement = placementComplement(model_, info.contact, supports);
+      info.placement = placement(model_, own, supports, options_.placementMargin);
+      info.placementComplement = placementComplement(model_, own, supports);
       if (options_.preplacementDistance > 0.0)
-        info.preplacement = preplacement(model_, info.contact, supports,
-                                         options_.preplacementDistance, options_.placementMargin);
+        info.preplacement = preplacement(model_, own, supports, options_.preplacementDistance,
+                                         options_.placementMargin);
     } else if (!own.empty() && freeRoot) {
       warnings_.push_back("object '" + part.prefix +
                           "' has a contact surface but the cell has no support: its joints are "

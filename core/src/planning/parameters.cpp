@@ -56,9 +56,8 @@ std::string rangeText(const ParameterSpec& s) {
 // The value converted to the spec's type, or throws.
 ParameterValue checked(const ParameterSpec& s, const ParameterValue& v) {
   auto bad = [&](const std::string& why) {
-    return std::invalid_argument("parameter '" + s.name + "' = " + formatParameterValue(v) +
-                                 ": " + why + " (expected " + toString(s.type) + " " +
-                                 rangeText(s) + ")");
+    return std::invalid_argument("parameter '" + s.name + "' = " + formatParameterValue(v) + ": " +
+                                 why + " (expected " + toString(s.type) + " " + rangeText(s) + ")");
   };
   switch (s.type) {
     case ParameterType::Bool:
@@ -108,15 +107,17 @@ void ParameterSet::declare(ParameterSpec spec) {
   specs_.push_back(std::move(spec));
 }
 
-bool ParameterSet::has(const std::string& name) const { return values_.count(name) > 0; }
+bool ParameterSet::has(const std::string& name) const {
+  return values_.count(name) > 0;
+}
 
 const ParameterSpec& ParameterSet::spec(const std::string& name) const {
   for (const auto& s : specs_)
     if (s.name == name) return s;
   std::string known;
   for (const auto& s : specs_) known += (known.empty() ? "" : ", ") + s.name;
-  throw std::invalid_argument("no parameter named '" + name + "' (declared: " +
-                              (known.empty() ? "none" : known) + ")");
+  throw std::invalid_argument("no parameter named '" + name +
+                              "' (declared: " + (known.empty() ? "none" : known) + ")");
 }
 
 void ParameterSet::set(const std::string& name, const ParameterValue& value) {
@@ -132,8 +133,7 @@ void ParameterSet::setFromString(const std::string& name, const std::string& tex
   switch (s.type) {
     case ParameterType::Bool:
       if (text == "true" || text == "1" || text == "yes" || text == "on") return set(name, true);
-      if (text == "false" || text == "0" || text == "no" || text == "off")
-        return set(name, false);
+      if (text == "false" || text == "0" || text == "no" || text == "off") return set(name, false);
       throw bad("a boolean");
     case ParameterType::Int: {
       std::size_t used = 0;
@@ -173,7 +173,9 @@ const ParameterValue& ParameterSet::get(const std::string& name) const {
   return values_.at(spec(name).name);
 }
 
-bool ParameterSet::getBool(const std::string& name) const { return std::get<bool>(get(name)); }
+bool ParameterSet::getBool(const std::string& name) const {
+  return std::get<bool>(get(name));
+}
 std::int64_t ParameterSet::getInt(const std::string& name) const {
   return std::get<std::int64_t>(get(name));
 }
@@ -184,6 +186,8 @@ const std::string& ParameterSet::getChoice(const std::string& name) const {
   return std::get<std::string>(get(name));
 }
 
-std::map<std::string, ParameterValue> ParameterSet::values() const { return values_; }
+std::map<std::string, ParameterValue> ParameterSet::values() const {
+  return values_;
+}
 
 }  // namespace afford

@@ -83,7 +83,8 @@ void Planner::setup(std::shared_ptr<const Problem> problem, std::uint64_t seed) 
   if (!problem->graph) throw std::invalid_argument(who + "the problem has no constraint graph");
   const Model& model = *problem->model;
   if (&problem->collision->model() != &model || &problem->graph->model() != &model)
-    throw std::invalid_argument(who + "the collision model and the graph must use the problem's model");
+    throw std::invalid_argument(who +
+                                "the collision model and the graph must use the problem's model");
   try {
     checkConfiguration(model, problem->initial);
   } catch (const std::invalid_argument& e) {

@@ -9,7 +9,9 @@
 
 namespace afford {
 
-const char* version() { return AFFORD_VERSION_STRING; }
+const char* version() {
+  return AFFORD_VERSION_STRING;
+}
 
 PluginError::PluginError(std::filesystem::path file, const std::string& reason)
     : std::runtime_error("plugin " + file.string() + ": " + reason), file_(std::move(file)) {}
@@ -80,12 +82,14 @@ void PluginRegistry::loadModule(const std::filesystem::path& file) {
   std::vector<Entry> added;
   for (std::uint32_t i = 0; i < table->count; ++i) {
     const AffordPluginFactory& f = table->factories[i];
-    if (!f.name || !*f.name) throw PluginError(file, "factory " + std::to_string(i) + " has no name");
-    const bool planner = f.kind == AFFORD_PLUGIN_PLANNER, optimizer = f.kind == AFFORD_PLUGIN_OPTIMIZER;
+    if (!f.name || !*f.name)
+      throw PluginError(file, "factory " + std::to_string(i) + " has no name");
+    const bool planner = f.kind == AFFORD_PLUGIN_PLANNER,
+               optimizer = f.kind == AFFORD_PLUGIN_OPTIMIZER;
     if ((!planner && !optimizer) || (planner && !f.createPlanner) ||
         (optimizer && !f.createOptimizer))
-      throw PluginError(file, std::string("factory '") + f.name +
-                                  "' has an unknown kind or no create function");
+      throw PluginError(
+          file, std::string("factory '") + f.name + "' has an unknown kind or no create function");
     auto clash = [&](const Entry& e) { return e.info.name == f.name && e.info.kind == f.kind; };
     if (auto it = std::find_if(entries_.begin(), entries_.end(), clash); it != entries_.end())
       throw PluginError(file, std::string("declares '") + f.name + "', already loaded from " +
@@ -93,8 +97,7 @@ void PluginRegistry::loadModule(const std::filesystem::path& file) {
     if (std::find_if(added.begin(), added.end(), clash) != added.end())
       throw PluginError(file, std::string("declares '") + f.name + "' twice");
     Entry e;
-    e.info = {f.name, f.kind, f.version ? f.version : "", f.description ? f.description : "",
-              file};
+    e.info = {f.name, f.kind, f.version ? f.version : "", f.description ? f.description : "", file};
     e.factory = &f;
     e.module = module;
     added.push_back(std::move(e));
@@ -164,8 +167,7 @@ std::shared_ptr<Planner> PluginRegistry::createPlanner(const std::string& name) 
     if (e.info.kind != AFFORD_PLUGIN_PLANNER || e.info.name != name) continue;
     auto module = e.module;
     // The deleter keeps the module loaded while the object lives (its vtable is there).
-    return std::shared_ptr<Planner>(e.factory->createPlanner(),
-                                    [module](Planner* p) { delete p; });
+    return std::shared_ptr<Planner>(e.factory->createPlanner(), [module](Planner* p) { delete p; });
   }
   throw std::invalid_argument("no planner named '" + name +
                               "' (known: " + knownNames(entries_, AFFORD_PLUGIN_PLANNER) + ")");

@@ -174,6 +174,15 @@ ConstraintSet placementComplement(const Model& model, const std::string& objectC
 ConstraintSet preplacement(const Model& model, const std::string& objectContact,
                            const std::vector<std::string>& supportContacts, double distance,
                            double margin = 0.0);
+/// The same for an object that may rest on any polygon of several of its contact surfaces.
+ConstraintSet placement(const Model& model, const std::vector<std::string>& objectContacts,
+                        const std::vector<std::string>& supportContacts, double margin = 0.0);
+ConstraintSet placementComplement(const Model& model,
+                                  const std::vector<std::string>& objectContacts,
+                                  const std::vector<std::string>& supportContacts);
+ConstraintSet preplacement(const Model& model, const std::vector<std::string>& objectContacts,
+                           const std::vector<std::string>& supportContacts, double distance,
+                           double margin = 0.0);
 /// Locked joint: the joint's value on its own group equals a rhs (Equality rows).
 ConstraintSet lockedJoint(const Model& model, const std::string& joint);
 

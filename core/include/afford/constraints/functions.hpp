@@ -86,6 +86,12 @@ class ContactPlacement : public DifferentiableFunction {
   ContactPlacement(std::string name, const Model& model, const ContactAnnotation& object,
                    const std::vector<ContactAnnotation>& supports, double margin = 0.0,
                    double lift = 0.0);
+  /// An object that may rest on any polygon of several contact annotations (a cube on any of
+  /// its documented faces).
+  ContactPlacement(std::string name, const Model& model,
+                   const std::vector<ContactAnnotation>& objects,
+                   const std::vector<ContactAnnotation>& supports, double margin = 0.0,
+                   double lift = 0.0);
 
   struct Polygon {
     AttachedFrame frame;                    ///< joint_M_polygon frame (z = normal out of the body)

@@ -70,8 +70,8 @@ enum class PlannerStatus {
   TimeLimit,       ///< no solution within the time limit
   IterationLimit,  ///< no solution within the iteration cap
   Cancelled,
-  InvalidStart,    ///< the initial configuration collides or is in no state of the graph
-  InvalidGoal,     ///< no goal configuration could be generated or validated
+  InvalidStart,  ///< the initial configuration collides or is in no state of the graph
+  InvalidGoal,   ///< no goal configuration could be generated or validated
 };
 const char* toString(PlannerStatus status);
 

@@ -43,8 +43,8 @@ struct AffordPluginFactory {
 };
 
 struct AffordPluginTable {
-  std::uint32_t abiVersion;    ///< AFFORD_PLUGIN_ABI_VERSION at build time
-  const char* affordVersion;   ///< afford::version() at build time
+  std::uint32_t abiVersion;   ///< AFFORD_PLUGIN_ABI_VERSION at build time
+  const char* affordVersion;  ///< afford::version() at build time
   const char* moduleName;
   std::uint32_t count;
   const AffordPluginFactory* factories;
@@ -117,12 +117,12 @@ class PluginRegistry {
 /// Defines the entry point of a plugin module from a static array of AffordPluginFactory:
 ///   static const AffordPluginFactory factories[] = {{"mrrt", AFFORD_PLUGIN_PLANNER, ...}};
 ///   AFFORD_DEFINE_PLUGIN("afford-mrrt", factories)
-#define AFFORD_DEFINE_PLUGIN(module_name, factory_array)                                    \
-  extern "C" __attribute__((visibility("default"))) const AffordPluginTable*                \
-  afford_plugin_entry() {                                                                   \
-    static const AffordPluginTable table{                                                   \
-        AFFORD_PLUGIN_ABI_VERSION, AFFORD_VERSION_STRING, module_name,                      \
-        static_cast<std::uint32_t>(sizeof(factory_array) / sizeof(factory_array[0])),       \
-        factory_array};                                                                     \
-    return &table;                                                                          \
+#define AFFORD_DEFINE_PLUGIN(module_name, factory_array)                              \
+  extern "C" __attribute__((visibility("default"))) const AffordPluginTable*          \
+  afford_plugin_entry() {                                                             \
+    static const AffordPluginTable table{                                             \
+        AFFORD_PLUGIN_ABI_VERSION, AFFORD_VERSION_STRING, module_name,                \
+        static_cast<std::uint32_t>(sizeof(factory_array) / sizeof(factory_array[0])), \
+        factory_array};                                                               \
+    return &table;                                                                    \
   }

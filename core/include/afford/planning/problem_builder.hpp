@@ -1,0 +1,40 @@
+/// @file problem_builder.hpp
+/// From a cell description to a planning Problem: the model (buildCell), the collision scene
+/// (SRDF pairs, the sampled self-collision matrix, margins), the constraint graph (the cell's
+/// rules), the initial configuration and the goal constraints.
+///
+/// Thread safety: reentrant; the Problem it returns is immutable.
+#pragma once
+
+#include <memory>
+
+#include "afford/cell/cell.hpp"
+#include "afford/collision/collision.hpp"
+#include "afford/graph/factory.hpp"
+#include "afford/io/urdf.hpp"
+#include "afford/planning/planner.hpp"
+
+namespace afford {
+
+struct ProblemOptions {
+  /// Self-collision matrix by sampling (robots only, see AcmScope); off: SRDF pairs only.
+  bool computeAcm = true;
+  AcmOptions acm;
+  SecurityMargins margins;
+  /// Graph options; the cell's graphRules are appended to `graph.rules`.
+  GraphOptions graph;
+  /// Also give the goal as a configuration: the initial configuration with the goal joint
+  /// values applied (robots where they start). Off: goal constraints only.
+  bool goalConfigurationFromInitial = false;
+};
+
+/// Throws what buildCell, buildGraph and the collision model throw for bad input.
+std::shared_ptr<const Problem> buildProblem(const CellDescription& cell,
+                                            const ImportOptions& importOptions = ImportOptions(),
+                                            const ProblemOptions& options = ProblemOptions());
+
+/// The same from an already built cell.
+std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescription& description,
+                                            const ProblemOptions& options = ProblemOptions());
+
+}  // namespace afford

@@ -74,6 +74,34 @@ add_executable(afford_planning_tests
   planning/validation_test.cpp
   planning/parameters_test.cpp
   planning/problem_test.cpp
+  planning/collision_filter_test.cpp
 )
 target_link_libraries(afford_planning_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_planning_tests DISCOVERY_MODE PRE_TEST)
+
+# Plugin fixtures (not installed, not in the product plugin folder): a straight-line planner
+# and modules the registry must refuse.
+set(AFFORD_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/plugins)
+function(afford_add_test_plugin name)
+  add_library(${name} MODULE ${ARGN})
+  set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${AFFORD_TEST_PLUGIN_DIR}
+    CXX_VISIBILITY_PRESET hidden)
+  target_link_libraries(${name} PRIVATE afford::core afford::warnings)
+endfunction()
+afford_add_test_plugin(afford-test-straight plugins/straight_planner_plugin.cpp)
+set(_bad_kinds wrong-abi wrong-version no-entry duplicate)
+foreach(k RANGE 1 4)
+  math(EXPR i "${k} - 1")
+  list(GET _bad_kinds ${i} _name)
+  afford_add_test_plugin(afford-test-${_name} plugins/bad_plugins.cpp)
+  target_compile_definitions(afford-test-${_name} PRIVATE AFFORD_BAD_PLUGIN_KIND=${k})
+endforeach()
+
+add_executable(afford_plugin_tests planning/plugin_test.cpp planning/planner_contract_test.cpp)
+target_compile_definitions(afford_plugin_tests PRIVATE
+  AFFORD_TEST_PLUGIN_DIR="${AFFORD_TEST_PLUGIN_DIR}"
+  AFFORD_BUILD_PLUGIN_DIR="${AFFORD_PLUGIN_OUTPUT_DIRECTORY}")
+target_link_libraries(afford_plugin_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
+add_dependencies(afford_plugin_tests afford-test-straight afford-test-wrong-abi afford-test-wrong-version
+  afford-test-no-entry afford-test-duplicate ${AFFORD_PLUGINS})
+gtest_discover_tests(afford_plugin_tests DISCOVERY_MODE PRE_TEST)

@@ -438,7 +438,13 @@ bool checkCollision(const CollisionModel& cmodel, CollisionData& cdata, const Mo
   placeGeometries(impl, d, data);
 
   CollisionContact scratch;
+  const std::vector<char>* ignored = request.ignoredPairs;
+  if (ignored && ignored->size() != impl.active.size())
+    throw std::invalid_argument("checkCollision: ignoredPairs has " +
+                                std::to_string(ignored->size()) + " entries, the model " +
+                                std::to_string(impl.active.size()) + " active pairs");
   auto test = [&](int index) {
+    if (ignored && (*ignored)[index]) return false;
     const CollisionPair& p = impl.active[index];
     ++result.narrowphaseTests;
     if (!narrowphase(impl, d, p.geometry1, p.geometry2, p.margin, request.enableContact, &scratch))

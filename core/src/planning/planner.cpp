@@ -68,7 +68,7 @@ bool StopWatch::shouldStop(std::int64_t iterations, PlannerStatus& why) const {
   return false;
 }
 
-ParameterSet& Planner::parameters() {
+ParameterSet& Planner::editParameters() {
   if (problem_)
     throw std::logic_error("planner '" + specs_.name +
                            "': parameters cannot change after setup(); call clear() first");

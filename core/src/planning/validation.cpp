@@ -144,6 +144,8 @@ class ChordValidator {
     return integrate(m_, qa_, s * v_);
   }
 
+  bool skipped(int index) const { return req_.ignoredPairs && (*req_.ignoredPairs)[index]; }
+
   // Relative bound: joints supporting both geometries do not change their distance.
   double speed(int index) const {
     const CollisionPair& p = cm_.activePairs()[index];
@@ -192,7 +194,8 @@ class ChordValidator {
     const auto& pairs = cm_.activePairs();
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
-    for (int k = 0; k < static_cast<int>(pairs.size()); ++k) heap.emplace(s0, k);
+    for (int k = 0; k < static_cast<int>(pairs.size()); ++k)
+      if (!skipped(k)) heap.emplace(s0, k);
     std::vector<int> due;
     const double tol = req_.tolerance, half = 0.5 * tol;
     while (!heap.empty() && heap.top().first < 1.0) {
@@ -233,6 +236,7 @@ class ChordValidator {
     double r = h;
     const double tol = req_.tolerance;
     for (int k = 0; k < static_cast<int>(pairs.size()); ++k) {
+      if (skipped(k)) continue;
       const CollisionPair& p = pairs[k];
       const double V = speed(k);
       const double box = aabbDistance(cm_, d_.collision, k) - p.margin;
@@ -374,6 +378,7 @@ bool validateDiscretized(const ValidationModel& vm, ValidationData& d, const Pat
   const long n = static_cast<long>(std::ceil(L / step - 1e-12));
   CollisionRequest creq;
   creq.validateConfiguration = false;
+  creq.ignoredPairs = req.ignoredPairs;
   Vector q;
   double previous = 0.0;
   for (long k = 0; k <= n; ++k) {
@@ -408,7 +413,8 @@ bool validateDiscretized(const ValidationModel& vm, ValidationData& d, const Pat
 }  // namespace
 
 bool validateConfiguration(const ValidationModel& vm, ValidationData& d, const Vector& q,
-                           ConfigurationValidationResult& result, double boundTolerance) {
+                           ConfigurationValidationResult& result, double boundTolerance,
+                           const std::vector<char>* ignoredPairs) {
   result.clear();
   const Model& m = vm.model();
   if (q.size() != m.nq)
@@ -419,6 +425,7 @@ bool validateConfiguration(const ValidationModel& vm, ValidationData& d, const V
   if (result.status != Validity::Valid) return false;
   CollisionRequest creq;
   creq.validateConfiguration = false;
+  creq.ignoredPairs = ignoredPairs;
   if (checkCollision(vm.collision(), d.collision, m, d.kinematics, q, creq, d.collisionResult)) {
     const CollisionContact& c = d.collisionResult.contacts.front();
     fillPair(m, c.geometry1, c.geometry2, c.body1, c.body2,
@@ -435,6 +442,11 @@ bool validatePath(const ValidationModel& vm, ValidationData& d, const Path& path
   result.clear();
   if (&path.model() != &vm.model())
     throw std::invalid_argument("validatePath: the path is not a path of the validation model");
+  if (request.ignoredPairs && request.ignoredPairs->size() != vm.collision().activePairs().size())
+    throw std::invalid_argument(
+        "validatePath: ignoredPairs has " + std::to_string(request.ignoredPairs->size()) +
+        " entries, the collision model " + std::to_string(vm.collision().activePairs().size()) +
+        " active pairs");
   const bool ok = request.method == ValidationMethod::Discretized
                       ? validateDiscretized(vm, d, path, request, result)
                       : validateContinuous(vm, d, path, 0.0, request, result);

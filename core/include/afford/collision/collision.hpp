@@ -131,6 +131,10 @@ struct CollisionRequest {
   bool enableContact = false;
   /// Call checkConfiguration(model, q) first (throws std::invalid_argument on a bad q).
   bool validateConfiguration = true;
+  /// Active pairs not to check (indexed like CollisionModel::activePairs(), nonzero = skip),
+  /// e.g. an object resting on its support while placed (see planning/collision_filter.hpp).
+  /// Null: check all. Must outlive the call.
+  const std::vector<char>* ignoredPairs = nullptr;
 };
 
 struct CollisionContact {

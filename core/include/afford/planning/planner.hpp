@@ -138,8 +138,10 @@ class Planner {
   const PlannerSpecs& specs() const { return specs_; }
   const ParameterSet& parameters() const { return parameters_; }
   /// Declared parameters are set here (checked against their declaration); allowed only
-  /// before setup() or after clear().
-  ParameterSet& parameters();
+  /// before setup() or after clear() (throws std::logic_error otherwise). A separate name from
+  /// parameters() so that implementations reading their parameters during a solve always get
+  /// the const view.
+  ParameterSet& editParameters();
 
   /// Checks the problem (non-null parts built on the same model, an initial configuration of
   /// size nq that is finite and normalized, a goal given) and prepares the planner. Throws
@@ -194,7 +196,7 @@ class Optimizer {
 
   const OptimizerSpecs& specs() const { return specs_; }
   const ParameterSet& parameters() const { return parameters_; }
-  ParameterSet& parameters() { return parameters_; }
+  ParameterSet& editParameters() { return parameters_; }
 
   /// Checks that the path is non-null, non-empty and starts at the problem's initial
   /// configuration (throws std::invalid_argument), then optimizes. Returns a path at least as

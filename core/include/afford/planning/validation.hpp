@@ -102,7 +102,8 @@ struct ConfigurationValidationResult {
 /// rotations, joint bounds (within boundTolerance), then collision (checkCollision, margins
 /// included). Returns result.valid().
 bool validateConfiguration(const ValidationModel& model, ValidationData& data, const Vector& q,
-                           ConfigurationValidationResult& result, double boundTolerance = 1e-9);
+                           ConfigurationValidationResult& result, double boundTolerance = 1e-9,
+                           const std::vector<char>* ignoredPairs = nullptr);
 
 enum class ValidationMethod {
   Progressive,  ///< per-pair conservative advancement (default)
@@ -129,6 +130,11 @@ struct PathValidationRequest {
   double boundTolerance = 1e-9;
   /// Continuous methods: cap on evaluated configurations (status MaxIterations beyond).
   std::size_t maxIterations = 1000000;
+  /// Active pairs not to check (indexed like CollisionModel::activePairs(), nonzero = skip):
+  /// pairs whose relative pose is constant along the motion, an object and its support while it
+  /// rests there (transitionIgnoredPairs in collision_filter.hpp). Null: all. Must outlive the
+  /// call.
+  const std::vector<char>* ignoredPairs = nullptr;
 };
 
 struct PathValidationResult {

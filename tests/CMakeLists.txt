@@ -77,3 +77,13 @@ add_executable(afford_planning_tests
 )
 target_link_libraries(afford_planning_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_planning_tests DISCOVERY_MODE PRE_TEST)
+# post-processing: the shortcut optimizer plugin and time parametrization
+add_executable(afford_post_tests
+  planning/shortcut_test.cpp
+  planning/time_parametrization_test.cpp
+)
+target_compile_definitions(afford_post_tests PRIVATE
+  AFFORD_SHORTCUT_DIR="$<TARGET_FILE_DIR:afford-shortcut>")
+target_link_libraries(afford_post_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
+add_dependencies(afford_post_tests afford-shortcut)
+gtest_discover_tests(afford_post_tests DISCOVERY_MODE PRE_TEST)

@@ -2,5 +2,8 @@
 add_executable(afford
   cli/main.cpp
   cli/inspect.cpp
+  cli/solve.cpp
 )
+# The plugins are found beside the executable (../lib/afford/plugins).
+add_dependencies(afford ${AFFORD_PLUGINS})
 target_link_libraries(afford PRIVATE afford::core CLI11::CLI11 nlohmann_json::nlohmann_json afford::warnings)

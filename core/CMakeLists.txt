@@ -71,6 +71,7 @@ add_library(afford_core SHARED
   src/planning/plugin.cpp
   src/planning/problem_builder.cpp
   src/planning/collision_filter.cpp
+  src/planning/race.cpp
   src/planning/time_parametrization.cpp
 )
 add_library(afford::core ALIAS afford_core)

@@ -7,6 +7,9 @@ namespace afford::cli {
 
 void addInspectCommand(CLI::App& app);
 void addExampleCommand(CLI::App& app);
+void addSolveCommand(CLI::App& app);
+/// Runs `solve` or `planners` when selected; -1 when neither was.
+int runSolveCommands();
 /// Runs the selected subcommand; returns the process exit status. Throws on bad input.
 int runSelected(const CLI::App& app);
 

@@ -334,6 +334,7 @@ void addExampleCommand(CLI::App& app) {
 
 int runSelected(const CLI::App& app) {
   (void)app;
+  if (const int status = runSolveCommands(); status >= 0) return status;
   if (inspectCommand && inspectCommand->parsed()) return runInspect(inspectOptions);
   if (exampleCommand && exampleCommand->parsed()) {
     for (const auto& e : listExamples()) std::cout << e.name << "\t" << e.summary << "\n";

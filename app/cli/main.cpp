@@ -10,10 +10,11 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "afford — manipulation planning for documented objects (headless).\n"
-      "Exit status: 0 success, 2 bad input or file, 1 internal error."};
+      "Exit status: 0 success, 2 bad input or file, 3 not solved (solve), 1 internal error."};
   app.require_subcommand(1);
   afford::cli::addInspectCommand(app);
   afford::cli::addExampleCommand(app);
+  afford::cli::addSolveCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,6 @@
 #include "afford/planning/parameters.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -29,10 +30,10 @@ std::string formatParameterValue(const ParameterValue& value) {
         } else if constexpr (std::is_same_v<T, std::string>) {
           return v;
         } else {
-          std::ostringstream os;
-          os.precision(17);
-          os << v;
-          return os.str();
+          // Shortest text that reads back to the same value.
+          char buf[64];
+          const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+          return std::string(buf, r.ptr);
         }
       },
       value);

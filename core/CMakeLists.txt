@@ -70,6 +70,7 @@ add_library(afford_core SHARED
   src/planning/planner.cpp
   src/planning/plugin.cpp
   src/planning/problem_builder.cpp
+  src/planning/solution_checker.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

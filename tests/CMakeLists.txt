@@ -64,7 +64,7 @@ gtest_discover_tests(afford_cell_tests DISCOVERY_MODE PRE_TEST)
 # graph: the constraint graph (cgraph parses the DOT export back; linked to this test only)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CGRAPH REQUIRED IMPORTED_TARGET libcgraph)
-add_executable(afford_graph_tests graph/graph_test.cpp)
+add_executable(afford_graph_tests graph/graph_test.cpp graph/examples_graph_test.cpp)
 target_link_libraries(afford_graph_tests PRIVATE afford_test_support PkgConfig::CGRAPH
   GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_graph_tests DISCOVERY_MODE PRE_TEST)

@@ -1,0 +1,188 @@
+// The constraint graphs of the built-in examples: their sizes (grasp states by the formula
+// Σ_m C(n_h, m)·n_g!/(n_g − m)!, waypoint states per chain, transitions), a few expected names,
+// and their DOT export (parsed back with cgraph, one node per state, labelled with its name).
+#include <graphviz/cgraph.h>
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "afford/cell/examples.hpp"
+#include "afford/graph/export.hpp"
+#include "afford/graph/graph.hpp"
+#include "afford/io/urdf.hpp"
+#include "afford/planning/problem_builder.hpp"
+
+namespace afford {
+namespace {
+
+struct ExpectedGraph {
+  const char* example;
+  int grippers, handles;
+  int graspStates;
+  std::size_t states, transitions, chains;
+  std::vector<std::string> stateNames, transitionNames;
+};
+
+// Waypoint states: a placed object liftable by the gripper gives 3 per grasp chain (pregrasp,
+// grasp-while-placed, preplace), an object held by another gripper or locked gives 1. Each
+// chain has that many + 1 edges, run forward (grasp) and backward (release). Transitions: one
+// loop per grasp state, the chain edges, and one release level set per release onto a support
+// (no grasp level sets: every handle of the examples constrains all six DoF).
+const std::vector<ExpectedGraph>& expected() {
+  static const std::vector<ExpectedGraph> e = {
+      // 1 gripper × 6 handles: 7 grasp states, 6 chains of 3 waypoints, 7 + 6·8 + 6 transitions.
+      {"pick-place",
+       1,
+       6,
+       7,
+       25,
+       61,
+       12,
+       {"free", "arm/gripper grasps box/top", "arm/gripper grasps box/side_y_plus",
+        "pregrasp arm/gripper > box/top | f", "grasp-while-placed arm/gripper > box/top | f",
+        "preplace arm/gripper > box/top | f"},
+       {"loop | f", "loop | arm/gripper grasps box/top", "arm/gripper > box/top | f #01",
+        "arm/gripper > box/top | f #34", "arm/gripper < box/top | arm/gripper grasps box/top #10",
+        "arm/gripper < box/top | arm/gripper grasps box/top | ls"}},
+      // 1 × 12: 13 grasp states, 12 chains of 3 waypoints.
+      {"swap",
+       1,
+       12,
+       13,
+       49,
+       121,
+       24,
+       {"free", "arm/gripper grasps box_a/top", "arm/gripper grasps box_b/top",
+        "preplace arm/gripper > box_b/top | f"},
+       {"loop | arm/gripper grasps box_a/top", "arm/gripper > box_b/top | f #12"}},
+      // 1 × 2: 3 grasp states, 2 chains of 3 waypoints.
+      {"flip",
+       1,
+       2,
+       3,
+       9,
+       21,
+       4,
+       {"free", "arm/gripper grasps block/top", "arm/gripper grasps block/bottom",
+        "grasp-while-placed arm/gripper > block/bottom | f"},
+       {"loop | arm/gripper grasps block/bottom",
+        "arm/gripper < block/top | arm/gripper grasps block/top | ls"}},
+      // 1 × 1 on a locked drawer: 2 grasp states, one chain through a pregrasp only, no level
+      // set (the drawer is not placed).
+      {"drawer",
+       1,
+       1,
+       2,
+       3,
+       6,
+       2,
+       {"free", "arm/gripper grasps cabinet/front", "pregrasp arm/gripper > cabinet/front | f"},
+       {"loop | f", "loop | arm/gripper grasps cabinet/front",
+        "arm/gripper > cabinet/front | f #01", "arm/gripper > cabinet/front | f #12"}},
+      // 2 × 2: 1 + 2·2 + 2 = 7 grasp states; 4 chains from free (3 waypoints each), 4 chains
+      // from one grasp to two (the bar is held: 1 waypoint each); 4 release level sets.
+      {"handover",
+       2,
+       2,
+       7,
+       23,
+       59,
+       16,
+       {"free", "left_arm/gripper grasps bar/end_a",
+        "left_arm/gripper grasps bar/end_b, right_arm/gripper grasps bar/end_a",
+        "left_arm/gripper grasps bar/end_a, right_arm/gripper grasps bar/end_b"},
+       {"loop | left_arm/gripper grasps bar/end_b, right_arm/gripper grasps bar/end_a"}},
+      // 1 × 8: 9 grasp states, 8 chains of 3 waypoints.
+      {"stack",
+       1,
+       8,
+       9,
+       33,
+       81,
+       16,
+       {"free", "arm/gripper grasps cube_a/top", "arm/gripper grasps cube_d/top_crossed"},
+       {"loop | arm/gripper grasps cube_c/top"}},
+  };
+  return e;
+}
+
+/// Σ_m C(n_h, m) n_g! / (n_g − m)!
+int graspStateFormula(int ng, int nh) {
+  int total = 0;
+  for (int m = 0; m <= std::min(ng, nh); ++m) {
+    double c = 1.0, arrangements = 1.0;
+    for (int k = 0; k < m; ++k) {
+      c = c * (nh - k) / (k + 1);
+      arrangements *= ng - k;
+    }
+    total += static_cast<int>(c * arrangements + 0.5);
+  }
+  return total;
+}
+
+std::shared_ptr<const Graph> exampleGraph(const std::string& name) {
+  ProblemOptions o;
+  o.computeAcm = false;
+  return buildProblem(exampleCell(name), ImportOptions(), o)->graph;
+}
+
+TEST(ExampleGraphs, EveryExampleIsCovered) {
+  std::set<std::string> covered;
+  for (const ExpectedGraph& e : expected()) covered.insert(e.example);
+  for (const ExampleInfo& info : listExamples()) EXPECT_TRUE(covered.count(info.name)) << info.name;
+}
+
+TEST(ExampleGraphs, SizesAndNamesMatchTheFactory) {
+  for (const ExpectedGraph& e : expected()) {
+    SCOPED_TRACE(e.example);
+    const auto graph = exampleGraph(e.example);
+    const Model& model = graph->model();
+    ASSERT_EQ(static_cast<int>(model.grippers.size()), e.grippers);
+    ASSERT_EQ(static_cast<int>(model.handles.size()), e.handles);
+    EXPECT_EQ(graspStateFormula(e.grippers, e.handles), e.graspStates);
+    EXPECT_EQ(graph->numberOfGraspStates(), e.graspStates);
+    EXPECT_EQ(graph->states().size(), e.states);
+    EXPECT_EQ(graph->transitions().size(), e.transitions);
+    EXPECT_EQ(graph->chains().size(), e.chains);
+    for (const std::string& s : e.stateNames) EXPECT_TRUE(graph->findState(s)) << s;
+    for (const std::string& t : e.transitionNames) EXPECT_TRUE(graph->findTransition(t)) << t;
+    // One loop per grasp state, none on waypoint states; every state is entered and left.
+    std::vector<int> in(graph->states().size()), out(graph->states().size());
+    int loops = 0;
+    for (const Transition& t : graph->transitions()) {
+      ++out[t.from];
+      ++in[t.to];
+      if (t.isLoop()) {
+        ++loops;
+        EXPECT_FALSE(graph->state(t.from).isWaypoint()) << t.name;
+      }
+    }
+    EXPECT_EQ(loops, e.graspStates);
+    for (std::size_t s = 0; s < graph->states().size(); ++s) {
+      EXPECT_GT(in[s], 0) << graph->state(static_cast<int>(s)).name;
+      EXPECT_GT(out[s], 0) << graph->state(static_cast<int>(s)).name;
+    }
+  }
+}
+
+TEST(ExampleGraphs, DotNamesEveryState) {
+  for (const ExpectedGraph& e : expected()) {
+    SCOPED_TRACE(e.example);
+    const auto graph = exampleGraph(e.example);
+    const std::string dot = toDot(*graph);
+    ASSERT_FALSE(dot.empty());
+    EXPECT_EQ(dot.rfind("digraph", 0), 0u);
+    Agraph_t* g = agmemread(dot.c_str());
+    ASSERT_NE(g, nullptr) << dot;
+    EXPECT_EQ(agnnodes(g), static_cast<int>(graph->states().size()));
+    EXPECT_EQ(agnedges(g), static_cast<int>(graph->transitions().size()));
+    std::set<std::string> labels;
+    for (Agnode_t* n = agfstnode(g); n; n = agnxtnode(g, n))
+      labels.insert(agget(n, const_cast<char*>("label")));
+    agclose(g);
+    for (const State& s : graph->states()) EXPECT_TRUE(labels.count(s.name)) << s.name;
+  }
+}
+
+}  // namespace
+}  // namespace afford

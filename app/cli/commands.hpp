@@ -2,11 +2,16 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
 
 namespace afford::cli {
 
 void addInspectCommand(CLI::App& app);
 void addExampleCommand(CLI::App& app);
+/// `afford graph --example NAME [--dot FILE]` (graph.cpp).
+void addGraphCommand(CLI::App& app);
+/// Runs `afford graph` when it was selected (its exit status), nullopt otherwise.
+std::optional<int> runGraphIfSelected();
 /// Runs the selected subcommand; returns the process exit status. Throws on bad input.
 int runSelected(const CLI::App& app);
 

@@ -339,6 +339,7 @@ int runSelected(const CLI::App& app) {
     for (const auto& e : listExamples()) std::cout << e.name << "\t" << e.summary << "\n";
     return 0;
   }
+  if (const auto status = runGraphIfSelected()) return *status;
   return 2;
 }
 

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   afford::cli::addInspectCommand(app);
   afford::cli::addExampleCommand(app);
+  afford::cli::addGraphCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,10 +5,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "afford/cell/examples.hpp"
+#include "afford/graph/graph.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/planning/problem_builder.hpp"
 #include "test_support.hpp"
 
 namespace afford {
@@ -100,13 +103,38 @@ TEST(Cli, InspectsARealRobotFromSharedData) {
   AFFORD_REQUIRE_SHARED_DATA(data);
   const auto robots = data / "example-robot-data/robots/ur_description";
   const CliRun r = run("inspect " + (robots / "urdf/ur5_gripper.urdf").string() + " --srdf " +
-                    (robots / "srdf/ur5_gripper.srdf").string() + " --package-path " +
-                    data.string() + " --json --acm-samples 200 --samples 50");
+                       (robots / "srdf/ur5_gripper.srdf").string() + " --package-path " +
+                       data.string() + " --json --acm-samples 200 --samples 50");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["nq"].get<int>(), 6);
   ASSERT_EQ(j["grippers"].size(), 1u);
   EXPECT_EQ(j["grippers"][0]["name"].get<std::string>(), "ur5/gripper");
+}
+
+TEST(Cli, GraphPrintsEveryStateAndWritesDot) {
+  ProblemOptions o;
+  o.computeAcm = false;
+  const auto problem = buildProblem(exampleCell("pick-place"), ImportOptions(), o);
+  const CliRun r = run("graph --example pick-place");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const State& s : problem->graph->states())
+    EXPECT_NE(r.out.find(s.name), std::string::npos) << s.name;
+
+  const auto dir = std::filesystem::temp_directory_path() / "afford_cli_test";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "pick-place.dot";
+  std::filesystem::remove(file);
+  const CliRun dot = run("graph --example pick-place --dot " + file.string());
+  ASSERT_EQ(dot.status, 0) << dot.out;
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.rfind("digraph", 0), 0u) << text.substr(0, 80);
+
+  const CliRun unknown = run("graph --example no-such-cell");
+  EXPECT_EQ(unknown.status, 2) << unknown.out;
+  EXPECT_NE(unknown.out.find("no-such-cell"), std::string::npos) << unknown.out;
+  EXPECT_EQ(run("graph").status, 2);
 }
 
 }  // namespace

@@ -25,6 +25,9 @@
 ///  - Still objects: each Object part none of whose handles is held along the segment keeps
 ///    every joint of its own (root and articulations) at its value at the segment's start
 ///    (norm of the Lie-group difference over the part's velocity slice ≤ rigidTolerance).
+///    Strict on purpose: an object standing on a held object (a cube on the cube being
+///    carried) is reported as moving, though its placement constraint would follow the
+///    support.
 ///  - Stable releases: an object that becomes placed at the end of a segment (placed in the
 ///    `to` state, not in the `from` state, e.g. the "place" edge of a release chain or a
 ///    level-set release) rests there on a support: one of its contact polygons has its

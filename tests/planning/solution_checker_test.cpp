@@ -216,6 +216,29 @@ TEST_F(SolutionCheckerTest, ADriftingGraspIsRejected) {
   for (const Violation& v : report.violations) EXPECT_EQ(v.segment, 4) << report.toString();
 }
 
+TEST_F(SolutionCheckerTest, FingersClosingOnTheHeldObjectAreToleratedOnlyWhenAsked) {
+  // The transfer with the fingers closed in the middle: they cut into the box they hold.
+  ASSERT_EQ(good_.size(), 9u);
+  const auto* transfer = dynamic_cast<const ConstrainedPath*>(good_[4].get());
+  ASSERT_NE(transfer, nullptr);
+  std::vector<Vector> waypoints = transfer->waypoints();
+  ASSERT_EQ(waypoints.size(), 3u);
+  waypoints[1][model().joints[model().jointIndex("arm/left_finger_joint")].idxQ] = 0.0;
+  std::vector<PathPtr> segments(good_.begin(), good_.end());
+  segments[4] = constrained(waypoints, loop(kHolding));
+  const auto closing = path(segments);
+  EXPECT_TRUE(checkSolution(*problem_, *closing).valid())
+      << checkSolution(*problem_, *closing).toString();
+  SolutionCheckOptions strict;
+  strict.tolerateGripperContacts = false;
+  const SolutionReport report = checkSolution(*problem_, *closing, strict);
+  EXPECT_GE(report.count(ViolationKind::Collision), 1u) << report.toString();
+  EXPECT_NE(report.toString().find("finger_link' / 'box/base_link"), std::string::npos)
+      << report.toString();
+  for (const Violation& v : report.violations)
+    EXPECT_TRUE(v.kind == ViolationKind::Collision && v.segment == 4) << report.toString();
+}
+
 TEST_F(SolutionCheckerTest, ACollisionBetweenSamplesIsRejected) {
   // Two collision-free arm configurations whose straight transit between them passes through
   // the table (found among random arm configurations, box where it starts).

@@ -233,9 +233,10 @@ class Collector {
 struct SegmentContext {
   int index = -1;
   const Transition* transition = nullptr;
-  std::set<int> tolerantParts;  ///< placed in from, to or containing state
-  std::vector<GraspPair> grasps;
-  std::vector<SE3> relativeGrasp;  ///< gripper^-1 * handle at the start
+  std::set<int> tolerantParts;           ///< placed in from, to or containing state
+  std::vector<GraspPair> grasps;         ///< held along the motion (containing state)
+  std::vector<GraspPair> contactGrasps;  ///< held at either end or along the motion
+  std::vector<SE3> relativeGrasp;        ///< gripper^-1 * handle at the start
   std::vector<int> stillParts;
   Vector qStart;
   std::unique_ptr<Solver> solver;
@@ -377,6 +378,10 @@ class Checker {
     for (StateIndex s : {tr.from, tr.to, tr.containingState})
       for (int p : placedParts(model_, graph_.state(s))) c.tolerantParts.insert(p);
     c.grasps = heldGrasps(graph_.state(tr.containingState));
+    for (StateIndex s : {tr.from, tr.to, tr.containingState})
+      for (const GraspPair& g : heldGrasps(graph_.state(s)))
+        if (std::find(c.contactGrasps.begin(), c.contactGrasps.end(), g) == c.contactGrasps.end())
+          c.contactGrasps.push_back(g);
     forwardKinematics(model_, data_, c.qStart);
     for (const GraspPair& g : c.grasps) c.relativeGrasp.push_back(relativeGrasp(g));
     const std::set<int> held = heldParts(model_, c.grasps);
@@ -496,18 +501,20 @@ class Checker {
     if (contact.withinMarginOnly) return false;
     const int part1 = model_.frames[contact.body1].part, part2 = model_.frames[contact.body2].part;
     if (o_.tolerateGripperContacts) {
-      for (const GraspPair& g : c.grasps) {
+      for (const GraspPair& g : c.contactGrasps) {
         const GripperAnnotation& gr = model_.grippers[g.gripper];
         const int object = partOfLink(model_, model_.handles[g.handle].link);
+        const auto touches = [&](FrameIndex body) {
+          if (body == model_.frameIndex(gr.link)) return true;
+          return std::any_of(gr.disabledCollisionLinks.begin(), gr.disabledCollisionLinks.end(),
+                             [&](const std::string& l) {
+                               const auto f = model_.findFrame(l);
+                               return f && *f == body;
+                             });
+        };
         for (const auto& [a, b] :
              {std::pair(part1, contact.body2), std::pair(part2, contact.body1)})
-          if (a == object &&
-              std::any_of(gr.disabledCollisionLinks.begin(), gr.disabledCollisionLinks.end(),
-                          [&](const std::string& l) {
-                            const auto f = model_.findFrame(l);
-                            return f && *f == b;
-                          }))
-            return true;
+          if (a == object && touches(b)) return true;
       }
     }
     if (contact.penetrationDepth > o_.restingDepth) return false;

@@ -46,10 +46,12 @@
 /// planar root, none of whose handles is held in the state's assignment, and not the object lifted
 /// in a preplace waypoint (grasp-while-placed and pregrasp states have it placed). So the box
 /// touching the table during the approach and at the start of the lift is accepted, the box
-/// touching the table in the middle of a transfer loop is not. With tolerateGripperContacts, a pair
-/// between a held object's part and one of its gripper's disabledCollisionLinks (HPP's
-/// <disable_collision link=...>) is accepted too (off by default: the collision model does
-/// not filter them, so a planner's paths avoid them).
+/// touching the table in the middle of a transfer loop is not. With tolerateGripperContacts (on
+/// by default), a colliding pair (any depth) between a held object's part and its gripper's link
+/// or one of the gripper's disabledCollisionLinks (HPP's <disable_collision link=...>, the
+/// fingers) is accepted on a segment where that grasp holds in the from, to or containing state
+/// — the rule planners apply through CollisionFilters (collision_filter.hpp): fingers may close
+/// on the object.
 ///
 /// The report lists each violation kind once per segment (the first sample where it occurs,
 /// with the number of samples where it does), so a long bad segment gives one line per kind.
@@ -111,7 +113,7 @@ struct SolutionCheckOptions {
   double normalAngleTolerance = 1e-6;  ///< radians between a contact normal and −(support's)
   /// Largest Lie-group distance between consecutive samples of a segment.
   double maxSampleDistance = 0.1;
-  bool tolerateGripperContacts = false;
+  bool tolerateGripperContacts = true;
   bool checkGoal = true;
 };
 

@@ -3,6 +3,7 @@ add_executable(afford
   cli/main.cpp
   cli/inspect.cpp
   cli/solve.cpp
+  cli/graph.cpp
 )
 # The plugins are found beside the executable (../lib/afford/plugins).
 add_dependencies(afford ${AFFORD_PLUGINS})

@@ -73,6 +73,7 @@ add_library(afford_core SHARED
   src/planning/collision_filter.cpp
   src/planning/race.cpp
   src/planning/time_parametrization.cpp
+  src/planning/solution_checker.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

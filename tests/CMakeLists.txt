@@ -64,7 +64,7 @@ gtest_discover_tests(afford_cell_tests DISCOVERY_MODE PRE_TEST)
 # graph: the constraint graph (cgraph parses the DOT export back; linked to this test only)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CGRAPH REQUIRED IMPORTED_TARGET libcgraph)
-add_executable(afford_graph_tests graph/graph_test.cpp)
+add_executable(afford_graph_tests graph/graph_test.cpp graph/examples_graph_test.cpp)
 target_link_libraries(afford_graph_tests PRIVATE afford_test_support PkgConfig::CGRAPH
   GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_graph_tests DISCOVERY_MODE PRE_TEST)
@@ -75,6 +75,7 @@ add_executable(afford_planning_tests
   planning/parameters_test.cpp
   planning/problem_test.cpp
   planning/collision_filter_test.cpp
+  planning/solution_checker_test.cpp
 )
 target_link_libraries(afford_planning_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_planning_tests DISCOVERY_MODE PRE_TEST)

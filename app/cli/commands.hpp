@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
 
 namespace afford::cli {
 
@@ -10,6 +11,10 @@ void addExampleCommand(CLI::App& app);
 void addSolveCommand(CLI::App& app);
 /// Runs `solve` or `planners` when selected; -1 when neither was.
 int runSolveCommands();
+/// `afford graph --example NAME [--dot FILE]` (graph.cpp).
+void addGraphCommand(CLI::App& app);
+/// Runs `afford graph` when it was selected (its exit status), nullopt otherwise.
+std::optional<int> runGraphIfSelected();
 /// Runs the selected subcommand; returns the process exit status. Throws on bad input.
 int runSelected(const CLI::App& app);
 

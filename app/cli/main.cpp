@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   afford::cli::addInspectCommand(app);
   afford::cli::addExampleCommand(app);
   afford::cli::addSolveCommand(app);
+  afford::cli::addGraphCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,4 +1,5 @@
 #include "afford/collision/collision.hpp"
+#include "afford/collision/pair_distance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -509,45 +510,13 @@ void computeDistance(const CollisionModel& cmodel, CollisionData& cdata, const M
   if (request.validateConfiguration) checkConfiguration(model, q);
   forwardKinematics(model, data, q);
   const CollisionModel::Impl& impl = cmodel.impl();
-  CollisionData::Impl& d = cdata.impl();
-  placeGeometries(impl, d, data);
+  placeGeometries(impl, cdata.impl(), data);
 
   std::map<std::pair<FrameIndex, FrameIndex>, int> byBody;
-  for (const CollisionPair& p : impl.active) {
-    const Geometry& a = impl.geometries[p.geometry1];
-    const Geometry& b = impl.geometries[p.geometry2];
-    // FCL 0.7's signed distance (libccd EPA) asserts on degenerate box pairs and on mesh
-    // contacts of zero depth: ask for the unsigned distance, and for intersecting pairs take
-    // the penetration depth of an FCL contact (0 for meshes, whose depth FCL does not give).
-    fcl::DistanceRequestd dreq(request.nearestPoints, false);
-    fcl::DistanceResultd dres;
-    double dist = fcl::distance(a.fcl.get(), d.transforms[p.geometry1], b.fcl.get(),
-                                d.transforms[p.geometry2], dreq, dres);
-    if (dist <= 0.0) {
-      fcl::CollisionRequestd creq(1, !a.isMesh && !b.isMesh);
-      fcl::CollisionResultd cres;
-      dist = 0.0;
-      if (fcl::collide(a.fcl.get(), d.transforms[p.geometry1], b.fcl.get(),
-                       d.transforms[p.geometry2], creq, cres) &&
-          creq.enable_contact && cres.numContacts() > 0) {
-        const auto& c = cres.getContact(0);
-        dist = -c.penetration_depth;
-        dres.nearest_points[0] = dres.nearest_points[1] = c.pos;
-      }
-    }
+  for (int k = 0; k < static_cast<int>(impl.active.size()); ++k) {
+    const CollisionPair& p = impl.active[k];
     PairDistance pd;
-    pd.geometry1 = p.geometry1;
-    pd.geometry2 = p.geometry2;
-    pd.body1 = p.body1;
-    pd.body2 = p.body2;
-    pd.type = p.type;
-    pd.margin = p.margin;
-    pd.distance = dist;
-    pd.clearance = dist - p.margin;
-    if (request.nearestPoints) {
-      pd.point1 = dres.nearest_points[0];
-      pd.point2 = dres.nearest_points[1];
-    }
+    computePairDistance(cmodel, cdata, k, request.nearestPoints, pd);
     if (request.perBodyPair) {
       const auto [it, inserted] =
           byBody.emplace(ordered(p.body1, p.body2), static_cast<int>(result.pairs.size()));

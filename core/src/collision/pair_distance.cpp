@@ -54,8 +54,9 @@ void computePairDistance(const CollisionModel& cmodel, CollisionData& cdata, int
   const CollisionPair& p = impl.active[pair];
   const Geometry& a = impl.geometries[p.geometry1];
   const Geometry& b = impl.geometries[p.geometry2];
-  // Same narrow phase as computeDistance (collision.cpp): unsigned distance, then the
-  // penetration depth of an FCL contact for intersecting primitives (see the comment there).
+  // FCL 0.7's signed distance (libccd EPA) asserts on degenerate box pairs and on mesh
+  // contacts of zero depth: ask for the unsigned distance, and for intersecting pairs take
+  // the penetration depth of an FCL contact (0 for meshes, whose depth FCL does not give).
   fcl::DistanceRequestd dreq(nearestPoints, false);
   fcl::DistanceResultd dres;
   double dist = fcl::distance(a.fcl.get(), d.transforms[p.geometry1], b.fcl.get(),

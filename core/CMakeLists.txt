@@ -36,6 +36,7 @@ add_library(afford_core SHARED
   src/model/configuration.cpp
   src/model/kinematics.cpp
   src/model/builder.cpp
+  src/model/contact_polygons.cpp
   # io
   src/io/import_error.cpp
   src/io/xml_util.cpp

@@ -2,6 +2,7 @@
 // resting on supports and no other contact, and the grasps its task needs are reachable by a
 // collision-free arm configuration.
 #include <gtest/gtest.h>
+#include "afford/model/contact_polygons.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,36 +26,11 @@ constexpr double kPlaneTolerance = 1e-9;
 // ---------------------------------------------------------------------------------------------
 // Contact polygons in the world
 
-struct WorldPolygon {
-  std::string contact;
-  FrameIndex body = -1;
-  int part = -1;
-  std::vector<Vector3> vertices;
-  Vector3 centroid = Vector3::Zero();
-  Vector3 normal = Vector3::Zero();  // from the vertex order (counter-clockwise seen from out)
-};
+using WorldPolygon = WorldContactPolygon;
 
+/// Requires forwardKinematics(model, data, q).
 std::vector<WorldPolygon> worldPolygons(const Model& model, const Data& data) {
-  std::vector<WorldPolygon> out;
-  for (const ContactAnnotation& c : model.contacts) {
-    const FrameIndex body = model.frameIndex(c.link);
-    const SE3 oMlink = framePlacement(model, data, body);
-    for (const auto& polygon : c.polygons) {
-      WorldPolygon p;
-      p.contact = c.name;
-      p.body = body;
-      p.part = model.frames[body].part;
-      for (int i : polygon) p.vertices.push_back(oMlink.act(c.points.at(i)));
-      for (std::size_t k = 0; k < p.vertices.size(); ++k) {
-        p.centroid += p.vertices[k];
-        p.normal += p.vertices[k].cross(p.vertices[(k + 1) % p.vertices.size()]);  // Newell
-      }
-      p.centroid /= static_cast<double>(p.vertices.size());
-      p.normal.normalize();
-      out.push_back(p);
-    }
-  }
-  return out;
+  return worldContactPolygons(model, data);
 }
 
 // Whether `object`'s centroid lies in `support`'s plane and inside it, normals opposed.

@@ -160,8 +160,9 @@ TEST(ConstraintFunctions, PlacementValueOfABoxRestingOnTheTable) {
   EXPECT_NEAR(e[ContactPlacement::kRy], 0.0, 1e-12);
   // Centroid 0.3 from the polygon's left edge (x = 0.2) and 0.4 from y = 0.5: inside by 0.3.
   EXPECT_NEAR(e[ContactPlacement::kInside], -0.3 + 0.01, 1e-12);
-  // Support frame: origin (0.6, 0), x along the first edge (+x).
-  EXPECT_NEAR(e[ContactPlacement::kTx], -0.1, 1e-12);
+  // Parameter frame: the table link's origin (the world's) projected on the top, x along the
+  // link's x-axis; so (x, y) is the centroid's position on the table, whichever polygon.
+  EXPECT_NEAR(e[ContactPlacement::kTx], 0.5, 1e-12);
   EXPECT_NEAR(e[ContactPlacement::kTy], 0.1, 1e-12);
   // The object polygon's x-axis (first edge) is the box's +y: θ = 0.3 + π/2.
   EXPECT_NEAR(e[ContactPlacement::kRz], 0.3 + M_PI / 2, 1e-12);

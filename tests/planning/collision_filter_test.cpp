@@ -57,6 +57,11 @@ TEST(CollisionFilters, RestingContactsAndRigidPairsAreSkippedMovingOnesChecked) 
   const auto& lift = f.filters->transition(c.edges[2]);
   EXPECT_EQ(f.skipped(lift, "box/base_link", "table/table_link"), true);
   EXPECT_EQ(f.skipped(lift, "arm/forearm_link", "table/table_link"), false);
+  // Preplace (held, lifted above the table) to holding: the box is in the air at both ends.
+  const auto& up = f.filters->transition(c.edges[3]);
+  EXPECT_EQ(f.skipped(up, "box/base_link", "table/table_link"), false);
+  const auto& inPreplace = f.filters->state(c.states[3]);
+  EXPECT_EQ(f.skipped(inPreplace, "box/base_link", "table/table_link"), false);
   // The transfer loop carries it: checked.
   for (TransitionIndex t : g.outgoing(holding)) {
     if (!g.transition(t).isLoop()) continue;

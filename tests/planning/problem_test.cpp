@@ -2,6 +2,7 @@
 
 #include "afford/cell/examples.hpp"
 #include "afford/graph/graph.hpp"
+#include "afford/model/configuration.hpp"
 #include "afford/planning/problem_builder.hpp"
 
 namespace afford {
@@ -40,6 +41,27 @@ TEST(ProblemBuilder, GoalConfigurationFromInitialAppliesTheGoalValues) {
     for (int k = 0; k < 3; ++k)
       EXPECT_NEAR(problem->goalConfigurations[0][j.idxQ + k], values[k], 1e-15);
   }
+}
+
+TEST(ProblemBuilder, SwapStartAndGoalLieInDifferentLeavesOfTheTransit) {
+  // The boxes exchange pads A and B: a transit (boxes fixed) must not connect start and goal,
+  // so the placement parameters must differ although each box is centred on a pad both times.
+  ProblemOptions o;
+  o.computeAcm = false;
+  o.goalConfigurationFromInitial = true;
+  const auto problem = buildProblem(exampleCell("swap"), ImportOptions(), o);
+  const Graph& g = *problem->graph;
+  const StateIndex free = *g.findState("free");
+  const Transition* loop = nullptr;
+  for (TransitionIndex t : g.outgoing(free))
+    if (g.transition(t).isLoop()) loop = &g.transition(t);
+  ASSERT_NE(loop, nullptr);
+  const auto a = g.leafOf(loop->parametrization, problem->initial);
+  const auto b = g.leafOf(loop->parametrization, problem->goalConfigurations[0]);
+  ASSERT_EQ(a.size(), b.size());
+  double gap = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) gap = std::max(gap, (a[k] - b[k]).norm());
+  EXPECT_GT(gap, 0.05) << "start and goal in the same transit leaf";
 }
 
 TEST(ProblemBuilder, UnknownGoalJointIsRefusedNamingIt) {

@@ -189,6 +189,15 @@ ContactPlacement::Polygon makePolygon(const Model& model, const ContactAnnotatio
   for (const Vector3& v : p) out.vertices.push_back(linkMpoly.actInv(v).head<2>());
   if (flip) linkMpoly = linkMpoly * SE3(exp3(M_PI * Vector3::UnitX()), Vector3::Zero());
   out.frame = AttachedFrame::of(model, c.link, linkMpoly);
+  // The parameter frame: same plane and normal, a placement independent of the polygon.
+  Vector3 px = Vector3::UnitX() - normal.x() * normal;
+  if (px.norm() < 1e-6) px = Vector3::UnitY() - normal.y() * normal;
+  px.normalize();
+  Matrix3 Rp;
+  Rp.col(0) = px;
+  Rp.col(1) = normal.cross(px);
+  Rp.col(2) = normal;
+  out.parameterFrame = AttachedFrame::of(model, c.link, SE3(Rp, centroid.dot(normal) * normal));
   return out;
 }
 
@@ -256,19 +265,22 @@ std::pair<int, int> ContactPlacement::selectPair(const Data& data) const {
 
 void ContactPlacement::doValue(const Model&, Data& data, const Vector&, Vector& out) const {
   const auto [o, s] = selectPair(data);
-  const SE3 M =
-      placementOf(data, supports_[s].frame).inverse() * placementOf(data, object_[o].frame);
+  const SE3 oMobject = placementOf(data, object_[o].frame);
+  const SE3 Mp = placementOf(data, supports_[s].parameterFrame).inverse() * oMobject;
+  const SE3 M = placementOf(data, supports_[s].frame).inverse() * oMobject;
   out.resize(8);
-  out.head<3>() = M.t;
+  out.head<3>() = Mp.t;  // Mp.t.z() == M.t.z(): both frames lie in the support's plane
   out[2] -= lift_;
-  setQuaternion(out, 3, M.R);
+  setQuaternion(out, 3, Mp.R);
   out[7] = insideValue(supports_[s], M.t.head<2>(), nullptr) + margin_;
 }
 
 void ContactPlacement::doJacobian(const Model& model, Data& data, const Vector&, Matrix& J) const {
   const auto [o, s] = selectPair(data);
   J.resize(7, model.nv);
-  relativeJacobian(model, data, supports_[s].frame, object_[o].frame, J.topRows<6>());
+  relativeJacobian(model, data, supports_[s].parameterFrame, object_[o].frame, J.topRows<6>());
+  Matrix6X Jpoly(6, model.nv);
+  relativeJacobian(model, data, supports_[s].frame, object_[o].frame, Jpoly);
   const SE3 M =
       placementOf(data, supports_[s].frame).inverse() * placementOf(data, object_[o].frame);
   int k = 0;
@@ -276,7 +288,7 @@ void ContactPlacement::doJacobian(const Model& model, Data& data, const Vector&,
   const auto& v = supports_[s].vertices;
   const Eigen::Vector2d e = v[(k + 1) % v.size()] - v[k];
   const Eigen::Vector2d nrm = Eigen::Vector2d(e.y(), -e.x()).normalized();
-  J.row(6) = nrm.x() * J.row(0) + nrm.y() * J.row(1);
+  J.row(6) = nrm.x() * Jpoly.row(0) + nrm.y() * Jpoly.row(1);
 }
 
 }  // namespace afford

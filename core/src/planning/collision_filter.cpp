@@ -24,8 +24,14 @@ StateParts partsOf(const Model& m, const State& s) {
   out.held.assign(m.parts.size(), 0);
   for (std::size_t g = 0; g < s.assignment.size(); ++g)
     if (s.assignment[g] >= 0) out.grasps.emplace_back(static_cast<int>(g), s.assignment[g]);
+  // Waypoint states list their base assignment: add the grasp being made or released where
+  // the gripper already holds the object (grasp-while-placed on the support, preplace in the
+  // air above it).
   if (s.waypointGrasp.gripper >= 0 && s.waypointGrasp.handle >= 0 &&
-      s.waypoint == WaypointKind::GraspWhilePlaced)
+      (s.waypoint == WaypointKind::GraspWhilePlaced || s.waypoint == WaypointKind::Preplace) &&
+      std::find(out.grasps.begin(), out.grasps.end(),
+                std::make_pair(s.waypointGrasp.gripper, s.waypointGrasp.handle)) ==
+          out.grasps.end())
     out.grasps.emplace_back(s.waypointGrasp.gripper, s.waypointGrasp.handle);
   for (const auto& [g, h] : out.grasps) {
     const int p = partOfLink(m, m.handles[h].link);

@@ -72,7 +72,8 @@ class JointValue : public DifferentiableFunction {
 /// closest to the support polygon (height above the plane plus distance outside the polygon) —
 /// a piecewise-smooth choice, stable while the object stays above one polygon.
 ///
-/// Output R^3 x SO(3) x R, tangent rows:
+/// Output R^3 x SO(3) x R, tangent rows (rows 0-5 in the support polygon's parameter frame,
+/// see Polygon::parameterFrame):
 ///  0 tx, 1 ty (contact centroid in the support frame: the placement parameter x, y),
 ///  2 tz (height above the plane minus `lift`),
 ///  3 rx, 4 ry (tilt: normals opposed when 0), 5 rz (θ: placement parameter),
@@ -96,6 +97,11 @@ class ContactPlacement : public DifferentiableFunction {
   struct Polygon {
     AttachedFrame frame;                    ///< joint_M_polygon frame (z = normal out of the body)
     std::vector<Eigen::Vector2d> vertices;  ///< in the polygon frame, counter-clockwise
+    /// Support polygons: the frame the placement parameter (x, y, θ) is measured in. Shared by
+    /// every polygon of the same link with the same normal (origin: the link origin projected
+    /// on the plane; x: the link's x-axis projected), so that one place on a table with
+    /// several pads has one parameter value, whichever pad is selected. Same z as `frame`.
+    AttachedFrame parameterFrame;
   };
   const std::vector<Polygon>& objectPolygons() const { return object_; }
   const std::vector<Polygon>& supportPolygons() const { return supports_; }

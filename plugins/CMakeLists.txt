@@ -17,3 +17,4 @@ endfunction()
 set(AFFORD_PLUGINS "" CACHE INTERNAL "")
 # Each plugin folder is added below.
 add_subdirectory(shortcut)
+add_subdirectory(mrrt)

@@ -115,3 +115,10 @@ target_compile_definitions(afford_post_tests PRIVATE
 target_link_libraries(afford_post_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 add_dependencies(afford_post_tests afford-shortcut)
 gtest_discover_tests(afford_post_tests DISCOVERY_MODE PRE_TEST)
+# mrrt: the Manipulation-RRT plugin, loaded from the build tree's plugin folder
+add_executable(afford_mrrt_tests planning/mrrt_test.cpp)
+target_compile_definitions(afford_mrrt_tests PRIVATE
+  AFFORD_MRRT_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>")
+target_link_libraries(afford_mrrt_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
+add_dependencies(afford_mrrt_tests afford-mrrt)
+gtest_discover_tests(afford_mrrt_tests DISCOVERY_MODE PRE_TEST)

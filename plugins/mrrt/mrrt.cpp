@@ -1,0 +1,719 @@
+/// @file mrrt.cpp
+/// Manipulation-RRT with crossed-foliation handling (seed 001 Algorithms 6.1 and 6.2; seed 000
+/// "Manipulation RRT", "Crossed foliation issue"; Mirabel & Lamiraux, ICRA 2017). See
+/// plugins/mrrt/README.md for the algorithm as implemented and its parameters.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "afford/cell/cell.hpp"
+#include "afford/constraints/continuity.hpp"
+#include "afford/constraints/solver.hpp"
+#include "afford/graph/graph.hpp"
+#include "afford/model/configuration.hpp"
+#include "afford/planning/path.hpp"
+#include "afford/planning/planner.hpp"
+#include "afford/planning/plugin.hpp"
+#include "afford/planning/validation.hpp"
+
+namespace afford {
+namespace {
+
+constexpr double kStateTolerance = 1e-6;
+
+struct Node {
+  Vector q;
+  StateIndex state = -1;
+  int leaf = -1;  ///< index into MRRT::leaves_
+  int goal = -1;  ///< index of the goal configuration it is, or -1
+};
+
+/// An edge of the roadmap: `forward` goes from node `a` to node `b` (labelled with its
+/// transition), `backward` from b to a (labelled with the reverse transition, null when the
+/// transition has no reverse).
+struct Edge {
+  int a = -1, b = -1;
+  PathPtr forward, backward;
+};
+
+/// A leaf reached: a state and the rhs of its parametrization (Graph::leafOf).
+struct Leaf {
+  StateIndex state = -1;
+  Vector rhs;
+  int representative = -1;  ///< first node inserted in this leaf
+  std::size_t nodes = 0;
+};
+
+class MRRT final : public Planner {
+ public:
+  MRRT()
+      : Planner(PlannerSpecs{"mrrt",
+                             "Manipulation-RRT on the constraint graph with leaf tracking for the "
+                             "crossed foliation (Mirabel & Lamiraux, ICRA 2017)",
+                             true, true}) {
+    declareParameter({"range", ParameterType::Double, 0.8, 1e-3, 100.0, {},
+                      "largest Lie-group distance from q_near towards q_rand before projection"});
+    declareParameter({"goal_bias", ParameterType::Double, 0.1, 0.0, 1.0, {},
+                      "probability to take q_rand from a node of another connected component"});
+    declareParameter({"max_nodes", ParameterType::Int, std::int64_t{20000}, 2.0, 1e7, {},
+                      "roadmap size at which the planner stops growing (status IterationLimit)"});
+    declareParameter({"leaf_tracking", ParameterType::Bool, true, 0, 1, {},
+                      "use level-set transitions towards leaves reached by other components "
+                      "(crossed foliation)"});
+    declareParameter({"level_set_probability", ParameterType::Double, 0.25, 0.0, 1.0, {},
+                      "when leaf_tracking is on and q_near's state has level-set transitions, "
+                      "probability to extend through one towards another component's leaf"});
+    declareParameter({"waypoints", ParameterType::Choice, std::string("chain"), 0, 0,
+                      {"chain", "edge"},
+                      "chain: a selected waypoint chain is expanded edge by edge in one "
+                      "iteration; edge: one edge per iteration (later edges from waypoint nodes)"});
+    declareParameter({"projector", ParameterType::Choice, std::string("progressive"), 0, 0,
+                      {"progressive", "dichotomy"},
+                      "continuous path projector along the transition's path constraints"});
+    declareParameter({"validation", ParameterType::Choice, std::string("progressive"), 0, 0,
+                      {"progressive", "dichotomy", "discretized"},
+                      "path validation method (validation.hpp)"});
+    declareParameter({"connect_attempts", ParameterType::Int, std::int64_t{4}, 0, 1000, {},
+                      "per new node and other component: closest compatible nodes tried"});
+    declareParameter({"goal_configurations", ParameterType::Int, std::int64_t{2}, 1, 100, {},
+                      "goal configurations generated from goalJointValues (one more is "
+                      "generated lazily every goal_period iterations while unsolved)"});
+    declareParameter({"goal_period", ParameterType::Int, std::int64_t{500}, 1, 1e9, {},
+                      "iterations between lazily generated goal configurations"});
+    declareParameter({"hessian_samples", ParameterType::Int, std::int64_t{20}, 0, 10000, {},
+                      "samples of the per-transition Hessian bound estimate (0: use "
+                      "hessian_bound for every transition)"});
+    declareParameter({"hessian_bound", ParameterType::Double, 10.0, 1e-6, 1e9, {},
+                      "M of the continuity radius when not estimated"});
+    declareParameter({"tolerance", ParameterType::Double, 1e-4, 1e-7, 1.0, {},
+                      "continuous validation tolerance (m)"});
+  }
+
+ protected:
+  void doSetup() override {
+    const Problem& p = problem();
+    graph_ = p.graph.get();
+    model_ = p.model;
+    weights_ = p.distanceWeights;
+    validation_ = std::make_unique<ValidationModel>(p.collision);
+    vdata_ = std::make_unique<ValidationData>(*validation_);
+    rng_.seed(seed());
+    const int nt = static_cast<int>(graph_->transitions().size());
+    hessian_.assign(nt, -1.0);
+    stats_.assign(nt, TransitionStatistics{});
+    for (int t = 0; t < nt; ++t) stats_[t].name = graph_->transition(t).name;
+    computeReverses();
+    nodes_.clear();
+    edges_.clear();
+    leaves_.clear();
+    parent_.clear();
+    members_.clear();
+    adjacency_.clear();
+    conditionCache_.assign(nt, {});
+    goalsGenerated_ = 0;
+    goalCount_ = 0;
+  }
+
+  void doClear() override {
+    nodes_.clear();
+    edges_.clear();
+    leaves_.clear();
+    parent_.clear();
+    members_.clear();
+    adjacency_.clear();
+    validation_.reset();
+    vdata_.reset();
+    graph_ = nullptr;
+  }
+
+  PlannerStatus doSolve(const StopCondition& stop, const ProgressCallback& progress) override {
+    StopWatch watch(stop);
+    readParameters();
+    const Problem& p = problem();
+    PlannerStatus status = PlannerStatus::IterationLimit;
+    std::int64_t iteration = 0;
+    double lastReport = -1.0;
+    auto report = [&](bool force) {
+      if (!progress) return;
+      const double now = watch.elapsed();
+      if (!force && now - lastReport < 0.05) return;
+      lastReport = now;
+      Progress pr;
+      pr.iterations = iteration;
+      pr.nodes = nodes_.size();
+      pr.connectedComponents = componentCount();
+      pr.statesReached = statesReached();
+      pr.leavesReached = leaves_.size();
+      pr.elapsed = now;
+      progress(pr);
+    };
+
+    // The start.
+    ConfigurationValidationResult cres;
+    const auto s0 = graph_->stateOf(p.initial, kStateTolerance);
+    if (!s0 || !validateConfiguration(*validation_, *vdata_, p.initial, cres)) {
+      finish(watch, iteration, nullptr);
+      return PlannerStatus::InvalidStart;
+    }
+    addNode(p.initial, *s0, -1);
+    // The goals.
+    for (const Vector& g : p.goalConfigurations) {
+      const auto s = graph_->stateOf(g, kStateTolerance);
+      if (s && validateConfiguration(*validation_, *vdata_, g, cres))
+        addNode(g, *s, goalCount_++);
+    }
+    for (int k = 0; k < goalConfigurations_; ++k) generateGoal();
+    if (goalCount_ == 0) {
+      finish(watch, iteration, nullptr);
+      return PlannerStatus::InvalidGoal;
+    }
+    for (int n = 1; n < static_cast<int>(nodes_.size()); ++n) connectNode(n);
+    report(true);
+
+    while (true) {
+      if (auto path = solutionPath()) {
+        finish(watch, iteration, path);
+        report(true);
+        return PlannerStatus::Solved;
+      }
+      if (watch.shouldStop(iteration, status)) break;
+      if (static_cast<std::int64_t>(nodes_.size()) >= maxNodes_) {
+        status = PlannerStatus::IterationLimit;
+        break;
+      }
+      ++iteration;
+      if (!p.goalJointValues.empty() && iteration % goalPeriod_ == 0) generateGoal();
+      iterate(stop);
+      report(false);
+    }
+    finish(watch, iteration, nullptr);
+    report(true);
+    return status;
+  }
+
+ private:
+  // --- parameters -------------------------------------------------------------------------
+  void readParameters() {
+    const ParameterSet& ps = parameters();
+    range_ = ps.getDouble("range");
+    goalBias_ = ps.getDouble("goal_bias");
+    maxNodes_ = ps.getInt("max_nodes");
+    leafTracking_ = ps.getBool("leaf_tracking");
+    levelSetProbability_ = ps.getDouble("level_set_probability");
+    wholeChain_ = ps.getChoice("waypoints") == "chain";
+    dichotomy_ = ps.getChoice("projector") == "dichotomy";
+    const std::string& v = ps.getChoice("validation");
+    request_ = PathValidationRequest();
+    request_.method = v == "dichotomy"     ? ValidationMethod::Dichotomy
+                      : v == "discretized" ? ValidationMethod::Discretized
+                                           : ValidationMethod::Progressive;
+    request_.tolerance = ps.getDouble("tolerance");
+    connectAttempts_ = static_cast<int>(ps.getInt("connect_attempts"));
+    goalConfigurations_ = static_cast<int>(ps.getInt("goal_configurations"));
+    goalPeriod_ = ps.getInt("goal_period");
+    hessianSamples_ = static_cast<int>(ps.getInt("hessian_samples"));
+    hessianBound_ = ps.getDouble("hessian_bound");
+  }
+
+  // --- graph helpers ----------------------------------------------------------------------
+  /// reverse_[t]: the transition running the same motions backwards (from t.to to t.from, same
+  /// containing state and parametrization), or -1 (level sets). prefix_[t]: the transition
+  /// labelling a cut prefix of a motion along t (from t.from to t.containingState), or -1.
+  void computeReverses() {
+    const auto& ts = graph_->transitions();
+    const int nt = static_cast<int>(ts.size());
+    reverse_.assign(nt, -1);
+    prefix_.assign(nt, -1);
+    auto sameSet = [](const ConstraintSet& a, const ConstraintSet& b) {
+      return a.implicitConstraints == b.implicitConstraints &&
+             a.explicitConstraints == b.explicitConstraints;
+    };
+    for (int t = 0; t < nt; ++t) {
+      if (ts[t].isLevelSet()) continue;
+      for (int r = 0; r < nt && reverse_[t] < 0; ++r)
+        if (!ts[r].isLevelSet() && ts[r].from == ts[t].to && ts[r].to == ts[t].from &&
+            ts[r].containingState == ts[t].containingState &&
+            sameSet(ts[r].pathConstraints, ts[t].pathConstraints))
+          reverse_[t] = r;
+      for (int r = 0; r < nt && prefix_[t] < 0; ++r)
+        if (!ts[r].isLevelSet() && ts[r].from == ts[t].from &&
+            ts[r].to == ts[t].containingState &&
+            ts[r].containingState == ts[t].containingState &&
+            sameSet(ts[r].pathConstraints, ts[t].pathConstraints))
+          prefix_[t] = r;
+    }
+  }
+
+  double hessianBound(TransitionIndex t) {
+    if (hessian_[t] > 0.0) return hessian_[t];
+    if (hessianSamples_ <= 0) return hessian_[t] = hessianBound_;
+    const Solver solver = graph_->pathSolver(t);
+    SolverData data(solver);
+    std::mt19937_64 rng(seed() * 1000003ull + static_cast<std::uint64_t>(t));
+    HessianBoundOptions o;
+    o.samples = hessianSamples_;
+    return hessian_[t] = estimateHessianBound(solver, data, rng, o);
+  }
+
+  // --- roadmap ----------------------------------------------------------------------------
+  int root(int c) {
+    while (parent_[c] != c) c = parent_[c] = parent_[parent_[c]];
+    return c;
+  }
+  void unite(int a, int b) {
+    a = root(a);
+    b = root(b);
+    if (a == b) return;
+    if (b < a) std::swap(a, b);  // the smaller root stays: the start's component is root 0
+    parent_[b] = a;
+    members_[a].insert(members_[a].end(), members_[b].begin(), members_[b].end());
+    members_[b].clear();
+  }
+  std::size_t componentCount() {
+    std::size_t n = 0;
+    for (int i = 0; i < static_cast<int>(parent_.size()); ++i)
+      if (parent_[i] == i) ++n;
+    return n;
+  }
+  std::size_t statesReached() const {
+    std::vector<char> seen(graph_->states().size(), 0);
+    for (const Node& n : nodes_) seen[n.state] = 1;
+    return static_cast<std::size_t>(std::count(seen.begin(), seen.end(), 1));
+  }
+
+  int leafIndex(StateIndex state, const Vector& q) {
+    const std::vector<Vector> parts = graph_->leafOf(graph_->state(state).parametrization, q);
+    Eigen::Index n = 0;
+    for (const Vector& v : parts) n += v.size();
+    Vector rhs(n);
+    n = 0;
+    for (const Vector& v : parts) {
+      rhs.segment(n, v.size()) = v;
+      n += v.size();
+    }
+    for (int i = 0; i < static_cast<int>(leaves_.size()); ++i)
+      if (leaves_[i].state == state && leaves_[i].rhs.size() == rhs.size() &&
+          (leaves_[i].rhs - rhs).norm() <= 1e-6)
+        return i;
+    leaves_.push_back(Leaf{state, rhs, -1, 0});
+    return static_cast<int>(leaves_.size()) - 1;
+  }
+
+  /// A node in a new component.
+  int addNode(const Vector& q, StateIndex state, int goal) {
+    const int id = static_cast<int>(nodes_.size());
+    Node n;
+    n.q = q;
+    n.state = state;
+    n.goal = goal;
+    n.leaf = leafIndex(state, q);
+    Leaf& leaf = leaves_[n.leaf];
+    if (leaf.representative < 0) leaf.representative = id;
+    ++leaf.nodes;
+    nodes_.push_back(std::move(n));
+    parent_.push_back(id);
+    members_.push_back({id});
+    adjacency_.emplace_back();
+    return id;
+  }
+
+  void addEdge(int a, int b, PathPtr forward) {
+    Edge e;
+    e.a = a;
+    e.b = b;
+    const int t = forward->transition();
+    if (const auto* cp = dynamic_cast<const ConstrainedPath*>(forward.get());
+        cp && reverse_[t] >= 0) {
+      std::vector<Vector> w(cp->waypoints().rbegin(), cp->waypoints().rend());
+      e.backward = ConstrainedPath::create(cp->sharedSolver(), std::move(w), cp->certified(),
+                                           reverse_[t], cp->weights());
+    }
+    e.forward = std::move(forward);
+    const int id = static_cast<int>(edges_.size());
+    edges_.push_back(std::move(e));
+    adjacency_[a].push_back(id);
+    adjacency_[b].push_back(id);
+    unite(a, b);
+  }
+
+  /// Whether any node of a goal configuration is in the start's component.
+  PathVector::Ptr solutionPath() {
+    const int r0 = root(0);
+    int goalNode = -1;
+    for (int n : members_[r0])
+      if (nodes_[n].goal >= 0 && (goalNode < 0 || n < goalNode)) goalNode = n;
+    if (goalNode < 0) return nullptr;
+    // Breadth-first search from the start over traversable edge directions, in index order.
+    std::vector<int> via(nodes_.size(), -2);
+    std::vector<int> queue{0};
+    via[0] = -1;
+    for (std::size_t k = 0; k < queue.size(); ++k) {
+      const int n = queue[k];
+      if (n == goalNode) break;
+      for (int e : adjacency_[n]) {
+        const Edge& ed = edges_[e];
+        const int other = ed.a == n ? ed.b : ed.a;
+        const bool usable = ed.a == n ? true : ed.backward != nullptr;
+        if (!usable || via[other] != -2) continue;
+        via[other] = e;
+        queue.push_back(other);
+      }
+    }
+    if (via[goalNode] == -2) return nullptr;  // connected only through irreversible edges
+    std::vector<PathPtr> segments;
+    for (int n = goalNode; n != 0;) {
+      const Edge& ed = edges_[via[n]];
+      if (ed.b == n) {
+        segments.push_back(ed.forward);
+        n = ed.a;
+      } else {
+        segments.push_back(ed.backward);
+        n = ed.b;
+      }
+    }
+    std::reverse(segments.begin(), segments.end());
+    try {
+      return PathVector::create(std::move(segments), 1e-5);
+    } catch (const std::invalid_argument&) {
+      return nullptr;
+    }
+  }
+
+  void finish(const StopWatch& watch, std::int64_t iterations, PathVector::Ptr path) {
+    PlannerStatistics& s = mutableStatistics();
+    s = PlannerStatistics();
+    s.time = watch.elapsed();
+    s.iterations = iterations;
+    s.nodes = nodes_.size();
+    s.connectedComponents = componentCount();
+    s.statesReached = statesReached();
+    s.leaves = leaves_.size();
+    std::vector<std::size_t> perLeaf;
+    for (const Leaf& l : leaves_) perLeaf.push_back(l.nodes);
+    foliationEstimators(perLeaf, s.eDistribution, s.eFoliation);
+    s.transitions = stats_;
+    if (path) {
+      s.pathLength = path->length();
+      setSolution(path);
+    }
+  }
+
+  // --- goals ------------------------------------------------------------------------------
+  /// A goal configuration by projection: random q, goal joints set, projected onto a grasp-free
+  /// state's constraints with the goal joints locked, collision-checked. Tries 20 samples.
+  void generateGoal() {
+    const Problem& p = problem();
+    if (p.goalJointValues.empty()) return;
+    const Model& m = *model_;
+    ConstraintSet locks;
+    for (const auto& [joint, values] : p.goalJointValues) locks.merge(lockedJoint(m, joint));
+    std::vector<StateIndex> freeStates;
+    for (int s = 0; s < static_cast<int>(graph_->states().size()); ++s)
+      if (!graph_->state(s).isWaypoint() && graph_->state(s).numberOfGrasps() == 0)
+        freeStates.push_back(s);
+    if (freeStates.empty()) return;
+    ConfigurationValidationResult cres;
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      ++goalsGenerated_;
+      const StateIndex s =
+          freeStates[std::uniform_int_distribution<std::size_t>(0, freeStates.size() - 1)(rng_)];
+      Vector q = randomConfiguration(m, rng_);
+      for (const auto& [joint, values] : p.goalJointValues)
+        setJointConfiguration(m, m.jointIndex(joint), values, q);
+      Solver solver(model_, ConstraintSet::merged(graph_->state(s).constraints, locks));
+      solver.setRightHandSideFromConfiguration(q);
+      SolverData data(solver);
+      if (!solver.solve(data, q).converged()) continue;
+      if (graph_->stateOf(q, kStateTolerance) != s) continue;
+      if (!validateConfiguration(*validation_, *vdata_, q, cres)) continue;
+      const int id = addNode(q, s, goalCount_++);
+      if (!nodes_.empty() && id > 0) connectNode(id);
+      return;
+    }
+  }
+
+  // --- one iteration ----------------------------------------------------------------------
+  template <class T>
+  const T& pick(const std::vector<T>& v) {
+    return v[std::uniform_int_distribution<std::size_t>(0, v.size() - 1)(rng_)];
+  }
+  double uniform() { return std::uniform_real_distribution<double>(0.0, 1.0)(rng_); }
+
+  void iterate(const StopCondition& stop) {
+    const Model& m = *model_;
+    // Component roots at the start of the iteration, in index order.
+    std::vector<int> roots;
+    for (int i = 0; i < static_cast<int>(parent_.size()); ++i)
+      if (parent_[i] == i) roots.push_back(i);
+    Vector qRand = randomConfiguration(m, rng_);
+    const bool biased = roots.size() > 1 && uniform() < goalBias_;
+    int biasNode = -1;
+    if (biased) biasNode = std::uniform_int_distribution<int>(0, static_cast<int>(nodes_.size()) - 1)(rng_);
+    for (int r : roots) {
+      if (stop.cancel && stop.cancel->load()) return;
+      if (root(r) != r) continue;  // merged during this iteration
+      Vector target = qRand;
+      if (biased && root(biasNode) != r) target = nodes_[biasNode].q;
+      int near = -1;
+      double best = std::numeric_limits<double>::infinity();
+      for (int n : members_[r]) {
+        const double d = distance(m, nodes_[n].q, target, weights_);
+        if (d < best) {
+          best = d, near = n;
+        }
+      }
+      if (near < 0) continue;
+      if (best > range_) target = interpolate(m, nodes_[near].q, target, range_ / best);
+      extendFrom(near, target, r != root(0));
+    }
+  }
+
+  /// Chooses a transition out of the node's state by weight (goal-side components only use
+  /// reversible transitions: their motions are followed backwards) and extends.
+  void extendFrom(int near, const Vector& target, bool goalSide) {
+    const StateIndex s = nodes_[near].state;
+    std::vector<TransitionIndex> normal, levelSets;
+    for (TransitionIndex t : graph_->outgoing(s)) {
+      const Transition& tr = graph_->transition(t);
+      if (tr.isLevelSet()) {
+        if (leafTracking_ && !goalSide && tr.weight > 0.0) levelSets.push_back(t);
+      } else if (tr.weight > 0.0 && (!goalSide || reverse_[t] >= 0)) {
+        normal.push_back(t);
+      }
+    }
+    if (!levelSets.empty() && uniform() < levelSetProbability_) {
+      if (extendLevelSet(near, pick(levelSets), target) >= 0) return;
+    }
+    if (normal.empty()) return;
+    double total = 0.0;
+    for (TransitionIndex t : normal) total += graph_->transition(t).weight;
+    double u = uniform() * total;
+    TransitionIndex chosen = normal.back();
+    for (TransitionIndex t : normal) {
+      u -= graph_->transition(t).weight;
+      if (u <= 0.0) {
+        chosen = t;
+        break;
+      }
+    }
+    int current = near;
+    for (TransitionIndex t = chosen;;) {
+      const Transition& tr = graph_->transition(t);
+      Solver solver = graph_->targetSolver(t, &nodes_[current].q);
+      // Short (approach, lift) edges project from where the robot is; others towards target.
+      Vector q = tr.isShort ? nodes_[current].q : target;
+      const int next = extend(current, t, solver, q);
+      if (next < 0 || !wholeChain_ || tr.chain < 0) return;
+      const WaypointChain& chain = graph_->chain(tr.chain);
+      if (tr.chainStep + 1 >= static_cast<int>(chain.edges.size())) return;
+      if (nodes_[next].state != tr.to) return;  // a cut prefix
+      current = next;
+      t = chain.edges[tr.chainStep + 1];
+    }
+  }
+
+  /// Crossed foliation: a level-set transition towards a leaf reached by another component.
+  int extendLevelSet(int near, TransitionIndex t, const Vector& target) {
+    const Transition& tr = graph_->transition(t);
+    const int myRoot = root(near);
+    auto& cache = conditionCache_[t];
+    if (cache.size() < leaves_.size()) cache.resize(leaves_.size(), -1);
+    std::vector<int> candidates;
+    std::unique_ptr<Solver> condition;
+    std::unique_ptr<SolverData> cdata;
+    for (int l = 0; l < static_cast<int>(leaves_.size()); ++l) {
+      const int rep = leaves_[l].representative;
+      if (root(rep) == myRoot) continue;
+      if (cache[l] < 0) {
+        if (!condition) {
+          condition = std::make_unique<Solver>(model_, tr.levelSet->condition);
+          cdata = std::make_unique<SolverData>(*condition);
+        }
+        cache[l] = condition->isSatisfied(*cdata, nodes_[rep].q, kStateTolerance) ? 1 : 0;
+      }
+      if (cache[l] == 1) candidates.push_back(l);
+    }
+    if (candidates.empty()) return -1;
+    const int l = pick(candidates);
+    Solver solver = graph_->levelSetSolver(t, nodes_[near].q, nodes_[leaves_[l].representative].q);
+    Vector q = target;
+    return extend(near, t, solver, q);
+  }
+
+  /// Projects q with `targetSolver`, builds the continuous path along t's path constraints from
+  /// the node, validates it and inserts the end of its longest valid prefix. Returns the new
+  /// node or -1.
+  int extend(int near, TransitionIndex t, const Solver& targetSolver, Vector& q) {
+    TransitionStatistics& st = stats_[t];
+    ++st.tries;
+    SolverData tdata(targetSolver);
+    if (!targetSolver.solve(tdata, q).converged() || !withinBounds(*model_, q, 1e-9)) {
+      ++st.projectionFailures;
+      return -1;
+    }
+    const Transition& tr = graph_->transition(t);
+    const Vector& qNear = nodes_[near].q;
+    const Solver pathSolver = graph_->pathSolver(t, &qNear);
+    bool complete = false;
+    ConstrainedPath::Ptr path = projectPath(t, pathSolver, qNear, q, complete);
+    if (!path) {
+      ++st.continuityFailures;
+      return -1;
+    }
+    PathValidationResult vres;
+    const bool valid = validatePath(*validation_, *vdata_, *path, request_, vres);
+    PathPtr kept = valid ? PathPtr(path) : vres.validPart;
+    if (!valid) complete = false;
+    if (!kept || kept->length() < 1e-3) {
+      if (valid)
+        ++st.continuityFailures;
+      else
+        ++st.collisionFailures;
+      return -1;
+    }
+    StateIndex endState = tr.to;
+    TransitionIndex label = t;
+    if (!complete) {
+      // A prefix lies in the containing state: labelled by the transition into it, if any.
+      if (tr.isShort || prefix_[t] < 0) {
+        ++st.collisionFailures;
+        return -1;
+      }
+      label = prefix_[t];
+      endState = tr.containingState;
+    }
+    const Vector qEnd = kept->end();
+    if (!graph_->contains(endState, qEnd, kStateTolerance)) {
+      ++st.projectionFailures;
+      return -1;
+    }
+    if (label != t) kept = relabel(kept, label);
+    if (!kept) return -1;
+    ++st.successes;
+    const int id = addNode(qEnd, endState, -1);
+    addEdge(near, id, kept);
+    connectNode(id);
+    return id;
+  }
+
+  PathPtr relabel(const PathPtr& path, TransitionIndex label) {
+    const auto* cp = dynamic_cast<const ConstrainedPath*>(path.get());
+    if (!cp) return nullptr;
+    return ConstrainedPath::create(cp->sharedSolver(), cp->waypoints(), cp->certified(), label,
+                                   cp->weights());
+  }
+
+  ConstrainedPath::Ptr projectPath(TransitionIndex t, const Solver& solver, const Vector& q0,
+                                   const Vector& q1, bool& complete) {
+    SolverData data(solver);
+    ProjectorOptions o;
+    o.hessianBound = hessianBound(t);
+    o.maxSamples = 2000;
+    const ProjectedPath pp = dichotomy_ ? projectDichotomy(solver, data, q0, q1, o)
+                                        : projectProgressive(solver, data, q0, q1, o);
+    complete = pp.complete();
+    if (complete && distance(*model_, pp.configurations.back(), q1) > 1e-6) complete = false;
+    if (pp.configurations.size() < 2) return nullptr;
+    return ConstrainedPath::fromProjection(solver, pp, t, weights_);
+  }
+
+  /// Tries to connect node n to the closest compatible nodes of every other component: nodes in
+  /// the target state of a (non level-set) transition out of n's state that satisfy its path
+  /// constraints with the rhs of n (same leaf), through a straight constrained path.
+  void connectNode(int n) {
+    if (connectAttempts_ <= 0) return;
+    const StateIndex s = nodes_[n].state;
+    for (TransitionIndex t : graph_->outgoing(s)) {
+      const Transition& tr = graph_->transition(t);
+      if (tr.isLevelSet()) continue;
+      const Solver pathSolver = graph_->pathSolver(t, &nodes_[n].q);
+      SolverData pdata(pathSolver);
+      // Candidates by component, closest first.
+      std::vector<std::pair<double, int>> cand;
+      for (int m = 0; m < static_cast<int>(nodes_.size()); ++m) {
+        if (nodes_[m].state != tr.to || root(m) == root(n)) continue;
+        if (tr.to == s && nodes_[m].leaf != nodes_[n].leaf) continue;
+        cand.emplace_back(distance(*model_, nodes_[n].q, nodes_[m].q, weights_), m);
+      }
+      std::sort(cand.begin(), cand.end());
+      std::vector<std::pair<int, int>> triesPerRoot;  // (root, tries)
+      for (const auto& [d, m] : cand) {
+        const int rm = root(m);
+        if (rm == root(n)) continue;
+        auto it = std::find_if(triesPerRoot.begin(), triesPerRoot.end(),
+                               [&](const auto& p) { return p.first == rm; });
+        if (it == triesPerRoot.end()) {
+          triesPerRoot.emplace_back(rm, 0);
+          it = triesPerRoot.end() - 1;
+        }
+        if (it->second >= connectAttempts_) continue;
+        if (!pathSolver.isSatisfied(pdata, nodes_[m].q, kStateTolerance)) continue;
+        ++it->second;
+        // Motions of a goal-side component are followed backwards: its edge must reverse.
+        const bool towardsStart = root(m) == root(0);
+        int a = n, b = m;
+        TransitionIndex label = t;
+        if (towardsStart) {
+          if (reverse_[t] < 0) continue;
+          a = m, b = n, label = reverse_[t];
+        }
+        const Solver solver = graph_->pathSolver(label, &nodes_[a].q);
+        bool complete = false;
+        ConstrainedPath::Ptr path = projectPath(label, solver, nodes_[a].q, nodes_[b].q, complete);
+        ++stats_[label].tries;
+        if (!path || !complete) {
+          ++stats_[label].continuityFailures;
+          continue;
+        }
+        PathValidationResult vres;
+        if (!validatePath(*validation_, *vdata_, *path, request_, vres)) {
+          ++stats_[label].collisionFailures;
+          continue;
+        }
+        ++stats_[label].successes;
+        addEdge(a, b, path);
+      }
+    }
+  }
+
+  // --- state ------------------------------------------------------------------------------
+  const Graph* graph_ = nullptr;
+  std::shared_ptr<const Model> model_;
+  Vector weights_;
+  std::unique_ptr<ValidationModel> validation_;
+  std::unique_ptr<ValidationData> vdata_;
+  std::mt19937_64 rng_;
+  std::vector<double> hessian_;
+  std::vector<TransitionStatistics> stats_;
+  std::vector<TransitionIndex> reverse_, prefix_;
+  std::vector<Node> nodes_;
+  std::vector<Edge> edges_;
+  std::vector<Leaf> leaves_;
+  std::vector<int> parent_;
+  std::vector<std::vector<int>> members_;
+  std::vector<std::vector<int>> adjacency_;
+  std::vector<std::vector<signed char>> conditionCache_;
+  int goalCount_ = 0;
+  std::int64_t goalsGenerated_ = 0;
+  // parameters
+  double range_ = 0.8, goalBias_ = 0.1, levelSetProbability_ = 0.25, hessianBound_ = 10.0;
+  std::int64_t maxNodes_ = 20000, goalPeriod_ = 500;
+  bool leafTracking_ = true, wholeChain_ = true, dichotomy_ = false;
+  int connectAttempts_ = 4, goalConfigurations_ = 2, hessianSamples_ = 20;
+  PathValidationRequest request_;
+};
+
+Planner* createMRRT() { return new MRRT(); }
+
+}  // namespace
+}  // namespace afford
+
+static const AffordPluginFactory kFactories[] = {
+    {"mrrt", AFFORD_PLUGIN_PLANNER, "0.1.0",
+     "Manipulation-RRT with leaf tracking for the crossed foliation", &afford::createMRRT,
+     nullptr}};
+AFFORD_DEFINE_PLUGIN("afford-mrrt", kFactories)

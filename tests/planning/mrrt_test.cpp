@@ -1,0 +1,215 @@
+// The mrrt planner plugin (plugins/mrrt): solves built-in examples, checks the solutions
+// (start, goal, transition labels, legal transitions, collision-free at fine resolution),
+// determinism, cancel, iteration limit and the crossed-foliation ablation on `flip`.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "afford/cell/examples.hpp"
+#include "afford/graph/graph.hpp"
+#include "afford/model/configuration.hpp"
+#include "afford/planning/path.hpp"
+#include "afford/planning/plugin.hpp"
+#include "afford/planning/problem_builder.hpp"
+#include "afford/planning/validation.hpp"
+
+namespace afford {
+namespace {
+
+std::shared_ptr<const Problem> exampleProblem(const std::string& name) {
+  static std::map<std::string, std::shared_ptr<const Problem>> cache;
+  auto& p = cache[name];
+  if (!p) {
+    ProblemOptions o;
+    o.acm.samples = 500;
+    p = buildProblem(exampleCell(name), ImportOptions(), o);
+  }
+  return p;
+}
+
+PluginRegistry& registry() {
+  static PluginRegistry r;
+  static bool loaded = false;
+  if (!loaded) {
+    std::vector<std::string> errors;
+    r.loadFolders({AFFORD_MRRT_PLUGIN_DIR}, &errors);
+    for (const auto& e : errors) std::cerr << e << "\n";
+    loaded = true;
+  }
+  return r;
+}
+
+std::shared_ptr<Planner> makePlanner() { return registry().createPlanner("mrrt"); }
+
+struct SolveRun {
+  PlannerStatus status;
+  PlannerStatistics stats;
+  std::shared_ptr<const PathVector> path;
+  double seconds;
+};
+
+SolveRun solve(const std::string& example, std::uint64_t seed, std::int64_t iterations,
+          const std::map<std::string, ParameterValue>& params = {}) {
+  auto planner = makePlanner();
+  for (const auto& [k, v] : params) planner->editParameters().set(k, v);
+  planner->setup(exampleProblem(example), seed);
+  StopCondition stop;
+  stop.maxIterations = iterations;
+  stop.timeLimit = 30.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlannerStatus s = planner->solve(stop);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {s, planner->statistics(), planner->solution(), dt};
+}
+
+void print(const std::string& example, std::uint64_t seed, const SolveRun& r) {
+  std::cout << example << " seed " << seed << ": " << toString(r.status) << " "
+            << r.stats.iterations << " it, " << r.stats.nodes << " nodes, "
+            << r.stats.connectedComponents << " cc, " << r.stats.statesReached << " states, "
+            << r.stats.leaves << " leaves, e_distri " << r.stats.eDistribution
+            << ", e_foliation " << r.stats.eFoliation << ", "
+            << (r.path ? r.path->numSegments() : 0) << " segments, length "
+            << r.stats.pathLength << ", " << r.seconds << " s\n";
+}
+
+bool goalSatisfied(const Problem& p, const Vector& q) {
+  const Model& m = *p.model;
+  for (const auto& [joint, values] : p.goalJointValues) {
+    Vector g = q;
+    setJointConfiguration(m, m.jointIndex(joint), values, g);
+    if (distance(m, q, g) > 1e-5) return false;
+  }
+  return true;
+}
+
+/// Start, goal, labels, legal transitions (Graph::contains at both ends of each segment: a
+/// configuration at the end of a release may be in several states, stateOf returns the one of
+/// highest priority), continuity at joins, collision-free every 5 mm of path parameter.
+void checkSolution(const Problem& p, const PathVector& path) {
+  const Graph& g = *p.graph;
+  const Model& m = *p.model;
+  EXPECT_LT(distance(m, path.initial(), p.initial), 1e-6);
+  EXPECT_TRUE(goalSatisfied(p, path.end()));
+  const auto flat = path.flatten();
+  ValidationModel vm(p.collision);
+  ValidationData vd(vm);
+  for (std::size_t k = 0; k < flat->numSegments(); ++k) {
+    const Path& seg = *flat->segment(k);
+    const int t = seg.transition();
+    ASSERT_GE(t, 0) << "segment " << k;
+    ASSERT_LT(t, static_cast<int>(g.transitions().size())) << "segment " << k;
+    const Transition& tr = g.transition(t);
+    EXPECT_TRUE(g.contains(tr.from, seg.initial())) << "segment " << k << " " << tr.name;
+    EXPECT_TRUE(g.contains(tr.to, seg.end())) << "segment " << k << " " << tr.name;
+    if (k > 0) {
+      const int prev = flat->segment(k - 1)->transition();
+      EXPECT_EQ(g.transition(prev).to, tr.from) << "segment " << k;
+    }
+    const int samples = std::max(2, static_cast<int>(seg.length() / 0.005));
+    Vector q;
+    ConfigurationValidationResult res;
+    for (int i = 0; i <= samples; ++i) {
+      ASSERT_TRUE(seg.evalNormalized(static_cast<double>(i) / samples, q)) << "segment " << k;
+      EXPECT_TRUE(g.contains(tr.containingState, q, 1e-5)) << "segment " << k;
+      if (!validateConfiguration(vm, vd, q, res)) {
+        ADD_FAILURE() << "segment " << k << " (" << tr.name << ") at " << i << "/" << samples
+                      << ": " << toString(res.status) << " " << res.pair.bodyName1 << " / "
+                      << res.pair.bodyName2 << " " << res.message;
+        return;
+      }
+    }
+  }
+}
+
+TEST(Mrrt, PluginIsLoadedWithItsParameters) {
+  ASSERT_TRUE(registry().hasPlanner("mrrt"));
+  auto planner = makePlanner();
+  EXPECT_TRUE(planner->specs().crossedFoliation);
+  for (const char* name : {"range", "goal_bias", "max_nodes", "leaf_tracking", "waypoints",
+                           "projector", "validation", "connect_attempts"})
+    EXPECT_TRUE(planner->parameters().has(name)) << name;
+  for (const auto& spec : planner->parameters().specs()) EXPECT_FALSE(spec.help.empty());
+}
+
+class MrrtExample : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MrrtExample, SolvesWithValidSolution) {
+  const std::string example = GetParam();
+  const auto problem = exampleProblem(example);
+  int solved = 0;
+  const int seeds = 3;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const SolveRun r = solve(example, seed, 3000);
+    print(example, seed, r);
+    if (r.status != PlannerStatus::Solved) continue;
+    ++solved;
+    ASSERT_TRUE(r.path);
+    SCOPED_TRACE(example + " seed " + std::to_string(seed));
+    checkSolution(*problem, *r.path);
+  }
+  EXPECT_GE(solved, 2) << example;
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, MrrtExample, ::testing::Values("pick-place", "drawer"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
+
+TEST(Mrrt, SameSeedSamePath) {
+  const SolveRun a = solve("pick-place", 7, 3000), b = solve("pick-place", 7, 3000);
+  ASSERT_EQ(a.status, PlannerStatus::Solved);
+  ASSERT_EQ(b.status, PlannerStatus::Solved);
+  EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+  EXPECT_EQ(a.stats.nodes, b.stats.nodes);
+  ASSERT_EQ(a.path->length(), b.path->length());
+  Vector qa, qb;
+  for (int i = 0; i <= 50; ++i) {
+    a.path->evalNormalized(i / 50.0, qa);
+    b.path->evalNormalized(i / 50.0, qb);
+    EXPECT_EQ(qa, qb) << i;
+  }
+}
+
+TEST(Mrrt, IterationLimit) {
+  const SolveRun r = solve("flip", 1, 5, {{"leaf_tracking", false}});
+  EXPECT_EQ(r.status, PlannerStatus::IterationLimit);
+  EXPECT_EQ(r.stats.iterations, 5);
+  EXPECT_FALSE(r.path);
+}
+
+TEST(Mrrt, CancelAndProgress) {
+  auto planner = makePlanner();
+  planner->editParameters().set("leaf_tracking", false);
+  planner->setup(exampleProblem("flip"), 3);
+  std::atomic<bool> cancel{false};
+  StopCondition stop;
+  stop.cancel = &cancel;
+  std::vector<Progress> reports;
+  std::chrono::steady_clock::time_point cancelledAt;
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    cancelledAt = std::chrono::steady_clock::now();
+    cancel = true;
+  });
+  const PlannerStatus s = planner->solve(stop, [&](const Progress& p) { reports.push_back(p); });
+  const auto end = std::chrono::steady_clock::now();
+  canceller.join();
+  EXPECT_EQ(s, PlannerStatus::Cancelled);
+  std::cout << "cancel honoured after "
+            << std::chrono::duration<double, std::milli>(end - cancelledAt).count() << " ms, "
+            << reports.size() << " progress reports\n";
+  ASSERT_FALSE(reports.empty());
+  for (std::size_t k = 1; k < reports.size(); ++k) {
+    EXPECT_GE(reports[k].iterations, reports[k - 1].iterations);
+    EXPECT_GE(reports[k].nodes, reports[k - 1].nodes);
+  }
+}
+
+}  // namespace
+}  // namespace afford

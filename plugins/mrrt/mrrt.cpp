@@ -15,6 +15,7 @@
 #include "afford/constraints/solver.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/model/configuration.hpp"
+#include "afford/planning/collision_filter.hpp"
 #include "afford/planning/path.hpp"
 #include "afford/planning/planner.hpp"
 #include "afford/planning/plugin.hpp"
@@ -55,41 +56,108 @@ class MRRT final : public Planner {
                              "Manipulation-RRT on the constraint graph with leaf tracking for the "
                              "crossed foliation (Mirabel & Lamiraux, ICRA 2017)",
                              true, true}) {
-    declareParameter({"range", ParameterType::Double, 0.8, 1e-3, 100.0, {},
+    declareParameter({"range",
+                      ParameterType::Double,
+                      0.8,
+                      1e-3,
+                      100.0,
+                      {},
                       "largest Lie-group distance from q_near towards q_rand before projection"});
-    declareParameter({"goal_bias", ParameterType::Double, 0.1, 0.0, 1.0, {},
+    declareParameter({"goal_bias",
+                      ParameterType::Double,
+                      0.1,
+                      0.0,
+                      1.0,
+                      {},
                       "probability to take q_rand from a node of another connected component"});
-    declareParameter({"max_nodes", ParameterType::Int, std::int64_t{20000}, 2.0, 1e7, {},
+    declareParameter({"max_nodes",
+                      ParameterType::Int,
+                      std::int64_t{20000},
+                      2.0,
+                      1e7,
+                      {},
                       "roadmap size at which the planner stops growing (status IterationLimit)"});
-    declareParameter({"leaf_tracking", ParameterType::Bool, true, 0, 1, {},
+    declareParameter({"leaf_tracking",
+                      ParameterType::Bool,
+                      true,
+                      0,
+                      1,
+                      {},
                       "use level-set transitions towards leaves reached by other components "
                       "(crossed foliation)"});
-    declareParameter({"level_set_probability", ParameterType::Double, 0.25, 0.0, 1.0, {},
+    declareParameter({"level_set_probability",
+                      ParameterType::Double,
+                      0.25,
+                      0.0,
+                      1.0,
+                      {},
                       "when leaf_tracking is on and q_near's state has level-set transitions, "
                       "probability to extend through one towards another component's leaf"});
-    declareParameter({"waypoints", ParameterType::Choice, std::string("chain"), 0, 0,
+    declareParameter({"waypoints",
+                      ParameterType::Choice,
+                      std::string("chain"),
+                      0,
+                      0,
                       {"chain", "edge"},
                       "chain: a selected waypoint chain is expanded edge by edge in one "
                       "iteration; edge: one edge per iteration (later edges from waypoint nodes)"});
-    declareParameter({"projector", ParameterType::Choice, std::string("progressive"), 0, 0,
+    declareParameter({"projector",
+                      ParameterType::Choice,
+                      std::string("progressive"),
+                      0,
+                      0,
                       {"progressive", "dichotomy"},
                       "continuous path projector along the transition's path constraints"});
-    declareParameter({"validation", ParameterType::Choice, std::string("progressive"), 0, 0,
+    declareParameter({"validation",
+                      ParameterType::Choice,
+                      std::string("progressive"),
+                      0,
+                      0,
                       {"progressive", "dichotomy", "discretized"},
                       "path validation method (validation.hpp)"});
-    declareParameter({"connect_attempts", ParameterType::Int, std::int64_t{4}, 0, 1000, {},
+    declareParameter({"connect_attempts",
+                      ParameterType::Int,
+                      std::int64_t{4},
+                      0,
+                      1000,
+                      {},
                       "per new node and other component: closest compatible nodes tried"});
-    declareParameter({"goal_configurations", ParameterType::Int, std::int64_t{2}, 1, 100, {},
+    declareParameter({"goal_configurations",
+                      ParameterType::Int,
+                      std::int64_t{2},
+                      1,
+                      100,
+                      {},
                       "goal configurations generated from goalJointValues (one more is "
                       "generated lazily every goal_period iterations while unsolved)"});
-    declareParameter({"goal_period", ParameterType::Int, std::int64_t{500}, 1, 1e9, {},
+    declareParameter({"goal_period",
+                      ParameterType::Int,
+                      std::int64_t{500},
+                      1,
+                      1e9,
+                      {},
                       "iterations between lazily generated goal configurations"});
-    declareParameter({"hessian_samples", ParameterType::Int, std::int64_t{20}, 0, 10000, {},
+    declareParameter({"hessian_samples",
+                      ParameterType::Int,
+                      std::int64_t{20},
+                      0,
+                      10000,
+                      {},
                       "samples of the per-transition Hessian bound estimate (0: use "
                       "hessian_bound for every transition)"});
-    declareParameter({"hessian_bound", ParameterType::Double, 10.0, 1e-6, 1e9, {},
+    declareParameter({"hessian_bound",
+                      ParameterType::Double,
+                      10.0,
+                      1e-6,
+                      1e9,
+                      {},
                       "M of the continuity radius when not estimated"});
-    declareParameter({"tolerance", ParameterType::Double, 1e-4, 1e-7, 1.0, {},
+    declareParameter({"tolerance",
+                      ParameterType::Double,
+                      1e-4,
+                      1e-7,
+                      1.0,
+                      {},
                       "continuous validation tolerance (m)"});
   }
 
@@ -101,6 +169,7 @@ class MRRT final : public Planner {
     weights_ = p.distanceWeights;
     validation_ = std::make_unique<ValidationModel>(p.collision);
     vdata_ = std::make_unique<ValidationData>(*validation_);
+    filters_ = std::make_unique<CollisionFilters>(*graph_, *p.collision);
     rng_.seed(seed());
     const int nt = static_cast<int>(graph_->transitions().size());
     hessian_.assign(nt, -1.0);
@@ -127,6 +196,7 @@ class MRRT final : public Planner {
     adjacency_.clear();
     validation_.reset();
     vdata_.reset();
+    filters_.reset();
     graph_ = nullptr;
   }
 
@@ -152,26 +222,31 @@ class MRRT final : public Planner {
       progress(pr);
     };
 
-    // The start.
-    ConfigurationValidationResult cres;
-    const auto s0 = graph_->stateOf(p.initial, kStateTolerance);
-    if (!s0 || !validateConfiguration(*validation_, *vdata_, p.initial, cres)) {
+    if (stop.cancel && stop.cancel->load()) {
       finish(watch, iteration, nullptr);
-      return PlannerStatus::InvalidStart;
+      return PlannerStatus::Cancelled;
     }
-    addNode(p.initial, *s0, -1);
-    // The goals.
-    for (const Vector& g : p.goalConfigurations) {
-      const auto s = graph_->stateOf(g, kStateTolerance);
-      if (s && validateConfiguration(*validation_, *vdata_, g, cres))
-        addNode(g, *s, goalCount_++);
+    // The start and the goals (a later solve() goes on growing the same roadmap).
+    if (nodes_.empty()) {
+      ConfigurationValidationResult cres;
+      const auto s0 = graph_->stateOf(p.initial, kStateTolerance);
+      if (!s0 || !validateConfiguration(*validation_, *vdata_, p.initial, cres, 1e-9,
+                                        &filters_->state(*s0))) {
+        finish(watch, iteration, nullptr);
+        return PlannerStatus::InvalidStart;
+      }
+      addNode(p.initial, *s0, -1);
+      for (const Vector& g : p.goalConfigurations) {
+        const auto s = graph_->stateOf(g, kStateTolerance);
+        if (s && validateConfiguration(*validation_, *vdata_, g, cres, 1e-9, &filters_->state(*s)))
+          connectNode(addNode(g, *s, goalCount_++));
+      }
+      for (int k = 0; k < goalConfigurations_; ++k) generateGoal();
     }
-    for (int k = 0; k < goalConfigurations_; ++k) generateGoal();
     if (goalCount_ == 0) {
       finish(watch, iteration, nullptr);
       return PlannerStatus::InvalidGoal;
     }
-    for (int n = 1; n < static_cast<int>(nodes_.size()); ++n) connectNode(n);
     report(true);
 
     while (true) {
@@ -240,8 +315,7 @@ class MRRT final : public Planner {
             sameSet(ts[r].pathConstraints, ts[t].pathConstraints))
           reverse_[t] = r;
       for (int r = 0; r < nt && prefix_[t] < 0; ++r)
-        if (!ts[r].isLevelSet() && ts[r].from == ts[t].from &&
-            ts[r].to == ts[t].containingState &&
+        if (!ts[r].isLevelSet() && ts[r].from == ts[t].from && ts[r].to == ts[t].containingState &&
             ts[r].containingState == ts[t].containingState &&
             sameSet(ts[r].pathConstraints, ts[t].pathConstraints))
           prefix_[t] = r;
@@ -429,9 +503,9 @@ class MRRT final : public Planner {
       SolverData data(solver);
       if (!solver.solve(data, q).converged()) continue;
       if (graph_->stateOf(q, kStateTolerance) != s) continue;
-      if (!validateConfiguration(*validation_, *vdata_, q, cres)) continue;
-      const int id = addNode(q, s, goalCount_++);
-      if (!nodes_.empty() && id > 0) connectNode(id);
+      if (!validateConfiguration(*validation_, *vdata_, q, cres, 1e-9, &filters_->state(s)))
+        continue;
+      connectNode(addNode(q, s, goalCount_++));
       return;
     }
   }
@@ -452,7 +526,8 @@ class MRRT final : public Planner {
     Vector qRand = randomConfiguration(m, rng_);
     const bool biased = roots.size() > 1 && uniform() < goalBias_;
     int biasNode = -1;
-    if (biased) biasNode = std::uniform_int_distribution<int>(0, static_cast<int>(nodes_.size()) - 1)(rng_);
+    if (biased)
+      biasNode = std::uniform_int_distribution<int>(0, static_cast<int>(nodes_.size()) - 1)(rng_);
     for (int r : roots) {
       if (stop.cancel && stop.cancel->load()) return;
       if (root(r) != r) continue;  // merged during this iteration
@@ -565,7 +640,7 @@ class MRRT final : public Planner {
       return -1;
     }
     PathValidationResult vres;
-    const bool valid = validatePath(*validation_, *vdata_, *path, request_, vres);
+    const bool valid = validate(t, *path, vres);
     PathPtr kept = valid ? PathPtr(path) : vres.validPart;
     if (!valid) complete = false;
     if (!kept || kept->length() < 1e-3) {
@@ -598,6 +673,13 @@ class MRRT final : public Planner {
     addEdge(near, id, kept);
     connectNode(id);
     return id;
+  }
+
+  /// Continuous validation with the transition's collision filter (collision_filter.hpp).
+  bool validate(TransitionIndex t, const Path& path, PathValidationResult& result) {
+    PathValidationRequest request = request_;
+    request.ignoredPairs = &filters_->transition(t);
+    return validatePath(*validation_, *vdata_, path, request, result);
   }
 
   PathPtr relabel(const PathPtr& path, TransitionIndex label) {
@@ -670,7 +752,7 @@ class MRRT final : public Planner {
           continue;
         }
         PathValidationResult vres;
-        if (!validatePath(*validation_, *vdata_, *path, request_, vres)) {
+        if (!validate(label, *path, vres)) {
           ++stats_[label].collisionFailures;
           continue;
         }
@@ -686,6 +768,7 @@ class MRRT final : public Planner {
   Vector weights_;
   std::unique_ptr<ValidationModel> validation_;
   std::unique_ptr<ValidationData> vdata_;
+  std::unique_ptr<CollisionFilters> filters_;
   std::mt19937_64 rng_;
   std::vector<double> hessian_;
   std::vector<TransitionStatistics> stats_;
@@ -707,7 +790,9 @@ class MRRT final : public Planner {
   PathValidationRequest request_;
 };
 
-Planner* createMRRT() { return new MRRT(); }
+Planner* createMRRT() {
+  return new MRRT();
+}
 
 }  // namespace
 }  // namespace afford

@@ -12,6 +12,7 @@
 #include "afford/cell/examples.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/model/configuration.hpp"
+#include "afford/planning/collision_filter.hpp"
 #include "afford/planning/path.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/problem_builder.hpp"
@@ -43,7 +44,9 @@ PluginRegistry& registry() {
   return r;
 }
 
-std::shared_ptr<Planner> makePlanner() { return registry().createPlanner("mrrt"); }
+std::shared_ptr<Planner> makePlanner() {
+  return registry().createPlanner("mrrt");
+}
 
 struct SolveRun {
   PlannerStatus status;
@@ -53,7 +56,7 @@ struct SolveRun {
 };
 
 SolveRun solve(const std::string& example, std::uint64_t seed, std::int64_t iterations,
-          const std::map<std::string, ParameterValue>& params = {}) {
+               const std::map<std::string, ParameterValue>& params = {}) {
   auto planner = makePlanner();
   for (const auto& [k, v] : params) planner->editParameters().set(k, v);
   planner->setup(exampleProblem(example), seed);
@@ -70,10 +73,9 @@ void print(const std::string& example, std::uint64_t seed, const SolveRun& r) {
   std::cout << example << " seed " << seed << ": " << toString(r.status) << " "
             << r.stats.iterations << " it, " << r.stats.nodes << " nodes, "
             << r.stats.connectedComponents << " cc, " << r.stats.statesReached << " states, "
-            << r.stats.leaves << " leaves, e_distri " << r.stats.eDistribution
-            << ", e_foliation " << r.stats.eFoliation << ", "
-            << (r.path ? r.path->numSegments() : 0) << " segments, length "
-            << r.stats.pathLength << ", " << r.seconds << " s\n";
+            << r.stats.leaves << " leaves, e_distri " << r.stats.eDistribution << ", e_foliation "
+            << r.stats.eFoliation << ", " << (r.path ? r.path->numSegments() : 0)
+            << " segments, length " << r.stats.pathLength << ", " << r.seconds << " s\n";
 }
 
 bool goalSatisfied(const Problem& p, const Vector& q) {
@@ -88,7 +90,8 @@ bool goalSatisfied(const Problem& p, const Vector& q) {
 
 /// Start, goal, labels, legal transitions (Graph::contains at both ends of each segment: a
 /// configuration at the end of a release may be in several states, stateOf returns the one of
-/// highest priority), continuity at joins, collision-free every 5 mm of path parameter.
+/// highest priority), continuity at joins, collision-free every 5 mm of path parameter (with
+/// the transition's collision filter: objects touch their supports when placed).
 void checkSolution(const Problem& p, const PathVector& path) {
   const Graph& g = *p.graph;
   const Model& m = *p.model;
@@ -97,6 +100,7 @@ void checkSolution(const Problem& p, const PathVector& path) {
   const auto flat = path.flatten();
   ValidationModel vm(p.collision);
   ValidationData vd(vm);
+  const CollisionFilters filters(g, *p.collision);
   for (std::size_t k = 0; k < flat->numSegments(); ++k) {
     const Path& seg = *flat->segment(k);
     const int t = seg.transition();
@@ -115,7 +119,7 @@ void checkSolution(const Problem& p, const PathVector& path) {
     for (int i = 0; i <= samples; ++i) {
       ASSERT_TRUE(seg.evalNormalized(static_cast<double>(i) / samples, q)) << "segment " << k;
       EXPECT_TRUE(g.contains(tr.containingState, q, 1e-5)) << "segment " << k;
-      if (!validateConfiguration(vm, vd, q, res)) {
+      if (!validateConfiguration(vm, vd, q, res, 1e-9, &filters.transition(t))) {
         ADD_FAILURE() << "segment " << k << " (" << tr.name << ") at " << i << "/" << samples
                       << ": " << toString(res.status) << " " << res.pair.bodyName1 << " / "
                       << res.pair.bodyName2 << " " << res.message;
@@ -160,6 +164,34 @@ INSTANTIATE_TEST_SUITE_P(Examples, MrrtExample, ::testing::Values("pick-place", 
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;
                          });
+
+// Crossed foliation (ICRA 2017): the block must be regrasped on an end face; the start side
+// (holding `top`) and the goal side (holding `bottom`) reach end-face placements in random
+// leaves, which only a level-set release towards the other side's leaf can make meet.
+TEST(Mrrt, FlipNeedsLeafTracking) {
+  const auto problem = exampleProblem("flip");
+  const int seeds = 5;
+  const std::int64_t cap = 3000;
+  int on = 0, off = 0;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const SolveRun r = solve("flip", seed, cap);
+    print("flip (leaf tracking)", seed, r);
+    if (r.status == PlannerStatus::Solved) {
+      ++on;
+      SCOPED_TRACE("flip seed " + std::to_string(seed));
+      checkSolution(*problem, *r.path);
+    }
+  }
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const SolveRun r = solve("flip", seed, cap, {{"leaf_tracking", false}});
+    print("flip (no leaf tracking)", seed, r);
+    if (r.status == PlannerStatus::Solved) ++off;
+  }
+  std::cout << "flip at " << cap << " iterations: leaf tracking on " << on << "/" << seeds
+            << ", off " << off << "/" << seeds << "\n";
+  EXPECT_EQ(off, 0);
+  EXPECT_GE(on, seeds - 1);
+}
 
 TEST(Mrrt, SameSeedSamePath) {
   const SolveRun a = solve("pick-place", 7, 3000), b = solve("pick-place", 7, 3000);

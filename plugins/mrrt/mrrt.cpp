@@ -170,6 +170,19 @@ class MRRT final : public Planner {
     validation_ = std::make_unique<ValidationModel>(p.collision);
     vdata_ = std::make_unique<ValidationData>(*validation_);
     filters_ = std::make_unique<CollisionFilters>(*graph_, *p.collision);
+    // Long motions (not short, not level sets) are also checked with the containing state's
+    // mask: the transition mask of an edge leaving a preplace waypoint skips the object against
+    // its support along the whole transfer, which would let it pass through the table.
+    masks_.clear();
+    for (int t = 0; t < static_cast<int>(graph_->transitions().size()); ++t) {
+      const Transition& tr = graph_->transition(t);
+      std::vector<char> mask = filters_->transition(t);
+      if (!tr.isShort && !tr.isLevelSet()) {
+        const std::vector<char>& inState = filters_->state(tr.containingState);
+        for (std::size_t k = 0; k < mask.size(); ++k) mask[k] = mask[k] && inState[k];
+      }
+      masks_.push_back(std::move(mask));
+    }
     rng_.seed(seed());
     const int nt = static_cast<int>(graph_->transitions().size());
     hessian_.assign(nt, -1.0);
@@ -675,10 +688,10 @@ class MRRT final : public Planner {
     return id;
   }
 
-  /// Continuous validation with the transition's collision filter (collision_filter.hpp).
+  /// Continuous validation with the transition's collision mask (see doSetup).
   bool validate(TransitionIndex t, const Path& path, PathValidationResult& result) {
     PathValidationRequest request = request_;
-    request.ignoredPairs = &filters_->transition(t);
+    request.ignoredPairs = &masks_[t];
     return validatePath(*validation_, *vdata_, path, request, result);
   }
 
@@ -769,6 +782,7 @@ class MRRT final : public Planner {
   std::unique_ptr<ValidationModel> validation_;
   std::unique_ptr<ValidationData> vdata_;
   std::unique_ptr<CollisionFilters> filters_;
+  std::vector<std::vector<char>> masks_;
   std::mt19937_64 rng_;
   std::vector<double> hessian_;
   std::vector<TransitionStatistics> stats_;

@@ -675,6 +675,15 @@ class MRRT final : public Planner {
       endState = tr.containingState;
     }
     const Vector qEnd = kept->end();
+    if (complete && tr.isLevelSet() && tr.realizedBy >= 0) {
+      // A level-set target is in both leaves: the object grasped and placed. It is in the
+      // grasp-while-placed waypoint of the chain realizing the same grasp or release, whose
+      // edges (lift, retreat) are the ones that may leave it; the node is put in that state.
+      const auto& chainStates = graph_->chain(tr.realizedBy).states;
+      const auto s = graph_->stateOf(qEnd, kStateTolerance);
+      if (s && std::find(chainStates.begin(), chainStates.end(), *s) != chainStates.end())
+        endState = *s;
+    }
     if (!graph_->contains(endState, qEnd, kStateTolerance)) {
       ++st.projectionFailures;
       return -1;

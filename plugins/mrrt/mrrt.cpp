@@ -198,6 +198,7 @@ class MRRT final : public Planner {
     conditionCache_.assign(nt, {});
     goalsGenerated_ = 0;
     goalCount_ = 0;
+    initialConnectionsPending_ = false;
   }
 
   void doClear() override {
@@ -252,8 +253,9 @@ class MRRT final : public Planner {
       for (const Vector& g : p.goalConfigurations) {
         const auto s = graph_->stateOf(g, kStateTolerance);
         if (s && validateConfiguration(*validation_, *vdata_, g, cres, 1e-9, &filters_->state(*s)))
-          connectNode(addNode(g, *s, goalCount_++));
+          addNode(g, *s, goalCount_++);
       }
+      initialConnectionsPending_ = true;
       for (int k = 0; k < goalConfigurations_; ++k) generateGoal();
     }
     if (goalCount_ == 0) {
@@ -275,6 +277,12 @@ class MRRT final : public Planner {
       }
       ++iteration;
       if (!p.goalJointValues.empty() && iteration % goalPeriod_ == 0) generateGoal();
+      if (initialConnectionsPending_) {
+        // Iteration 1 first tries to connect the start and the goals directly.
+        initialConnectionsPending_ = false;
+        for (int n = 0; n < static_cast<int>(nodes_.size()); ++n) connectNode(n);
+        if (solutionPath()) continue;
+      }
       iterate(stop);
       report(false);
     }
@@ -518,7 +526,8 @@ class MRRT final : public Planner {
       if (graph_->stateOf(q, kStateTolerance) != s) continue;
       if (!validateConfiguration(*validation_, *vdata_, q, cres, 1e-9, &filters_->state(s)))
         continue;
-      connectNode(addNode(q, s, goalCount_++));
+      const int id = addNode(q, s, goalCount_++);
+      if (!initialConnectionsPending_) connectNode(id);
       return;
     }
   }
@@ -804,6 +813,7 @@ class MRRT final : public Planner {
   std::vector<std::vector<int>> adjacency_;
   std::vector<std::vector<signed char>> conditionCache_;
   int goalCount_ = 0;
+  bool initialConnectionsPending_ = false;
   std::int64_t goalsGenerated_ = 0;
   // parameters
   double range_ = 0.8, goalBias_ = 0.1, levelSetProbability_ = 0.25, hessianBound_ = 10.0;

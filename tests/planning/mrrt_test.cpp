@@ -287,3 +287,25 @@ TEST(Mrrt, CancelAndProgress) {
 
 }  // namespace
 }  // namespace afford
+
+namespace afford {
+namespace {
+// Measurement only (too slow for the suite): run with --gtest_also_run_disabled_tests.
+// Measured seed 1: swap "solved" in 1 iteration by one transit loop — INVALID: with several
+// support polygons the placement complement is expressed in the polygon selected at the
+// configuration (docs/graph.md, Limitations), so box_a centred on pad A and on pad B are the
+// same leaf and the loop's projection moves the boxes between pads; unheld objects are not
+// collision-checked along a loop, and checkSolution does not yet check that unheld objects stay
+// put. handover solved (33 it, 0.06 s); stack not solved within 30 s (222 it).
+TEST(Mrrt, DISABLED_OtherExamples) {
+  for (const char* example : {"swap", "handover", "stack"}) {
+    const SolveRun r = solve(example, 1, 3000);
+    print(example, 1, r);
+    if (r.status == PlannerStatus::Solved) {
+      SCOPED_TRACE(example);
+      checkSolution(*exampleProblem(example), *r.path);
+    }
+  }
+}
+}  // namespace
+}  // namespace afford

@@ -139,3 +139,45 @@ TEST(Cli, GraphPrintsEveryStateAndWritesDot) {
 
 }  // namespace
 }  // namespace afford
+
+namespace afford {
+namespace {
+
+TEST(Cli, SolvesTheMainJobAndReportsIt) {
+  const CliRun r = run("solve --example pick-place --seed 1 --acm-samples 300 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["solved"].get<bool>());
+  EXPECT_EQ(j["planner"].get<std::string>(), "mrrt");
+  EXPECT_GT(j["statistics"]["iterations"].get<int>(), 0);
+  const auto& path = j["path"];
+  EXPECT_LE(path["optimized_length"].get<double>(), path["length"].get<double>() + 1e-9);
+  EXPECT_GT(path["duration"].get<double>(), 0.0);
+  ASSERT_FALSE(path["states"].empty());
+  EXPECT_EQ(path["states"].front().get<std::string>(), "free");
+  EXPECT_EQ(path["states"].back().get<std::string>(), "free");
+  // A grasp and a release at least.
+  EXPECT_GE(path["gripper_events"].get<int>(), 2);
+}
+
+TEST(Cli, NotSolvedWithinTheLimitExitsThree) {
+  const CliRun r = run("solve --example stack --max-iterations 1 --acm-samples 100");
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_NE(r.out.find("iteration limit"), std::string::npos) << r.out;
+}
+
+TEST(Cli, PlannersListsThePluginsAndTheirParameters) {
+  const CliRun r = run("planners");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("mrrt"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("shortcut"), std::string::npos) << r.out;
+  const CliRun bad = run("solve --example pick-place --planner nope");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("mrrt"), std::string::npos) << bad.out;
+  const CliRun badParam = run("solve --example pick-place --param nonsense=1");
+  EXPECT_EQ(badParam.status, 2) << badParam.out;
+  EXPECT_NE(badParam.out.find("nonsense"), std::string::npos) << badParam.out;
+}
+
+}  // namespace
+}  // namespace afford

@@ -17,6 +17,7 @@
 #include "afford/planning/path.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/problem_builder.hpp"
+#include "afford/planning/solution_checker.hpp"
 #include "afford/planning/validation.hpp"
 
 namespace afford {
@@ -116,7 +117,7 @@ bool goalSatisfied(const Problem& p, const Vector& q) {
 /// the grasp-while-placed waypoint the next segment leaves from), continuity at joins,
 /// collision-free every 5 mm of path parameter (with the transition's collision filter: objects
 /// touch their supports when placed).
-void checkSolution(const Problem& p, const PathVector& path) {
+void expectSolutionValid(const Problem& p, const PathVector& path) {
   const Graph& g = *p.graph;
   const Model& m = *p.model;
   EXPECT_LT(distance(m, path.initial(), p.initial), 1e-6);
@@ -175,7 +176,10 @@ TEST_P(MrrtExample, SolvesWithValidSolution) {
     ++solved;
     ASSERT_TRUE(r.path);
     SCOPED_TRACE(example + " seed " + std::to_string(seed));
-    checkSolution(*problem, *r.path);
+    expectSolutionValid(*problem, *r.path);
+    // And the independent checker of core (its own code paths, stricter on contacts).
+    const SolutionReport report = afford::checkSolution(*problem, *r.path, SolutionCheckOptions());
+    EXPECT_TRUE(report.valid()) << report.toString();
   }
   EXPECT_GE(solved, 2) << example;
 }
@@ -200,7 +204,7 @@ TEST(Mrrt, FlipIsSolved) {
     if (r.status != PlannerStatus::Solved) continue;
     ++solved;
     SCOPED_TRACE("flip seed " + std::to_string(seed));
-    checkSolution(*problem, *r.path);
+    expectSolutionValid(*problem, *r.path);
   }
   EXPECT_GE(solved, 2);
 }

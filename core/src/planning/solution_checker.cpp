@@ -331,7 +331,12 @@ class Checker {
       if (previous && previous->transition() >= 0 &&
           previous->transition() < static_cast<int>(graph_.transitions().size())) {
         const Transition& before = graph_.transition(previous->transition());
-        if (before.to != tr.from)
+        // States are sets of configurations: a join may pass from one state to another that
+        // also contains it (a level-set release ends placed and still grasped: in 'free' and in
+        // its grasp-while-placed waypoint), but never to a state that does not.
+        const bool inBoth = graph_.contains(before.to, c.qStart, o_.stateTolerance) &&
+                            graph_.contains(tr.from, c.qStart, o_.stateTolerance);
+        if (before.to != tr.from && !inBoth)
           out_.add(ViolationKind::StateSequence, k, 0.0,
                    name + " leaves " + stateName(tr.from) + " but segment " +
                        std::to_string(k - 1) + " ('" + before.name + "') reached " +

@@ -207,8 +207,10 @@ int runPlanners() {
       if (s.type == ParameterType::Int || s.type == ParameterType::Double)
         std::cout << " in [" << s.minimum << ", " << s.maximum << "]";
       if (s.type == ParameterType::Choice) {
-        std::cout << " of";
-        for (const auto& c : s.choices) std::cout << " " << c;
+        std::cout << " (one of:";
+        for (std::size_t k = 0; k < s.choices.size(); ++k)
+          std::cout << (k ? ", " : " ") << s.choices[k];
+        std::cout << ")";
       }
       std::cout << "\n      " << s.help << "\n";
     }

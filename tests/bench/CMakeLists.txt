@@ -33,3 +33,9 @@ if(OMPL_FOUND AND AFFORD_OMPL_LIBRARY)
 else()
   message(STATUS "OMPL not found: constraints_bench runs without the OMPL comparison")
 endif()
+# planning: the mrrt plugin on the built-in examples (seeds 1..20, about 3 minutes in all),
+# loaded from the build tree's plugin folder.
+afford_add_benchmark(planner_bench planner_bench.cpp)
+target_compile_definitions(planner_bench PRIVATE
+  AFFORD_BENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>")
+add_dependencies(planner_bench afford-mrrt)

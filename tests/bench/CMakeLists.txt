@@ -39,3 +39,12 @@ afford_add_benchmark(planner_bench planner_bench.cpp)
 target_compile_definitions(planner_bench PRIVATE
   AFFORD_BENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>")
 add_dependencies(planner_bench afford-mrrt)
+# planning: the transition-probability sweep of seed 001 §7.3 (P(NH→H) × P(H→NH) grid on drawer
+# and pick-place, about 3 minutes); writes build/bench/sweep_<example>.csv and
+# docs/images/sweep-<example>.svg.
+afford_add_benchmark(sweep_bench sweep_bench.cpp)
+target_compile_definitions(sweep_bench PRIVATE
+  AFFORD_BENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>"
+  AFFORD_BENCH_OUT_DIR="${AFFORD_BENCH_OUT}"
+  AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(sweep_bench afford-mrrt)

@@ -39,3 +39,16 @@ afford_add_benchmark(planner_bench planner_bench.cpp)
 target_compile_definitions(planner_bench PRIVATE
   AFFORD_BENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>")
 add_dependencies(planner_bench afford-mrrt)
+# planning: transit on pick-place, mrrt beside OMPL's RRTConnect on the same collision checker
+# (20 seeds each, 10 s per seed). OMPL as for constraints_bench: libompl only, this target only.
+afford_add_benchmark(transit_bench transit_bench.cpp)
+target_compile_definitions(transit_bench PRIVATE
+  AFFORD_BENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>")
+add_dependencies(transit_bench afford-mrrt)
+if(OMPL_FOUND AND AFFORD_OMPL_LIBRARY)
+  target_include_directories(transit_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(transit_bench PRIVATE ${AFFORD_OMPL_LIBRARY})
+  target_compile_definitions(transit_bench PRIVATE AFFORD_HAVE_OMPL=1)
+else()
+  message(STATUS "OMPL not found: transit_bench runs without the OMPL comparison")
+endif()

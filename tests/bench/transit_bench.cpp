@@ -2,7 +2,7 @@
 // checker: the pick-place example (acm.samples 500); start = the problem's initial
 // configuration, goal = the same with the 6 arm joints at another collision-free configuration
 // (the first of seeded random samples that is valid in the free state and turns the shoulder
-// pan by more than 1.5 rad), the box fixed where it stands.
+// pan by more than 1.5 rad), the box fixed where it stands and the fingers open.
 //  (a) Afford's mrrt with Problem::goalConfigurations = {goal} (goalJointValues cleared);
 //  (b) OMPL 1.5 RRTConnect (SimpleSetup) on R^6, the arm joints within their bounds; state
 //      validity = afford::validateConfiguration of the full configuration (box fixed) with the
@@ -128,15 +128,15 @@ const Transit& transit() {
     t.freeState = *free;
     t.validation = std::make_shared<ValidationModel>(p.collision);
     t.filters = std::make_shared<CollisionFilters>(*p.graph, *p.collision);
-    for (const Part& part : model.parts) {
-      if (part.kind != PartKind::Robot) continue;
-      for (JointIndex j : part.joints) {
-        const Joint& joint = model.joints[j];
-        if (joint.nq != 1 || joint.mimicMaster >= 0) continue;
-        t.armQ.push_back(joint.idxQ);
-        t.lower.push_back(model.lowerPositionLimit[joint.idxQ]);
-        t.upper.push_back(model.upperPositionLimit[joint.idxQ]);
-      }
+    // The six arm joints; the fingers stay at their initial (open) value, like the box.
+    for (const char* name : {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
+                             "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"}) {
+      const auto j = model.findJoint(std::string("arm/") + name);
+      if (!j || model.joints[*j].nq != 1) continue;
+      const int iq = model.joints[*j].idxQ;
+      t.armQ.push_back(iq);
+      t.lower.push_back(model.lowerPositionLimit[iq]);
+      t.upper.push_back(model.upperPositionLimit[iq]);
     }
     if (t.armQ.size() != 6) {
       t.error = "expected 6 arm joints, found " + std::to_string(t.armQ.size());

@@ -62,10 +62,7 @@ class SrdfReader {
   }
 
   std::string required(const XMLElement* e, const char* attr) const {
-    const char* v = e->Attribute(attr);
-    if (!v || !*v)
-      fail(e, std::string("missing required attribute '") + attr + "'; add " + attr + "=\"...\"");
-    return v;
+    return xml::requiredAttribute(file_, e, attr);
   }
 
   const XMLElement* onlyChild(const XMLElement* e, const char* tag, bool isRequired) const {

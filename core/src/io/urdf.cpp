@@ -96,10 +96,7 @@ class Scanner {
   }
 
   std::string required(const XMLElement* e, const char* attr) const {
-    const char* v = e->Attribute(attr);
-    if (!v || !*v)
-      fail(e, std::string("missing required attribute '") + attr + "'; add " + attr + "=\"...\"");
-    return v;
+    return xml::requiredAttribute(file_, e, attr);
   }
 
   std::optional<std::vector<double>> numbers(const XMLElement* e, const char* attr,

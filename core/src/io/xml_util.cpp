@@ -82,4 +82,13 @@ void parseDocument(tinyxml2::XMLDocument& doc, const std::string& text, const st
   }
 }
 
+std::string requiredAttribute(const std::string& file, const tinyxml2::XMLElement* e,
+                              const char* attr) {
+  const char* v = e->Attribute(attr);
+  if (!v || !*v)
+    throw ImportError(at(file, e), std::string("missing required attribute '") + attr + "'; add " +
+                                       attr + "=\"...\"");
+  return v;
+}
+
 }  // namespace afford::xml

@@ -31,6 +31,10 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t count,
 /// Shortest round-trip text of a number (for messages).
 std::string formatNumber(double v);
 
+/// The attribute's value; throws ImportError at the element when it is missing or empty.
+std::string requiredAttribute(const std::string& file, const tinyxml2::XMLElement* e,
+                              const char* attr);
+
 /// Parses the document, throwing ImportError with tinyxml2's line for malformed XML.
 void parseDocument(tinyxml2::XMLDocument& doc, const std::string& text, const std::string& file);
 

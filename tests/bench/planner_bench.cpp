@@ -9,6 +9,7 @@
 // whose time limit was shortened by the budget and that did not solve is not counted; the
 // seeds counter says how many seeds were actually run.
 #include <benchmark/benchmark.h>
+#include "bench_support.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -24,6 +25,10 @@
 
 namespace afford {
 namespace {
+
+using bench::mean;
+using bench::median;
+using bench::registry;
 
 using Clock = std::chrono::steady_clock;
 
@@ -46,18 +51,6 @@ void declareCounters(benchmark::State& state) {
     state.counters[c] = 0.0;
 }
 
-PluginRegistry& registry() {
-  static PluginRegistry r;
-  static const bool loaded = [] {
-    std::vector<std::string> errors;
-    r.loadFolders({AFFORD_BENCH_PLUGIN_DIR}, &errors);
-    for (const auto& e : errors) std::cerr << e << "\n";
-    return true;
-  }();
-  (void)loaded;
-  return r;
-}
-
 std::shared_ptr<const Problem> exampleProblem(const std::string& name, bool waypoints) {
   static std::map<std::pair<std::string, bool>, std::shared_ptr<const Problem>> cache;
   auto& p = cache[{name, waypoints}];
@@ -68,20 +61,6 @@ std::shared_ptr<const Problem> exampleProblem(const std::string& name, bool wayp
     p = buildProblem(exampleCell(name), ImportOptions(), o);
   }
   return p;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  double s = 0.0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
 }
 
 // Median solve time of pick-place with waypoints, for the ablation's ratio (0: not run).

@@ -19,6 +19,7 @@
 // CSV in build/bench/sweep_<example>.csv, a printed table, and an SVG heat map (success ratio
 // and mean nodes) in docs/images/sweep-<example>.svg, written here by a small SVG writer.
 #include <benchmark/benchmark.h>
+#include "bench_support.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -43,6 +44,8 @@
 namespace afford {
 namespace {
 
+using bench::registry;
+
 using Clock = std::chrono::steady_clock;
 
 const std::vector<double> kProbabilities = {0.1, 0.3, 0.5, 0.7, 0.9};
@@ -64,18 +67,6 @@ void declareCounters(benchmark::State& state) {
   for (const char* c : {"cells", "seeds_per_cell", "best_success", "best_p_nh_h", "best_p_h_nh",
                         "worst_success", "mean_success", "min_mean_nodes"})
     state.counters[c] = 0.0;
-}
-
-PluginRegistry& registry() {
-  static PluginRegistry r;
-  static const bool loaded = [] {
-    std::vector<std::string> errors;
-    r.loadFolders({AFFORD_BENCH_PLUGIN_DIR}, &errors);
-    for (const auto& e : errors) std::cerr << e << "\n";
-    return true;
-  }();
-  (void)loaded;
-  return r;
 }
 
 // The selection weights by name for one cell of the grid (see the file comment).

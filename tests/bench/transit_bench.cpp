@@ -15,6 +15,7 @@
 // exists): it is set to kOmplSeed at the start of the OMPL benchmark, and the 20 OMPL runs are
 // sequential draws from that one seed (not 20 independent seeds 1..20 as for mrrt).
 #include <benchmark/benchmark.h>
+#include "bench_support.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -44,6 +45,10 @@
 namespace afford {
 namespace {
 
+using bench::mean;
+using bench::median;
+using bench::registry;
+
 using Clock = std::chrono::steady_clock;
 
 constexpr int kSeeds = 20;
@@ -63,38 +68,12 @@ void declareCounters(benchmark::State& state) {
     state.counters[c] = 0.0;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  double s = 0.0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
-
 void report(benchmark::State& state, int seeds, const std::vector<double>& seconds) {
   state.counters["seeds"] = seeds;
   state.counters["solved"] = static_cast<double>(seconds.size());
   state.counters["success"] = seeds > 0 ? static_cast<double>(seconds.size()) / seeds : 0.0;
   state.counters["median_s"] = median(seconds);
   state.counters["mean_s"] = mean(seconds);
-}
-
-PluginRegistry& registry() {
-  static PluginRegistry r;
-  static const bool loaded = [] {
-    std::vector<std::string> errors;
-    r.loadFolders({AFFORD_BENCH_PLUGIN_DIR}, &errors);
-    for (const auto& e : errors) std::cerr << e << "\n";
-    return true;
-  }();
-  (void)loaded;
-  return r;
 }
 
 // Everything both planners share: the problem, the validation model, the free state's mask,

@@ -424,3 +424,45 @@ TEST(Examples, HandoverArmsReachOnlyTheirOwnEnd) {
 
 }  // namespace
 }  // namespace afford
+
+namespace afford {
+namespace {
+
+TEST(CellAnnotations, StoredAnnotationsReplaceThoseOfTheSrdf) {
+  CellDescription cell = exampleCell("pick-place");
+  const Cell original = buildCell(cell, ImportOptions());
+  std::size_t handlesBefore = 0;
+  CellPart* boxPart = nullptr;
+  for (CellPart& part : cell.parts) {
+    const PartAnnotations a = annotationsOf(part);
+    handlesBefore += a.handles.size();
+    if (!a.handles.empty() && part.kind == PartKind::Object) boxPart = &part;
+  }
+  ASSERT_NE(boxPart, nullptr);
+  ASSERT_EQ(original.model->handles.size(), handlesBefore);
+
+  // Same annotations as rows: the same model.
+  PartAnnotations rows = annotationsOf(*boxPart);
+  const std::size_t boxHandles = rows.handles.size();
+  ASSERT_GE(boxHandles, 1u);
+  boxPart->annotations = rows;
+  EXPECT_EQ(buildCell(cell, ImportOptions()).model->handles.size(), handlesBefore);
+
+  // One handle dropped and one renamed: the model follows the rows, not the SRDF text.
+  rows.handles.pop_back();
+  if (!rows.handles.empty()) rows.handles.front().name = "renamed_handle";
+  boxPart->annotations = rows;
+  const Cell edited = buildCell(cell, ImportOptions());
+  EXPECT_EQ(edited.model->handles.size(), handlesBefore - 1);
+  if (!rows.handles.empty()) {
+    const bool found = std::any_of(edited.model->handles.begin(), edited.model->handles.end(),
+                                   [](const HandleAnnotation& h) {
+                                     return h.name.find("renamed_handle") != std::string::npos;
+                                   });
+    EXPECT_TRUE(found);
+  }
+  EXPECT_EQ(annotationsOf(*boxPart).handles.size(), boxHandles - 1);
+}
+
+}  // namespace
+}  // namespace afford

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "afford/cell/cell.hpp"
+#include "afford/io/urdf.hpp"
 #include "io_test_util.hpp"
 
 namespace afford {
@@ -212,6 +214,85 @@ TEST(MeshLoader, MissingUnreadableOrEmptyMeshNamesTheFile) {
   const auto empty = dir.write("empty.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
   e = test::expectImportError([&] { loadMesh(empty); });
   EXPECT_NE(std::string(e.what()).find(empty.string()), std::string::npos) << e.what();
+}
+
+TEST(MeshLoader, MemoryBytesGiveTheSameMeshAsTheFile) {
+  TempDir dir;
+  for (const auto& [name, text] :
+       {std::pair{"ascii.stl", asciiStl(1, 2, 3)}, std::pair{"binary.stl", binaryStl(1, 2, 3)}}) {
+    const auto fromFile = loadMesh(dir.write(name, text), Vector3(1, 1, 2));
+    const auto fromMemory = loadMeshFromMemory(text, name, Vector3(1, 1, 2));
+    ASSERT_EQ(fromMemory->vertices.size(), fromFile->vertices.size()) << name;
+    ASSERT_EQ(fromMemory->triangles.size(), fromFile->triangles.size()) << name;
+    for (std::size_t i = 0; i < fromFile->vertices.size(); ++i)
+      EXPECT_TRUE(fromMemory->vertices[i].isApprox(fromFile->vertices[i])) << name << " " << i;
+    EXPECT_EQ(fromMemory->source, name);
+    EXPECT_NEAR(volume(*fromMemory), 12.0, 1e-9);
+  }
+  auto e = test::expectImportError([&] { loadMeshFromMemory("", "part.stl"); });
+  EXPECT_NE(std::string(e.what()).find("part.stl"), std::string::npos) << e.what();
+  e = test::expectImportError([&] { loadMeshFromMemory("not a mesh", "junk.stl"); });
+  EXPECT_NE(std::string(e.what()).find("junk.stl"), std::string::npos) << e.what();
+}
+
+// A one-link object whose collision and visual are the same STL file, by relative path.
+std::string meshObjectUrdf(const std::string& uri) {
+  return "<robot name=\"part\"><link name=\"base\">"
+         "<visual><geometry><mesh filename=\"" +
+         uri +
+         "\"/></geometry></visual>"
+         "<collision><geometry><mesh filename=\"" +
+         uri +
+         "\" scale=\"2 2 2\"/></geometry>"
+         "</collision></link></robot>";
+}
+
+TEST(EmbeddedMeshes, ACellLoadsItsStoredMeshesWithoutTheFiles) {
+  TempDir dir;
+  const std::string stl = binaryStl(1, 1, 1);
+  dir.write("meshes/cube.stl", stl);
+  CellDescription cell;
+  cell.name = "embedded";
+  CellPart part;
+  part.prefix = "part";
+  part.kind = PartKind::Environment;
+  part.source.urdfName = (dir.path() / "part.urdf").string();
+  part.source.urdf = meshObjectUrdf("meshes/cube.stl");
+  part.source.baseDirectory = dir.path().string();
+  std::vector<std::string> warnings;
+  embedMeshes(part.source, ImportOptions(), &warnings);
+  EXPECT_TRUE(warnings.empty());
+  ASSERT_EQ(part.source.meshes.size(), 1u);
+  EXPECT_EQ(part.source.meshes.at("meshes/cube.stl"), stl);
+
+  // The files are gone and the base directory points nowhere: the bytes suffice.
+  std::filesystem::remove_all(dir.path() / "meshes");
+  part.source.baseDirectory = "/nonexistent";
+  cell.parts.push_back(part);
+  const Cell built = buildCell(cell, ImportOptions());
+  ASSERT_FALSE(built.model->collisionGeometries.empty());
+  double collisionVolume = 0.0;
+  for (const auto& g : built.model->collisionGeometries)
+    if (const auto* m = std::get_if<MeshShape>(&g.shape)) collisionVolume += volume(*m->mesh);
+  EXPECT_NEAR(collisionVolume, 8.0, 1e-9);  // scale 2 on a unit cube
+
+  // A URI that is not stored is named, and the model is not half-loaded from disk.
+  cell.parts[0].source.meshes.clear();
+  cell.parts[0].source.meshes["other.stl"] = stl;
+  const auto e = test::expectImportError([&] { buildCell(cell, ImportOptions()); });
+  EXPECT_NE(std::string(e.what()).find("meshes/cube.stl"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("not stored"), std::string::npos) << e.what();
+}
+
+TEST(EmbeddedMeshes, AMissingCollisionMeshCannotBeEmbedded) {
+  TempDir dir;
+  ModelSource source;
+  source.urdfName = "part.urdf";
+  source.urdf = meshObjectUrdf("absent.stl");
+  source.baseDirectory = dir.path().string();
+  const auto e = test::expectImportError([&] { embedMeshes(source, ImportOptions()); });
+  EXPECT_NE(std::string(e.what()).find("absent.stl"), std::string::npos) << e.what();
+  EXPECT_TRUE(source.meshes.empty());
 }
 
 }  // namespace

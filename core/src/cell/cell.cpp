@@ -1,6 +1,8 @@
 #include "afford/cell/cell.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "afford/io/srdf.hpp"
@@ -59,14 +61,66 @@ void setJointConfiguration(const Model& model, JointIndex joint, const std::vect
   }
 }
 
+void embedMeshes(ModelSource& source, const ImportOptions& options,
+                 std::vector<std::string>* warnings) {
+  ImportOptions scan = options;
+  scan.embeddedMeshes = nullptr;
+  scan.loadVisualMeshes = false;  // only the paths are needed here
+  const RobotDescription robot =
+      parseUrdfString(source.urdf, source.urdfName, source.baseDirectory, scan);
+  std::map<std::string, std::string> meshes;
+  auto take = [&](const std::vector<GeometryDescription>& geometries, bool collision) {
+    for (const GeometryDescription& g : geometries) {
+      const auto* m = std::get_if<MeshShape>(&g.shape);
+      if (!m || meshes.count(m->uri)) continue;
+      std::ifstream in(m->resolvedPath, std::ios::binary);
+      if (!in) {
+        const std::string message = "mesh '" + m->uri + "' of " + source.urdfName + " (" +
+                                    m->resolvedPath + ") cannot be read";
+        if (collision) throw ImportError(SourceLocation{source.urdfName, 0, ""}, message);
+        if (warnings) warnings->push_back(message + "; the visual is dropped");
+        continue;
+      }
+      std::ostringstream bytes;
+      bytes << in.rdbuf();
+      meshes[m->uri] = bytes.str();
+    }
+  };
+  for (const LinkDescription& link : robot.links) {
+    take(link.collisions, true);
+    take(link.visuals, false);
+  }
+  source.meshes = std::move(meshes);
+}
+
+PartAnnotations annotationsOf(const CellPart& part) {
+  if (part.annotations) return *part.annotations;
+  PartAnnotations out;
+  if (part.source.srdf.empty()) return out;
+  SemanticDescription s = parseSrdfString(part.source.srdf, part.source.srdfName);
+  out.grippers = std::move(s.grippers);
+  out.handles = std::move(s.handles);
+  out.contacts = std::move(s.contacts);
+  return out;
+}
+
 Cell buildCell(const CellDescription& cell, const ImportOptions& options) {
   ModelBuilder builder;
   for (const CellPart& part : cell.parts) {
-    const RobotDescription robot =
-        parseUrdfString(part.source.urdf, part.source.urdfName, part.source.baseDirectory, options);
+    ImportOptions partOptions = options;
+    if (!part.source.meshes.empty()) partOptions.embeddedMeshes = &part.source.meshes;
+    const RobotDescription robot = parseUrdfString(part.source.urdf, part.source.urdfName,
+                                                   part.source.baseDirectory, partOptions);
     SemanticDescription semantics;
-    const bool hasSrdf = !part.source.srdf.empty();
-    if (hasSrdf) semantics = parseSrdfString(part.source.srdf, part.source.srdfName);
+    const bool hasSrdf = !part.source.srdf.empty() || part.annotations.has_value();
+    if (!part.source.srdf.empty())
+      semantics = parseSrdfString(part.source.srdf, part.source.srdfName);
+    if (part.annotations) {
+      semantics.grippers = part.annotations->grippers;
+      semantics.handles = part.annotations->handles;
+      semantics.contacts = part.annotations->contacts;
+      if (semantics.robotName.empty()) semantics.robotName = robot.name;
+    }
     PartOptions po;
     po.kind = part.kind;
     po.rootJoint = part.rootJoint;

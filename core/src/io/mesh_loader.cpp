@@ -62,9 +62,15 @@ std::string lowerExtension(const fs::path& p) {
 
 }  // namespace
 
-std::shared_ptr<const Mesh> loadMesh(const fs::path& file, const Vector3& scale,
-                                     const MeshLoadOptions& options, const SourceLocation& where) {
-  const std::string name = file.string();
+namespace {
+
+// Reads one mesh through `read` (a file or a memory buffer) and converts it; `name` names it in
+// messages, `identity` becomes Mesh::source.
+template <class Read>
+std::shared_ptr<const Mesh> importMesh(const std::string& name, const std::string& identity,
+                                       bool collada, const Vector3& scale,
+                                       const MeshLoadOptions& options, const SourceLocation& where,
+                                       Read&& read) {
   auto fail = [&](const std::string& message) -> ImportError {
     SourceLocation at = where;
     if (at.file.empty()) at.file = name;
@@ -72,22 +78,15 @@ std::shared_ptr<const Mesh> loadMesh(const fs::path& file, const Vector3& scale,
   };
   if (!scale.allFinite() || scale.cwiseAbs().minCoeff() == 0.0)
     throw fail("mesh scale of '" + name + "' must be finite and non-zero on every axis");
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec))
-    throw fail("mesh file '" + name + "' " +
-               (fs::exists(file, ec) ? "is not a regular file" : "does not exist") +
-               "; check the path or the package roots");
-
   Assimp::Importer importer;
-  const bool collada = lowerExtension(file) == ".dae";
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION,
                            !options.honourColladaUpAxis);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
-  const aiScene* scene =
-      importer.ReadFile(name, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                  aiProcess_SortByPType | aiProcess_FindDegenerates);
+  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                         aiProcess_SortByPType | aiProcess_FindDegenerates;
+  const aiScene* scene = read(importer, flags);
   if (!scene || !scene->mRootNode)
     throw fail("cannot read mesh file '" + name + "': " + importer.GetErrorString());
 
@@ -97,13 +96,49 @@ std::shared_ptr<const Mesh> loadMesh(const fs::path& file, const Vector3& scale,
     post.topLeftCorner<3, 3>() << 1, 0, 0, 0, 0, -1, 0, 1, 0;
   }
   auto mesh = std::make_shared<Mesh>();
-  mesh->source = fs::absolute(file, ec).lexically_normal().string();
+  mesh->source = identity;
   const bool flip = scale.prod() < 0.0;
   flatten(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), post, scale, flip, *mesh);
   if (mesh->triangles.empty())
     throw fail("mesh file '" + name +
                "' holds no triangle (only points, lines or degenerate faces)");
   return mesh;
+}
+
+}  // namespace
+
+std::shared_ptr<const Mesh> loadMesh(const fs::path& file, const Vector3& scale,
+                                     const MeshLoadOptions& options, const SourceLocation& where) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    SourceLocation at = where;
+    if (at.file.empty()) at.file = name;
+    throw ImportError(at, "mesh file '" + name + "' " +
+                              (fs::exists(file, ec) ? "is not a regular file" : "does not exist") +
+                              "; check the path or the package roots");
+  }
+  return importMesh(
+      name, fs::absolute(file, ec).lexically_normal().string(), lowerExtension(file) == ".dae",
+      scale, options, where,
+      [&](Assimp::Importer& importer, unsigned flags) { return importer.ReadFile(name, flags); });
+}
+
+std::shared_ptr<const Mesh> loadMeshFromMemory(const std::string& bytes, const std::string& name,
+                                               const Vector3& scale, const MeshLoadOptions& options,
+                                               const SourceLocation& where) {
+  std::string hint = lowerExtension(fs::path(name));
+  if (!hint.empty()) hint.erase(0, 1);
+  if (bytes.empty()) {
+    SourceLocation at = where;
+    if (at.file.empty()) at.file = name;
+    throw ImportError(at, "mesh '" + name + "' is empty (0 bytes)");
+  }
+  return importMesh(name, name, hint == "dae", scale, options, where,
+                    [&](Assimp::Importer& importer, unsigned flags) {
+                      return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags,
+                                                         hint.c_str());
+                    });
 }
 
 std::shared_ptr<const Mesh> MeshCache::load(const fs::path& file, const Vector3& scale,

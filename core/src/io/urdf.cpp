@@ -10,6 +10,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "afford/io/package_resolver.hpp"
 #include "xml_util.hpp"
@@ -308,6 +309,9 @@ RobotDescription parseUrdfString(const std::string& text, const std::string& sou
   const PackageResolver resolver(options.packageRoots, options.useRosPackagePath);
   MeshCache localCache;
   MeshCache& cache = options.meshCache ? *options.meshCache : localCache;
+  // Embedded meshes used by several geometries are read once per parse.
+  using EmbeddedKey = std::tuple<std::string, double, double, double>;
+  std::map<EmbeddedKey, std::shared_ptr<const Mesh>> embedded;
 
   auto convertShape = [&](const urdf::GeometrySharedPtr& g, const GeometryScan& where,
                           bool collision) -> std::optional<Shape> {
@@ -335,6 +339,32 @@ RobotDescription parseUrdfString(const std::string& text, const std::string& sou
         MeshShape shape;
         shape.uri = m.filename;
         shape.scale = toEigen(m.scale);
+        if (options.embeddedMeshes) {
+          shape.resolvedPath = m.filename;
+          if (!collision && !options.loadVisualMeshes) return shape;
+          const auto it = options.embeddedMeshes->find(m.filename);
+          if (it == options.embeddedMeshes->end()) {
+            const std::string message = "mesh '" + m.filename +
+                                        "' is not stored with the model; import the model "
+                                        "again with its mesh files";
+            if (collision) throw ImportError(where.meshWhere, message);
+            robot.warnings.push_back(message + "; the visual is dropped");
+            return std::nullopt;
+          }
+          const EmbeddedKey key{m.filename, shape.scale.x(), shape.scale.y(), shape.scale.z()};
+          auto& slot = embedded[key];
+          try {
+            if (!slot)
+              slot = loadMeshFromMemory(it->second, m.filename, shape.scale, options.mesh,
+                                        where.meshWhere);
+          } catch (const ImportError& e) {
+            if (collision) throw;
+            robot.warnings.push_back(e.what() + std::string("; the visual is dropped"));
+            return std::nullopt;
+          }
+          shape.mesh = slot;
+          return shape;
+        }
         shape.resolvedPath = resolver.resolve(m.filename, baseDir, where.meshWhere).string();
         if (!collision && !options.loadVisualMeshes) return shape;
         try {

@@ -7,9 +7,11 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "afford/model/description.hpp"
 #include "afford/model/model.hpp"
 
 namespace afford {
@@ -24,6 +26,17 @@ struct ModelSource {
   std::string srdfName;
   std::string srdf;           ///< SRDF text, may be empty
   std::string baseDirectory;  ///< for relative mesh paths; empty when the model has no meshes
+  /// Mesh file bytes by URI as written in the URDF. When not empty, buildCell reads every mesh
+  /// from here and none from the file system (see ImportOptions::embeddedMeshes); filled by
+  /// embedMeshes, persisted by the project database.
+  std::map<std::string, std::string> meshes;
+};
+
+/// The manipulation annotations of one part, as the editor edits and the project stores them.
+struct PartAnnotations {
+  std::vector<GripperAnnotation> grippers;
+  std::vector<HandleAnnotation> handles;
+  std::vector<ContactAnnotation> contacts;
 };
 
 /// One robot, object or environment model placed in the cell.
@@ -36,6 +49,9 @@ struct CellPart {
   Vector3 rootLower = Vector3::Constant(-std::numeric_limits<double>::infinity());
   Vector3 rootUpper = Vector3::Constant(std::numeric_limits<double>::infinity());
   ModelSource source;
+  /// When set, these replace the grippers, handles and contacts of the SRDF (whose other
+  /// content, groups and disabled collisions, still applies).
+  std::optional<PartAnnotations> annotations;
 };
 
 /// Allows or forbids grasps of handles by grippers, by regular expressions on their prefixed
@@ -71,6 +87,17 @@ struct Cell {
 /// Parses every part's sources and assembles them. Throws ImportError or
 /// std::invalid_argument (naming the part, file and value) for bad input.
 Cell buildCell(const CellDescription& cell, const ImportOptions& options);
+
+/// Reads the bytes of every mesh file the part's URDF refers to (resolved as buildCell would,
+/// through `options`' package roots and source.baseDirectory) into source.meshes, so that the
+/// part no longer needs the file system. Throws ImportError naming the file when a collision
+/// mesh cannot be read; visual meshes that are missing are skipped and named in `warnings`.
+void embedMeshes(ModelSource& source, const ImportOptions& options,
+                 std::vector<std::string>* warnings = nullptr);
+
+/// The part's annotations: `annotations` when set, else those of its SRDF (empty without one).
+/// Throws ImportError for a malformed SRDF.
+PartAnnotations annotationsOf(const CellPart& part);
 
 /// Writes `values` (layout as in CellDescription::initialJointValues) for one joint into q.
 /// Throws std::invalid_argument naming the joint when the count is wrong or a value is NaN.

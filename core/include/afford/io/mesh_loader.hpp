@@ -45,6 +45,14 @@ std::shared_ptr<const Mesh> loadMesh(const std::filesystem::path& file,
                                      const MeshLoadOptions& options = MeshLoadOptions(),
                                      const SourceLocation& where = SourceLocation());
 
+/// Loads a mesh from the bytes of a file (e.g. stored in a project database). `name` is the
+/// file's name or URI: its extension tells the format, and it names the mesh in messages and
+/// becomes Mesh::source. Throws ImportError as loadMesh does (also for an empty buffer).
+std::shared_ptr<const Mesh> loadMeshFromMemory(const std::string& bytes, const std::string& name,
+                                               const Vector3& scale = Vector3::Ones(),
+                                               const MeshLoadOptions& options = MeshLoadOptions(),
+                                               const SourceLocation& where = SourceLocation());
+
 /// Loads each (absolute path, scale, options) once; a mesh used by many links is shared.
 class MeshCache {
  public:

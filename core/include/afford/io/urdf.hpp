@@ -15,6 +15,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,11 @@ struct ImportOptions {
   /// Shared cache (optional, not owned); when null each import uses its own cache.
   MeshCache* meshCache = nullptr;
   MeshLoadOptions mesh;
+  /// Mesh file bytes by URI exactly as written in the URDF `filename` attribute (not owned).
+  /// When set, meshes are read from here and never from the file system, so a model stored in
+  /// a project loads the same on any machine; a collision mesh whose URI is missing is an
+  /// ImportError, a missing visual mesh a warning.
+  const std::map<std::string, std::string>* embeddedMeshes = nullptr;
 };
 
 /// Reads and parses `file`; relative mesh paths are taken from its folder.

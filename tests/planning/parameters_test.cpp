@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <cmath>
+#include "afford/planning/solve_settings.hpp"
 
 #include "afford/planning/parameters.hpp"
 #include "afford/planning/planner.hpp"
@@ -122,6 +124,44 @@ TEST(StopWatch, IterationCapAndCancelFlag) {
   zero.timeLimit = 0.0;
   EXPECT_TRUE(StopWatch(zero).shouldStop(0, why));
   EXPECT_EQ(why, PlannerStatus::TimeLimit);
+}
+
+}  // namespace
+}  // namespace afford
+
+namespace afford {
+namespace {
+
+TEST(SolveSettings, DefaultsAreValidAndEveryBadFieldIsNamed) {
+  EXPECT_NO_THROW(validate(SolveSettings()));
+  auto expectNamed = [](SolveSettings s, const std::string& word) {
+    try {
+      validate(s);
+      ADD_FAILURE() << "accepted a setting that should name " << word;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
+    }
+  };
+  SolveSettings s;
+  s.planner = "";
+  expectNamed(s, "planner");
+  s = {};
+  s.timeLimit = 0.0;
+  expectNamed(s, "time limit");
+  s.timeLimit = std::nan("");
+  expectNamed(s, "time limit");
+  s = {};
+  s.threads = 0;
+  expectNamed(s, "threads");
+  s = {};
+  s.maxIterations = -2;
+  expectNamed(s, "max iterations");
+  s = {};
+  s.plannerParameters = {"range"};
+  expectNamed(s, "'range'");
+  s = {};
+  s.optimizerParameters = {"=3"};
+  expectNamed(s, "'=3'");
 }
 
 }  // namespace

@@ -1,21 +1,20 @@
-// The afford subcommands: each adds itself to the CLI11 app and runs when selected.
+// The afford subcommands. Each add function creates its CLI11 subcommand and registers the code
+// that runs it; main() parses and runs the one selected (the only place errors are caught).
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <optional>
+#include <functional>
 
 namespace afford::cli {
 
-void addInspectCommand(CLI::App& app);
-void addExampleCommand(CLI::App& app);
-void addSolveCommand(CLI::App& app);
-/// Runs `solve` or `planners` when selected; -1 when neither was.
-int runSolveCommands();
-/// `afford graph --example NAME [--dot FILE]` (graph.cpp).
-void addGraphCommand(CLI::App& app);
-/// Runs `afford graph` when it was selected (its exit status), nullopt otherwise.
-std::optional<int> runGraphIfSelected();
-/// Runs the selected subcommand; returns the process exit status. Throws on bad input.
-int runSelected(const CLI::App& app);
+/// Remembers `run` as the body of `command` (a subcommand of the app).
+void registerCommand(const CLI::App* command, std::function<int()> run);
+/// Runs the parsed subcommand; returns the process exit status. Throws on bad input.
+int runSelected();
+
+void addInspectCommand(CLI::App& app);  ///< inspect.cpp
+void addExampleCommand(CLI::App& app);  ///< inspect.cpp
+void addSolveCommand(CLI::App& app);    ///< solve.cpp: solve, planners
+void addGraphCommand(CLI::App& app);    ///< graph.cpp
 
 }  // namespace afford::cli

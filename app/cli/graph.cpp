@@ -18,7 +18,6 @@ struct GraphCommandOptions {
 };
 
 GraphCommandOptions graphOptions;
-CLI::App* graphCommand = nullptr;
 
 int runGraph(const GraphCommandOptions& o) {
   // The problem's graph (the cell's rules applied); no collision matrix is needed for it.
@@ -48,12 +47,7 @@ void addGraphCommand(CLI::App& app) {
       ->required();
   c->add_option("--dot", graphOptions.dot,
                 "Write the graph as Graphviz DOT to this file instead of printing its summary");
-  graphCommand = c;
-}
-
-std::optional<int> runGraphIfSelected() {
-  if (!graphCommand || !graphCommand->parsed()) return std::nullopt;
-  return runGraph(graphOptions);
+  registerCommand(c, [] { return runGraph(graphOptions); });
 }
 
 }  // namespace afford::cli

@@ -34,8 +34,6 @@ struct InspectOptions {
 };
 
 InspectOptions inspectOptions;
-CLI::App* inspectCommand = nullptr;
-CLI::App* exampleCommand = nullptr;
 bool exampleList = false;
 
 JointType parseRoot(const std::string& s) {
@@ -323,25 +321,16 @@ void addInspectCommand(CLI::App& app) {
   c->add_option("--seed", inspectOptions.seed, "Random seed")->capture_default_str();
   c->add_flag("--json", inspectOptions.json, "Print JSON instead of text");
   c->get_option("urdf")->excludes("--example");
-  inspectCommand = c;
+  registerCommand(c, [] { return runInspect(inspectOptions); });
 }
 
 void addExampleCommand(CLI::App& app) {
   auto* c = app.add_subcommand("example", "The built-in example cells");
   c->add_flag("--list", exampleList, "List the built-in examples");
-  exampleCommand = c;
-}
-
-int runSelected(const CLI::App& app) {
-  (void)app;
-  if (const int status = runSolveCommands(); status >= 0) return status;
-  if (inspectCommand && inspectCommand->parsed()) return runInspect(inspectOptions);
-  if (exampleCommand && exampleCommand->parsed()) {
+  registerCommand(c, [] {
     for (const auto& e : listExamples()) std::cout << e.name << "\t" << e.summary << "\n";
     return 0;
-  }
-  if (const auto status = runGraphIfSelected()) return *status;
-  return 2;
+  });
 }
 
 }  // namespace afford::cli

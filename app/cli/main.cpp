@@ -1,11 +1,32 @@
 // afford — the headless command line. Commands live in their own files; this one only wires
 // CLI11 and maps exceptions to exit codes at the boundary (the only place errors are caught).
+#include <utility>
+#include <vector>
 #include <CLI/CLI.hpp>
 
 #include <iostream>
 
 #include "afford/io/import_error.hpp"
 #include "commands.hpp"
+
+namespace afford::cli {
+namespace {
+std::vector<std::pair<const CLI::App*, std::function<int()>>>& commands() {
+  static std::vector<std::pair<const CLI::App*, std::function<int()>>> all;
+  return all;
+}
+}  // namespace
+
+void registerCommand(const CLI::App* command, std::function<int()> run) {
+  commands().emplace_back(command, std::move(run));
+}
+
+int runSelected() {
+  for (const auto& [command, run] : commands())
+    if (command->parsed()) return run();
+  throw std::logic_error("no subcommand was selected");
+}
+}  // namespace afford::cli
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -22,7 +43,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    return afford::cli::runSelected(app);
+    return afford::cli::runSelected();
   } catch (const afford::ImportError& e) {
     std::cerr << "afford: " << e.what() << "\n";
     return 2;

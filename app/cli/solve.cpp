@@ -34,8 +34,6 @@ struct SolveOptions {
 };
 
 SolveOptions solveOptions;
-CLI::App* solveCommand = nullptr;
-CLI::App* plannersCommand = nullptr;
 std::atomic<bool> interrupted{false};
 
 void onSignal(int) {
@@ -251,15 +249,10 @@ void addSolveCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   c->add_flag("--json", solveOptions.json, "Print JSON");
-  solveCommand = c;
-  plannersCommand =
-      app.add_subcommand("planners", "List planner and optimizer plugins with their parameters");
-}
-
-int runSolveCommands() {
-  if (solveCommand && solveCommand->parsed()) return runSolve(solveOptions);
-  if (plannersCommand && plannersCommand->parsed()) return runPlanners();
-  return -1;
+  registerCommand(c, [] { return runSolve(solveOptions); });
+  registerCommand(
+      app.add_subcommand("planners", "List planner and optimizer plugins with their parameters"),
+      [] { return runPlanners(); });
 }
 
 }  // namespace afford::cli

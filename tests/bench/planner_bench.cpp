@@ -4,7 +4,7 @@
 // the mean node count and the median iteration count. A waypoints ablation on pick-place
 // (GraphOptions::waypoints = false) gives the ratio of medians.
 //
-// The whole executable is kept to about 3 minutes: each benchmark gets an equal share of what
+// The whole executable is kept to about 7 minutes: each benchmark gets an equal share of what
 // remains of the global budget (time a benchmark leaves unused goes to the next ones). A seed
 // whose time limit was shortened by the budget and that did not solve is not counted; the
 // seeds counter says how many seeds were actually run.
@@ -34,9 +34,9 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kSeeds = 20;
 constexpr double kSeedTimeLimit = 60.0;  // seconds
-constexpr double kTotalBudget = 175.0;   // seconds, whole executable (problem building included)
+constexpr double kTotalBudget = 420.0;   // seconds, whole executable (problem building included)
 constexpr int kBenchmarks =
-    5;  // registered below: shares of the budget (a filter leaves some unused)
+    8;  // registered below: shares of the budget (a filter leaves some unused)
 
 const Clock::time_point kStart = Clock::now();
 
@@ -128,6 +128,15 @@ void BM_MrrtDrawer(benchmark::State& state) {
 void BM_MrrtFlip(benchmark::State& state) {
   runSeeds(state, "flip", true);
 }
+void BM_MrrtFlipCrossed(benchmark::State& state) {
+  runSeeds(state, "flip-crossed", true);
+}
+void BM_MrrtSwap(benchmark::State& state) {
+  runSeeds(state, "swap", true);
+}
+void BM_MrrtStack(benchmark::State& state) {
+  runSeeds(state, "stack", true);
+}
 void BM_MrrtHandover(benchmark::State& state) {
   runSeeds(state, "handover", true);
 }
@@ -141,6 +150,9 @@ void BM_MrrtPickPlaceNoWaypoints(benchmark::State& state) {
 BENCHMARK(BM_MrrtPickPlace)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtDrawer)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtFlip)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_MrrtFlipCrossed)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_MrrtSwap)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_MrrtStack)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtHandover)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtPickPlaceNoWaypoints)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 

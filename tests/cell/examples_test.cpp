@@ -127,8 +127,9 @@ struct Expected {
 
 const Expected kExpected[] = {
     {"pick-place", 3, 14, 13, 1, 6, 2}, {"swap", 4, 21, 19, 1, 12, 5},
-    {"flip", 3, 14, 13, 1, 2, 5},       {"drawer", 2, 8, 8, 1, 1, 2},
-    {"handover", 4, 21, 20, 2, 2, 3},   {"stack", 6, 35, 31, 1, 8, 9},
+    {"flip", 3, 14, 13, 1, 2, 5},       {"flip-crossed", 3, 14, 13, 1, 2, 5},
+    {"drawer", 2, 8, 8, 1, 1, 2},       {"handover", 4, 21, 20, 2, 2, 3},
+    {"stack", 6, 35, 31, 1, 8, 9},
 };
 
 void PrintTo(const Expected& e, std::ostream* os) {
@@ -173,7 +174,7 @@ std::vector<GraspCheck> graspChecks(const std::string& example) {
     out.push_back({"box_a on pad C",
                    {{"box_a/root_joint", {0.5, 0.22, 0.45, 0, 0, 0, 1}}},
                    {{"arm/gripper", "box_a/top"}}});
-  } else if (example == "flip") {
+  } else if (example == "flip" || example == "flip-crossed") {
     out.push_back(single("initial", "arm/gripper", "block/top"));
     out.push_back(single("goal", "arm/gripper", "block/bottom"));
     // The regrasp: lying on its x_minus face (block x up), top face towards -y; put down
@@ -342,7 +343,15 @@ TEST_P(ExampleTest, TheTaskGraspsAreReachableWithoutCollision) {
           << ::testing::PrintToString(lastRejected);
       q = *solution;
       forwardKinematics(model(), data, q);
-      EXPECT_TRUE(test::gripperPlacement(model(), data, gripper).isApprox(target, 1e-8));
+      const SE3 reached = test::gripperPlacement(model(), data, gripper);
+      if (handle.mask == DofMask{true, true, true, true, true, true}) {
+        EXPECT_TRUE(reached.isApprox(target, 1e-8));
+      } else {
+        // flip-crossed: the rotation about the handle's z-axis is free.
+        ASSERT_EQ(handle.mask, (DofMask{true, true, true, true, true, false}));
+        EXPECT_TRUE(reached.t.isApprox(target.t, 1e-8));
+        EXPECT_TRUE(reached.R.col(2).isApprox(target.R.col(2), 1e-8));
+      }
       // The object is between the fingers: closed, each finger cuts into it.
       Vector closed = q;
       for (const std::string& link : gripper.disabledCollisionLinks) {

@@ -67,6 +67,17 @@ const std::vector<ExpectedGraph>& expected() {
         "grasp-while-placed arm/gripper > block/bottom | f"},
        {"loop | arm/gripper grasps block/bottom",
         "arm/gripper < block/top | arm/gripper grasps block/top | ls"}},
+      // flip with free grasp angles: the same states, and a grasp level set per handle.
+      {"flip-crossed",
+       1,
+       2,
+       3,
+       9,
+       23,
+       4,
+       {"free", "arm/gripper grasps block/top", "arm/gripper grasps block/bottom"},
+       {"arm/gripper > block/top | f | ls", "arm/gripper > block/bottom | f | ls",
+        "arm/gripper < block/top | arm/gripper grasps block/top | ls"}},
       // 1 × 1 on a locked drawer: 2 grasp states, one chain through a pregrasp only, no level
       // set (the drawer is not placed).
       {"drawer",

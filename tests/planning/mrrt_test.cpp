@@ -23,28 +23,13 @@
 namespace afford {
 namespace {
 
-/// "flip-crossed": flip whose two handles leave the rotation about their z-axis free, so each
-/// grasp has a parameter and the holding states are foliated too: the start side (regrasping
-/// by `bottom` at a random angle) and the goal side (holding `bottom` at another) cross.
-CellDescription cellOf(const std::string& name) {
-  if (name != "flip-crossed") return exampleCell(name);
-  CellDescription c = exampleCell("flip");
-  for (CellPart& part : c.parts) {
-    std::string& srdf = part.source.srdf;
-    const std::string full = "<mask>true true true true true true</mask>";
-    for (auto at = srdf.find(full); at != std::string::npos; at = srdf.find(full))
-      srdf.replace(at, full.size(), "<mask>true true true true true false</mask>");
-  }
-  return c;
-}
-
 std::shared_ptr<const Problem> exampleProblem(const std::string& name) {
   static std::map<std::string, std::shared_ptr<const Problem>> cache;
   auto& p = cache[name];
   if (!p) {
     ProblemOptions o;
     o.acm.samples = 500;
-    p = buildProblem(cellOf(name), ImportOptions(), o);
+    p = buildProblem(exampleCell(name), ImportOptions(), o);
   }
   return p;
 }
@@ -66,7 +51,7 @@ std::shared_ptr<Planner> makePlanner() {
 }
 
 struct SolveRun {
-  PlannerStatus status;
+  PlannerStatus status = PlannerStatus::IterationLimit;
   PlannerStatistics stats;
   std::shared_ptr<const PathVector> path;
   double seconds;
@@ -211,32 +196,49 @@ TEST(Mrrt, FlipIsSolved) {
 
 // Crossed foliation (ICRA 2017) on flip-crossed: grasps with a free angle, so start and goal
 // sides reach holding leaves at random angles; only a level-set grasp towards the other side's
-// leaf (or a level-set release onto its placement) makes them meet.
+// leaf (or a level-set release onto its placement) makes them meet. goal_bias is 0 on both
+// sides of the ablation: a goal-biased sample is another component's configuration, and its
+// projection into the node's leaf occasionally lands in that component's leaf too (measured:
+// 1 of 12 seeds solved without leaf tracking at the default 0.1), which would blur what is
+// ablated. 20 seeds each side, run two at a time (each seed is independent and seeded).
+std::vector<SolveRun> solveSeeds(const std::string& example, int seeds, std::int64_t cap,
+                                 const std::map<std::string, ParameterValue>& params) {
+  exampleProblem(example);  // built once, before the threads share it
+  std::vector<SolveRun> runs(seeds);
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (int k = next++; k < seeds; k = next++)
+      runs[k] = solve(example, static_cast<std::uint64_t>(k + 1), cap, params);
+  };
+  std::thread a(worker), b(worker);
+  a.join();
+  b.join();
+  return runs;
+}
+
 TEST(Mrrt, CrossedFoliationNeedsLeafTracking) {
   const auto problem = exampleProblem("flip-crossed");
-  // Measured at 1500 iterations: on 2/5 (seeds 2, 5), off 0/5. Off is run on 3 seeds to keep
-  // the executable under a minute (a failed run uses the whole cap, about 4 s).
-  const int seeds = 5, seedsOff = 3;
-  const std::int64_t cap = 1500;
-  int on = 0, off = 0;
-  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
-    const SolveRun r = solve("flip-crossed", seed, cap);
-    print("flip-crossed (leaf tracking)", seed, r);
-    if (r.status == PlannerStatus::Solved) {
-      ++on;
-      SCOPED_TRACE("flip-crossed seed " + std::to_string(seed));
-      checkSolution(*problem, *r.path);
-    }
+  const int seeds = 20;
+  const std::int64_t cap = 3000;
+  const auto on = solveSeeds("flip-crossed", seeds, cap, {{"goal_bias", 0.0}});
+  const auto off =
+      solveSeeds("flip-crossed", seeds, cap, {{"goal_bias", 0.0}, {"leaf_tracking", false}});
+  int solvedOn = 0, solvedOff = 0;
+  for (int k = 0; k < seeds; ++k) {
+    print("flip-crossed (leaf tracking)", k + 1, on[k]);
+    print("flip-crossed (no leaf tracking)", k + 1, off[k]);
+    if (off[k].status == PlannerStatus::Solved) ++solvedOff;
+    if (on[k].status != PlannerStatus::Solved) continue;
+    ++solvedOn;
+    SCOPED_TRACE("flip-crossed seed " + std::to_string(k + 1));
+    expectSolutionValid(*problem, *on[k].path);
+    const SolutionReport report = checkSolution(*problem, *on[k].path, SolutionCheckOptions());
+    EXPECT_TRUE(report.valid()) << report.toString();
   }
-  for (std::uint64_t seed = 1; seed <= seedsOff; ++seed) {
-    const SolveRun r = solve("flip-crossed", seed, cap, {{"leaf_tracking", false}});
-    print("flip-crossed (no leaf tracking)", seed, r);
-    if (r.status == PlannerStatus::Solved) ++off;
-  }
-  std::cout << "flip-crossed at " << cap << " iterations: leaf tracking on " << on << "/" << seeds
-            << ", off " << off << "/" << seedsOff << "\n";
-  EXPECT_EQ(off, 0);
-  EXPECT_GE(on, 2);  // the issue asks >= 19/20: not reached yet (see plugins/mrrt/README.md)
+  std::cout << "flip-crossed at " << cap << " iterations: leaf tracking on " << solvedOn << "/"
+            << seeds << ", off " << solvedOff << "/" << seeds << "\n";
+  EXPECT_EQ(solvedOff, 0);
+  EXPECT_GE(solvedOn, 19);
 }
 
 TEST(Mrrt, SameSeedSamePath) {
@@ -294,20 +296,21 @@ TEST(Mrrt, CancelAndProgress) {
 
 namespace afford {
 namespace {
-// Measurement only (too slow for the suite): run with --gtest_also_run_disabled_tests.
-// Measured seed 1: swap "solved" in 1 iteration by one transit loop — INVALID: with several
-// support polygons the placement complement is expressed in the polygon selected at the
-// configuration (docs/graph.md, Limitations), so box_a centred on pad A and on pad B are the
-// same leaf and the loop's projection moves the boxes between pads; unheld objects are not
-// collision-checked along a loop, and checkSolution does not yet check that unheld objects stay
-// put. handover solved (33 it, 0.06 s); stack not solved within 30 s (222 it).
+// Measurement only (too slow for the suite): run with --gtest_also_run_disabled_tests. The
+// planner benchmark (tests/bench/planner_bench.cpp) reports these examples over 20 seeds.
+// Measured seed 1 (2026-12-13, loaded machine): swap not solved in 40 s (7075 iterations, 2
+// components, 3382 leaves: the start side must release box_a on pad C in a leaf the goal side
+// reached, and both sides then need further steps in that leaf); handover solved; stack not
+// solved in 40 s (664 iterations: each one is slow with 4 free cubes and 17 states reached).
 TEST(Mrrt, DISABLED_OtherExamples) {
   for (const char* example : {"swap", "handover", "stack"}) {
     const SolveRun r = solve(example, 1, 3000);
     print(example, 1, r);
     if (r.status == PlannerStatus::Solved) {
       SCOPED_TRACE(example);
-      checkSolution(*exampleProblem(example), *r.path);
+      const SolutionReport report =
+          checkSolution(*exampleProblem(example), *r.path, SolutionCheckOptions());
+      EXPECT_TRUE(report.valid()) << report.toString();
     }
   }
 }

@@ -144,6 +144,28 @@ CellDescription flip() {
   return c;
 }
 
+// flip with each handle's rotation about its z-axis left free: every grasp of the block has a
+// parameter (the angle of the hand about the handle's z-axis, across the face), so the holding
+// states are foliated as well as the placements. The start side (holding "top" at an angle it
+// chose) and the goal side (holding "bottom" at another) reach leaves that only meet through a
+// level-set transition (Mirabel & Lamiraux, "Manipulation planning: addressing the crossed
+// foliation issue", ICRA 2017): the planner's crossed-foliation test case.
+CellDescription flipCrossed() {
+  CellDescription c = flip();
+  c.name = "flip-crossed";
+  c.summary = "flip with free grasp angles: a crossed foliation, solved through level sets";
+  for (CellPart& part : c.parts) {
+    if (part.prefix != "block") continue;
+    PartAnnotations a = annotationsOf(part);
+    for (HandleAnnotation& h : a.handles) {
+      h.mask[5] = false;
+      h.maskComplement.reset();
+    }
+    part.annotations = a;
+  }
+  return c;
+}
+
 // A cabinet (an object fixed to the world) whose drawer slides on a prismatic joint; the arm
 // opens it by its bar handle.
 CellDescription drawer() {
@@ -208,8 +230,13 @@ struct Entry {
   const char* name;
   CellDescription (*make)();
 };
-const Entry kExamples[] = {{"pick-place", pickPlace}, {"swap", swapBoxes},    {"flip", flip},
-                           {"drawer", drawer},        {"handover", handover}, {"stack", stack}};
+const Entry kExamples[] = {{"pick-place", pickPlace},
+                           {"swap", swapBoxes},
+                           {"flip", flip},
+                           {"flip-crossed", flipCrossed},
+                           {"drawer", drawer},
+                           {"handover", handover},
+                           {"stack", stack}};
 
 }  // namespace
 

@@ -36,6 +36,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(plugins)
+add_subdirectory(gui)
 add_subdirectory(app)
 
 if(AFFORD_BUILD_TESTS)

@@ -123,3 +123,9 @@ target_compile_definitions(afford_mrrt_tests PRIVATE
 target_link_libraries(afford_mrrt_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 add_dependencies(afford_mrrt_tests afford-mrrt)
 gtest_discover_tests(afford_mrrt_tests DISCOVERY_MODE PRE_TEST)
+# render: the OSG scene and the OSMesa offscreen renderer (software GL, no display)
+find_package(ZLIB REQUIRED)  # the test decodes the PNG bytes itself
+add_executable(afford_render_tests render/render_test.cpp)
+target_link_libraries(afford_render_tests PRIVATE afford::render afford_test_support ZLIB::ZLIB
+  GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_render_tests DISCOVERY_MODE PRE_TEST)

@@ -1,0 +1,362 @@
+#include "afford/render/scene.hpp"
+
+#include <osg/BlendFunc>
+#include <osg/ComputeBoundsVisitor>
+#include <osg/Depth>
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/LineWidth>
+#include <osg/Material>
+#include <osg/PolygonOffset>
+#include <osg/Shape>
+#include <osg/ShapeDrawable>
+
+#include <cassert>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "afford/model/kinematics.hpp"
+
+namespace afford::render {
+namespace {
+
+osg::Vec3 toOsg(const Vector3& v) {
+  return osg::Vec3(float(v.x()), float(v.y()), float(v.z()));
+}
+osg::Vec4 toOsg(const Colour& c) {
+  return osg::Vec4(float(c[0]), float(c[1]), float(c[2]), float(c[3]));
+}
+
+// OSG multiplies row vectors (v * M): the transpose of our column-vector convention.
+osg::Matrixd toOsg(const SE3& m) {
+  osg::Matrixd out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out(c, r) = m.R(r, c);
+  for (int r = 0; r < 3; ++r) out(3, r) = m.t[r];
+  out(0, 3) = out(1, 3) = out(2, 3) = 0.0;
+  out(3, 3) = 1.0;
+  return out;
+}
+
+void checkColour(const Colour& c, const char* what) {
+  for (int i = 0; i < 4; ++i)
+    if (!(c[i] >= 0.0 && c[i] <= 1.0)) {
+      std::ostringstream os;
+      os << what << ": component " << i << " is " << c[i] << ", expected a value in [0, 1]";
+      throw std::invalid_argument(os.str());
+    }
+}
+
+osg::ref_ptr<osg::Drawable> primitive(osg::Shape* shape, const osg::Vec4& colour) {
+  osg::ref_ptr<osg::TessellationHints> hints = new osg::TessellationHints;
+  hints->setDetailRatio(1.5f);
+  osg::ref_ptr<osg::ShapeDrawable> d = new osg::ShapeDrawable(shape, hints.get());
+  d->setColor(colour);
+  return d;
+}
+
+// Flat shading: every triangle gets its own three vertices with the face normal, so that
+// faceted CAD meshes look faceted and no vertex normals need to be guessed.
+osg::ref_ptr<osg::Drawable> meshGeometry(const Mesh& mesh, const osg::Vec4& colour) {
+  osg::ref_ptr<osg::Vec3Array> vertices = new osg::Vec3Array;
+  osg::ref_ptr<osg::Vec3Array> normals = new osg::Vec3Array;
+  vertices->reserve(3 * mesh.triangles.size());
+  normals->reserve(3 * mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Vector3& a = mesh.vertices.at(t[0]);
+    const Vector3& b = mesh.vertices.at(t[1]);
+    const Vector3& c = mesh.vertices.at(t[2]);
+    Vector3 n = (b - a).cross(c - a);
+    const double area2 = n.norm();
+    if (!(area2 > 0.0)) continue;  // degenerate: nothing to see, no normal
+    n /= area2;
+    for (const Vector3* p : {&a, &b, &c}) {
+      vertices->push_back(toOsg(*p));
+      normals->push_back(toOsg(n));
+    }
+  }
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  g->setVertexArray(vertices.get());
+  g->setNormalArray(normals.get(), osg::Array::BIND_PER_VERTEX);
+  osg::ref_ptr<osg::Vec4Array> colours = new osg::Vec4Array(1, &colour);
+  g->setColorArray(colours.get(), osg::Array::BIND_OVERALL);
+  g->addPrimitiveSet(new osg::DrawArrays(GL_TRIANGLES, 0, GLsizei(vertices->size())));
+  return g;
+}
+
+// Overlays are drawn unlit so that their colours read the same from every side.
+void makeUnlit(osg::StateSet* s) {
+  s->setMode(GL_LIGHTING, osg::StateAttribute::OFF | osg::StateAttribute::PROTECTED);
+}
+
+void makeTranslucent(osg::StateSet* s) {
+  s->setMode(GL_BLEND, osg::StateAttribute::ON);
+  s->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
+  // Translucent surfaces do not hide what is behind them: no depth writes, drawn last.
+  s->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false));
+  s->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
+}
+
+osg::ref_ptr<osg::Geode> axisTriad(const SE3& bodyMframe, double length) {
+  osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+  osg::ref_ptr<osg::Vec4Array> c = new osg::Vec4Array;
+  const Vector3 o = bodyMframe.t;
+  const osg::Vec4 axisColours[3] = {
+      {0.9f, 0.1f, 0.1f, 1}, {0.1f, 0.75f, 0.1f, 1}, {0.1f, 0.2f, 0.95f, 1}};
+  for (int k = 0; k < 3; ++k) {
+    v->push_back(toOsg(o));
+    v->push_back(toOsg(Vector3(o + length * bodyMframe.R.col(k))));
+    c->push_back(axisColours[k]);
+    c->push_back(axisColours[k]);
+  }
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  g->setVertexArray(v.get());
+  g->setColorArray(c.get(), osg::Array::BIND_PER_VERTEX);
+  g->addPrimitiveSet(new osg::DrawArrays(GL_LINES, 0, GLsizei(v->size())));
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->addDrawable(g.get());
+  makeUnlit(geode->getOrCreateStateSet());
+  geode->getOrCreateStateSet()->setAttributeAndModes(new osg::LineWidth(2.5f));
+  return geode;
+}
+
+// A convex contact polygon (link frame), filled and outlined; degenerate ones are skipped as
+// in worldContactPolygons.
+void addContactPolygon(osg::Geode& geode, const std::vector<Vector3>& points,
+                       const Colour& colour) {
+  if (points.size() < 3) return;
+  Vector3 normal = Vector3::Zero();
+  for (std::size_t k = 0; k < points.size(); ++k)
+    normal += points[k].cross(points[(k + 1) % points.size()]);  // Newell
+  if (normal.norm() == 0.0) return;
+  osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+  for (const Vector3& p : points) v->push_back(toOsg(p));
+  osg::ref_ptr<osg::Geometry> fill = new osg::Geometry;
+  fill->setVertexArray(v.get());
+  const osg::Vec4 translucent = toOsg(colour);
+  osg::ref_ptr<osg::Vec4Array> fillColour = new osg::Vec4Array(1, &translucent);
+  fill->setColorArray(fillColour.get(), osg::Array::BIND_OVERALL);
+  fill->addPrimitiveSet(new osg::DrawArrays(GL_POLYGON, 0, GLsizei(v->size())));
+  makeTranslucent(fill->getOrCreateStateSet());
+  // Contact pads usually lie on a face of the body: pull them towards the eye.
+  fill->getOrCreateStateSet()->setAttributeAndModes(new osg::PolygonOffset(-1.0f, -2.0f));
+  geode.addDrawable(fill.get());
+
+  osg::ref_ptr<osg::Geometry> outline = new osg::Geometry;
+  outline->setVertexArray(v.get());
+  osg::Vec4 solid = toOsg(colour);
+  solid.a() = 1.0f;
+  osg::ref_ptr<osg::Vec4Array> lineColour = new osg::Vec4Array(1, &solid);
+  outline->setColorArray(lineColour.get(), osg::Array::BIND_OVERALL);
+  outline->addPrimitiveSet(new osg::DrawArrays(GL_LINE_LOOP, 0, GLsizei(v->size())));
+  outline->getOrCreateStateSet()->setAttributeAndModes(new osg::LineWidth(2.0f));
+  geode.addDrawable(outline.get());
+}
+
+}  // namespace
+
+void AxisAlignedBox::extend(const AxisAlignedBox& other) {
+  min = min.cwiseMin(other.min);
+  max = max.cwiseMax(other.max);
+}
+
+void checkConfiguration(const Model& model, const Vector& q, const char* what) {
+  if (q.size() != model.nq) {
+    std::ostringstream os;
+    os << what << " has " << q.size() << " values, the model has nq = " << model.nq;
+    throw std::invalid_argument(os.str());
+  }
+  for (int i = 0; i < q.size(); ++i)
+    if (!std::isfinite(q[i])) {
+      std::ostringstream os;
+      os << what << "[" << i << "] (" << model.describeQIndex(i) << ") is " << q[i]
+         << ", expected a finite value";
+      throw std::invalid_argument(os.str());
+    }
+}
+
+Scene::Scene(std::shared_ptr<const Model> model, const Vector& q, const SceneOptions& options)
+    : model_(model ? std::move(model) : throw std::invalid_argument("Scene: the model is null")),
+      data_(*model_) {
+  checkConfiguration(*model_, q);
+  if (options.ghostConfiguration)
+    checkConfiguration(*model_, *options.ghostConfiguration, "ghost configuration");
+  checkColour(options.robotColour, "robot colour");
+  checkColour(options.objectColour, "object colour");
+  checkColour(options.environmentColour, "environment colour");
+  checkColour(options.contactColour, "contact colour");
+  checkColour(options.ghostColour, "ghost colour");
+  if (!(options.frameAxisLength > 0.0) || !std::isfinite(options.frameAxisLength))
+    throw std::invalid_argument("frame axis length is " + std::to_string(options.frameAxisLength) +
+                                ", expected a positive length");
+  const Model& m = *model_;
+
+  root_ = new osg::Group;
+  root_->setName("afford scene");
+  // Geometry carries its colour as a vertex colour; lighting takes it through colour material.
+  osg::ref_ptr<osg::Material> material = new osg::Material;
+  material->setColorMode(osg::Material::AMBIENT_AND_DIFFUSE);
+  material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.15f, 0.15f, 0.15f, 1));
+  material->setShininess(osg::Material::FRONT_AND_BACK, 24.0f);
+  root_->getOrCreateStateSet()->setAttributeAndModes(material.get());
+
+  // One node per body that draws something, created on first use.
+  std::unordered_map<FrameIndex, std::size_t> bodyNodeOf;
+  std::vector<osg::ref_ptr<osg::Group>> visualsOf;  // parallel to bodies_, shared with the ghost
+  std::vector<osg::ref_ptr<osg::Geode>> overlaysOf;
+  auto bodyNode = [&](FrameIndex frame) -> std::size_t {
+    assert(frame >= 0 && frame < int(m.frames.size()));
+    if (auto it = bodyNodeOf.find(frame); it != bodyNodeOf.end()) return it->second;
+    BodyNode b;
+    b.frame = frame;
+    b.transform = new osg::MatrixTransform;
+    b.transform->setName(m.frames[frame].name);
+    root_->addChild(b.transform.get());
+    bodies_.push_back(b);
+    visualsOf.push_back(new osg::Group);
+    bodies_.back().transform->addChild(visualsOf.back().get());
+    overlaysOf.emplace_back();
+    bodyNodeOf[frame] = bodies_.size() - 1;
+    return bodies_.size() - 1;
+  };
+  auto overlay = [&](std::size_t node) -> osg::Geode& {
+    if (!overlaysOf[node]) {
+      overlaysOf[node] = new osg::Geode;
+      bodies_[node].transform->addChild(overlaysOf[node].get());
+    }
+    return *overlaysOf[node];
+  };
+
+  for (const GeometryObject& g : m.visualGeometries) {
+    const Frame& body = m.frames.at(g.body);
+    assert(body.parentJoint == g.parentJoint);
+    Colour colour = options.robotColour;
+    if (g.rgba) {
+      checkColour(*g.rgba, ("URDF colour of " + g.name).c_str());
+      colour = *g.rgba;
+    } else if (body.part >= 0) {
+      switch (m.parts.at(body.part).kind) {
+        case PartKind::Robot:
+          colour = options.robotColour;
+          break;
+        case PartKind::Object:
+          colour = options.objectColour;
+          break;
+        case PartKind::Environment:
+          colour = options.environmentColour;
+          break;
+      }
+    }
+    const osg::Vec4 c = toOsg(colour);
+    osg::ref_ptr<osg::Drawable> drawable;
+    if (const auto* box = std::get_if<Box>(&g.shape)) {
+      drawable = primitive(new osg::Box(osg::Vec3(), float(box->size.x()), float(box->size.y()),
+                                        float(box->size.z())),
+                           c);
+    } else if (const auto* cyl = std::get_if<Cylinder>(&g.shape)) {
+      drawable =
+          primitive(new osg::Cylinder(osg::Vec3(), float(cyl->radius), float(cyl->length)), c);
+    } else if (const auto* sphere = std::get_if<Sphere>(&g.shape)) {
+      drawable = primitive(new osg::Sphere(osg::Vec3(), float(sphere->radius)), c);
+    } else if (const auto* mesh = std::get_if<MeshShape>(&g.shape)) {
+      if (!mesh->mesh) {
+        ++skippedGeometries_;
+        continue;
+      }
+      drawable = meshGeometry(*mesh->mesh, c);
+    }
+    assert(drawable);
+    osg::ref_ptr<osg::MatrixTransform> placed = new osg::MatrixTransform;
+    placed->setName(g.name);
+    // body_M_geometry: both placements are relative to the same parent joint.
+    placed->setMatrix(toOsg(body.placement.inverse() * g.placement));
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(drawable.get());
+    if (colour[3] < 1.0) makeTranslucent(geode->getOrCreateStateSet());
+    placed->addChild(geode.get());
+    visualsOf[bodyNode(g.body)]->addChild(placed.get());
+  }
+
+  if (options.showFrames) {
+    for (const GripperAnnotation& a : m.grippers)
+      overlay(bodyNode(m.frameIndex(a.link)))
+          .addChild(axisTriad(a.position, options.frameAxisLength).get());
+    for (const HandleAnnotation& a : m.handles)
+      overlay(bodyNode(m.frameIndex(a.link)))
+          .addChild(axisTriad(a.position, 0.7 * options.frameAxisLength).get());
+  }
+  if (options.showContacts) {
+    for (const ContactAnnotation& c : m.contacts) {
+      osg::Geode& geode = overlay(bodyNode(m.frameIndex(c.link)));
+      makeUnlit(geode.getOrCreateStateSet());
+      for (const auto& polygon : c.polygons) {
+        std::vector<Vector3> points;
+        for (int i : polygon) points.push_back(c.points.at(i));
+        addContactPolygon(geode, points, options.contactColour);
+      }
+    }
+  }
+
+  if (options.ghostConfiguration) {
+    ghostRoot_ = new osg::Group;
+    ghostRoot_->setName("ghost");
+    osg::StateSet* s = ghostRoot_->getOrCreateStateSet();
+    // One translucent colour for the whole ghost: the material overrides the geometry's
+    // colours (colour material off) and the ghost's own state.
+    osg::ref_ptr<osg::Material> ghostMaterial = new osg::Material;
+    ghostMaterial->setColorMode(osg::Material::OFF);
+    const osg::Vec4 gc = toOsg(options.ghostColour);
+    ghostMaterial->setDiffuse(osg::Material::FRONT_AND_BACK, gc);
+    ghostMaterial->setAmbient(osg::Material::FRONT_AND_BACK, gc * 0.6f);
+    s->setAttributeAndModes(ghostMaterial.get(),
+                            osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE);
+    makeTranslucent(s);
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      bodies_[i].ghostTransform = new osg::MatrixTransform;
+      bodies_[i].ghostTransform->addChild(visualsOf[i].get());
+      ghostRoot_->addChild(bodies_[i].ghostTransform.get());
+    }
+    root_->addChild(ghostRoot_.get());
+    place(m, data_, *options.ghostConfiguration, bodies_, true);
+  }
+  setConfiguration(q);
+}
+
+void Scene::place(const Model& model, Data& data, const Vector& q, std::vector<BodyNode>& bodies,
+                  bool ghost) {
+  framesForwardKinematics(model, data, q);
+  for (BodyNode& b : bodies) {
+    osg::MatrixTransform* t = ghost ? b.ghostTransform.get() : b.transform.get();
+    assert(t);
+    t->setMatrix(toOsg(data.oMf[b.frame]));
+  }
+}
+
+void Scene::setConfiguration(const Vector& q) {
+  checkConfiguration(*model_, q);
+  place(*model_, data_, q, bodies_, false);
+  q_ = q;
+}
+
+void Scene::setGhostConfiguration(const Vector& q) {
+  if (!hasGhost())
+    throw std::invalid_argument(
+        "setGhostConfiguration: the scene was built without a ghost configuration");
+  checkConfiguration(*model_, q, "ghost configuration");
+  place(*model_, data_, q, bodies_, true);
+}
+
+AxisAlignedBox Scene::bounds() const {
+  osg::ComputeBoundsVisitor visitor;
+  root_->accept(visitor);
+  const osg::BoundingBox& b = visitor.getBoundingBox();
+  AxisAlignedBox out;
+  if (!b.valid()) return out;
+  out.min = Vector3(b.xMin(), b.yMin(), b.zMin());
+  out.max = Vector3(b.xMax(), b.yMax(), b.zMax());
+  return out;
+}
+
+}  // namespace afford::render

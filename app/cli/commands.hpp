@@ -15,6 +15,10 @@ int runSolveCommands();
 void addGraphCommand(CLI::App& app);
 /// Runs `afford graph` when it was selected (its exit status), nullopt otherwise.
 std::optional<int> runGraphIfSelected();
+/// `afford render --example NAME [--size WxH] [--view V] -o OUT.png` (render.cpp).
+void addRenderCommand(CLI::App& app);
+/// Runs `afford render` when it was selected (its exit status), nullopt otherwise.
+std::optional<int> runRenderIfSelected();
 /// Runs the selected subcommand; returns the process exit status. Throws on bad input.
 int runSelected(const CLI::App& app);
 

@@ -341,6 +341,7 @@ int runSelected(const CLI::App& app) {
     return 0;
   }
   if (const auto status = runGraphIfSelected()) return *status;
+  if (const auto status = runRenderIfSelected()) return *status;
   return 2;
 }
 

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   afford::cli::addExampleCommand(app);
   afford::cli::addSolveCommand(app);
   afford::cli::addGraphCommand(app);
+  afford::cli::addRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -179,5 +179,36 @@ TEST(Cli, PlannersListsThePluginsAndTheirParameters) {
   EXPECT_NE(badParam.out.find("nonsense"), std::string::npos) << badParam.out;
 }
 
+TEST(Cli, RenderWritesAPngOfTheExample) {
+  const auto out = std::filesystem::temp_directory_path() / "afford-cli-render-test.png";
+  std::filesystem::remove(out);
+  const CliRun r = run("render --example pick-place --size 160x120 --view top -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  ASSERT_TRUE(std::filesystem::exists(out)) << r.out;
+  std::ifstream in(out, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 33u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(bytes.substr(12, 4), "IHDR");
+  // Width and height, big-endian, right after the IHDR type.
+  EXPECT_EQ(bytes.substr(16, 8), std::string("\0\0\0\xa0\0\0\0\x78", 8));
+  std::filesystem::remove(out);
+}
+
+TEST(Cli, RenderRejectsABadSizeOrOutputWithStatusTwo) {
+  const CliRun size = run("render --example pick-place --size 800by600 -o /tmp/afford-unused.png");
+  EXPECT_EQ(size.status, 2) << size.out;
+  EXPECT_NE(size.out.find("800by600"), std::string::npos) << size.out;
+  const CliRun zero = run("render --example pick-place --size 0x600 -o /tmp/afford-unused.png");
+  EXPECT_EQ(zero.status, 2) << zero.out;
+  const CliRun output = run("render --example pick-place --size 32x32 -o /nonexistent-dir/x.png");
+  EXPECT_EQ(output.status, 2) << output.out;
+  EXPECT_NE(output.out.find("/nonexistent-dir/x.png"), std::string::npos) << output.out;
+  const CliRun view = run("render --example pick-place --view diagonal -o /tmp/afford-unused.png");
+  EXPECT_EQ(view.status, 2) << view.out;
+  EXPECT_NE(view.out.find("diagonal"), std::string::npos) << view.out;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/afford-unused.png"));
+}
+
 }  // namespace
 }  // namespace afford

@@ -29,23 +29,9 @@ const char* toString(View view) {
   return "?";
 }
 
-Camera fitCamera(const AxisAlignedBox& box, double aspect, const CameraFit& fit) {
-  if (box.empty() || !box.min.allFinite() || !box.max.allFinite())
-    throw std::invalid_argument("fitCamera: the box is empty or not finite (nothing to look at)");
-  if (!(aspect > 0.0) || !std::isfinite(aspect))
-    throw std::invalid_argument("fitCamera: aspect is " + std::to_string(aspect) +
-                                ", expected a positive width/height ratio");
-  if (!(fit.verticalFovDegrees > 0.0 && fit.verticalFovDegrees < 180.0))
-    throw std::invalid_argument("fitCamera: vertical field of view is " +
-                                std::to_string(fit.verticalFovDegrees) +
-                                " degrees, expected a value in (0, 180)");
-  if (!(fit.margin >= 0.0 && fit.margin <= 0.45))
-    throw std::invalid_argument("fitCamera: margin is " + std::to_string(fit.margin) +
-                                ", expected a value in [0, 0.45]");
-
-  // Direction from the target to the eye, and the image's up direction.
+Matrix3 viewAxes(View view) {
   Vector3 back = Vector3::UnitZ(), up = Vector3::UnitZ();
-  switch (fit.view) {
+  switch (view) {
     case View::Iso:
       back = Vector3(1.0, -1.0, 0.8);
       break;
@@ -62,14 +48,37 @@ Camera fitCamera(const AxisAlignedBox& box, double aspect, const CameraFit& fit)
   }
   back.normalize();
   const Vector3 right = up.cross(back).normalized();
-  up = back.cross(right);
+  Matrix3 axes;
+  axes << right, back.cross(right), back;
+  return axes;
+}
 
-  const Vector3 centre = 0.5 * (box.min + box.max);
+Camera fitCamera(const AxisAlignedBox& box, double aspect, const CameraFit& fit,
+                 const Matrix3& boxAxes) {
+  if (box.empty() || !box.min.allFinite() || !box.max.allFinite())
+    throw std::invalid_argument("fitCamera: the box is empty or not finite (nothing to look at)");
+  if (!(aspect > 0.0) || !std::isfinite(aspect))
+    throw std::invalid_argument("fitCamera: aspect is " + std::to_string(aspect) +
+                                ", expected a positive width/height ratio");
+  if (!(fit.verticalFovDegrees > 0.0 && fit.verticalFovDegrees < 180.0))
+    throw std::invalid_argument("fitCamera: vertical field of view is " +
+                                std::to_string(fit.verticalFovDegrees) +
+                                " degrees, expected a value in (0, 180)");
+  if (!(fit.margin >= 0.0 && fit.margin <= 0.45))
+    throw std::invalid_argument("fitCamera: margin is " + std::to_string(fit.margin) +
+                                ", expected a value in [0, 0.45]");
+
+  const Matrix3 axes = viewAxes(fit.view);
+  const Vector3 right = axes.col(0), up = axes.col(1), back = axes.col(2);
+
+  // Corners relative to the centre, in world axes.
+  const Vector3 centre = boxAxes * (0.5 * (box.min + box.max));
   std::array<Vector3, 8> corners;
   for (int k = 0; k < 8; ++k)
-    corners[k] = Vector3(k & 1 ? box.max.x() : box.min.x(), k & 2 ? box.max.y() : box.min.y(),
-                         k & 4 ? box.max.z() : box.min.z()) -
-                 centre;
+    corners[k] =
+        boxAxes * Vector3(k & 1 ? box.max.x() : box.min.x(), k & 2 ? box.max.y() : box.min.y(),
+                          k & 4 ? box.max.z() : box.min.z()) -
+        centre;
   // The usable part of the image, in [-1, 1] normalized coordinates, after the margins.
   const double usable = 1.0 - 2.0 * fit.margin;
   // A flat box seen edge-on still needs a non-zero extent.

@@ -164,8 +164,8 @@ OffscreenRenderer::OffscreenRenderer(const RenderOptions& options) : impl_(new I
     d.viewer->setUpViewerAsEmbeddedInWindow(0, 0, d.framebufferWidth, d.framebufferHeight);
     d.viewer->setLightingMode(osg::View::HEADLIGHT);
     osg::Light* head = d.viewer->getLight();
-    head->setAmbient(osg::Vec4(0.25f, 0.25f, 0.25f, 1));
-    head->setDiffuse(osg::Vec4(0.55f, 0.55f, 0.55f, 1));
+    head->setAmbient(osg::Vec4(0.3f, 0.3f, 0.3f, 1));
+    head->setDiffuse(osg::Vec4(0.6f, 0.6f, 0.6f, 1));
     head->setSpecular(osg::Vec4(0.2f, 0.2f, 0.2f, 1));
 
     d.root = new osg::Group;
@@ -180,9 +180,9 @@ OffscreenRenderer::OffscreenRenderer(const RenderOptions& options) : impl_(new I
       key->setSpecular(osg::Vec4(0.25f, 0.25f, 0.25f, 1));
       osg::ref_ptr<osg::LightSource> source = new osg::LightSource;
       source->setLight(key.get());
-      source->setReferenceFrame(osg::LightSource::ABSOLUTE_RF);
       source->setStateSetModes(*d.root->getOrCreateStateSet(), osg::StateAttribute::ON);
-      // Placed with the view matrix only (ABSOLUTE_RF ignores parents, not the camera).
+      // Relative reference frame under the root: placed by the view matrix, i.e. fixed in
+      // the world (ABSOLUTE_RF would fix it to the camera, a second headlight).
       d.root->addChild(source.get());
     }
 

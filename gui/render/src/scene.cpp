@@ -348,8 +348,13 @@ void Scene::setGhostConfiguration(const Vector& q) {
   place(*model_, data_, q, bodies_, true);
 }
 
-AxisAlignedBox Scene::bounds() const {
+AxisAlignedBox Scene::bounds(const Matrix3& axes) const {
   osg::ComputeBoundsVisitor visitor;
+  // Each drawable's own box, carried through the transforms and then into `axes`.
+  SE3 axesMworld;
+  axesMworld.R = axes.transpose();
+  osg::Matrix start = toOsg(axesMworld);
+  visitor.pushMatrix(start);
   root_->accept(visitor);
   const osg::BoundingBox& b = visitor.getBoundingBox();
   AxisAlignedBox out;

@@ -10,8 +10,10 @@ Image renderSnapshot(std::shared_ptr<const Model> model, const Vector& q,
                      const SnapshotOptions& options) {
   Scene scene(std::move(model), q, options.scene);
   OffscreenRenderer renderer(options.render);
-  const Camera camera = fitCamera(
-      scene.bounds(), double(options.render.width) / options.render.height, options.camera);
+  const Matrix3 axes = viewAxes(options.camera.view);
+  const Camera camera =
+      fitCamera(scene.bounds(axes), double(options.render.width) / options.render.height,
+                options.camera, axes);
   return renderer.render(*scene.root(), camera);
 }
 
@@ -50,12 +52,13 @@ Image renderContactSheet(std::shared_ptr<const Model> model,
 
   // One camera for every tile: fitted to the union of the bounds over the frames.
   Scene scene(std::move(model), frames.front().configuration, options.scene);
+  const Matrix3 axes = viewAxes(options.camera.view);
   AxisAlignedBox bounds;
   for (const TrajectoryFrame& f : frames) {
     scene.setConfiguration(f.configuration);
-    bounds.extend(scene.bounds());
+    bounds.extend(scene.bounds(axes));
   }
-  const Camera camera = fitCamera(bounds, double(tile.width) / tile.height, options.camera);
+  const Camera camera = fitCamera(bounds, double(tile.width) / tile.height, options.camera, axes);
 
   Image sheet{static_cast<int>(sheetWidth), static_cast<int>(sheetHeight)};
   const Colour& bg = options.sheetBackground;

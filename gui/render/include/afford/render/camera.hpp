@@ -40,10 +40,17 @@ struct CameraFit {
   double margin = 0.05;
 };
 
+/// The axes of a view as columns of world_R_view: right, up (in the image) and back (from the
+/// target towards the eye).
+Matrix3 viewAxes(View view);
+
 /// The camera looking at the centre of `box` from the direction of `fit.view` that sees every
-/// corner of the box inside the image of width/height `aspect`, with the margin.
+/// corner of the box inside the image of width/height `aspect`, with the margin. The box is
+/// expressed in the axes `boxAxes` (world_R_box): bounds taken in viewAxes(fit.view)
+/// (Scene::bounds(viewAxes(view))) fit much tighter than world-aligned ones for the iso view.
 /// Throws std::invalid_argument for an empty box, aspect <= 0 or not finite, a field of view
 /// outside (0, 180), or a margin outside [0, 0.45].
-Camera fitCamera(const AxisAlignedBox& box, double aspect, const CameraFit& fit = {});
+Camera fitCamera(const AxisAlignedBox& box, double aspect, const CameraFit& fit = {},
+                 const Matrix3& boxAxes = Matrix3::Identity());
 
 }  // namespace afford::render

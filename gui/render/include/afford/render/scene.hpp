@@ -75,8 +75,9 @@ class Scene {
   const Vector& configuration() const { return q_; }
   bool hasGhost() const { return ghostRoot_.valid(); }
   int skippedGeometries() const { return skippedGeometries_; }
-  /// World bounds of everything drawn at the current configurations (ghost included).
-  AxisAlignedBox bounds() const;
+  /// Bounds of everything drawn at the current configurations (ghost included), in the axes
+  /// `axes` (world_R_axes; coordinates are axes^T p): world-aligned by default.
+  AxisAlignedBox bounds(const Matrix3& axes = Matrix3::Identity()) const;
 
  private:
   struct BodyNode {

@@ -15,6 +15,7 @@
 #include <osg/MatrixTransform>
 #include <osg/ref_ptr>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>

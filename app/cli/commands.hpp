@@ -16,5 +16,6 @@ void addInspectCommand(CLI::App& app);  ///< inspect.cpp
 void addExampleCommand(CLI::App& app);  ///< inspect.cpp
 void addSolveCommand(CLI::App& app);    ///< solve.cpp: solve, planners
 void addGraphCommand(CLI::App& app);    ///< graph.cpp
+void addRenderCommand(CLI::App& app);   ///< render.cpp
 
 }  // namespace afford::cli

@@ -1,0 +1,16 @@
+# afford::storage — the SQLite project database (docs/project-file.md). Links core and SQLite,
+# never Qt.
+find_package(SQLite3 REQUIRED)
+
+add_library(afford_storage STATIC
+  src/sha256.cpp
+  src/sqlite.cpp
+  src/schema.cpp
+  src/run.cpp
+  src/project_database.cpp
+)
+add_library(afford::storage ALIAS afford_storage)
+target_include_directories(afford_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(afford_storage
+  PUBLIC afford::core
+  PRIVATE afford::warnings SQLite::SQLite3 nlohmann_json::nlohmann_json)

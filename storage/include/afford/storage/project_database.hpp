@@ -1,0 +1,129 @@
+/// @file project_database.hpp
+/// The project file (DESIGN §5, docs/project-file.md): one SQLite file (`.afford`) holding a
+/// cell with its model sources and mesh bytes, annotations, task, graph rules, solve settings
+/// and every run. Schema versioned through `PRAGMA user_version` with forward migrations; WAL
+/// journal so readers never wait for the writer; every write is one transaction.
+///
+/// Errors: every operation throws StorageError (message "project file '<path>' …") when the
+/// file cannot serve it: not a project, damaged, newer schema, locked longer than the busy
+/// timeout, read-only, or content refused (see each function). Caller mistakes that do not
+/// depend on the file (invalid SolveSettings) throw std::invalid_argument.
+///
+/// Thread safety: a ProjectDatabase is one SQLite connection, used by one thread at a time.
+/// Any number of ProjectDatabase objects, in this or other processes, may have the same file
+/// open: readers see the last committed state and never block; one writer at a time, the
+/// others wait up to the busy timeout.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "afford/cell/cell.hpp"
+#include "afford/planning/solve_settings.hpp"
+#include "afford/storage/run.hpp"
+#include "afford/storage/storage_error.hpp"
+
+namespace afford::storage {
+
+/// The schema version this build writes and the newest it reads (1 → 2 → 3, see
+/// docs/project-file.md).
+constexpr int kSchemaVersion = 3;
+
+struct OpenOptions {
+  /// open(): read-only connections never write, never migrate and never mark runs
+  /// interrupted; they refuse a file that needs a migration.
+  bool readOnly = false;
+  /// How long a write waits for another writer's lock before StorageError ("is locked by
+  /// another writer for more than N ms"). Also bounds waits of reads on a checkpoint.
+  int busyTimeoutMs = 5000;
+  /// create(): replace an existing file (and its -wal/-shm) instead of refusing.
+  bool overwrite = false;
+};
+
+/// One problem check() found: what it is about and what is wrong.
+struct CheckFinding {
+  std::string subject;  ///< "sqlite", "mesh 3a7b…", "run 12", "table runs"
+  std::string problem;
+  bool operator==(const CheckFinding&) const = default;
+};
+
+class ProjectDatabase {
+ public:
+  /// Creates a new project file at the current schema version with an empty cell (name and
+  /// summary empty, no parts) and default SolveSettings. Throws StorageError when the file
+  /// exists (unless options.overwrite) or cannot be created. options.readOnly is ignored.
+  static ProjectDatabase create(const std::filesystem::path& path, const OpenOptions& options = {});
+
+  /// Opens an existing project file. Read-write: migrates a file of an older schema to the
+  /// current one (in one transaction) and marks as interrupted every run left running by a
+  /// process of this host that no longer exists. Throws StorageError when the file is
+  /// missing, not an SQLite database, an SQLite database that is not an Afford project, of a
+  /// newer schema ("was written by a newer Afford (schema N, this build reads up to M);
+  /// upgrade Afford"), missing one of its tables, damaged, or locked during a migration.
+  static ProjectDatabase open(const std::filesystem::path& path, const OpenOptions& options = {});
+
+  ProjectDatabase(ProjectDatabase&&) noexcept;
+  ProjectDatabase& operator=(ProjectDatabase&&) noexcept;
+  ~ProjectDatabase();
+
+  const std::filesystem::path& path() const;
+  bool readOnly() const;
+  /// The schema version of the open file (kSchemaVersion once opened read-write).
+  int schemaVersion() const;
+
+  /// Replaces the stored cell (name, summary, parts with sources, meshes and annotations,
+  /// joint values, rules) in one transaction; runs and solve settings are not touched.
+  /// Meshes must be embedded: every collision mesh URI of a part's URDF must be a key of its
+  /// source.meshes (call embedMeshes first; visual meshes may be absent, as buildCell allows).
+  /// Mesh bytes are stored once per SHA-256, shared by every part and by earlier cells; bytes
+  /// no part refers to any more are deleted. Annotations are stored as rows: annotationsOf
+  /// the part (its own when set, else its SRDF's), so they load back set and equivalent.
+  /// Throws StorageError naming the part when its meshes are not embedded, its URDF or SRDF
+  /// cannot be parsed, or its prefix repeats another's; the file then holds exactly what it
+  /// held before.
+  void saveCell(const CellDescription& cell);
+
+  /// The stored cell. Parts come back with `annotations` always set (annotationsOf of the
+  /// saved part, stored as rows) and `source.meshes` filled, so buildCell needs no file.
+  CellDescription loadCell() const;
+
+  /// Replaces the stored solve settings (after validate(), which throws
+  /// std::invalid_argument).
+  void saveSettings(const SolveSettings& settings);
+  SolveSettings loadSettings() const;
+
+  /// Appends a run with status `running`, committed at once, recording the settings (after
+  /// validate()), the start time, this Afford's version and this process (host name, pid,
+  /// process start time) so that other processes can tell whether it is still being written.
+  RunId beginRun(const SolveSettings& settings);
+
+  /// Stores how the run ended in one transaction: status, end time, statistics with
+  /// per-transition counts, and the trajectory. Touches only that run, which must be
+  /// `running` (StorageError otherwise, e.g. when another process marked it interrupted).
+  /// Throws std::invalid_argument when result.status is Running or Interrupted, when a Solved
+  /// result has no trajectory or another status has one, or when the trajectory breaks the
+  /// RunTrajectory invariants.
+  void completeRun(RunId run, const RunResult& result);
+
+  /// Every run, oldest first.
+  std::vector<RunSummary> listRuns() const;
+  /// Throws StorageError when there is no run `run`.
+  RunRecord loadRun(RunId run) const;
+
+  /// Runs SQLite's integrity_check and foreign_key_check and Afford's own consistency checks
+  /// (mesh bytes hash to their key and have their recorded size, every referenced mesh is
+  /// present, run statuses are legal, completed runs have end times, solved runs begun at
+  /// schema 3 have a trajectory, sample arrays have consistent lengths, poses and vectors
+  /// have their byte sizes). Empty when the file is sound. Throws StorageError only when the
+  /// file cannot be read at all.
+  std::vector<CheckFinding> check() const;
+
+ private:
+  struct Impl;
+  explicit ProjectDatabase(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace afford::storage

@@ -1,0 +1,1027 @@
+#include "afford/storage/project_database.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "afford/io/urdf.hpp"
+#include "afford/storage/sha256.hpp"
+#include "schema.hpp"
+#include "sqlite.hpp"
+
+namespace afford::storage {
+
+using detail::BlobView;
+using detail::Connection;
+using detail::ReadTransaction;
+using detail::Statement;
+using detail::WriteTransaction;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Values <-> columns
+
+const char* const kJointTypes[] = {"fixed",     "revolute", "continuous",
+                                   "prismatic", "planar",   "floating"};
+const JointType kJointTypeValues[] = {JointType::Fixed,      JointType::Revolute,
+                                      JointType::Continuous, JointType::Prismatic,
+                                      JointType::Planar,     JointType::Floating};
+
+JointType jointTypeFromString(const std::string& text) {
+  for (int i = 0; i < 6; ++i)
+    if (text == kJointTypes[i]) return kJointTypeValues[i];
+  throw std::invalid_argument("root joint type '" + text + "'");
+}
+
+PartKind partKindFromString(const std::string& text) {
+  for (PartKind k : {PartKind::Robot, PartKind::Object, PartKind::Environment})
+    if (text == toString(k)) return k;
+  throw std::invalid_argument("part kind '" + text + "'");
+}
+
+int maskBits(const DofMask& mask) {
+  int bits = 0;
+  for (int i = 0; i < 6; ++i)
+    if (mask[i]) bits |= 1 << i;
+  return bits;
+}
+
+DofMask maskFromBits(std::int64_t bits) {
+  DofMask mask;
+  for (int i = 0; i < 6; ++i) mask[i] = (bits >> i) & 1;
+  return mask;
+}
+
+std::string jsonStrings(const std::vector<std::string>& values) {
+  return nlohmann::json(values).dump();
+}
+
+std::vector<std::string> stringsFromJson(const std::string& text) {
+  const auto parsed = nlohmann::json::parse(text, nullptr, false);
+  if (!parsed.is_array()) throw std::invalid_argument("a JSON list of strings '" + text + "'");
+  std::vector<std::string> out;
+  for (const auto& v : parsed) {
+    if (!v.is_string()) throw std::invalid_argument("a JSON list of strings '" + text + "'");
+    out.push_back(v.get<std::string>());
+  }
+  return out;
+}
+
+std::string encodeSamples(const std::vector<Vector>& samples) {
+  std::string out;
+  for (const Vector& v : samples) out += detail::encodeDoubles(v.data(), std::size_t(v.size()));
+  return out;
+}
+
+/// Splits a flat array of doubles into `count` vectors of `width`.
+std::vector<Vector> decodeSamples(std::string_view bytes, std::size_t count, std::size_t width,
+                                  const char* what) {
+  const std::vector<double> flat = detail::decodeDoubles(bytes);
+  if (flat.size() != count * width)
+    throw std::invalid_argument(std::string(what) + " hold " + std::to_string(flat.size()) +
+                                " values, not " + std::to_string(count) + " x " +
+                                std::to_string(width));
+  std::vector<Vector> out(count);
+  for (std::size_t k = 0; k < count; ++k)
+    out[k] = Eigen::Map<const Vector>(flat.data() + k * width, Eigen::Index(width));
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The writing process
+
+std::string utcNow() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
+  const auto millis =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
+  char out[40];
+  std::snprintf(out, sizeof out, "%s.%03dZ", text, int(millis));
+  return out;
+}
+
+std::string hostName() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "";
+  return name;
+}
+
+/// Field 22 of /proc/<pid>/stat (start time in clock ticks since boot): with the pid it
+/// identifies a process, since pids are reused. Empty when unreadable.
+std::string processStartTime(std::int64_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(in, line)) return "";
+  const auto close = line.rfind(')');  // the command name may hold spaces and parentheses
+  if (close == std::string::npos) return "";
+  std::istringstream fields(line.substr(close + 1));
+  std::string field;
+  for (int k = 3; k <= 22; ++k)
+    if (!(fields >> field)) return "";
+  return field;
+}
+
+/// Whether the process that began a run on this host still runs.
+bool writerAlive(std::int64_t pid, const std::string& processStart) {
+  if (pid <= 0) return false;
+  if (kill(pid_t(pid), 0) != 0 && errno == ESRCH) return false;
+  // It exists (or belongs to another user, EPERM); a different start time means the pid was
+  // reused by another process after the writer died.
+  const std::string start = processStartTime(pid);
+  return processStart.empty() || start.empty() || start == processStart;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void checkRunTrajectory(const RunTrajectory& t) {
+  const std::size_t n = t.size();
+  auto expect = [&](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("run trajectory: " + what);
+  };
+  expect(t.configurations.size() == n, "configurations and times differ in count");
+  expect(t.velocities.size() == n, "velocities and times differ in count");
+  expect(t.parameters.size() == n, "parameters and times differ in count");
+  expect(t.segments.size() == n, "segments and times differ in count");
+  expect(t.transitions.size() == n, "transition labels and times differ in count");
+  for (std::size_t k = 0; k < n; ++k) {
+    expect(std::size_t(t.configurations[k].size()) == t.coordinateNames.size(),
+           "configuration " + std::to_string(k) + " does not have one value per coordinate name");
+    expect(std::size_t(t.velocities[k].size()) == t.velocityNames.size(),
+           "velocity " + std::to_string(k) + " does not have one value per velocity name");
+    expect(t.transitions[k] >= -1 && t.transitions[k] < int(t.transitionNames.size()),
+           "sample " + std::to_string(k) + " has transition label " +
+               std::to_string(t.transitions[k]) + ", not an index into transitionNames");
+  }
+  for (int s : t.stops)
+    expect(s >= 0 && std::size_t(s) < n, "stop " + std::to_string(s) + " is not a sample");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+struct ProjectDatabase::Impl {
+  Impl(const std::filesystem::path& file, int flags, const OpenOptions& o)
+      : path(file), options(o), connection(file.string(), flags, o.busyTimeoutMs) {}
+
+  std::filesystem::path path;
+  OpenOptions options;
+  Connection connection;
+  int version = 0;
+
+  StorageError damaged(const std::string& what) const {
+    return StorageError(path.string(), "is damaged: " + what);
+  }
+  std::int64_t pragmaInteger(const char* pragma) {
+    Statement s(connection, std::string("PRAGMA ") + pragma, "reading the header");
+    return s.step() ? s.integer(0) : 0;
+  }
+  bool hasTable(const std::string& table) {
+    Statement s(connection, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?",
+                "reading the schema");
+    s.bind(1, table);
+    return s.step();
+  }
+  void setConnectionPragmas() {
+    connection.execute("PRAGMA trusted_schema = OFF; PRAGMA foreign_keys = ON;",
+                       "setting up the connection");
+  }
+  void useWal() {
+    Statement s(connection, "PRAGMA journal_mode = WAL", "switching to WAL");
+    s.step();
+  }
+  void migrate();
+  void markInterruptedRuns();
+  void writeCell(const CellDescription& cell);
+  void writePart(const CellPart& part, int position);
+};
+
+void ProjectDatabase::Impl::migrate() {
+  WriteTransaction tx(connection, "upgrading the schema");
+  // Read again under the write lock: another process may have upgraded it meanwhile.
+  int current = int(pragmaInteger("user_version"));
+  const std::string from = std::to_string(current);
+  for (; current < kSchemaVersion; ++current)
+    connection.execute(detail::migrations().at(std::size_t(current - 1)),
+                       "upgrading the schema from version " + from);
+  connection.execute("PRAGMA user_version = " + std::to_string(kSchemaVersion),
+                     "upgrading the schema");
+  tx.commit();
+  version = kSchemaVersion;
+}
+
+void ProjectDatabase::Impl::markInterruptedRuns() {
+  const std::string host = hostName();
+  std::vector<RunId> dead;
+  {
+    Statement s(connection,
+                "SELECT id, writer_pid, writer_process_start FROM runs "
+                "WHERE status = 'running' AND writer_host = ?",
+                "looking for interrupted runs");
+    s.bind(1, host);
+    while (s.step())
+      if (!writerAlive(s.integer(1), s.text(2))) dead.push_back(s.integer(0));
+  }
+  if (dead.empty()) return;
+  // Best effort: when another writer holds the lock, the runs stay running until the next
+  // read-write open; opening must not fail for that.
+  if (sqlite3_exec(connection.handle(), "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) != SQLITE_OK)
+    return;
+  try {
+    Statement s(connection,
+                "UPDATE runs SET status = 'interrupted' WHERE id = ? AND status = 'running'",
+                "marking interrupted runs");
+    for (RunId id : dead) {
+      s.bind(1, id);
+      s.run();
+    }
+    connection.execute("COMMIT", "marking interrupted runs");
+  } catch (...) {
+    sqlite3_exec(connection.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+ProjectDatabase::ProjectDatabase(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ProjectDatabase::ProjectDatabase(ProjectDatabase&&) noexcept = default;
+ProjectDatabase& ProjectDatabase::operator=(ProjectDatabase&&) noexcept = default;
+ProjectDatabase::~ProjectDatabase() = default;
+
+const std::filesystem::path& ProjectDatabase::path() const {
+  return impl_->path;
+}
+bool ProjectDatabase::readOnly() const {
+  return impl_->options.readOnly;
+}
+int ProjectDatabase::schemaVersion() const {
+  return impl_->version;
+}
+
+ProjectDatabase ProjectDatabase::create(const std::filesystem::path& path,
+                                        const OpenOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) {
+    if (!options.overwrite)
+      throw StorageError(path.string(), "already exists; choose another name or overwrite it");
+    for (const char* suffix : {"", "-wal", "-shm"})
+      std::filesystem::remove(path.string() + suffix, ec);
+  }
+  OpenOptions o = options;
+  o.readOnly = false;
+  auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, o);
+  impl->setConnectionPragmas();
+  impl->useWal();
+  {
+    // Fresh files take the same path as old ones: version 1, then every migration.
+    WriteTransaction tx(impl->connection, "creating the project");
+    impl->connection.execute(detail::kCreateVersion1, "creating the project");
+    impl->connection.execute("PRAGMA application_id = " + std::to_string(detail::kApplicationId),
+                             "creating the project");
+    for (const char* step : detail::migrations())
+      impl->connection.execute(step, "creating the project");
+    impl->connection.execute("PRAGMA user_version = " + std::to_string(kSchemaVersion),
+                             "creating the project");
+    impl->connection.execute("INSERT INTO cell (id, name, summary) VALUES (1, '', '')",
+                             "creating the project");
+    tx.commit();
+  }
+  impl->version = kSchemaVersion;
+  ProjectDatabase db(std::move(impl));
+  db.saveSettings(SolveSettings());
+  return db;
+}
+
+ProjectDatabase ProjectDatabase::open(const std::filesystem::path& path,
+                                      const OpenOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw StorageError(path.string(), "does not exist or is not a file");
+  const int flags = options.readOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  auto impl = std::make_unique<Impl>(path, flags, options);
+  impl->setConnectionPragmas();
+  const std::int64_t applicationId = impl->pragmaInteger("application_id");
+  const int version = int(impl->pragmaInteger("user_version"));
+  if (applicationId != detail::kApplicationId)
+    throw StorageError(path.string(),
+                       "is not an Afford project: an SQLite database without Afford's tables "
+                       "(application_id " +
+                           std::to_string(applicationId) + ")");
+  if (version > kSchemaVersion)
+    throw StorageError(path.string(), "was written by a newer Afford (schema " +
+                                          std::to_string(version) + ", this build reads up to " +
+                                          std::to_string(kSchemaVersion) + "); upgrade Afford");
+  if (version < 1)
+    throw StorageError(path.string(), "is not an Afford project: its schema version is " +
+                                          std::to_string(version));
+  impl->version = version;
+  for (const std::string& table : detail::requiredTables(version))
+    if (!impl->hasTable(table)) throw impl->damaged("table '" + table + "' is missing");
+  if (version < kSchemaVersion) {
+    if (options.readOnly)
+      throw StorageError(path.string(),
+                         "has schema " + std::to_string(version) + " and must be upgraded to " +
+                             std::to_string(kSchemaVersion) + "; open it read-write once");
+    impl->migrate();
+  }
+  if (!options.readOnly) {
+    impl->useWal();
+    impl->markInterruptedRuns();
+  }
+  return ProjectDatabase(std::move(impl));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cell
+
+void ProjectDatabase::Impl::writePart(const CellPart& part, int position) {
+  const std::string who = "part '" + part.prefix + "' (" + part.source.urdfName + ")";
+  // Every collision mesh must come from the embedded bytes: parse the URDF as buildCell will on
+  // another machine, never looking at the file system.
+  try {
+    ImportOptions check;
+    check.useRosPackagePath = false;
+    check.loadVisualMeshes = false;
+    check.embeddedMeshes = &part.source.meshes;
+    parseUrdfString(part.source.urdf, part.source.urdfName, part.source.baseDirectory, check);
+  } catch (const std::exception& e) {
+    throw StorageError(path.string(), "cannot store " + who + ": " + e.what() +
+                                          " (meshes must be embedded: call embedMeshes)");
+  }
+  PartAnnotations annotations;
+  try {
+    annotations = annotationsOf(part);
+  } catch (const std::exception& e) {
+    throw StorageError(path.string(), "cannot store " + who + ": " + e.what());
+  }
+  const std::string context = "storing " + who;
+  {
+    Statement s(connection,
+                "INSERT INTO parts (position, prefix, kind, root_joint, base_pose, root_lower, "
+                "root_upper, urdf_name, urdf, srdf_name, srdf, base_directory) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                context);
+    const std::string pose = detail::encodePose(part.basePose);
+    const std::string lower = detail::encodeVector3(part.rootLower);
+    const std::string upper = detail::encodeVector3(part.rootUpper);
+    s.bindAll(position, part.prefix, toString(part.kind), toString(part.rootJoint), BlobView{pose},
+              BlobView{lower}, BlobView{upper}, part.source.urdfName, part.source.urdf,
+              part.source.srdfName, part.source.srdf, part.source.baseDirectory);
+    s.run();
+  }
+  const std::int64_t partId = sqlite3_last_insert_rowid(connection.handle());
+  {
+    Statement mesh(connection, "INSERT OR IGNORE INTO meshes (hash, size, bytes) VALUES (?, ?, ?)",
+                   context);
+    Statement link(connection, "INSERT INTO part_meshes (part_id, uri, hash) VALUES (?, ?, ?)",
+                   context);
+    for (const auto& [uri, bytes] : part.source.meshes) {
+      const std::string hash = sha256Hex(bytes);
+      mesh.bindAll(hash, std::int64_t(bytes.size()), BlobView{bytes});
+      mesh.run();
+      link.bindAll(partId, uri, hash);
+      link.run();
+    }
+  }
+  Statement gripper(connection,
+                    "INSERT INTO grippers (part_id, position, name, link, pose, clearance) "
+                    "VALUES (?, ?, ?, ?, ?, ?)",
+                    context);
+  Statement disabled(
+      connection,
+      "INSERT INTO gripper_disabled_links (gripper_id, position, link) VALUES (?, ?, ?)", context);
+  for (std::size_t k = 0; k < annotations.grippers.size(); ++k) {
+    const GripperAnnotation& g = annotations.grippers[k];
+    const std::string pose = detail::encodePose(g.position);
+    gripper.bindAll(partId, int(k), g.name, g.link, BlobView{pose}, g.clearance);
+    gripper.run();
+    const std::int64_t id = sqlite3_last_insert_rowid(connection.handle());
+    for (std::size_t l = 0; l < g.disabledCollisionLinks.size(); ++l) {
+      disabled.bindAll(id, int(l), g.disabledCollisionLinks[l]);
+      disabled.run();
+    }
+  }
+  Statement handle(connection,
+                   "INSERT INTO handles (part_id, position, name, link, pose, clearance, mask, "
+                   "mask_complement, approach_x, approach_y, approach_z) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                   context);
+  for (std::size_t k = 0; k < annotations.handles.size(); ++k) {
+    const HandleAnnotation& h = annotations.handles[k];
+    const std::string pose = detail::encodePose(h.position);
+    std::optional<std::int64_t> complement;
+    if (h.maskComplement) complement = maskBits(*h.maskComplement);
+    handle.bindAll(partId, int(k), h.name, h.link, BlobView{pose}, h.clearance, maskBits(h.mask),
+                   complement, h.approachingDirection.x(), h.approachingDirection.y(),
+                   h.approachingDirection.z());
+    handle.run();
+  }
+  Statement contact(connection,
+                    "INSERT INTO contacts (part_id, position, name, link) VALUES (?, ?, ?, ?)",
+                    context);
+  Statement point(
+      connection,
+      "INSERT INTO contact_points (contact_id, position, x, y, z) VALUES (?, ?, ?, ?, ?)", context);
+  Statement polygon(
+      connection, "INSERT INTO contact_polygons (contact_id, position, vertices) VALUES (?, ?, ?)",
+      context);
+  for (std::size_t k = 0; k < annotations.contacts.size(); ++k) {
+    const ContactAnnotation& c = annotations.contacts[k];
+    contact.bindAll(partId, int(k), c.name, c.link);
+    contact.run();
+    const std::int64_t id = sqlite3_last_insert_rowid(connection.handle());
+    for (std::size_t p = 0; p < c.points.size(); ++p) {
+      point.bindAll(id, int(p), c.points[p].x(), c.points[p].y(), c.points[p].z());
+      point.run();
+    }
+    for (std::size_t p = 0; p < c.polygons.size(); ++p) {
+      const std::string vertices = detail::encodeInt32s(c.polygons[p]);
+      polygon.bindAll(id, int(p), BlobView{vertices});
+      polygon.run();
+    }
+  }
+}
+
+void ProjectDatabase::Impl::writeCell(const CellDescription& cell) {
+  const char* context = "saving the cell";
+  connection.execute("DELETE FROM parts; DELETE FROM joint_values; DELETE FROM graph_rules;",
+                     context);
+  {
+    Statement s(connection, "INSERT OR REPLACE INTO cell (id, name, summary) VALUES (1, ?, ?)",
+                context);
+    s.bindAll(cell.name, cell.summary);
+    s.run();
+  }
+  for (std::size_t k = 0; k < cell.parts.size(); ++k) writePart(cell.parts[k], int(k));
+  {
+    Statement s(connection, "INSERT INTO joint_values (role, joint, vals) VALUES (?, ?, ?)",
+                context);
+    for (const auto& [role, values] :
+         {std::pair{"initial", &cell.initialJointValues}, std::pair{"goal", &cell.goalJointValues}})
+      for (const auto& [joint, v] : *values) {
+        const std::string bytes = detail::encodeDoubles(v);
+        s.bindAll(role, joint, BlobView{bytes});
+        s.run();
+      }
+  }
+  {
+    Statement s(connection,
+                "INSERT INTO graph_rules (position, grippers, handles, allow) VALUES (?, ?, ?, ?)",
+                context);
+    for (std::size_t k = 0; k < cell.graphRules.size(); ++k) {
+      const GraphRule& r = cell.graphRules[k];
+      s.bindAll(int(k), r.grippers, r.handles, r.allow ? 1 : 0);
+      s.run();
+    }
+  }
+  // Mesh bytes are shared by content: drop those no part refers to any more.
+  connection.execute("DELETE FROM meshes WHERE hash NOT IN (SELECT hash FROM part_meshes)",
+                     context);
+}
+
+void ProjectDatabase::saveCell(const CellDescription& cell) {
+  WriteTransaction tx(impl_->connection, "saving the cell");
+  impl_->writeCell(cell);
+  tx.commit();
+}
+
+CellDescription ProjectDatabase::loadCell() const {
+  Connection& c = impl_->connection;
+  const char* context = "loading the cell";
+  ReadTransaction snapshot(c, context);
+  CellDescription cell;
+  try {
+    {
+      Statement s(c, "SELECT name, summary FROM cell WHERE id = 1", context);
+      if (!s.step()) throw std::invalid_argument("the cell row is missing");
+      cell.name = s.text(0);
+      cell.summary = s.text(1);
+    }
+    std::vector<std::int64_t> partIds;
+    {
+      Statement s(c,
+                  "SELECT id, prefix, kind, root_joint, base_pose, root_lower, root_upper, "
+                  "urdf_name, urdf, srdf_name, srdf, base_directory FROM parts ORDER BY position",
+                  context);
+      while (s.step()) {
+        CellPart p;
+        partIds.push_back(s.integer(0));
+        p.prefix = s.text(1);
+        p.kind = partKindFromString(s.text(2));
+        p.rootJoint = jointTypeFromString(s.text(3));
+        p.basePose = detail::decodePose(s.blob(4));
+        p.rootLower = detail::decodeVector3(s.blob(5));
+        p.rootUpper = detail::decodeVector3(s.blob(6));
+        p.source.urdfName = s.text(7);
+        p.source.urdf = s.text(8);
+        p.source.srdfName = s.text(9);
+        p.source.srdf = s.text(10);
+        p.source.baseDirectory = s.text(11);
+        p.annotations = PartAnnotations();
+        cell.parts.push_back(std::move(p));
+      }
+    }
+    Statement meshes(c,
+                     "SELECT pm.uri, pm.hash, m.bytes FROM part_meshes pm "
+                     "LEFT JOIN meshes m ON m.hash = pm.hash WHERE pm.part_id = ?",
+                     context);
+    Statement grippers(c,
+                       "SELECT id, name, link, pose, clearance FROM grippers WHERE part_id = ? "
+                       "ORDER BY position",
+                       context);
+    Statement disabled(c,
+                       "SELECT link FROM gripper_disabled_links WHERE gripper_id = ? "
+                       "ORDER BY position",
+                       context);
+    Statement handles(c,
+                      "SELECT name, link, pose, clearance, mask, mask_complement, approach_x, "
+                      "approach_y, approach_z FROM handles WHERE part_id = ? ORDER BY position",
+                      context);
+    Statement contacts(c, "SELECT id, name, link FROM contacts WHERE part_id = ? ORDER BY position",
+                       context);
+    Statement points(c, "SELECT x, y, z FROM contact_points WHERE contact_id = ? ORDER BY position",
+                     context);
+    Statement polygons(c,
+                       "SELECT vertices FROM contact_polygons WHERE contact_id = ? "
+                       "ORDER BY position",
+                       context);
+    for (std::size_t k = 0; k < cell.parts.size(); ++k) {
+      CellPart& part = cell.parts[k];
+      PartAnnotations& a = *part.annotations;
+      meshes.bind(1, partIds[k]);
+      while (meshes.step()) {
+        if (meshes.isNull(2))
+          throw std::invalid_argument("the bytes of mesh '" + meshes.text(0) + "' of part '" +
+                                      part.prefix + "' (" + meshes.text(1) + ") are missing");
+        part.source.meshes[meshes.text(0)] = meshes.blob(2);
+      }
+      meshes.reset();
+      grippers.bind(1, partIds[k]);
+      while (grippers.step()) {
+        GripperAnnotation g;
+        g.name = grippers.text(1);
+        g.link = grippers.text(2);
+        g.position = detail::decodePose(grippers.blob(3));
+        g.clearance = grippers.real(4);
+        disabled.bind(1, grippers.integer(0));
+        while (disabled.step()) g.disabledCollisionLinks.push_back(disabled.text(0));
+        disabled.reset();
+        a.grippers.push_back(std::move(g));
+      }
+      grippers.reset();
+      handles.bind(1, partIds[k]);
+      while (handles.step()) {
+        HandleAnnotation h;
+        h.name = handles.text(0);
+        h.link = handles.text(1);
+        h.position = detail::decodePose(handles.blob(2));
+        h.clearance = handles.real(3);
+        h.mask = maskFromBits(handles.integer(4));
+        if (!handles.isNull(5)) h.maskComplement = maskFromBits(handles.integer(5));
+        h.approachingDirection = Vector3(handles.real(6), handles.real(7), handles.real(8));
+        a.handles.push_back(std::move(h));
+      }
+      handles.reset();
+      contacts.bind(1, partIds[k]);
+      while (contacts.step()) {
+        ContactAnnotation ca;
+        ca.name = contacts.text(1);
+        ca.link = contacts.text(2);
+        points.bind(1, contacts.integer(0));
+        while (points.step())
+          ca.points.emplace_back(points.real(0), points.real(1), points.real(2));
+        points.reset();
+        polygons.bind(1, contacts.integer(0));
+        while (polygons.step()) ca.polygons.push_back(detail::decodeInt32s(polygons.blob(0)));
+        polygons.reset();
+        a.contacts.push_back(std::move(ca));
+      }
+      contacts.reset();
+    }
+    {
+      Statement s(c, "SELECT role, joint, vals FROM joint_values ORDER BY role, joint", context);
+      while (s.step()) {
+        auto& target = s.text(0) == "goal" ? cell.goalJointValues : cell.initialJointValues;
+        target[s.text(1)] = detail::decodeDoubles(s.blob(2));
+      }
+    }
+    {
+      Statement s(c, "SELECT grippers, handles, allow FROM graph_rules ORDER BY position", context);
+      while (s.step()) cell.graphRules.push_back({s.text(0), s.text(1), s.integer(2) != 0});
+    }
+  } catch (const std::invalid_argument& e) {
+    throw impl_->damaged(e.what());
+  }
+  return cell;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Settings
+
+void ProjectDatabase::saveSettings(const SolveSettings& settings) {
+  validate(settings);
+  const char* context = "saving the solve settings";
+  WriteTransaction tx(impl_->connection, context);
+  Statement s(impl_->connection,
+              "INSERT OR REPLACE INTO solve_settings (id, planner, planner_parameters, optimizer, "
+              "optimizer_parameters, seed, time_limit, max_iterations, threads) "
+              "VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?)",
+              context);
+  s.bindAll(settings.planner, jsonStrings(settings.plannerParameters), settings.optimizer,
+            jsonStrings(settings.optimizerParameters), std::int64_t(settings.seed),
+            settings.timeLimit, settings.maxIterations, settings.threads);
+  s.run();
+  tx.commit();
+}
+
+SolveSettings ProjectDatabase::loadSettings() const {
+  Statement s(impl_->connection,
+              "SELECT planner, planner_parameters, optimizer, optimizer_parameters, seed, "
+              "time_limit, max_iterations, threads FROM solve_settings WHERE id = 1",
+              "loading the solve settings");
+  SolveSettings out;
+  if (!s.step()) return out;
+  try {
+    out.planner = s.text(0);
+    out.plannerParameters = stringsFromJson(s.text(1));
+    out.optimizer = s.text(2);
+    out.optimizerParameters = stringsFromJson(s.text(3));
+  } catch (const std::invalid_argument& e) {
+    throw impl_->damaged(std::string("solve settings: ") + e.what());
+  }
+  out.seed = std::uint64_t(s.integer(4));
+  out.timeLimit = s.real(5);
+  out.maxIterations = s.integer(6);
+  out.threads = int(s.integer(7));
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Runs
+
+RunId ProjectDatabase::beginRun(const SolveSettings& settings) {
+  validate(settings);
+  const char* context = "beginning a run";
+  WriteTransaction tx(impl_->connection, context);
+  Statement s(impl_->connection,
+              "INSERT INTO runs (planner, planner_parameters, optimizer, optimizer_parameters, "
+              "seed, time_limit, max_iterations, threads, afford_version, started_at, status, "
+              "writer_host, writer_pid, writer_process_start, schema_at_start) "
+              "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, ?)",
+              context);
+  const std::int64_t pid = getpid();
+  s.bindAll(settings.planner, jsonStrings(settings.plannerParameters), settings.optimizer,
+            jsonStrings(settings.optimizerParameters), std::int64_t(settings.seed),
+            settings.timeLimit, settings.maxIterations, settings.threads, AFFORD_VERSION_STRING,
+            utcNow(), hostName(), pid, processStartTime(pid), kSchemaVersion);
+  s.run();
+  const RunId id = sqlite3_last_insert_rowid(impl_->connection.handle());
+  tx.commit();
+  return id;
+}
+
+void ProjectDatabase::completeRun(RunId run, const RunResult& result) {
+  if (result.status == RunStatus::Running || result.status == RunStatus::Interrupted)
+    throw std::invalid_argument(std::string("completeRun: a run cannot be completed as '") +
+                                toString(result.status) + "'");
+  if (result.status == RunStatus::Solved && !result.trajectory)
+    throw std::invalid_argument("completeRun: a solved run needs its trajectory");
+  if (result.status != RunStatus::Solved && result.trajectory)
+    throw std::invalid_argument(std::string("completeRun: a run ending '") +
+                                toString(result.status) + "' has no solution to store");
+  if (result.trajectory) checkRunTrajectory(*result.trajectory);
+  Connection& c = impl_->connection;
+  const std::string context = "completing run " + std::to_string(run);
+  WriteTransaction tx(c, context);
+  {
+    Statement s(c, "SELECT status FROM runs WHERE id = ?", context);
+    s.bind(1, run);
+    if (!s.step()) throw StorageError(impl_->path.string(), "has no run " + std::to_string(run));
+    if (s.text(0) != "running")
+      throw StorageError(impl_->path.string(), "holds run " + std::to_string(run) + " as '" +
+                                                   s.text(0) +
+                                                   "', not running; it cannot be completed");
+  }
+  const PlannerStatistics& st = result.statistics;
+  {
+    Statement s(c,
+                "UPDATE runs SET status = ?, ended_at = ?, message = ?, time = ?, iterations = ?, "
+                "nodes = ?, connected_components = ?, states_reached = ?, leaves = ?, "
+                "e_distribution = ?, e_foliation = ?, path_length = ?, optimized_length = ?, "
+                "duration = ? WHERE id = ? AND status = 'running'",
+                context);
+    s.bindAll(toString(result.status), utcNow(), result.message, st.time, st.iterations,
+              std::int64_t(st.nodes), std::int64_t(st.connectedComponents),
+              std::int64_t(st.statesReached), std::int64_t(st.leaves), st.eDistribution,
+              st.eFoliation, st.pathLength, st.optimizedLength, st.duration, run);
+    s.run();
+  }
+  {
+    Statement s(c,
+                "INSERT INTO run_transitions (run_id, position, name, tries, projection_failures, "
+                "continuity_failures, collision_failures, successes) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                context);
+    for (std::size_t k = 0; k < st.transitions.size(); ++k) {
+      const TransitionStatistics& t = st.transitions[k];
+      s.bindAll(run, int(k), t.name, t.tries, t.projectionFailures, t.continuityFailures,
+                t.collisionFailures, t.successes);
+      s.run();
+    }
+  }
+  if (const auto& t = result.trajectory) {
+    Statement s(c,
+                "INSERT INTO run_trajectories (run_id, sample_count, nq, nv, coordinate_names, "
+                "velocity_names, times, configurations, velocities, parameters, segments, "
+                "transitions, stops, duration, slowdown) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                context);
+    const std::string times = detail::encodeDoubles(t->times);
+    const std::string configurations = encodeSamples(t->configurations);
+    const std::string velocities = encodeSamples(t->velocities);
+    const std::string parameters = detail::encodeDoubles(t->parameters);
+    const std::string segments = detail::encodeInt32s(t->segments);
+    const std::string transitions = detail::encodeInt32s(t->transitions);
+    const std::string stops = detail::encodeInt32s(t->stops);
+    s.bindAll(run, std::int64_t(t->size()), std::int64_t(t->coordinateNames.size()),
+              std::int64_t(t->velocityNames.size()), jsonStrings(t->coordinateNames),
+              jsonStrings(t->velocityNames), BlobView{times}, BlobView{configurations},
+              BlobView{velocities}, BlobView{parameters}, BlobView{segments}, BlobView{transitions},
+              BlobView{stops}, t->duration, t->slowdown);
+    s.run();
+    Statement label(
+        c, "INSERT INTO run_trajectory_labels (run_id, position, name) VALUES (?, ?, ?)", context);
+    for (std::size_t k = 0; k < t->transitionNames.size(); ++k) {
+      label.bindAll(run, int(k), t->transitionNames[k]);
+      label.run();
+    }
+    Statement event(c,
+                    "INSERT INTO run_gripper_events (run_id, position, time, duration, gripper, "
+                    "handle, kind) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                    context);
+    for (std::size_t k = 0; k < t->events.size(); ++k) {
+      const RunGripperEvent& e = t->events[k];
+      event.bindAll(run, int(k), e.time, e.duration, e.gripper, e.handle, toString(e.kind));
+      event.run();
+    }
+  }
+  tx.commit();
+}
+
+std::vector<RunSummary> ProjectDatabase::listRuns() const {
+  Statement s(impl_->connection,
+              "SELECT id, status, planner, optimizer, seed, started_at, ended_at, path_length, "
+              "optimized_length, duration, "
+              "EXISTS (SELECT 1 FROM run_trajectories t WHERE t.run_id = runs.id) "
+              "FROM runs ORDER BY id",
+              "listing the runs");
+  std::vector<RunSummary> out;
+  while (s.step()) {
+    RunSummary r;
+    r.id = s.integer(0);
+    const auto status = runStatusFromString(s.text(1));
+    if (!status)
+      throw impl_->damaged("run " + std::to_string(r.id) + " has status '" + s.text(1) + "'");
+    r.status = *status;
+    r.planner = s.text(2);
+    r.optimizer = s.text(3);
+    r.seed = std::uint64_t(s.integer(4));
+    r.startedAt = s.text(5);
+    if (!s.isNull(6)) r.endedAt = s.text(6);
+    if (!s.isNull(7)) r.pathLength = s.real(7);
+    if (!s.isNull(8)) r.optimizedLength = s.real(8);
+    if (!s.isNull(9)) r.duration = s.real(9);
+    r.hasTrajectory = s.integer(10) != 0;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+RunRecord ProjectDatabase::loadRun(RunId run) const {
+  Connection& c = impl_->connection;
+  const std::string context = "loading run " + std::to_string(run);
+  ReadTransaction snapshot(c, context);
+  RunRecord r;
+  r.id = run;
+  try {
+    {
+      Statement s(c,
+                  "SELECT status, planner, planner_parameters, optimizer, optimizer_parameters, "
+                  "seed, time_limit, max_iterations, threads, afford_version, started_at, "
+                  "ended_at, message, writer_host, writer_pid, time, iterations, nodes, "
+                  "connected_components, states_reached, leaves, e_distribution, e_foliation, "
+                  "path_length, optimized_length, duration FROM runs WHERE id = ?",
+                  context);
+      s.bind(1, run);
+      if (!s.step()) throw StorageError(impl_->path.string(), "has no run " + std::to_string(run));
+      const auto status = runStatusFromString(s.text(0));
+      if (!status) throw std::invalid_argument("status '" + s.text(0) + "'");
+      r.status = *status;
+      r.settings.planner = s.text(1);
+      r.settings.plannerParameters = stringsFromJson(s.text(2));
+      r.settings.optimizer = s.text(3);
+      r.settings.optimizerParameters = stringsFromJson(s.text(4));
+      r.settings.seed = std::uint64_t(s.integer(5));
+      r.settings.timeLimit = s.real(6);
+      r.settings.maxIterations = s.integer(7);
+      r.settings.threads = int(s.integer(8));
+      r.affordVersion = s.text(9);
+      r.startedAt = s.text(10);
+      if (!s.isNull(11)) r.endedAt = s.text(11);
+      r.message = s.text(12);
+      r.writerHost = s.text(13);
+      r.writerPid = s.integer(14);
+      PlannerStatistics& st = r.statistics;
+      st.time = s.real(15);
+      st.iterations = s.integer(16);
+      st.nodes = std::size_t(s.integer(17));
+      st.connectedComponents = std::size_t(s.integer(18));
+      st.statesReached = std::size_t(s.integer(19));
+      st.leaves = std::size_t(s.integer(20));
+      st.eDistribution = s.real(21);
+      st.eFoliation = s.real(22);
+      st.pathLength = s.real(23);
+      st.optimizedLength = s.real(24);
+      st.duration = s.real(25);
+    }
+    {
+      Statement s(c,
+                  "SELECT name, tries, projection_failures, continuity_failures, "
+                  "collision_failures, successes FROM run_transitions WHERE run_id = ? "
+                  "ORDER BY position",
+                  context);
+      s.bind(1, run);
+      while (s.step())
+        r.statistics.transitions.push_back(
+            {s.text(0), s.integer(1), s.integer(2), s.integer(3), s.integer(4), s.integer(5)});
+    }
+    Statement s(c,
+                "SELECT sample_count, nq, nv, coordinate_names, velocity_names, times, "
+                "configurations, velocities, parameters, segments, transitions, stops, duration, "
+                "slowdown FROM run_trajectories WHERE run_id = ?",
+                context);
+    s.bind(1, run);
+    if (s.step()) {
+      RunTrajectory t;
+      const auto n = std::size_t(s.integer(0));
+      t.coordinateNames = stringsFromJson(s.text(3));
+      t.velocityNames = stringsFromJson(s.text(4));
+      if (t.coordinateNames.size() != std::size_t(s.integer(1)) ||
+          t.velocityNames.size() != std::size_t(s.integer(2)))
+        throw std::invalid_argument("trajectory coordinate names do not match nq / nv");
+      t.times = detail::decodeDoubles(s.blob(5));
+      t.configurations = decodeSamples(s.blob(6), n, t.coordinateNames.size(), "configurations");
+      t.velocities = decodeSamples(s.blob(7), n, t.velocityNames.size(), "velocities");
+      t.parameters = detail::decodeDoubles(s.blob(8));
+      t.segments = detail::decodeInt32s(s.blob(9));
+      t.transitions = detail::decodeInt32s(s.blob(10));
+      t.stops = detail::decodeInt32s(s.blob(11));
+      t.duration = s.real(12);
+      t.slowdown = s.real(13);
+      Statement labels(
+          c, "SELECT name FROM run_trajectory_labels WHERE run_id = ? ORDER BY position", context);
+      labels.bind(1, run);
+      while (labels.step()) t.transitionNames.push_back(labels.text(0));
+      Statement events(c,
+                       "SELECT time, duration, gripper, handle, kind FROM run_gripper_events "
+                       "WHERE run_id = ? ORDER BY position",
+                       context);
+      events.bind(1, run);
+      while (events.step())
+        t.events.push_back(
+            {events.real(0), events.real(1), events.text(2), events.text(3),
+             events.text(4) == "open" ? GripperEvent::Kind::Open : GripperEvent::Kind::Close});
+      checkRunTrajectory(t);
+      r.trajectory = std::move(t);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw impl_->damaged("run " + std::to_string(run) + ": " + e.what());
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Check
+
+std::vector<CheckFinding> ProjectDatabase::check() const {
+  Connection& c = impl_->connection;
+  const char* context = "checking the project";
+  std::vector<CheckFinding> findings;
+  {
+    Statement s(c, "PRAGMA integrity_check", context);
+    while (s.step())
+      if (s.text(0) != "ok") findings.push_back({"sqlite", s.text(0)});
+  }
+  {
+    Statement s(c, "PRAGMA foreign_key_check", context);
+    while (s.step())
+      findings.push_back(
+          {"table " + s.text(0), "row " + s.text(1) + " refers to a missing row of " + s.text(2)});
+  }
+  ReadTransaction snapshot(c, context);
+  {
+    Statement s(c, "SELECT hash, size, bytes FROM meshes", context);
+    while (s.step()) {
+      const std::string bytes = s.blob(2);
+      if (sha256Hex(bytes) != s.text(0))
+        findings.push_back({"mesh " + s.text(0), "its bytes do not hash to its key"});
+      if (std::int64_t(bytes.size()) != s.integer(1))
+        findings.push_back({"mesh " + s.text(0), "its size is recorded as " +
+                                                     std::to_string(s.integer(1)) + " but it has " +
+                                                     std::to_string(bytes.size()) + " bytes"});
+    }
+  }
+  {
+    Statement s(c,
+                "SELECT p.prefix, pm.uri, pm.hash FROM part_meshes pm JOIN parts p ON p.id = "
+                "pm.part_id WHERE pm.hash NOT IN (SELECT hash FROM meshes)",
+                context);
+    while (s.step())
+      findings.push_back(
+          {"part " + s.text(0), "mesh '" + s.text(1) + "' refers to missing bytes " + s.text(2)});
+  }
+  auto blobSize = [&](const std::string& sql, std::size_t bytes, const std::string& what) {
+    Statement s(c, sql, context);
+    while (s.step())
+      if (std::size_t(s.integer(1)) != bytes)
+        findings.push_back({what + " " + s.text(0), "has a value of " +
+                                                        std::to_string(s.integer(1)) +
+                                                        " bytes, not " + std::to_string(bytes)});
+  };
+  blobSize("SELECT prefix, length(base_pose) FROM parts", 96, "base pose of part");
+  blobSize("SELECT prefix, length(root_lower) FROM parts", 24, "root lower bound of part");
+  blobSize("SELECT prefix, length(root_upper) FROM parts", 24, "root upper bound of part");
+  blobSize("SELECT name, length(pose) FROM grippers", 96, "pose of gripper");
+  blobSize("SELECT name, length(pose) FROM handles", 96, "pose of handle");
+  {
+    Statement s(c, "SELECT id, status, ended_at, schema_at_start FROM runs", context);
+    Statement trajectory(c, "SELECT 1 FROM run_trajectories WHERE run_id = ?", context);
+    while (s.step()) {
+      const std::string run = "run " + std::to_string(s.integer(0));
+      const auto status = runStatusFromString(s.text(1));
+      if (!status) {
+        findings.push_back({run, "has the unknown status '" + s.text(1) + "'"});
+        continue;
+      }
+      const bool completed = *status != RunStatus::Running && *status != RunStatus::Interrupted;
+      if (completed && s.isNull(2)) findings.push_back({run, "is completed but has no end time"});
+      if (!completed && !s.isNull(2))
+        findings.push_back({run, std::string("is ") + toString(*status) + " but has an end time"});
+      trajectory.bind(1, s.integer(0));
+      const bool hasTrajectory = trajectory.step();
+      trajectory.reset();
+      if (*status == RunStatus::Solved && !s.isNull(3) && s.integer(3) >= 3 && !hasTrajectory)
+        findings.push_back({run, "is solved but has no trajectory"});
+      if (*status != RunStatus::Solved && hasTrajectory)
+        findings.push_back({run, std::string("is ") + toString(*status) + " but has a trajectory"});
+    }
+  }
+  {
+    Statement s(c,
+                "SELECT run_id, sample_count, nq, nv, coordinate_names, velocity_names, "
+                "length(times), length(configurations), length(velocities), length(parameters), "
+                "length(segments), length(transitions), length(stops), "
+                "(SELECT count(*) FROM run_trajectory_labels l WHERE l.run_id = t.run_id) "
+                "FROM run_trajectories t",
+                context);
+    while (s.step()) {
+      const std::string run = "trajectory of run " + std::to_string(s.integer(0));
+      const std::int64_t n = s.integer(1), nq = s.integer(2), nv = s.integer(3);
+      auto expect = [&](std::int64_t actual, std::int64_t wanted, const char* what) {
+        if (actual != wanted)
+          findings.push_back({run, std::string(what) + " has " + std::to_string(actual) +
+                                       " bytes for " + std::to_string(n) + " samples (expected " +
+                                       std::to_string(wanted) + ")"});
+      };
+      expect(s.integer(6), 8 * n, "times");
+      expect(s.integer(7), 8 * n * nq, "configurations");
+      expect(s.integer(8), 8 * n * nv, "velocities");
+      expect(s.integer(9), 8 * n, "parameters");
+      expect(s.integer(10), 4 * n, "segments");
+      expect(s.integer(11), 4 * n, "transitions");
+      if (s.integer(12) % 4 != 0) findings.push_back({run, "stops are not 32-bit integers"});
+      try {
+        if (std::int64_t(stringsFromJson(s.text(4)).size()) != nq ||
+            std::int64_t(stringsFromJson(s.text(5)).size()) != nv)
+          findings.push_back({run, "coordinate names do not match nq / nv"});
+      } catch (const std::invalid_argument& e) {
+        findings.push_back({run, std::string("coordinate names are not ") + e.what()});
+      }
+    }
+  }
+  return findings;
+}
+
+}  // namespace afford::storage

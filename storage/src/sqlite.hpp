@@ -1,0 +1,123 @@
+// A thin RAII layer over the SQLite C API for the project database: a connection that turns
+// every SQLite error into a StorageError naming the file, prepared statements, and write
+// transactions that roll back unless committed. Private to afford::storage.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "afford/storage/storage_error.hpp"
+
+namespace afford::storage::detail {
+
+/// Raw bytes bound as a BLOB (a string is bound as TEXT).
+struct BlobView {
+  std::string_view bytes;
+};
+
+class Connection {
+ public:
+  /// Opens `path` with `flags` (SQLITE_OPEN_*). Throws StorageError when it cannot be opened.
+  Connection(std::string path, int flags, int busyTimeoutMs);
+  ~Connection();
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+
+  sqlite3* handle() const { return db_; }
+  const std::string& path() const { return path_; }
+  int busyTimeoutMs() const { return busyTimeoutMs_; }
+
+  /// Runs one or more statements without results.
+  void execute(std::string_view sql, std::string_view context);
+  /// Throws the StorageError matching `rc` unless it is SQLITE_OK, SQLITE_ROW or SQLITE_DONE.
+  void check(int rc, std::string_view context) const;
+  /// The StorageError for result code `rc`.
+  StorageError error(int rc, std::string_view context) const;
+
+ private:
+  std::string path_;
+  sqlite3* db_ = nullptr;
+  int busyTimeoutMs_;
+};
+
+class Statement {
+ public:
+  Statement(Connection& connection, std::string_view sql, std::string_view context);
+  ~Statement();
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  /// Binds parameter `index` (1-based).
+  Statement& bind(int index, std::int64_t value);
+  Statement& bind(int index, int value) { return bind(index, std::int64_t(value)); }
+  Statement& bind(int index, double value);
+  Statement& bind(int index, std::string_view text);
+  Statement& bind(int index, const std::string& text) {
+    return bind(index, std::string_view(text));
+  }
+  Statement& bind(int index, const char* text) { return bind(index, std::string_view(text)); }
+  Statement& bind(int index, BlobView blob);
+  Statement& bindNull(int index);
+  template <typename T>
+  Statement& bind(int index, const std::optional<T>& value) {
+    return value ? bind(index, *value) : bindNull(index);
+  }
+  /// Binds all parameters from 1 in order.
+  template <typename... Args>
+  Statement& bindAll(const Args&... args) {
+    int index = 0;
+    (bind(++index, args), ...);
+    return *this;
+  }
+
+  /// Steps once: true when a row is available.
+  bool step();
+  /// Steps to completion (for statements without results) and resets.
+  void run();
+  void reset();
+
+  bool isNull(int column) const;
+  std::int64_t integer(int column) const;
+  double real(int column) const;
+  std::string text(int column) const;
+  std::string blob(int column) const;
+
+ private:
+  Connection& connection_;
+  sqlite3_stmt* statement_ = nullptr;
+  std::string context_;
+};
+
+/// BEGIN IMMEDIATE (the write lock is taken at once, waiting up to the busy timeout), rolled
+/// back by the destructor unless commit() was called.
+class WriteTransaction {
+ public:
+  WriteTransaction(Connection& connection, std::string_view context);
+  ~WriteTransaction();
+  WriteTransaction(const WriteTransaction&) = delete;
+  WriteTransaction& operator=(const WriteTransaction&) = delete;
+  void commit();
+
+ private:
+  Connection& connection_;
+  std::string context_;
+  bool open_ = true;
+};
+
+/// BEGIN (deferred): a consistent snapshot for several reads; ended by the destructor.
+class ReadTransaction {
+ public:
+  ReadTransaction(Connection& connection, std::string_view context);
+  ~ReadTransaction();
+  ReadTransaction(const ReadTransaction&) = delete;
+  ReadTransaction& operator=(const ReadTransaction&) = delete;
+
+ private:
+  Connection& connection_;
+};
+
+}  // namespace afford::storage::detail

@@ -123,3 +123,21 @@ target_compile_definitions(afford_mrrt_tests PRIVATE
 target_link_libraries(afford_mrrt_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 add_dependencies(afford_mrrt_tests afford-mrrt)
 gtest_discover_tests(afford_mrrt_tests DISCOVERY_MODE PRE_TEST)
+# storage: the SQLite project database on real files in a temp folder (one test solves the
+# drawer example with the mrrt plugin from the build tree)
+find_package(SQLite3 REQUIRED)
+add_executable(afford_storage_tests
+  storage/storage_test_support.cpp
+  storage/sha256_test.cpp
+  storage/cell_test.cpp
+  storage/runs_test.cpp
+  storage/files_test.cpp
+)
+# files_test builds old-schema files from the storage library's own version-1 SQL.
+target_include_directories(afford_storage_tests PRIVATE ${PROJECT_SOURCE_DIR}/storage/src)
+target_compile_definitions(afford_storage_tests PRIVATE
+  AFFORD_MRRT_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>")
+target_link_libraries(afford_storage_tests PRIVATE afford::storage afford_test_support
+  SQLite::SQLite3 GTest::gtest_main afford::warnings)
+add_dependencies(afford_storage_tests afford-mrrt)
+gtest_discover_tests(afford_storage_tests DISCOVERY_MODE PRE_TEST)

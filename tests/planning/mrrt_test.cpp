@@ -57,18 +57,25 @@ struct SolveRun {
   double seconds;
 };
 
-SolveRun solve(const std::string& example, std::uint64_t seed, std::int64_t iterations,
-               const std::map<std::string, ParameterValue>& params = {}) {
+SolveRun solveProblem(const std::shared_ptr<const Problem>& problem, std::uint64_t seed,
+                      std::int64_t iterations,
+                      const std::map<std::string, ParameterValue>& params = {},
+                      double timeLimit = 30.0) {
   auto planner = makePlanner();
   for (const auto& [k, v] : params) planner->editParameters().set(k, v);
-  planner->setup(exampleProblem(example), seed);
+  planner->setup(problem, seed);
   StopCondition stop;
   stop.maxIterations = iterations;
-  stop.timeLimit = 30.0;
+  stop.timeLimit = timeLimit;
   const auto t0 = std::chrono::steady_clock::now();
   const PlannerStatus s = planner->solve(stop);
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return {s, planner->statistics(), planner->solution(), dt};
+}
+
+SolveRun solve(const std::string& example, std::uint64_t seed, std::int64_t iterations,
+               const std::map<std::string, ParameterValue>& params = {}) {
+  return solveProblem(exampleProblem(example), seed, iterations, params);
 }
 
 void print(const std::string& example, std::uint64_t seed, const SolveRun& r) {
@@ -203,12 +210,15 @@ TEST(Mrrt, FlipIsSolved) {
 // ablated. 20 seeds each side, run two at a time (each seed is independent and seeded).
 std::vector<SolveRun> solveSeeds(const std::string& example, int seeds, std::int64_t cap,
                                  const std::map<std::string, ParameterValue>& params) {
-  exampleProblem(example);  // built once, before the threads share it
+  // The problem and the plugin registry are set up before the threads share them.
+  const auto problem = exampleProblem(example);
+  registry();
   std::vector<SolveRun> runs(seeds);
   std::atomic<int> next{0};
   auto worker = [&] {
     for (int k = next++; k < seeds; k = next++)
-      runs[k] = solve(example, static_cast<std::uint64_t>(k + 1), cap, params);
+      // The iteration cap decides (deterministic); the time limit only guards a stuck run.
+      runs[k] = solveProblem(problem, static_cast<std::uint64_t>(k + 1), cap, params, 600.0);
   };
   std::thread a(worker), b(worker);
   a.join();

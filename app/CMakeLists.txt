@@ -4,8 +4,10 @@ add_executable(afford
   cli/inspect.cpp
   cli/solve.cpp
   cli/graph.cpp
+  cli/common.cpp
+  cli/project.cpp
   cli/render.cpp
 )
 # The plugins are found beside the executable (../lib/afford/plugins).
 add_dependencies(afford ${AFFORD_PLUGINS})
-target_link_libraries(afford PRIVATE afford::core afford::render CLI11::CLI11 nlohmann_json::nlohmann_json afford::warnings)
+target_link_libraries(afford PRIVATE afford::core afford::storage afford::render CLI11::CLI11 nlohmann_json::nlohmann_json afford::warnings)

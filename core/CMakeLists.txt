@@ -74,6 +74,7 @@ add_library(afford_core SHARED
   src/planning/collision_filter.cpp
   src/planning/race.cpp
   src/planning/solve_settings.cpp
+  src/planning/solve_pipeline.cpp
   src/planning/time_parametrization.cpp
   src/planning/solution_checker.cpp
 )

@@ -13,7 +13,8 @@ void registerCommand(const CLI::App* command, std::function<int()> run);
 int runSelected();
 
 void addInspectCommand(CLI::App& app);  ///< inspect.cpp
-void addExampleCommand(CLI::App& app);  ///< inspect.cpp
+void addExampleCommand(CLI::App& app);  ///< project.cpp
+void addProjectCommands(CLI::App& app); ///< project.cpp: info, runs, check
 void addSolveCommand(CLI::App& app);    ///< solve.cpp: solve, planners
 void addGraphCommand(CLI::App& app);    ///< graph.cpp
 void addRenderCommand(CLI::App& app);   ///< render.cpp

@@ -34,7 +34,6 @@ struct InspectOptions {
 };
 
 InspectOptions inspectOptions;
-bool exampleList = false;
 
 JointType parseRoot(const std::string& s) {
   if (s == "fixed") return JointType::Fixed;
@@ -322,15 +321,6 @@ void addInspectCommand(CLI::App& app) {
   c->add_flag("--json", inspectOptions.json, "Print JSON instead of text");
   c->get_option("urdf")->excludes("--example");
   registerCommand(c, [] { return runInspect(inspectOptions); });
-}
-
-void addExampleCommand(CLI::App& app) {
-  auto* c = app.add_subcommand("example", "The built-in example cells");
-  c->add_flag("--list", exampleList, "List the built-in examples");
-  registerCommand(c, [] {
-    for (const auto& e : listExamples()) std::cout << e.name << "\t" << e.summary << "\n";
-    return 0;
-  });
 }
 
 }  // namespace afford::cli

@@ -7,6 +7,8 @@
 #include <iostream>
 
 #include "afford/io/import_error.hpp"
+#include "afford/planning/plugin.hpp"
+#include "afford/storage/storage_error.hpp"
 #include "commands.hpp"
 
 namespace afford::cli {
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   afford::cli::addInspectCommand(app);
   afford::cli::addExampleCommand(app);
+  afford::cli::addProjectCommands(app);
   afford::cli::addSolveCommand(app);
   afford::cli::addGraphCommand(app);
   afford::cli::addRenderCommand(app);
@@ -45,6 +48,12 @@ int main(int argc, char** argv) {
   }
   try {
     return afford::cli::runSelected();
+  } catch (const afford::storage::StorageError& e) {
+    std::cerr << "afford: " << e.what() << "\n";
+    return 2;
+  } catch (const afford::PluginError& e) {
+    std::cerr << "afford: " << e.what() << "\n";
+    return 2;
   } catch (const afford::ImportError& e) {
     std::cerr << "afford: " << e.what() << "\n";
     return 2;

@@ -1,8 +1,5 @@
-// `afford solve` and `afford planners`: solve a built-in example (project files arrive with
-// the storage issue) with any planner plugin, optimize and time-parametrize the path, and print
-// what the solve measured; list the planners and their declared parameters.
-#include <atomic>
-#include <csignal>
+// `afford solve`: solve a project file (storing the run) or a built-in example with a planner
+// plugin, optimize and time the path; `afford planners` / `afford plugins`: the plugins.
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -10,47 +7,28 @@
 #include "afford/cell/examples.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/planning/path.hpp"
-#include "afford/planning/plugin.hpp"
-#include "afford/planning/problem_builder.hpp"
-#include "afford/planning/race.hpp"
-#include "afford/planning/time_parametrization.hpp"
+#include "afford/planning/solve_pipeline.hpp"
+#include "afford/storage/project_database.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 
 namespace afford::cli {
 namespace {
 
-struct SolveOptions {
-  std::string example;
-  std::string planner = "mrrt";
-  std::vector<std::string> params;
-  std::string optimizer = "shortcut";
-  std::vector<std::string> optimizerParams;
-  std::uint64_t seed = 1;
-  double timeLimit = 60.0;
-  std::int64_t maxIterations = -1;
-  int threads = 1;
+struct SolveCommandOptions {
+  CellInput input;
+  SolveSettings settings;  // defaults; only the options given override a project's settings
   int acmSamples = 2000;
   bool json = false;
+  bool noStore = false;
 };
 
-SolveOptions solveOptions;
-std::atomic<bool> interrupted{false};
-
-void onSignal(int) {
-  interrupted = true;
-}
-
-PluginRegistry& registry() {
-  static PluginRegistry r;
-  static bool loaded = false;
-  if (!loaded) {
-    std::vector<std::string> errors;
-    r.loadDefault(&errors);
-    for (const auto& e : errors) std::cerr << "afford: warning: " << e << "\n";
-    loaded = true;
-  }
-  return r;
-}
+SolveCommandOptions solveOptions;
+struct GivenOptions {
+  CLI::Option *planner, *params, *optimizer, *optimizerParams, *seed, *timeLimit, *maxIterations,
+      *threads;
+} given;
+bool pluginsJson = false;
 
 // The graph state of a configuration, by name ("?" when none).
 std::string stateName(const Graph& g, const Vector& q) {
@@ -58,37 +36,34 @@ std::string stateName(const Graph& g, const Vector& q) {
   return s ? g.state(*s).name : "?";
 }
 
-int runSolve(const SolveOptions& o) {
-  if (o.example.empty())
-    throw std::invalid_argument("give --example NAME (see 'afford example --list')");
-  PluginRegistry& reg = registry();
-  if (!reg.hasPlanner(o.planner)) reg.createPlanner(o.planner);  // throws, listing the known
-  ProblemOptions po;
-  po.acm.samples = o.acmSamples;
-  po.acm.seed = o.seed;
-  const CellDescription cell = exampleCell(o.example);
-  const auto problem = buildProblem(cell, ImportOptions(), po);
+SolveSettings effectiveSettings(const SolveSettings& stored) {
+  SolveSettings s = stored;
+  const SolveSettings& cli = solveOptions.settings;
+  if (given.planner->count()) s.planner = cli.planner;
+  if (given.params->count()) s.plannerParameters = cli.plannerParameters;
+  if (given.optimizer->count()) s.optimizer = cli.optimizer;
+  if (given.optimizerParams->count()) s.optimizerParameters = cli.optimizerParameters;
+  if (given.seed->count()) s.seed = cli.seed;
+  if (given.timeLimit->count()) s.timeLimit = cli.timeLimit;
+  if (given.maxIterations->count()) s.maxIterations = cli.maxIterations;
+  if (given.threads->count()) s.threads = cli.threads;
+  return s;
+}
 
-  StopCondition stop;
-  stop.timeLimit = o.timeLimit;
-  if (o.maxIterations >= 0) stop.maxIterations = o.maxIterations;
-  stop.cancel = &interrupted;
-  std::signal(SIGINT, onSignal);
-  const RaceResult race = raceSolve(reg, o.planner, o.params, problem, o.seed, o.threads, stop);
-  std::signal(SIGINT, SIG_DFL);
-
+nlohmann::json outcomeJson(const LoadedCell& loaded, const SolveSettings& settings,
+                           const Problem& problem, const SolveOutcome& out) {
   nlohmann::json j;
-  j["example"] = cell.name;
-  j["planner"] = o.planner;
-  j["seed"] = o.seed;
-  j["threads"] = o.threads;
-  j["status"] = toString(race.status);
-  j["solved"] = race.status == PlannerStatus::Solved;
-  j["wall_time"] = race.elapsed;
-  j["graph"] = {{"states", problem->graph->states().size()},
-                {"transitions", problem->graph->transitions().size()}};
-  const int shown = race.winner >= 0 ? race.winner : 0;
-  const PlannerStatistics& st = race.planners[shown]->statistics();
+  j["cell"] = loaded.cell.name;
+  j["source"] = loaded.source;
+  j["planner"] = settings.planner;
+  j["seed"] = settings.seed;
+  j["threads"] = settings.threads;
+  j["status"] = toString(out.status);
+  j["solved"] = out.status == PlannerStatus::Solved;
+  j["wall_time"] = out.race.elapsed;
+  j["graph"] = {{"states", problem.graph->states().size()},
+                {"transitions", problem.graph->transitions().size()}};
+  const PlannerStatistics& st = out.statistics;
   j["statistics"] = {{"time", st.time},
                      {"iterations", st.iterations},
                      {"nodes", st.nodes},
@@ -97,13 +72,13 @@ int runSolve(const SolveOptions& o) {
                      {"leaves", st.leaves},
                      {"e_distri", st.eDistribution},
                      {"e_foliation", st.eFoliation}};
-  if (o.threads > 1) {
+  if (settings.threads > 1) {
     nlohmann::json per = nlohmann::json::array();
-    for (std::size_t i = 0; i < race.planners.size(); ++i)
-      per.push_back({{"seed", o.seed + i},
-                     {"status", toString(race.statuses[i])},
-                     {"time", race.planners[i]->statistics().time},
-                     {"iterations", race.planners[i]->statistics().iterations}});
+    for (std::size_t i = 0; i < out.race.planners.size(); ++i)
+      per.push_back({{"seed", settings.seed + i},
+                     {"status", toString(out.race.statuses[i])},
+                     {"time", out.race.planners[i]->statistics().time},
+                     {"iterations", out.race.planners[i]->statistics().iterations}});
     j["race"] = per;
   }
   nlohmann::json transitions = nlohmann::json::array();
@@ -116,86 +91,173 @@ int runSolve(const SolveOptions& o) {
                              {"collision_failures", t.collisionFailures},
                              {"successes", t.successes}});
   j["transitions"] = transitions;
-
-  if (race.winner >= 0) {
-    auto path = race.planners[race.winner]->solution();
-    j["path"]["length"] = path->length();
-    if (o.optimizer != "none") {
-      auto opt = reg.createOptimizer(o.optimizer);
-      for (const auto& a : o.optimizerParams) opt->editParameters().setFromAssignment(a);
-      StopCondition ostop;
-      ostop.timeLimit = std::max(1.0, o.timeLimit);
-      ostop.cancel = &interrupted;
-      path = opt->optimize(*problem, path, o.seed, ostop);
-      j["path"]["optimizer"] = o.optimizer;
-      j["path"]["optimized_length"] = path->length();
+  if (out.path) {
+    j["path"]["length"] = st.pathLength;
+    if (settings.optimizer != "none") {
+      j["path"]["optimizer"] = settings.optimizer;
+      j["path"]["optimized_length"] = st.optimizedLength;
     }
-    const auto flat = path->flatten();
-    j["path"]["segments"] = flat->numSegments();
-    const Trajectory traj = timeParametrize(*flat, problem->graph.get());
-    j["path"]["duration"] = traj.duration;
-    j["path"]["gripper_events"] = traj.events.size();
-    // The sequence of graph states the path visits.
+    j["path"]["segments"] = out.path->numSegments();
+    j["path"]["duration"] = out.trajectory->duration;
+    j["path"]["gripper_events"] = out.trajectory->events.size();
     nlohmann::json states = nlohmann::json::array();
     std::string last;
-    Vector q;
-    PathWorkspace ws;
-    for (std::size_t i = 0; i < flat->numSegments(); ++i) {
-      const std::string s = stateName(*problem->graph, flat->segment(i)->initial());
+    for (std::size_t i = 0; i < out.path->numSegments(); ++i) {
+      const std::string s = stateName(*problem.graph, out.path->segment(i)->initial());
       if (s != last) states.push_back(s), last = s;
     }
-    const std::string s = stateName(*problem->graph, flat->end());
+    const std::string s = stateName(*problem.graph, out.path->end());
     if (s != last) states.push_back(s);
     j["path"]["states"] = states;
   }
-
-  if (o.json) {
-    std::cout << j.dump(2) << "\n";
-  } else {
-    std::cout << "example '" << cell.name << "': " << cell.summary << "\n";
-    std::cout << "graph: " << j["graph"]["states"] << " states, " << j["graph"]["transitions"]
-              << " transitions\n";
-    std::cout << "planner " << o.planner << ", seed " << o.seed;
-    if (o.threads > 1) std::cout << ", " << o.threads << " threads racing";
-    std::cout << ": " << toString(race.status) << " in " << std::fixed << std::setprecision(3)
-              << race.elapsed << " s\n";
-    std::cout << "  iterations " << st.iterations << ", nodes " << st.nodes << ", components "
-              << st.connectedComponents << ", states reached " << st.statesReached << ", leaves "
-              << st.leaves << ", e_distri " << std::setprecision(4) << st.eDistribution
-              << ", e_foliation " << st.eFoliation << "\n";
-    if (j.contains("race")) {
-      for (const auto& r : j["race"])
-        std::cout << "  seed " << r["seed"] << ": " << r["status"].get<std::string>() << " after "
-                  << r["time"].get<double>() << " s\n";
-    }
-    if (j.contains("path")) {
-      const auto& p = j["path"];
-      std::cout << "path: length " << p["length"].get<double>();
-      if (p.contains("optimized_length"))
-        std::cout << " -> " << p["optimized_length"].get<double>() << " after "
-                  << p["optimizer"].get<std::string>();
-      std::cout << ", " << p["segments"] << " segments, duration " << p["duration"].get<double>()
-                << " s, " << p["gripper_events"] << " gripper events\n  states:";
-      for (const auto& s : p["states"]) std::cout << "\n    " << s.get<std::string>();
-      std::cout << "\n";
-    }
-    if (!transitions.empty()) {
-      std::cout << "transitions (tries / projection, continuity, collision failures / "
-                   "successes):\n";
-      for (const auto& t : transitions)
-        std::cout << "  " << std::left << std::setw(48) << t["name"].get<std::string>()
-                  << std::right << std::setw(7) << t["tries"].get<std::int64_t>() << " / "
-                  << t["projection_failures"].get<std::int64_t>() << ", "
-                  << t["continuity_failures"].get<std::int64_t>() << ", "
-                  << t["collision_failures"].get<std::int64_t>() << " / "
-                  << t["successes"].get<std::int64_t>() << "\n";
-    }
-  }
-  return race.status == PlannerStatus::Solved ? 0 : 3;
+  return j;
 }
 
-int runPlanners() {
-  PluginRegistry& reg = registry();
+void printText(const nlohmann::json& j, const std::string& summary) {
+  std::cout << j["source"].get<std::string>() << ": " << summary << "\n";
+  std::cout << "graph: " << j["graph"]["states"] << " states, " << j["graph"]["transitions"]
+            << " transitions\n";
+  std::cout << "planner " << j["planner"].get<std::string>() << ", seed " << j["seed"];
+  if (j["threads"].get<int>() > 1) std::cout << ", " << j["threads"] << " threads racing";
+  std::cout << ": " << j["status"].get<std::string>() << " in "
+            << formatSeconds(j["wall_time"].get<double>()) << "\n";
+  const auto& st = j["statistics"];
+  std::cout << "  iterations " << st["iterations"] << ", nodes " << st["nodes"]
+            << ", components " << st["connected_components"] << ", states reached "
+            << st["states_reached"] << ", leaves " << st["leaves"] << ", e_distri "
+            << std::setprecision(4) << st["e_distri"].get<double>() << ", e_foliation "
+            << st["e_foliation"].get<double>() << "\n";
+  if (j.contains("race")) {
+    for (const auto& r : j["race"])
+      std::cout << "  seed " << r["seed"] << ": " << r["status"].get<std::string>() << " after "
+                << r["time"].get<double>() << " s\n";
+  }
+  if (j.contains("path")) {
+    const auto& p = j["path"];
+    std::cout << "path: length " << p["length"].get<double>();
+    if (p.contains("optimized_length"))
+      std::cout << " -> " << p["optimized_length"].get<double>() << " after "
+                << p["optimizer"].get<std::string>();
+    std::cout << ", " << p["segments"] << " segments, duration " << p["duration"].get<double>()
+              << " s, " << p["gripper_events"] << " gripper events\n  states:";
+    for (const auto& s : p["states"]) std::cout << "\n    " << s.get<std::string>();
+    std::cout << "\n";
+  } else {
+    std::cout << "no path: the per-transition counts below say where extensions failed "
+                 "(docs/planner.md, 'Reading a failed solve')\n";
+  }
+  if (!j["transitions"].empty()) {
+    std::cout << "transitions (tries / projection, continuity, collision failures / "
+                 "successes):\n";
+    for (const auto& t : j["transitions"])
+      std::cout << "  " << std::left << std::setw(48) << t["name"].get<std::string>()
+                << std::right << std::setw(7) << t["tries"].get<std::int64_t>() << " / "
+                << t["projection_failures"].get<std::int64_t>() << ", "
+                << t["continuity_failures"].get<std::int64_t>() << ", "
+                << t["collision_failures"].get<std::int64_t>() << " / "
+                << t["successes"].get<std::int64_t>() << "\n";
+  }
+  if (j.contains("run"))
+    std::cout << "stored as run " << j["run"] << " in " << j["project"].get<std::string>()
+              << "\n";
+}
+
+int runSolve(const SolveCommandOptions& o) {
+  const LoadedCell loaded = loadCellInput(o.input);
+  const SolveSettings settings = effectiveSettings(loaded.settings);
+  validate(settings);
+  PluginRegistry& reg = plugins();
+  if (!reg.hasPlanner(settings.planner)) reg.createPlanner(settings.planner);  // lists the known
+  const auto problem = problemOf(loaded.cell, o.acmSamples, settings.seed);
+
+  // A project run is recorded as running before the solve and completed atomically after.
+  std::optional<storage::ProjectDatabase> db;
+  storage::RunId run = 0;
+  const bool store = !o.input.file.empty() && !o.noStore;
+  if (store) {
+    db = storage::ProjectDatabase::open(o.input.file);
+    run = db->beginRun(settings);
+  }
+
+  ProgressLine line;
+  CancelOnInterrupt interrupt;
+  SolveOutcome out;
+  try {
+    out = solveWithSettings(reg, problem, settings, &CancelOnInterrupt::flag(),
+                            [&](const Progress& p) {
+                              std::ostringstream os;
+                              os << "solving: " << p.iterations << " iterations, " << p.nodes
+                                 << " nodes, " << p.connectedComponents << " components, "
+                                 << p.leavesReached << " leaves, "
+                                 << formatSeconds(p.elapsed);
+                              line.update(os.str());
+                            });
+  } catch (const std::exception& e) {
+    line.clear();
+    if (store) {
+      storage::RunResult failed;
+      failed.status = storage::RunStatus::Failed;
+      failed.message = e.what();
+      db->completeRun(run, failed);
+    }
+    throw;
+  }
+  line.clear();
+
+  nlohmann::json j = outcomeJson(loaded, settings, *problem, out);
+  if (store) {
+    storage::RunResult result;
+    result.status = storage::runStatusOf(out.status);
+    result.statistics = out.statistics;
+    if (out.trajectory)
+      result.trajectory =
+          storage::recordTrajectory(*out.trajectory, *problem->model, problem->graph.get());
+    db->completeRun(run, result);
+    j["run"] = run;
+    j["project"] = o.input.file;
+  }
+  if (o.json)
+    std::cout << j.dump(2) << "\n";
+  else
+    printText(j, loaded.cell.summary);
+  return out.status == PlannerStatus::Solved ? 0 : 3;
+}
+
+nlohmann::json parametersJson(const ParameterSet& params) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& s : params.specs()) {
+    nlohmann::json p = {{"name", s.name},
+                        {"type", toString(s.type)},
+                        {"default", formatParameterValue(s.defaultValue)},
+                        {"help", s.help}};
+    if (s.type == ParameterType::Int || s.type == ParameterType::Double)
+      p["range"] = {s.minimum, s.maximum};
+    if (s.type == ParameterType::Choice) p["choices"] = s.choices;
+    list.push_back(p);
+  }
+  return list;
+}
+
+int runPlugins(bool json) {
+  PluginRegistry& reg = plugins();
+  if (json) {
+    nlohmann::json j;
+    for (const auto& p : reg.planners())
+      j["planners"].push_back({{"name", p.name},
+                               {"version", p.version},
+                               {"file", p.file.string()},
+                               {"description", p.description},
+                               {"parameters", parametersJson(reg.createPlanner(p.name)->parameters())}});
+    for (const auto& p : reg.optimizers())
+      j["optimizers"].push_back(
+          {{"name", p.name},
+           {"version", p.version},
+           {"file", p.file.string()},
+           {"description", p.description},
+           {"parameters", parametersJson(reg.createOptimizer(p.name)->parameters())}});
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
   auto show = [](const PluginInfo& info, const ParameterSet& params) {
     std::cout << info.name << " " << info.version << "  (" << info.file.string() << ")\n  "
               << info.description << "\n";
@@ -225,34 +287,43 @@ int runPlanners() {
 void addSolveCommand(CLI::App& app) {
   auto* c = app.add_subcommand(
       "solve",
-      "Solve a built-in example with a planner plugin, optimize and time the path.\n"
-      "Exit status: 0 solved, 3 not solved within the limits, 2 bad input.");
-  c->add_option("--example", solveOptions.example, "A built-in example (see 'example --list')")
-      ->required();
-  c->add_option("--planner", solveOptions.planner, "Planner plugin (see 'afford planners')")
-      ->capture_default_str();
-  c->add_option("--param", solveOptions.params, "Planner parameter KEY=VALUE (repeatable)");
-  c->add_option("--optimizer", solveOptions.optimizer, "Optimizer plugin, or 'none'")
-      ->capture_default_str();
-  c->add_option("--optimizer-param", solveOptions.optimizerParams,
-                "Optimizer parameter KEY=VALUE (repeatable)");
-  c->add_option("--seed", solveOptions.seed, "Random seed (thread i uses seed + i)")
-      ->capture_default_str();
-  c->add_option("--time-limit", solveOptions.timeLimit, "Seconds")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  c->add_option("--max-iterations", solveOptions.maxIterations, "Iteration cap (default: none)");
-  c->add_option("--threads", solveOptions.threads, "Independently seeded planners racing")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      "Solve a project (the run is stored in it) or a built-in example with a planner plugin, "
+      "optimize and time the path. Options given override the project's stored settings.\n"
+      "Exit status: 0 solved, 3 not solved within the limits (or cancelled with Ctrl-C), 2 bad "
+      "input or file.");
+  SolveSettings& s = solveOptions.settings;
+  addCellInput(c, solveOptions.input, "to solve; the run is stored in it");
+  given.planner = c->add_option("--planner", s.planner, "Planner plugin (see 'afford plugins')")
+                      ->capture_default_str();
+  given.params = c->add_option("--param", s.plannerParameters,
+                               "Planner parameter KEY=VALUE (repeatable)");
+  given.optimizer = c->add_option("--optimizer", s.optimizer, "Optimizer plugin, or 'none'")
+                        ->capture_default_str();
+  given.optimizerParams = c->add_option("--optimizer-param", s.optimizerParameters,
+                                        "Optimizer parameter KEY=VALUE (repeatable)");
+  given.seed =
+      c->add_option("--seed", s.seed, "Random seed (thread i uses seed + i)")->capture_default_str();
+  given.timeLimit = c->add_option("--time-limit", s.timeLimit, "Seconds")
+                        ->check(CLI::PositiveNumber)
+                        ->capture_default_str();
+  given.maxIterations =
+      c->add_option("--max-iterations", s.maxIterations, "Iteration cap (default: none)");
+  given.threads = c->add_option("--threads", s.threads, "Independently seeded planners racing")
+                      ->check(CLI::PositiveNumber)
+                      ->capture_default_str();
   c->add_option("--acm-samples", solveOptions.acmSamples, "Samples of the self-collision matrix")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   c->add_flag("--json", solveOptions.json, "Print JSON");
+  c->add_flag("--no-store", solveOptions.noStore, "Do not record the run in the project");
   registerCommand(c, [] { return runSolve(solveOptions); });
   registerCommand(
       app.add_subcommand("planners", "List planner and optimizer plugins with their parameters"),
-      [] { return runPlanners(); });
+      [] { return runPlugins(false); });
+  auto* p = app.add_subcommand(
+      "plugins", "The loaded planner and optimizer plugins with their declared parameters");
+  p->add_flag("--json", pluginsJson, "Print JSON");
+  registerCommand(p, [] { return runPlugins(pluginsJson); });
 }
 
 }  // namespace afford::cli

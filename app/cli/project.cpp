@@ -1,0 +1,259 @@
+// Project-file commands: `afford example` (list, or write one as a project), `afford info`,
+// `afford runs` and `afford check`.
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "afford/cell/examples.hpp"
+#include "afford/graph/graph.hpp"
+#include "afford/io/urdf.hpp"
+#include "afford/storage/project_database.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+
+namespace afford::cli {
+namespace {
+
+struct ExampleOptions {
+  bool list = false;
+  std::string name;
+  std::string output;
+  bool force = false;
+} exampleOptions;
+
+struct FileOptions {
+  std::string file;
+  bool json = false;
+};
+FileOptions infoOptions, runsOptions, checkOptions;
+
+const char* kindName(PartKind k) {
+  switch (k) {
+    case PartKind::Robot:
+      return "robot";
+    case PartKind::Object:
+      return "object";
+    case PartKind::Environment:
+      return "environment";
+  }
+  return "?";
+}
+
+/// Writes `cell` with default solve settings as a new project (meshes embedded from files).
+void writeProject(const CellDescription& cell, const std::string& output, bool force) {
+  CellDescription stored = cell;
+  for (CellPart& part : stored.parts)
+    if (part.source.meshes.empty()) embedMeshes(part.source, ImportOptions());
+  storage::OpenOptions o;
+  o.overwrite = force;
+  auto db = storage::ProjectDatabase::create(output, o);
+  db.saveCell(stored);
+  db.saveSettings(SolveSettings());
+}
+
+int runExample(const ExampleOptions& o) {
+  if (o.list || o.name.empty()) {
+    if (!o.output.empty()) throw std::invalid_argument("-o needs an example NAME");
+    for (const auto& e : listExamples()) std::cout << e.name << "\t" << e.summary << "\n";
+    return 0;
+  }
+  const CellDescription cell = exampleCell(o.name);  // throws, listing the known names
+  if (o.output.empty()) throw std::invalid_argument("give -o FILE to write example '" + o.name + "'");
+  writeProject(cell, o.output, o.force);
+  std::cout << "wrote " << o.output << ": example '" << o.name << "' (" << cell.parts.size()
+            << " models); next: afford solve " << o.output << "\n";
+  return 0;
+}
+
+nlohmann::json runsJson(const std::vector<storage::RunSummary>& runs) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& r : runs) {
+    nlohmann::json j = {{"id", r.id},
+                        {"status", storage::toString(r.status)},
+                        {"planner", r.planner},
+                        {"optimizer", r.optimizer},
+                        {"seed", r.seed},
+                        {"started_at", r.startedAt},
+                        {"has_trajectory", r.hasTrajectory}};
+    if (r.endedAt) j["ended_at"] = *r.endedAt;
+    if (r.pathLength) j["path_length"] = *r.pathLength;
+    if (r.optimizedLength) j["optimized_length"] = *r.optimizedLength;
+    if (r.duration) j["duration"] = *r.duration;
+    list.push_back(j);
+  }
+  return list;
+}
+
+void printRuns(const std::vector<storage::RunSummary>& runs) {
+  if (runs.empty()) {
+    std::cout << "no runs yet (afford solve FILE)\n";
+    return;
+  }
+  std::cout << std::left << std::setw(5) << "id" << std::setw(17) << "status" << std::setw(10)
+            << "planner" << std::setw(7) << "seed" << std::setw(26) << "started (UTC)"
+            << std::right << std::setw(9) << "length" << std::setw(11) << "duration" << "\n";
+  for (const auto& r : runs) {
+    std::cout << std::left << std::setw(5) << r.id << std::setw(17) << storage::toString(r.status)
+              << std::setw(10) << r.planner << std::setw(7) << r.seed << std::setw(26)
+              << r.startedAt << std::right << std::fixed << std::setprecision(3);
+    if (r.optimizedLength && *r.optimizedLength > 0)
+      std::cout << std::setw(9) << *r.optimizedLength;
+    else if (r.pathLength)
+      std::cout << std::setw(9) << *r.pathLength;
+    else
+      std::cout << std::setw(9) << "-";
+    if (r.duration)
+      std::cout << std::setw(9) << *r.duration << " s";
+    else
+      std::cout << std::setw(11) << "-";
+    std::cout << "\n";
+  }
+}
+
+storage::ProjectDatabase openReadOnly(const std::string& file) {
+  storage::OpenOptions o;
+  o.readOnly = true;
+  return storage::ProjectDatabase::open(file, o);
+}
+
+int runInfo(const FileOptions& o) {
+  const auto db = openReadOnly(o.file);
+  const CellDescription cell = db.loadCell();
+  const SolveSettings settings = db.loadSettings();
+  const auto runs = db.listRuns();
+  const auto problem = problemOf(cell, 0, settings.seed);  // the graph needs no collision matrix
+  nlohmann::json j;
+  j["file"] = o.file;
+  j["schema_version"] = db.schemaVersion();
+  j["cell"] = {{"name", cell.name}, {"summary", cell.summary}};
+  for (const CellPart& part : cell.parts) {
+    const PartAnnotations a = annotationsOf(part);
+    nlohmann::json p = {{"name", part.prefix},
+                        {"kind", kindName(part.kind)},
+                        {"root_joint", toString(part.rootJoint)},
+                        {"urdf", part.source.urdfName},
+                        {"srdf", part.source.srdfName},
+                        {"meshes", part.source.meshes.size()}};
+    for (const auto& g : a.grippers) p["grippers"].push_back(g.name);
+    for (const auto& h : a.handles) p["handles"].push_back(h.name);
+    for (const auto& c : a.contacts) p["contacts"].push_back(c.name);
+    j["models"].push_back(p);
+  }
+  j["graph"] = {{"states", problem->graph->states().size()},
+                {"transitions", problem->graph->transitions().size()}};
+  for (const auto& [joint, values] : cell.initialJointValues) j["initial"][joint] = values;
+  for (const auto& [joint, values] : cell.goalJointValues) j["goal"][joint] = values;
+  j["settings"] = {{"planner", settings.planner},
+                   {"parameters", settings.plannerParameters},
+                   {"optimizer", settings.optimizer},
+                   {"seed", settings.seed},
+                   {"time_limit", settings.timeLimit},
+                   {"threads", settings.threads}};
+  j["runs"] = runsJson(runs);
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << o.file << " (schema " << db.schemaVersion() << "): cell '" << cell.name << "'\n  "
+            << cell.summary << "\nmodels:\n";
+  for (const auto& p : j["models"]) {
+    std::cout << "  " << std::left << std::setw(12) << p["name"].get<std::string>()
+              << std::setw(12) << p["kind"].get<std::string>() << "root "
+              << p["root_joint"].get<std::string>() << ", " << p["meshes"] << " mesh files, from "
+              << p["urdf"].get<std::string>() << "\n";
+    for (const char* what : {"grippers", "handles", "contacts"}) {
+      if (!p.contains(what)) continue;
+      std::cout << "      " << what << ":";
+      for (const auto& n : p[what]) std::cout << " " << n.get<std::string>();
+      std::cout << "\n";
+    }
+  }
+  std::cout << "graph: " << j["graph"]["states"] << " states, " << j["graph"]["transitions"]
+            << " transitions\ntask:\n";
+  for (const auto& [joint, values] : cell.initialJointValues) {
+    std::cout << "  initial " << joint << ":";
+    for (double v : values) std::cout << " " << v;
+    std::cout << "\n";
+  }
+  for (const auto& [joint, values] : cell.goalJointValues) {
+    std::cout << "  goal    " << joint << ":";
+    for (double v : values) std::cout << " " << v;
+    std::cout << "\n";
+  }
+  std::cout << "solve settings: planner " << settings.planner << ", optimizer "
+            << settings.optimizer << ", seed " << settings.seed << ", time limit "
+            << settings.timeLimit << " s, threads " << settings.threads << "\nruns:\n";
+  printRuns(runs);
+  return 0;
+}
+
+int runRuns(const FileOptions& o) {
+  const auto runs = openReadOnly(o.file).listRuns();
+  if (o.json)
+    std::cout << runsJson(runs).dump(2) << "\n";
+  else
+    printRuns(runs);
+  return 0;
+}
+
+// SQLite's integrity check and the database's consistency checks, then Afford's own: the cell
+// builds into a model and a constraint graph, and the task names joints that exist.
+int runCheck(const FileOptions& o) {
+  const auto db = openReadOnly(o.file);
+  std::vector<storage::CheckFinding> findings = db.check();
+  try {
+    const CellDescription cell = db.loadCell();
+    const auto problem = problemOf(cell, 0, 1);
+    validate(db.loadSettings());
+  } catch (const std::exception& e) {
+    findings.push_back({"cell", e.what()});
+  }
+  nlohmann::json j = {{"file", o.file}, {"ok", findings.empty()}};
+  j["findings"] = nlohmann::json::array();
+  for (const auto& f : findings) j["findings"].push_back({{"subject", f.subject}, {"problem", f.problem}});
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+  } else if (findings.empty()) {
+    std::cout << o.file << ": ok (SQLite integrity, foreign keys, stored meshes and runs, the cell "
+                           "builds)\n";
+  } else {
+    std::cout << o.file << ": " << findings.size() << " problem(s)\n";
+    for (const auto& f : findings) std::cout << "  " << f.subject << ": " << f.problem << "\n";
+  }
+  return findings.empty() ? 0 : 2;
+}
+
+}  // namespace
+
+void addExampleCommand(CLI::App& app) {
+  auto* c = app.add_subcommand("example",
+                               "List the built-in examples, or write one as a project file");
+  c->add_flag("--list", exampleOptions.list, "List the built-in examples");
+  c->add_option("name", exampleOptions.name, "Example to write (see --list)");
+  c->add_option("-o,--output", exampleOptions.output, "Project file to create (.afford)");
+  c->add_flag("--force", exampleOptions.force, "Overwrite an existing file");
+  registerCommand(c, [] { return runExample(exampleOptions); });
+}
+
+void addProjectCommands(CLI::App& app) {
+  auto* info = app.add_subcommand("info", "Models, annotations, graph size, task and runs of a project");
+  info->add_option("file", infoOptions.file, "Project file")->required();
+  info->add_flag("--json", infoOptions.json, "Print JSON");
+  registerCommand(info, [] { return runInfo(infoOptions); });
+
+  auto* runs = app.add_subcommand("runs", "The runs stored in a project");
+  runs->add_option("file", runsOptions.file, "Project file")->required();
+  runs->add_flag("--json", runsOptions.json, "Print JSON");
+  registerCommand(runs, [] { return runRuns(runsOptions); });
+
+  auto* check = app.add_subcommand(
+      "check",
+      "Check a project file: SQLite integrity, stored meshes and runs, and that the cell builds.\n"
+      "Exit status: 0 no problem, 2 problems found (listed) or not a readable project.");
+  check->add_option("file", checkOptions.file, "Project file")->required();
+  check->add_flag("--json", checkOptions.json, "Print JSON");
+  registerCommand(check, [] { return runCheck(checkOptions); });
+}
+
+}  // namespace afford::cli

@@ -1,0 +1,51 @@
+#include "afford/planning/solve_pipeline.hpp"
+
+#include <algorithm>
+
+namespace afford {
+
+SolveOutcome solveWithSettings(const PluginRegistry& registry,
+                               const std::shared_ptr<const Problem>& problem,
+                               const SolveSettings& settings, const std::atomic<bool>* cancel,
+                               const ProgressCallback& progress,
+                               const TimeParametrizationOptions& timing) {
+  validate(settings);
+  if (!problem) throw std::invalid_argument("solveWithSettings: the problem is null");
+  // Unknown names fail here, before any thread starts, with the registry's list of names.
+  if (!registry.hasPlanner(settings.planner)) registry.createPlanner(settings.planner);
+  std::shared_ptr<Optimizer> optimizer;
+  if (settings.optimizer != "none") {
+    optimizer = registry.createOptimizer(settings.optimizer);
+    for (const std::string& a : settings.optimizerParameters)
+      optimizer->editParameters().setFromAssignment(a);
+  }
+
+  StopCondition stop;
+  stop.timeLimit = settings.timeLimit;
+  if (settings.maxIterations >= 0) stop.maxIterations = settings.maxIterations;
+  stop.cancel = cancel;
+  SolveOutcome out;
+  out.race = raceSolve(registry, settings.planner, settings.plannerParameters, problem,
+                       settings.seed, settings.threads, stop, progress);
+  out.status = out.race.status;
+  const int shown = std::max(out.race.winner, 0);
+  out.statistics = out.race.planners.at(shown)->statistics();
+  out.winningSeed = settings.seed + static_cast<std::uint64_t>(shown);
+  if (out.race.winner < 0) return out;
+
+  std::shared_ptr<const PathVector> path = out.race.planners[out.race.winner]->solution();
+  out.statistics.pathLength = path->length();
+  if (optimizer) {
+    StopCondition ostop;
+    ostop.timeLimit = std::max(1.0, settings.timeLimit);
+    ostop.cancel = cancel;
+    path = optimizer->optimize(*problem, path, out.winningSeed, ostop);
+    out.statistics.optimizedLength = path->length();
+  }
+  out.path = path->flatten();
+  out.trajectory = timeParametrize(*out.path, problem->graph.get(), timing);
+  out.statistics.duration = out.trajectory->duration;
+  return out;
+}
+
+}  // namespace afford

@@ -45,6 +45,8 @@ add_library(afford_core SHARED
   src/io/urdf.cpp
   src/io/srdf.cpp
   src/io/import.cpp
+  src/io/srdf_writer.cpp
+  src/io/scene.cpp
   # collision
   src/collision/collision.cpp
   src/collision/allowed_collision_matrix.cpp
@@ -76,6 +78,7 @@ add_library(afford_core SHARED
   src/planning/solve_settings.cpp
   src/planning/time_parametrization.cpp
   src/planning/solution_checker.cpp
+  src/planning/trajectory_export.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -86,6 +89,8 @@ target_link_libraries(afford_core
 # io
 target_include_directories(afford_core PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(afford_core PRIVATE ${urdfdom_TARGETS} tinyxml2::tinyxml2 assimp::assimp)
+# scene files (io/scene.cpp) and trajectory JSON (planning/trajectory_export.cpp)
+target_link_libraries(afford_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 # Plugins check the Afford version they were built against (plugin.hpp).
 target_compile_definitions(afford_core PUBLIC AFFORD_VERSION_STRING="${PROJECT_VERSION}")

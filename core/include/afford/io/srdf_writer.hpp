@@ -1,0 +1,36 @@
+/// @file srdf_writer.hpp
+/// SRDF output with HPP's manipulation annotations: the inverse of parseSrdfString
+/// (srdf.hpp), so that `parse(write(s))` gives `s` back field by field (warnings and
+/// sourcePath excepted; numbers are written in their shortest form that reads back exactly,
+/// quaternions are normalized by the parser as they already are).
+///
+/// Written, in this order under `<robot name>`: `<group>` (children `<link>`, `<joint>`,
+/// `<chain>`, `<group>`), `<group_state>` (`<joint name value>`), `<disable_collisions link1
+/// link2 [reason]>`, then `<gripper name clearance>` (`<position>`, `<link>`,
+/// `<disable_collision link>`), `<handle name clearance>` (`<position>`, `<link>`, `<mask>`,
+/// `<mask_complement>` when set, `<approaching_direction>` when not the default +x) and
+/// `<contact name>` (`<link>`, `<point>`, `<shape>`). Positions use the text form
+/// `x y z qw qx qy qz` (quaternion w first), which every HPP version reads.
+///
+/// Thread safety: reentrant.
+#pragma once
+
+#include <string>
+
+#include "afford/cell/cell.hpp"
+#include "afford/model/description.hpp"
+
+namespace afford {
+
+/// The SRDF document of `semantics`.
+std::string writeSrdf(const SemanticDescription& semantics);
+
+/// The part's SRDF with its grippers, handles and contacts replaced by annotationsOf(part):
+/// the part's own SRDF document is kept (comments, groups, virtual joints, end effectors and
+/// every other tag, as written) and only its `<gripper>`, `<handle>` and `<contact>` elements
+/// are replaced, so exporting an annotated part loses nothing of the integrator's file.
+/// Without an SRDF the document holds only the annotations, under the URDF's robot name.
+/// Throws ImportError for a malformed SRDF or URDF text.
+std::string writePartSrdf(const CellPart& part);
+
+}  // namespace afford

@@ -1,0 +1,817 @@
+#include "afford/io/scene.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "afford/io/package_resolver.hpp"
+#include "afford/io/srdf.hpp"
+#include "afford/io/urdf.hpp"
+
+namespace afford {
+namespace fs = std::filesystem;
+using YAML::Node;
+
+namespace {
+
+// Levenshtein distance, to suggest the valid key closest to a typo.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string joined(const std::vector<std::string>& items, const char* separator = ", ") {
+  std::string out;
+  for (const std::string& s : items) {
+    if (!out.empty()) out += separator;
+    out += s;
+  }
+  return out;
+}
+
+std::string describe(const Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Scalar:
+      return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a map";
+    default:
+      return "an undefined value";
+  }
+}
+
+std::string lowercase(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+/// A joint or object value of `initial`/`goal`, kept with its place in the file until the cell
+/// is built and the joint can be checked.
+struct ValueEntry {
+  std::string joint;
+  std::vector<double> values;
+  SourceLocation where;
+};
+
+class SceneReader {
+ public:
+  SceneReader(std::string file, fs::path baseDirectory, const SceneOptions& options)
+      : file_(std::move(file)), base_(std::move(baseDirectory)), options_(options) {}
+
+  SceneFile run(const Node& root) {
+    if (!root.IsMap())
+      fail(root, "",
+           "the scene file holds " + describe(root) + ", expected a map with the keys " +
+               joined(kTopKeys));
+    checkKeys(root, "", kTopKeys);
+    SceneFile scene;
+    scene.cell.name = fs::path(file_).stem().string();
+    if (const Node n = root["name"]) scene.cell.name = text(n, "name");
+    if (const Node n = root["summary"]) scene.cell.summary = text(n, "summary");
+    readPackagePaths(root["package_paths"], scene);
+    resolver_ = PackageResolver(scene.packageRoots, options_.useRosPackagePath);
+    importOptions_.packageRoots = scene.packageRoots;
+    importOptions_.useRosPackagePath = options_.useRosPackagePath;
+    importOptions_.loadVisualMeshes = false;  // only links and collision meshes are checked here
+    importOptions_.meshCache = &meshCache_;
+
+    const std::pair<const char*, PartKind> sections[] = {{"robots", PartKind::Robot},
+                                                         {"objects", PartKind::Object},
+                                                         {"environment", PartKind::Environment}};
+    for (const auto& [key, kind] : sections) {
+      const Node list = root[key];
+      if (!list) continue;
+      if (!list.IsSequence())
+        fail(list, key, "expected a list of parts ('- name: ...'), got " + describe(list));
+      for (std::size_t i = 0; i < list.size(); ++i)
+        scene.cell.parts.push_back(
+            readPart(list[i], key + ("[" + std::to_string(i) + "]"), kind, scene.warnings));
+    }
+    if (scene.cell.parts.empty())
+      fail(root, "", "the scene has no part; add models under robots, objects or environment");
+
+    std::vector<ValueEntry> initial, goal;
+    if (const Node n = root["initial"]) initial = readValues(n, "initial", scene.cell);
+    if (const Node n = root["goal"]) goal = readValues(n, "goal", scene.cell);
+    if (const Node n = root["rules"]) scene.cell.graphRules = readRules(n);
+    if (const Node n = root["planner"]) scene.settings = readPlanner(n);
+
+    // Embedded first, so that the check below builds the cell from the embedded bytes as a
+    // project will: a mesh missing from them fails here, not later.
+    if (options_.embedMeshes)
+      for (CellPart& part : scene.cell.parts)
+        embedMeshes(part.source, importOptions_, &scene.warnings);
+    checkAgainstModel(scene, initial, goal);
+    for (const ValueEntry& e : initial) scene.cell.initialJointValues[e.joint] = e.values;
+    for (const ValueEntry& e : goal) scene.cell.goalJointValues[e.joint] = e.values;
+    return scene;
+  }
+
+ private:
+  inline static const std::vector<std::string> kTopKeys = {
+      "name",        "summary", "package_paths", "robots", "objects",
+      "environment", "initial", "goal",          "rules",  "planner"};
+
+  // --- errors and basic values ---------------------------------------------------------------
+
+  SourceLocation at(const Node& n, const std::string& path) const {
+    const int line = n.Mark().is_null() ? 0 : n.Mark().line + 1;
+    return SourceLocation{file_, line, path};
+  }
+
+  [[noreturn]] void fail(const Node& n, const std::string& path, const std::string& message) const {
+    throw ImportError(at(n, path), message);
+  }
+
+  /// Every key of `map` must be one of `valid`, given once.
+  void checkKeys(const Node& map, const std::string& path,
+                 const std::vector<std::string>& valid) const {
+    std::map<std::string, int> seen;
+    for (const auto& item : map) {
+      const Node key = item.first;
+      if (!key.IsScalar())
+        fail(key, path, "a key is " + describe(key) + "; keys are plain names: " + joined(valid));
+      const std::string name = key.Scalar();
+      const std::string where = path.empty() ? name : path + "." + name;
+      if (std::find(valid.begin(), valid.end(), name) == valid.end()) {
+        std::string closest;
+        std::size_t best = 3;  // suggest only near misses
+        for (const std::string& v : valid)
+          if (const std::size_t d = editDistance(name, v); d < best) best = d, closest = v;
+        fail(key, where,
+             "unknown key '" + name + "'" +
+                 (closest.empty() ? "" : " (did you mean '" + closest + "'?)") + "; valid keys" +
+                 (path.empty() ? "" : " of " + path) + ": " + joined(valid));
+      }
+      const int line = at(key, "").line;
+      if (auto [it2, fresh] = seen.emplace(name, line); !fresh)
+        fail(key, where,
+             "key '" + name + "' given twice (first at line " + std::to_string(it2->second) +
+                 "); keep one");
+    }
+  }
+
+  const Node& requireMap(const Node& n, const std::string& path, const char* what) const {
+    if (!n.IsMap()) fail(n, path, std::string("expected ") + what + ", got " + describe(n));
+    return n;
+  }
+
+  const Node& requireList(const Node& n, const std::string& path, const char* what) const {
+    if (!n.IsSequence()) fail(n, path, std::string("expected ") + what + ", got " + describe(n));
+    return n;
+  }
+
+  std::string text(const Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(n, path, "expected a text value, got " + describe(n));
+    return n.Scalar();
+  }
+
+  /// A non-empty name without blanks.
+  std::string name(const Node& n, const std::string& path) const {
+    const std::string s = text(n, path);
+    if (s.empty() ||
+        std::any_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); }))
+      fail(n, path, "name '" + s + "' is empty or contains blanks; use a plain name");
+    return s;
+  }
+
+  double number(const Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(n, path, "expected a number, got " + describe(n));
+    const std::string& s = n.Scalar();
+    double v = 0.0;
+    const char* end = s.data() + s.size();
+    const auto [ptr, ec] = std::from_chars(s.data() + (s.size() > 1 && s[0] == '+'), end, v);
+    if (ec != std::errc() || ptr != end || s.empty()) fail(n, path, "'" + s + "' is not a number");
+    if (!std::isfinite(v)) fail(n, path, "'" + s + "' is not a finite number");
+    return v;
+  }
+
+  template <class Int>
+  Int integer(const Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(n, path, "expected an integer, got " + describe(n));
+    const std::string& s = n.Scalar();
+    Int v = 0;
+    const char* end = s.data() + s.size();
+    const auto [ptr, ec] = std::from_chars(s.data(), end, v);
+    if (ec != std::errc() || ptr != end || s.empty())
+      fail(n, path, "'" + s + "' is not an integer in range");
+    return v;
+  }
+
+  bool boolean(const Node& n, const std::string& path) const {
+    if (n.IsScalar()) {
+      const std::string s = lowercase(n.Scalar());
+      if (s == "true") return true;
+      if (s == "false") return false;
+    }
+    fail(n, path, "expected true or false, got " + describe(n));
+  }
+
+  /// A list of exactly `count` numbers (any count when 0).
+  std::vector<double> numbers(const Node& n, const std::string& path, std::size_t count,
+                              const std::string& layout) const {
+    if (!n.IsSequence())
+      fail(n, path,
+           "expected a list of " + std::to_string(count) + " numbers (" + layout + "), got " +
+               describe(n));
+    if (count != 0 && n.size() != count)
+      fail(n, path,
+           "expected " + std::to_string(count) + " numbers (" + layout + "), got " +
+               std::to_string(n.size()));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n.size(); ++i)
+      out.push_back(number(n[i], path + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  Vector3 vector3(const Node& n, const std::string& path, const std::string& layout) const {
+    const auto v = numbers(n, path, 3, layout);
+    return Vector3(v[0], v[1], v[2]);
+  }
+
+  // --- files ---------------------------------------------------------------------------------
+
+  void readPackagePaths(const Node& n, SceneFile& scene) const {
+    for (const fs::path& root : options_.packageRoots)
+      scene.packageRoots.push_back(fs::absolute(root).lexically_normal());
+    if (!n) return;
+    requireList(n, "package_paths", "a list of folders");
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string path = "package_paths[" + std::to_string(i) + "]";
+      const std::string written = text(n[i], path);
+      const fs::path folder = fs::absolute(base_ / written).lexically_normal();
+      std::error_code ec;
+      if (!fs::is_directory(folder, ec))
+        fail(n[i], path,
+             "package path '" + written + "' (resolved to " + folder.string() +
+                 ") is not a folder; paths are relative to the scene file's folder " +
+                 fs::absolute(base_).lexically_normal().string());
+      scene.packageRoots.push_back(folder);
+    }
+  }
+
+  /// The file a `urdf`/`srdf` value names (relative to the scene file, or package://).
+  fs::path resolveFile(const Node& n, const std::string& path, std::string& written) const {
+    written = text(n, path);
+    if (written.empty()) fail(n, path, "empty file name");
+    return resolver_.resolve(written, base_, at(n, path));
+  }
+
+  std::string readFile(const Node& n, const std::string& path, const fs::path& file,
+                       const std::string& written, const char* kind) const {
+    std::ifstream in(file, std::ios::binary);
+    std::error_code ec;
+    if (!in || fs::is_directory(file, ec))
+      fail(n, path,
+           std::string("cannot read the ") + kind + " file '" + written + "' (resolved to " +
+               file.string() +
+               "); check the path: relative paths are taken from the scene file's folder, "
+               "package:// URIs from the package paths");
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    return bytes.str();
+  }
+
+  // --- parts ---------------------------------------------------------------------------------
+
+  SE3 pose(const Node& n, const std::string& path) const {
+    requireMap(n, path, "a pose {xyz: [x, y, z], rpy: [r, p, y]} or {xyz, quaternion}");
+    checkKeys(n, path, {"xyz", "rpy", "quaternion"});
+    Vector3 t = Vector3::Zero();
+    if (const Node xyz = n["xyz"]) t = vector3(xyz, path + ".xyz", "x y z, metres");
+    const Node rpy = n["rpy"], quaternion = n["quaternion"];
+    if (rpy && quaternion) fail(n, path, "both rpy and quaternion are given; keep one of them");
+    if (rpy) return SE3::fromRpy(t, vector3(rpy, path + ".rpy", "roll pitch yaw, radians"));
+    if (quaternion) {
+      const auto q = numbers(quaternion, path + ".quaternion", 4, "x y z w");
+      const Eigen::Vector4d v(q[0], q[1], q[2], q[3]);
+      if (!(v.norm() > 1e-9))
+        fail(quaternion, path + ".quaternion",
+             "the quaternion is zero; give a unit quaternion [x, y, z, w] ([0, 0, 0, 1] for no "
+             "rotation)");
+      return SE3(Quaternion(q[3], q[0], q[1], q[2]), t);
+    }
+    return SE3::translation(t);
+  }
+
+  JointType rootJoint(const Node& n, const std::string& path) const {
+    const std::string s = text(n, path);
+    if (s == "fixed") return JointType::Fixed;
+    if (s == "planar") return JointType::Planar;
+    if (s == "floating") return JointType::Floating;
+    fail(n, path, "unknown root joint '" + s + "'; expected fixed, planar or floating");
+  }
+
+  void bounds(const Node& n, const std::string& path, CellPart& part) const {
+    requireMap(n, path, "a map {lower: [x, y, z], upper: [x, y, z]}");
+    checkKeys(n, path, {"lower", "upper"});
+    if (part.rootJoint == JointType::Fixed)
+      fail(n, path,
+           "bounds are given but the root joint is fixed; remove them or set "
+           "root_joint to planar or floating");
+    const bool planar = part.rootJoint == JointType::Planar;
+    Vector3 limit[2];
+    const char* keys[] = {"lower", "upper"};
+    for (int k = 0; k < 2; ++k) {
+      const Node v = n[keys[k]];
+      const std::string p = path + "." + keys[k];
+      if (!v) fail(n, p, std::string("missing '") + keys[k] + "'; give both lower and upper");
+      if (planar && v.IsSequence() && v.size() == 2) {
+        const auto xy = numbers(v, p, 2, "x y");
+        limit[k] = Vector3(xy[0], xy[1], 0.0);  // the plane has no z
+      } else {
+        limit[k] = vector3(v, p, planar ? "x y [z]" : "x y z");
+      }
+    }
+    for (int axis = 0; axis < 3; ++axis)
+      if (limit[0][axis] > limit[1][axis])
+        fail(n, path,
+             std::string("lower ") + "xyz"[axis] + " = " + std::to_string(limit[0][axis]) +
+                 " is above upper " + "xyz"[axis] + " = " + std::to_string(limit[1][axis]) +
+                 "; swap them");
+    part.rootLower = limit[0];
+    part.rootUpper = limit[1];
+  }
+
+  CellPart readPart(const Node& n, const std::string& at0, PartKind kind,
+                    std::vector<std::string>& warnings) {
+    requireMap(n, at0, "a part {name: ..., urdf: ...}");
+    checkKeys(n, at0, {"name", "urdf", "srdf", "pose", "root_joint", "bounds", "annotations"});
+    CellPart part;
+    part.kind = kind;
+    if (!n["name"]) fail(n, at0, "missing 'name' (the part's prefix, e.g. 'arm')");
+    part.prefix = name(n["name"], at0 + ".name");
+    if (part.prefix.find('/') != std::string::npos)
+      fail(n["name"], at0 + ".name",
+           "name '" + part.prefix +
+               "' contains '/'; prefixes are "
+               "plain names (joints are named prefix/joint)");
+    const std::string path = at0 + " (" + part.prefix + ")";
+    if (auto [it, fresh] = partLines_.emplace(part.prefix, at(n, path).line); !fresh)
+      fail(n["name"], path + ".name",
+           "a part named '" + part.prefix + "' is already defined at line " +
+               std::to_string(it->second) + "; names must be unique");
+
+    if (!n["urdf"]) fail(n, path, "missing 'urdf' (the model file, relative to the scene file)");
+    std::string written;
+    const fs::path urdf = resolveFile(n["urdf"], path + ".urdf", written);
+    part.source.urdf = readFile(n["urdf"], path + ".urdf", urdf, written, "URDF");
+    part.source.urdfName = urdf.string();
+    part.source.baseDirectory = urdf.parent_path().string();
+    if (const Node s = n["srdf"]) {
+      const fs::path srdf = resolveFile(s, path + ".srdf", written);
+      part.source.srdf = readFile(s, path + ".srdf", srdf, written, "SRDF");
+      part.source.srdfName = srdf.string();
+    }
+
+    if (const Node p = n["pose"]) part.basePose = pose(p, path + ".pose");
+    part.rootJoint = kind == PartKind::Object ? JointType::Floating : JointType::Fixed;
+    if (const Node r = n["root_joint"]) {
+      part.rootJoint = rootJoint(r, path + ".root_joint");
+      if (kind == PartKind::Environment && part.rootJoint != JointType::Fixed)
+        fail(r, path + ".root_joint",
+             "environment parts never move, so their root joint is fixed; list the model "
+             "under objects to move it");
+    }
+    if (const Node b = n["bounds"])
+      bounds(b, path + ".bounds", part);
+    else if (part.rootJoint != JointType::Fixed)
+      warnings.push_back(ImportError::format(
+          at(n, path), "the " + std::string(toString(part.rootJoint)) +
+                           " root has no bounds, so its poses cannot be sampled; add bounds "
+                           "{lower: [x, y, z], upper: [x, y, z]}"));
+
+    // The URDF is parsed here so that annotation links are checked with the scene's line
+    // numbers; buildCell would only name the part.
+    const RobotDescription robot = parseUrdfString(part.source.urdf, part.source.urdfName,
+                                                   part.source.baseDirectory, importOptions_);
+    if (const Node a = n["annotations"]) {
+      SemanticDescription srdf;
+      if (!part.source.srdf.empty()) {
+        srdf = parseSrdfString(part.source.srdf, part.source.srdfName);
+        warnings.insert(warnings.end(), srdf.warnings.begin(), srdf.warnings.end());
+      }
+      PartAnnotations annotations{srdf.grippers, srdf.handles, srdf.contacts};
+      readAnnotations(a, path + ".annotations", robot, annotations);
+      part.annotations = std::move(annotations);
+    }
+    return part;
+  }
+
+  // --- annotations ---------------------------------------------------------------------------
+
+  std::string link(const Node& n, const std::string& path, const RobotDescription& robot) const {
+    const std::string l = text(n, path);
+    if (!robot.findLink(l)) {
+      std::vector<std::string> links;
+      for (const LinkDescription& d : robot.links) links.push_back(d.name);
+      fail(n, path,
+           "no link '" + l + "' in " + robot.sourcePath + " (links: " + joined(links) + ")");
+    }
+    return l;
+  }
+
+  DofMask mask(const Node& n, const std::string& path) const {
+    const char* help =
+        "; write six booleans [tx, ty, tz, rx, ry, rz] (true = constrained) or a string of "
+        "six 0/1 such as \"111110\"";
+    DofMask out{};
+    if (n.IsSequence()) {
+      if (n.size() != 6)
+        fail(n, path, "the mask has " + std::to_string(n.size()) + " values" + help);
+      for (std::size_t k = 0; k < 6; ++k)
+        out[k] = boolean(n[k], path + "[" + std::to_string(k) + "]");
+      return out;
+    }
+    if (n.IsScalar()) {
+      const std::string& s = n.Scalar();
+      if (s.size() == 6 &&
+          std::all_of(s.begin(), s.end(), [](char c) { return c == '0' || c == '1'; })) {
+        for (std::size_t k = 0; k < 6; ++k) out[k] = s[k] == '1';
+        return out;
+      }
+    }
+    fail(n, path, "bad mask " + describe(n) + help);
+  }
+
+  double clearance(const Node& n, const std::string& path) const {
+    const double c = number(n, path);
+    if (c < 0) fail(n, path, "clearance " + n.Scalar() + " is negative; give metres >= 0");
+    return c;
+  }
+
+  /// The entry named by `n["name"]` in `list`, or a new one appended; `created` says which.
+  template <class Annotation>
+  Annotation& entry(const Node& n, const std::string& path, std::vector<Annotation>& list,
+                    bool& created) const {
+    requireMap(n, path, "a map with at least 'name'");
+    if (!n["name"]) fail(n, path, "missing 'name'");
+    const std::string id = name(n["name"], path + ".name");
+    auto it =
+        std::find_if(list.begin(), list.end(), [&](const Annotation& a) { return a.name == id; });
+    created = it == list.end();
+    if (!created) return *it;
+    list.emplace_back();
+    list.back().name = id;
+    return list.back();
+  }
+
+  void readAnnotations(const Node& n, const std::string& path, const RobotDescription& robot,
+                       PartAnnotations& out) const {
+    requireMap(n, path, "a map with grippers, handles, contacts or remove");
+    checkKeys(n, path, {"remove", "grippers", "handles", "contacts"});
+    if (const Node r = n["remove"]) {
+      requireList(r, path + ".remove", "a list of annotation names");
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const std::string p = path + ".remove[" + std::to_string(i) + "]";
+        const std::string id = text(r[i], p);
+        const auto named = [&](const auto& a) { return a.name == id; };
+        const std::size_t before = out.grippers.size() + out.handles.size() + out.contacts.size();
+        std::erase_if(out.grippers, named);
+        std::erase_if(out.handles, named);
+        std::erase_if(out.contacts, named);
+        if (before == out.grippers.size() + out.handles.size() + out.contacts.size()) {
+          std::vector<std::string> names;
+          for (const auto& a : out.grippers) names.push_back(a.name);
+          for (const auto& a : out.handles) names.push_back(a.name);
+          for (const auto& a : out.contacts) names.push_back(a.name);
+          fail(r[i], p,
+               "no annotation '" + id + "' to remove (the SRDF has: " +
+                   (names.empty() ? std::string("none") : joined(names)) + ")");
+        }
+      }
+    }
+    if (const Node list = n["grippers"]) {
+      requireList(list, path + ".grippers", "a list of grippers");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const Node g = list[i];
+        const std::string p = path + ".grippers[" + std::to_string(i) + "]";
+        bool created = false;
+        GripperAnnotation& a = entry(g, p, out.grippers, created);
+        checkKeys(g, p, {"name", "link", "pose", "clearance", "disabled_collisions"});
+        if (created && !g["link"]) fail(g, p, "new gripper '" + a.name + "' needs a 'link'");
+        if (const Node v = g["link"]) a.link = link(v, p + ".link", robot);
+        if (const Node v = g["pose"]) a.position = pose(v, p + ".pose");
+        if (const Node v = g["clearance"]) a.clearance = clearance(v, p + ".clearance");
+        if (const Node v = g["disabled_collisions"]) {
+          requireList(v, p + ".disabled_collisions", "a list of link names");
+          a.disabledCollisionLinks.clear();
+          for (std::size_t k = 0; k < v.size(); ++k)
+            a.disabledCollisionLinks.push_back(
+                link(v[k], p + ".disabled_collisions[" + std::to_string(k) + "]", robot));
+        }
+      }
+    }
+    if (const Node list = n["handles"]) {
+      requireList(list, path + ".handles", "a list of handles");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const Node h = list[i];
+        const std::string p = path + ".handles[" + std::to_string(i) + "]";
+        bool created = false;
+        HandleAnnotation& a = entry(h, p, out.handles, created);
+        checkKeys(h, p,
+                  {"name", "link", "pose", "clearance", "mask", "mask_complement", "approach"});
+        if (created && !h["link"]) fail(h, p, "new handle '" + a.name + "' needs a 'link'");
+        if (const Node v = h["link"]) a.link = link(v, p + ".link", robot);
+        if (const Node v = h["pose"]) a.position = pose(v, p + ".pose");
+        if (const Node v = h["clearance"]) a.clearance = clearance(v, p + ".clearance");
+        if (const Node v = h["mask"]) a.mask = mask(v, p + ".mask");
+        if (const Node v = h["mask_complement"]) a.maskComplement = mask(v, p + ".mask_complement");
+        if (const Node v = h["approach"]) {
+          const Vector3 d = vector3(v, p + ".approach", "x y z, in the handle frame");
+          if (!(d.norm() > 1e-12)) fail(v, p + ".approach", "the approach direction is zero");
+          a.approachingDirection = d.normalized();
+        }
+      }
+    }
+    if (const Node list = n["contacts"]) {
+      requireList(list, path + ".contacts", "a list of contacts");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const Node c = list[i];
+        const std::string p = path + ".contacts[" + std::to_string(i) + "]";
+        bool created = false;
+        ContactAnnotation& a = entry(c, p, out.contacts, created);
+        checkKeys(c, p, {"name", "link", "points", "polygons"});
+        if (created)
+          for (const char* key : {"link", "points", "polygons"})
+            if (!c[key]) fail(c, p, "new contact '" + a.name + "' needs '" + key + "'");
+        if (const Node v = c["link"]) a.link = link(v, p + ".link", robot);
+        if (const Node v = c["points"]) {
+          requireList(v, p + ".points", "a list of points [x, y, z]");
+          if (v.size() == 0) fail(v, p + ".points", "the point list is empty");
+          a.points.clear();
+          for (std::size_t k = 0; k < v.size(); ++k)
+            a.points.push_back(vector3(v[k], p + ".points[" + std::to_string(k) + "]", "x y z"));
+        }
+        if (const Node v = c["polygons"]) {
+          requireList(v, p + ".polygons", "a list of polygons, each a list of point indices");
+          if (v.size() == 0) fail(v, p + ".polygons", "the polygon list is empty");
+          a.polygons.clear();
+          for (std::size_t k = 0; k < v.size(); ++k) {
+            const std::string pk = p + ".polygons[" + std::to_string(k) + "]";
+            requireList(v[k], pk, "a list of point indices");
+            if (v[k].size() < 3)
+              fail(v[k], pk,
+                   "a polygon needs at least 3 point indices, got " + std::to_string(v[k].size()));
+            std::vector<int> polygon;
+            for (std::size_t j = 0; j < v[k].size(); ++j)
+              polygon.push_back(integer<int>(v[k][j], pk + "[" + std::to_string(j) + "]"));
+            a.polygons.push_back(std::move(polygon));
+          }
+        }
+        // Checked after both keys are read: either may have changed the other's range.
+        const int count = static_cast<int>(a.points.size());
+        for (std::size_t k = 0; k < a.polygons.size(); ++k)
+          for (int index : a.polygons[k])
+            if (index < 0 || index >= count)
+              fail(c["polygons"] ? c["polygons"] : c, p + ".polygons",
+                   "point index " + std::to_string(index) + " is out of range (the contact has " +
+                       std::to_string(count) + " points, indices 0.." + std::to_string(count - 1) +
+                       ")");
+      }
+    }
+  }
+
+  // --- initial, goal, rules, planner ---------------------------------------------------------
+
+  std::vector<ValueEntry> readValues(const Node& n, const std::string& path,
+                                     const CellDescription& cell) const {
+    requireMap(n, path,
+               "a map of joint values (prefix/joint: value) and object poses "
+               "(object: {xyz, rpy})");
+    std::vector<ValueEntry> out;
+    std::set<std::string> seen;
+    for (const auto& item : n) {
+      const Node keyNode = item.first, value = item.second;
+      const std::string key = text(keyNode, path);
+      const std::string p = path + "." + key;
+      ValueEntry e;
+      e.where = at(keyNode, p);
+      const auto part = std::find_if(cell.parts.begin(), cell.parts.end(),
+                                     [&](const CellPart& c) { return c.prefix == key; });
+      if (part != cell.parts.end()) {
+        // An object (or a robot on a free root) by its name: the pose of its root joint.
+        if (part->rootJoint == JointType::Fixed)
+          fail(keyNode, p,
+               "part '" + key +
+                   "' has a fixed root, so it has no pose to set "
+                   "here; give joint values as '" +
+                   key +
+                   "/<joint>: value' or set "
+                   "its pose in the part's 'pose'");
+        const SE3 m = pose(value, p);
+        e.joint = key + "/root_joint";
+        if (part->rootJoint == JointType::Floating) {
+          const Quaternion q = m.quaternion();
+          e.values = {m.t.x(), m.t.y(), m.t.z(), q.x(), q.y(), q.z(), q.w()};
+        } else {
+          // A planar root moves in the plane of its base pose: x, y and the angle about z.
+          const Vector3 z = m.R.col(2);
+          if (std::abs(m.t.z()) > 1e-12 || (z - Vector3::UnitZ()).norm() > 1e-9)
+            fail(value, p,
+                 "part '" + key +
+                     "' has a planar root: give x, y and a yaw only "
+                     "(z = 0, roll = pitch = 0)");
+          e.values = {m.t.x(), m.t.y(), std::atan2(m.R(1, 0), m.R(0, 0))};
+        }
+      } else if (value.IsScalar()) {
+        e.joint = key;
+        e.values = {number(value, p)};
+      } else if (value.IsSequence()) {
+        e.joint = key;
+        e.values = numbers(value, p, 0, "the joint's configuration");
+      } else {
+        fail(value, p,
+             "expected a number or a list of numbers for joint '" + key +
+                 "' (or the name of an object with a pose), got " + describe(value));
+      }
+      if (!seen.insert(e.joint).second)
+        fail(keyNode, p, "'" + e.joint + "' is given twice in " + path);
+      out.push_back(std::move(e));
+    }
+    return out;
+  }
+
+  std::vector<GraphRule> readRules(const Node& n) const {
+    requireList(n, "rules", "a list of rules {grippers: regex, handles: regex, allow: bool}");
+    std::vector<GraphRule> rules;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string p = "rules[" + std::to_string(i) + "]";
+      const Node r = n[i];
+      requireMap(r, p, "a rule {grippers: regex, handles: regex, allow: bool}");
+      checkKeys(r, p, {"grippers", "handles", "allow"});
+      GraphRule rule;
+      using Field = std::pair<const char*, std::string*>;
+      for (auto [key, field] : {Field{"grippers", &rule.grippers}, Field{"handles", &rule.handles}})
+        if (const Node v = r[key]) {
+          *field = text(v, p + "." + key);
+          try {
+            std::regex check(*field, std::regex::ECMAScript);
+          } catch (const std::regex_error& e) {
+            fail(v, p + "." + key,
+                 "'" + *field + "' is not a valid regular expression (" + e.what() + ")");
+          }
+        }
+      if (!r["allow"]) fail(r, p, "missing 'allow' (true or false)");
+      rule.allow = boolean(r["allow"], p + ".allow");
+      rules.push_back(rule);
+    }
+    return rules;
+  }
+
+  std::vector<std::string> assignments(const Node& n, const std::string& path) const {
+    requireMap(n, path, "a map of parameter: value");
+    std::vector<std::string> out;
+    for (const auto& item : n) {
+      const Node keyNode = item.first, value = item.second;
+      const std::string key = text(keyNode, path);
+      out.push_back(key + "=" + text(value, path + "." + key));
+    }
+    return out;
+  }
+
+  SolveSettings readPlanner(const Node& n) const {
+    requireMap(n, "planner", "a map {name, parameters, optimizer, seed, time_limit, ...}");
+    checkKeys(
+        n, "planner",
+        {"name", "parameters", "optimizer", "seed", "time_limit", "max_iterations", "threads"});
+    SolveSettings s;
+    if (const Node v = n["name"]) s.planner = name(v, "planner.name");
+    if (const Node v = n["parameters"]) s.plannerParameters = assignments(v, "planner.parameters");
+    if (const Node v = n["optimizer"]) {
+      if (v.IsMap()) {
+        checkKeys(v, "planner.optimizer", {"name", "parameters"});
+        if (const Node o = v["name"]) s.optimizer = name(o, "planner.optimizer.name");
+        if (const Node o = v["parameters"])
+          s.optimizerParameters = assignments(o, "planner.optimizer.parameters");
+      } else {
+        s.optimizer = name(v, "planner.optimizer");
+      }
+    }
+    if (const Node v = n["seed"]) s.seed = integer<std::uint64_t>(v, "planner.seed");
+    if (const Node v = n["time_limit"]) s.timeLimit = number(v, "planner.time_limit");
+    if (const Node v = n["max_iterations"])
+      s.maxIterations = integer<std::int64_t>(v, "planner.max_iterations");
+    if (const Node v = n["threads"]) s.threads = integer<int>(v, "planner.threads");
+    try {
+      validate(s);
+    } catch (const std::invalid_argument& e) {
+      fail(n, "planner", e.what());
+    }
+    return s;
+  }
+
+  // --- checks on the built model -------------------------------------------------------------
+
+  void checkAgainstModel(SceneFile& scene, const std::vector<ValueEntry>& initial,
+                         const std::vector<ValueEntry>& goal) const {
+    CellDescription bare = scene.cell;  // without values: they are checked here, with lines
+    bare.initialJointValues.clear();
+    bare.goalJointValues.clear();
+    Cell cell;
+    try {
+      cell = buildCell(bare, importOptions_);
+    } catch (const std::invalid_argument& e) {
+      throw ImportError(SourceLocation{file_, 0, ""},
+                        std::string("the cell does not build: ") + e.what());
+    }
+    const Model& model = *cell.model;
+    Vector q = cell.initialConfiguration;
+    for (const auto* list : {&initial, &goal})
+      for (const ValueEntry& e : *list) {
+        const auto joint = model.findJoint(e.joint);
+        if (!joint) throw ImportError(e.where, unknownJoint(e.joint, scene.cell, model));
+        try {
+          setJointConfiguration(model, *joint, e.values, q);
+        } catch (const std::invalid_argument& error) {
+          throw ImportError(e.where, error.what());
+        }
+      }
+    for (std::size_t i = 0; i < scene.cell.graphRules.size(); ++i) {
+      const GraphRule& rule = scene.cell.graphRules[i];
+      const auto matchesAny = [](const std::string& pattern, const auto& annotations) {
+        const std::regex re(pattern, std::regex::ECMAScript);
+        return std::any_of(annotations.begin(), annotations.end(),
+                           [&](const auto& a) { return std::regex_match(a.name, re); });
+      };
+      if (!matchesAny(rule.grippers, model.grippers) || !matchesAny(rule.handles, model.handles))
+        scene.warnings.push_back(ImportError::format(
+            SourceLocation{file_, 0, "rules[" + std::to_string(i) + "]"},
+            "the rule matches no " +
+                std::string(matchesAny(rule.grippers, model.grippers) ? "handle" : "gripper") +
+                " of the cell (names are prefixed, e.g. 'arm/gripper'), so it has no effect"));
+    }
+    scene.warnings.insert(scene.warnings.end(), model.warnings.begin(), model.warnings.end());
+  }
+
+  static std::string unknownJoint(const std::string& joint, const CellDescription& cell,
+                                  const Model& model) {
+    const std::string prefix = joint.substr(0, joint.find('/'));
+    std::vector<std::string> parts, joints;
+    for (const CellPart& p : cell.parts) parts.push_back(p.prefix);
+    if (joint.find('/') == std::string::npos ||
+        std::find(parts.begin(), parts.end(), prefix) == parts.end())
+      return "'" + joint + "' is neither a part nor a prefixed joint (parts: " + joined(parts) +
+             "; joints are named part/joint)";
+    for (const Joint& j : model.joints)
+      if (j.name.rfind(prefix + "/", 0) == 0 && j.nq > 0) joints.push_back(j.name);
+    return "no joint '" + joint + "' in the model (movable joints of '" + prefix +
+           "': " + (joints.empty() ? std::string("none") : joined(joints)) + ")";
+  }
+
+  std::string file_;
+  fs::path base_;
+  SceneOptions options_;
+  PackageResolver resolver_;
+  ImportOptions importOptions_;
+  MeshCache meshCache_;
+  std::map<std::string, int> partLines_;
+};
+
+}  // namespace
+
+SceneFile parseSceneString(const std::string& text, const std::string& sourceName,
+                           const fs::path& baseDirectory, const SceneOptions& options) {
+  Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ImportError(SourceLocation{sourceName, e.mark.is_null() ? 0 : e.mark.line + 1, ""},
+                      "YAML syntax error: " + e.msg);
+  }
+  return SceneReader(sourceName, baseDirectory, options).run(root);
+}
+
+SceneFile loadSceneFile(const fs::path& file, const SceneOptions& options) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw ImportError(SourceLocation{file.string(), 0, ""},
+                      "cannot open the scene file; check that it exists and is readable");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseSceneString(text.str(), file.string(), fs::absolute(file).parent_path(), options);
+}
+
+}  // namespace afford

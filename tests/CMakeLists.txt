@@ -43,6 +43,8 @@ add_executable(afford_io_tests
   io/conformance_test.cpp
   io/bad_input_test.cpp
   io/ur5_dh_test.cpp
+  io/scene_test.cpp
+  io/srdf_writer_test.cpp
 )
 target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)

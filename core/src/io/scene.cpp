@@ -97,17 +97,21 @@ class SceneReader {
     importOptions_.loadVisualMeshes = false;  // only links and collision meshes are checked here
     importOptions_.meshCache = &meshCache_;
 
-    const std::pair<const char*, PartKind> sections[] = {{"robots", PartKind::Robot},
-                                                         {"objects", PartKind::Object},
-                                                         {"environment", PartKind::Environment}};
-    for (const auto& [key, kind] : sections) {
-      const Node list = root[key];
-      if (!list) continue;
+    // Sections are read in file order, so parts (and the model's configuration layout) follow
+    // the file: robots first when the file lists them first.
+    const std::map<std::string, PartKind> sections = {{"robots", PartKind::Robot},
+                                                      {"objects", PartKind::Object},
+                                                      {"environment", PartKind::Environment}};
+    for (const auto& item : root) {
+      const std::string key = item.first.Scalar();
+      const auto section = sections.find(key);
+      if (section == sections.end()) continue;
+      const Node list = item.second;
       if (!list.IsSequence())
         fail(list, key, "expected a list of parts ('- name: ...'), got " + describe(list));
       for (std::size_t i = 0; i < list.size(); ++i)
-        scene.cell.parts.push_back(
-            readPart(list[i], key + ("[" + std::to_string(i) + "]"), kind, scene.warnings));
+        scene.cell.parts.push_back(readPart(list[i], key + ("[" + std::to_string(i) + "]"),
+                                            section->second, scene.warnings));
     }
     if (scene.cell.parts.empty())
       fail(root, "", "the scene has no part; add models under robots, objects or environment");
@@ -262,12 +266,16 @@ class SceneReader {
       const std::string path = "package_paths[" + std::to_string(i) + "]";
       const std::string written = text(n[i], path);
       const fs::path folder = fs::absolute(base_ / written).lexically_normal();
+      // Not an error: a root given on the command line may stand in for it (a scene written
+      // on another machine); a file that is then still missing is reported by name.
       std::error_code ec;
-      if (!fs::is_directory(folder, ec))
-        fail(n[i], path,
-             "package path '" + written + "' (resolved to " + folder.string() +
-                 ") is not a folder; paths are relative to the scene file's folder " +
-                 fs::absolute(base_).lexically_normal().string());
+      if (!fs::is_directory(folder, ec)) {
+        scene.warnings.push_back(ImportError::format(
+            at(n[i], path), "package path '" + written + "' (resolved to " + folder.string() +
+                                ") is not a folder, skipped; paths are relative to the scene "
+                                "file's folder"));
+        continue;
+      }
       scene.packageRoots.push_back(folder);
     }
   }
@@ -358,7 +366,6 @@ class SceneReader {
   CellPart readPart(const Node& n, const std::string& at0, PartKind kind,
                     std::vector<std::string>& warnings) {
     requireMap(n, at0, "a part {name: ..., urdf: ...}");
-    checkKeys(n, at0, {"name", "urdf", "srdf", "pose", "root_joint", "bounds", "annotations"});
     CellPart part;
     part.kind = kind;
     if (!n["name"]) fail(n, at0, "missing 'name' (the part's prefix, e.g. 'arm')");
@@ -369,6 +376,7 @@ class SceneReader {
                "' contains '/'; prefixes are "
                "plain names (joints are named prefix/joint)");
     const std::string path = at0 + " (" + part.prefix + ")";
+    checkKeys(n, path, {"name", "urdf", "srdf", "pose", "root_joint", "bounds", "annotations"});
     if (auto [it, fresh] = partLines_.emplace(part.prefix, at(n, path).line); !fresh)
       fail(n["name"], path + ".name",
            "a part named '" + part.prefix + "' is already defined at line " +
@@ -636,6 +644,12 @@ class SceneReader {
                      "(z = 0, roll = pitch = 0)");
           e.values = {m.t.x(), m.t.y(), std::atan2(m.R(1, 0), m.R(0, 0))};
         }
+      } else if (value.IsMap()) {
+        std::vector<std::string> parts;
+        for (const CellPart& c : cell.parts) parts.push_back(c.prefix);
+        fail(keyNode, p,
+             "'" + key + "' is neither a part nor a prefixed joint (parts: " + joined(parts) +
+                 "); a pose is given by the part's name");
       } else if (value.IsScalar()) {
         e.joint = key;
         e.values = {number(value, p)};

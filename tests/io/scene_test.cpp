@@ -1,0 +1,490 @@
+// Scene files (afford/io/scene.hpp): the pick-place example described through files and a
+// scene, annotation edits, planner settings, every error with its line and key, and the
+// documented UR5 + table + box example on the third-party models.
+#include "afford/io/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "afford/cell/examples.hpp"
+#include "afford/graph/graph.hpp"
+#include "afford/planning/problem_builder.hpp"
+#include "io_test_util.hpp"
+#include "test_support.hpp"
+
+namespace afford {
+namespace {
+
+using test::expectImportError;
+using test::TempDir;
+
+// The built-in pick-place cell's model files, written from the texts embedded in the library.
+void writePickPlaceModels(const TempDir& dir) {
+  const CellDescription cell = exampleCell("pick-place");
+  for (const CellPart& part : cell.parts) {
+    dir.write("models/" + part.prefix + ".urdf", part.source.urdf);
+    dir.write("models/" + part.prefix + ".srdf", part.source.srdf);
+  }
+}
+
+// The same cell as exampleCell("pick-place") (core/src/cell/examples.cpp), written by hand.
+constexpr const char* kPickPlaceScene = R"(
+name: pick-place-from-files
+summary: the built-in pick-place cell, from files
+robots:
+  - name: arm
+    urdf: models/arm.urdf
+    srdf: models/arm.srdf
+environment:
+  - name: table
+    urdf: models/table.urdf
+    srdf: models/table.srdf
+    pose: {xyz: [0.55, 0, 0], rpy: [0, 0, 0]}
+objects:
+  - name: box
+    urdf: models/box.urdf
+    srdf: models/box.srdf
+    root_joint: floating
+    bounds: {lower: [0, -0.6, 0], upper: [1, 0.6, 1.2]}
+initial:
+  arm/shoulder_pan_joint: 0
+  arm/shoulder_lift_joint: 0
+  arm/elbow_joint: 1
+  arm/wrist_1_joint: 0
+  arm/wrist_2_joint: 2.14
+  arm/wrist_3_joint: 0
+  arm/left_finger_joint: 0.04
+  box: {xyz: [0.45, 0.2, 0.45]}
+goal:
+  box: {xyz: [0.6, -0.2, 0.45], rpy: [0, 0, 1.5707963267948966]}
+)";
+
+SceneFile loadText(const TempDir& dir, const std::string& text,
+                   const SceneOptions& options = SceneOptions()) {
+  return loadSceneFile(dir.write("cell.yaml", text), options);
+}
+
+void expectNear(const std::vector<double>& a, const std::vector<double>& b, double tolerance,
+                const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_NEAR(a[i], b[i], tolerance) << what << "[" << i << "]";
+}
+
+TEST(SceneFile, PickPlaceFromFilesIsTheBuiltInExample) {
+  TempDir dir;
+  writePickPlaceModels(dir);
+  const SceneFile scene = loadText(dir, kPickPlaceScene);
+  const CellDescription builtIn = exampleCell("pick-place");
+  EXPECT_EQ(scene.cell.name, "pick-place-from-files");
+  ASSERT_EQ(scene.cell.parts.size(), builtIn.parts.size());
+  for (std::size_t i = 0; i < builtIn.parts.size(); ++i) {
+    const CellPart& a = scene.cell.parts[i];
+    const CellPart& b = builtIn.parts[i];
+    EXPECT_EQ(a.prefix, b.prefix);
+    EXPECT_EQ(a.kind, b.kind) << a.prefix;
+    EXPECT_EQ(a.rootJoint, b.rootJoint) << a.prefix;
+    EXPECT_TRUE(a.basePose.isApprox(b.basePose)) << a.prefix;
+    EXPECT_EQ(a.source.urdf, b.source.urdf) << a.prefix;
+    EXPECT_EQ(a.source.srdf, b.source.srdf) << a.prefix;
+    EXPECT_EQ(a.source.baseDirectory, (dir.path() / "models").string());
+    EXPECT_FALSE(a.annotations.has_value()) << "no annotations block: the SRDF's apply";
+  }
+  EXPECT_EQ(scene.cell.parts[2].rootLower, builtIn.parts[2].rootLower);
+  EXPECT_EQ(scene.cell.parts[2].rootUpper, builtIn.parts[2].rootUpper);
+  ASSERT_EQ(scene.cell.initialJointValues.size(), builtIn.initialJointValues.size());
+  for (const auto& [joint, values] : builtIn.initialJointValues)
+    expectNear(scene.cell.initialJointValues.at(joint), values, 1e-15, joint);
+  ASSERT_EQ(scene.cell.goalJointValues.size(), builtIn.goalJointValues.size());
+  for (const auto& [joint, values] : builtIn.goalJointValues)
+    expectNear(scene.cell.goalJointValues.at(joint), values, 1e-15, joint);
+
+  ProblemOptions o;
+  o.computeAcm = false;  // the graph and sizes do not depend on the sampled matrix
+  const auto fromScene = buildProblem(scene.cell, ImportOptions(), o);
+  const auto reference = buildProblem(builtIn, ImportOptions(), o);
+  EXPECT_EQ(fromScene->model->nq, reference->model->nq);
+  EXPECT_EQ(fromScene->model->nv, reference->model->nv);
+  EXPECT_EQ(fromScene->model->joints.size(), reference->model->joints.size());
+  EXPECT_EQ(fromScene->model->grippers.size(), reference->model->grippers.size());
+  EXPECT_EQ(fromScene->model->handles.size(), reference->model->handles.size());
+  EXPECT_EQ(fromScene->model->contacts.size(), reference->model->contacts.size());
+  EXPECT_EQ(fromScene->graph->states().size(), reference->graph->states().size());
+  EXPECT_EQ(fromScene->graph->transitions().size(), reference->graph->transitions().size());
+  EXPECT_EQ(fromScene->graph->chains().size(), reference->graph->chains().size());
+  ASSERT_EQ(fromScene->initial.size(), reference->initial.size());
+  EXPECT_LT((fromScene->initial - reference->initial).norm(), 1e-12);
+}
+
+TEST(SceneFile, SettingsAndRules) {
+  TempDir dir;
+  writePickPlaceModels(dir);
+  const SceneFile scene = loadText(dir, std::string(kPickPlaceScene) + R"(
+rules:
+  - {grippers: "arm/.*", handles: "box/top", allow: false}
+  - {handles: ".*", allow: true}
+planner:
+  name: mrrt
+  parameters: {range: 0.3, leaf_tracking: false}
+  optimizer: {name: shortcut, parameters: {iterations: 50}}
+  seed: 42
+  time_limit: 12.5
+  max_iterations: 3000
+  threads: 2
+)");
+  ASSERT_EQ(scene.cell.graphRules.size(), 2u);
+  EXPECT_EQ(scene.cell.graphRules[0].grippers, "arm/.*");
+  EXPECT_EQ(scene.cell.graphRules[0].handles, "box/top");
+  EXPECT_FALSE(scene.cell.graphRules[0].allow);
+  EXPECT_EQ(scene.cell.graphRules[1].grippers, ".*");
+  EXPECT_TRUE(scene.cell.graphRules[1].allow);
+  SolveSettings expected;
+  expected.planner = "mrrt";
+  expected.plannerParameters = {"range=0.3", "leaf_tracking=false"};
+  expected.optimizer = "shortcut";
+  expected.optimizerParameters = {"iterations=50"};
+  expected.seed = 42;
+  expected.timeLimit = 12.5;
+  expected.maxIterations = 3000;
+  expected.threads = 2;
+  EXPECT_EQ(scene.settings, expected);
+}
+
+TEST(SceneFile, DefaultsWithoutOptionalKeys) {
+  TempDir dir;
+  writePickPlaceModels(dir);
+  const SceneFile scene = loadText(dir, R"(
+objects:
+  - name: box
+    urdf: models/box.urdf
+)");
+  EXPECT_EQ(scene.cell.name, "cell") << "the file's stem";
+  EXPECT_EQ(scene.settings, SolveSettings());
+  ASSERT_EQ(scene.cell.parts.size(), 1u);
+  EXPECT_EQ(scene.cell.parts[0].rootJoint, JointType::Floating) << "objects float by default";
+  EXPECT_TRUE(scene.cell.parts[0].source.srdf.empty());
+  ASSERT_FALSE(scene.warnings.empty());
+  EXPECT_NE(scene.warnings[0].find("no bounds"), std::string::npos) << scene.warnings[0];
+}
+
+TEST(SceneFile, AnnotationsAddOverrideAndRemove) {
+  TempDir dir;
+  writePickPlaceModels(dir);
+  const PartAnnotations srdf = annotationsOf(exampleCell("pick-place").parts[2]);
+  ASSERT_GE(srdf.handles.size(), 2u);
+  const std::string kept = srdf.handles[0].name, removed = srdf.handles[1].name;
+  const SceneFile scene = loadText(dir, R"(
+objects:
+  - name: box
+    urdf: models/box.urdf
+    srdf: models/box.srdf
+    bounds: {lower: [0, 0, 0], upper: [1, 1, 1]}
+    annotations:
+      remove: [)" + removed + R"(]
+      handles:
+        - name: )" + kept + R"(
+          mask: "111110"
+          clearance: 0.07
+        - name: corner
+          link: )" + srdf.handles[0].link + R"(
+          pose: {xyz: [0.1, 0, 0], quaternion: [0, 0, 1, 1]}
+          mask: [true, true, true, false, false, true]
+          approach: [0, 0, -2]
+      grippers:
+        - name: magnet
+          link: )" + srdf.handles[0].link + R"(
+          clearance: 0.01
+      contacts:
+        - name: tri
+          link: )" + srdf.handles[0].link + R"(
+          points: [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+          polygons: [[0, 1, 2]]
+)");
+  const CellPart& box = scene.cell.parts.at(0);
+  ASSERT_TRUE(box.annotations.has_value());
+  const PartAnnotations& a = *box.annotations;
+  ASSERT_EQ(a.handles.size(), srdf.handles.size());  // one removed, one added
+  const auto find = [&](const std::string& name) -> const HandleAnnotation* {
+    for (const auto& h : a.handles)
+      if (h.name == name) return &h;
+    return nullptr;
+  };
+  EXPECT_EQ(find(removed), nullptr);
+  const HandleAnnotation* k = find(kept);
+  ASSERT_NE(k, nullptr);
+  EXPECT_EQ(k->mask, (DofMask{true, true, true, true, true, false}));
+  EXPECT_DOUBLE_EQ(k->clearance, 0.07);
+  EXPECT_TRUE(k->position.isApprox(srdf.handles[0].position)) << "not given: kept from the SRDF";
+  EXPECT_EQ(k->link, srdf.handles[0].link);
+  const HandleAnnotation* c = find("corner");
+  ASSERT_NE(c, nullptr);
+  EXPECT_TRUE(c->position.isApprox(SE3(Quaternion(1, 0, 0, 1), Vector3(0.1, 0, 0))));
+  EXPECT_EQ(c->mask, (DofMask{true, true, true, false, false, true}));
+  EXPECT_TRUE(c->approachingDirection.isApprox(-Vector3::UnitZ()));
+  ASSERT_EQ(a.grippers.size(), 1u);
+  EXPECT_EQ(a.grippers[0].name, "magnet");
+  EXPECT_TRUE(a.grippers[0].position.isApprox(SE3()));
+  ASSERT_EQ(a.contacts.size(), srdf.contacts.size() + 1);
+  EXPECT_EQ(a.contacts.back().polygons, (std::vector<std::vector<int>>{{0, 1, 2}}));
+  // The model built from the cell has them, prefixed.
+  const Cell cell = buildCell(scene.cell, ImportOptions());
+  bool found = false;
+  for (const auto& h : cell.model->handles) found = found || h.name == "box/corner";
+  EXPECT_TRUE(found);
+}
+
+TEST(SceneFile, PackagePathsAndCommandLineRoots) {
+  TempDir dir;
+  // A package "widgets" with a mesh referred to by package://, outside the scene's folder.
+  dir.write("pkgs/widgets/meshes/cube.stl",
+            "solid c\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+            "endloop\nendfacet\nendsolid c\n");
+  dir.write("pkgs/widgets/urdf/thing.urdf", R"(<robot name="thing"><link name="base">
+    <collision><geometry><mesh filename="package://widgets/meshes/cube.stl"/></geometry></collision>
+    </link></robot>)");
+  const std::string scene = R"(
+package_paths: [../pkgs, ../missing]
+environment:
+  - name: thing
+    urdf: package://widgets/urdf/thing.urdf
+)";
+  std::filesystem::create_directories(dir.path() / "scenes");
+  const auto file = dir.write("scenes/s.yaml", scene);
+  const SceneFile loaded = loadSceneFile(file);
+  ASSERT_EQ(loaded.packageRoots.size(), 1u) << "the missing folder is skipped";
+  EXPECT_EQ(loaded.packageRoots[0], (dir.path() / "pkgs").lexically_normal());
+  bool warned = false;
+  for (const auto& w : loaded.warnings)
+    warned = warned || w.find("../missing") != std::string::npos;
+  EXPECT_TRUE(warned);
+  const ModelSource& source = loaded.cell.parts.at(0).source;
+  ASSERT_EQ(source.meshes.size(), 1u) << "meshes are embedded";
+  EXPECT_EQ(source.meshes.begin()->first, "package://widgets/meshes/cube.stl");
+  // Self-contained: builds with no package root at all.
+  ImportOptions none;
+  none.useRosPackagePath = false;
+  EXPECT_EQ(buildCell(loaded.cell, none).model->collisionGeometries.size(), 1u);
+
+  SceneOptions cli;
+  cli.packageRoots = {dir.path() / "pkgs"};
+  cli.embedMeshes = false;
+  const SceneFile viaCli = loadSceneFile(file, cli);
+  EXPECT_EQ(viaCli.packageRoots.front(), (dir.path() / "pkgs").lexically_normal())
+      << "command-line roots come first";
+  EXPECT_TRUE(viaCli.cell.parts.at(0).source.meshes.empty());
+}
+
+// --- errors ----------------------------------------------------------------------------------
+
+struct ErrorCase {
+  const char* name;
+  std::string scene;
+  int line;
+  const char* element;
+  std::vector<const char*> phrases;
+};
+
+const char* kArm = R"(
+robots:
+  - name: arm
+    urdf: models/arm.urdf
+    srdf: models/arm.srdf
+)";
+
+std::vector<ErrorCase> errorCases() {
+  const std::string arm = kArm;
+  const std::string box = R"(
+objects:
+  - name: box
+    urdf: models/box.urdf
+    srdf: models/box.srdf
+    bounds: {lower: [0, 0, 0], upper: [1, 1, 1]}
+)";
+  return {
+      {"UnknownTopKey",
+       arm + "robot: []\n",
+       6,
+       "robot",
+       {"unknown key 'robot'", "did you mean 'robots'?", "valid keys: name, summary"}},
+      {"UnknownPartKey",
+       arm + "    psoe: {xyz: [0, 0, 0]}\n",
+       6,
+       "robots[0] (arm).psoe",
+       {"unknown key 'psoe'", "did you mean 'pose'", "root_joint"}},
+      {"DuplicateKey",
+       arm + "    urdf: models/arm.urdf\n",
+       6,
+       "robots[0] (arm).urdf",
+       {"given twice", "first at line 4"}},
+      {"WrongType",
+       arm + "    pose: {xyz: 'up'}\n",
+       6,
+       "robots[0] (arm).pose.xyz",
+       {"expected a list of 3 numbers", "'up'"}},
+      {"NotANumber",
+       arm + "    pose: {xyz: [0, zero, 0]}\n",
+       6,
+       "robots[0] (arm).pose.xyz[1]",
+       {"'zero' is not a number"}},
+      {"MissingFile",
+       "robots:\n  - name: arm\n    urdf: models/nope.urdf\n",
+       3,
+       "robots[0] (arm).urdf",
+       {"cannot read the URDF file 'models/nope.urdf'", "models/nope.urdf)"}},
+      {"MissingUrdfKey", "robots:\n  - name: arm\n", 2, "robots[0] (arm)", {"missing 'urdf'"}},
+      {"BadRpy",
+       arm + "    pose: {rpy: [0, 0]}\n",
+       6,
+       "robots[0] (arm).pose.rpy",
+       {"expected 3 numbers (roll pitch yaw, radians), got 2"}},
+      {"ZeroQuaternion",
+       arm + "    pose: {quaternion: [0, 0, 0, 0]}\n",
+       6,
+       "robots[0] (arm).pose.quaternion",
+       {"the quaternion is zero"}},
+      {"RpyAndQuaternion",
+       arm + "    pose: {rpy: [0, 0, 0], quaternion: [0, 0, 0, 1]}\n",
+       6,
+       "robots[0] (arm).pose",
+       {"both rpy and quaternion"}},
+      {"BoundsInverted",
+       "objects:\n  - name: box\n    urdf: models/box.urdf\n    bounds: {lower: [0, 2, 0], upper: "
+       "[1, 1, 1]}\n",
+       4,
+       "objects[0] (box).bounds",
+       {"lower y = 2", "above upper y = 1"}},
+      {"BoundsOnFixedRoot",
+       arm + "    bounds: {lower: [0, 0, 0], upper: [1, 1, 1]}\n",
+       6,
+       "robots[0] (arm).bounds",
+       {"root joint is fixed"}},
+      {"EnvironmentMoves",
+       "environment:\n  - name: t\n    urdf: models/table.urdf\n    root_joint: floating\n",
+       4,
+       "environment[0] (t).root_joint",
+       {"environment parts never move"}},
+      {"UnknownRootJoint",
+       arm + "    root_joint: wobbly\n",
+       6,
+       "robots[0] (arm).root_joint",
+       {"unknown root joint 'wobbly'", "fixed, planar or floating"}},
+      {"DuplicatePart",
+       arm + "  - name: arm\n    urdf: models/arm.urdf\n",
+       6,
+       "robots[1] (arm).name",
+       {"already defined at line 3"}},
+      {"UnknownJoint",
+       arm + "initial:\n  arm/shoulder_pan: 0.5\n",
+       7,
+       "initial.arm/shoulder_pan",
+       {"no joint 'arm/shoulder_pan'", "arm/shoulder_pan_joint"}},
+      {"UnknownObject",
+       arm + "goal:\n  crate: {xyz: [0, 0, 0]}\n",
+       7,
+       "goal.crate",
+       {"'crate' is neither a part nor a prefixed joint", "parts: arm"}},
+      {"WrongValueCount",
+       box + "initial:\n  box/root_joint: [1, 2, 3]\n",
+       8,
+       "initial.box/root_joint",
+       {"takes 7 value(s)", "got 3"}},
+      {"PoseOfFixedPart",
+       arm + "initial:\n  arm: {xyz: [0, 0, 0]}\n",
+       7,
+       "initial.arm",
+       {"fixed root"}},
+      {"UnknownLink",
+       box + "    annotations:\n      handles:\n        - {name: h, link: lid}\n",
+       9,
+       "objects[0] (box).annotations.handles[0].link",
+       {"no link 'lid'", "links: "}},
+      {"BadMask",
+       box + "    annotations:\n      handles:\n        - {name: top, mask: \"1111\"}\n",
+       9,
+       "objects[0] (box).annotations.handles[0].mask",
+       {"bad mask '1111'", "\"111110\""}},
+      {"RemoveUnknown",
+       box + "    annotations:\n      remove: [nothing]\n",
+       8,
+       "objects[0] (box).annotations.remove[0]",
+       {"no annotation 'nothing' to remove", "top"}},
+      {"PolygonIndex",
+       box + "    annotations:\n      contacts:\n        - {name: c, link: base_link, points: [[0, "
+             "0, 0], [1, 0, 0], [0, 1, 0]], polygons: [[0, 1, 3]]}\n",
+       9,
+       "objects[0] (box).annotations.contacts[0].polygons",
+       {"point index 3 is out of range"}},
+      {"BadRegex",
+       arm + "rules:\n  - {grippers: \"arm/(\", allow: false}\n",
+       7,
+       "rules[0].grippers",
+       {"not a valid regular expression"}},
+      {"RuleWithoutAllow",
+       arm + "rules:\n  - {grippers: \".*\"}\n",
+       7,
+       "rules[0]",
+       {"missing 'allow'"}},
+      {"BadTimeLimit", arm + "planner:\n  time_limit: -3\n", 7, "planner", {"time"}},
+      {"BadSeed", arm + "planner:\n  seed: -1\n", 7, "planner.seed", {"'-1' is not an integer"}},
+      {"YamlSyntax", arm + "initial: [unclosed\n", 7, "", {"YAML syntax error"}},
+      {"EmptyScene", "name: nothing\n", 1, "", {"the scene has no part"}},
+  };
+}
+
+class SceneFileError : public ::testing::TestWithParam<ErrorCase> {};
+
+TEST_P(SceneFileError, NamesFileLineKeyAndFix) {
+  const ErrorCase& c = GetParam();
+  TempDir dir;
+  writePickPlaceModels(dir);
+  const ImportError e = expectImportError([&] { loadText(dir, c.scene); });
+  EXPECT_EQ(e.file(), (dir.path() / "cell.yaml").string()) << e.what();
+  EXPECT_EQ(e.line(), c.line) << e.what();
+  EXPECT_EQ(e.element(), c.element) << e.what();
+  for (const char* phrase : c.phrases)
+    EXPECT_NE(std::string(e.what()).find(phrase), std::string::npos)
+        << "'" << phrase << "' not in: " << e.what();
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, SceneFileError, ::testing::ValuesIn(errorCases()),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// --- the documented example on the third-party models ----------------------------------------
+
+TEST(SceneFileConformance, Ur5TableBoxExampleBuildsItsProblem) {
+  AFFORD_REQUIRE_SHARED_DATA(data);
+  SceneOptions options;
+  options.packageRoots = {data};  // wherever the data is, not only ../../../shared/data
+  options.useRosPackagePath = false;
+  const SceneFile scene = loadSceneFile(
+      std::filesystem::path(AFFORD_SOURCE_DIR) / "docs/examples/ur5-box.yaml", options);
+  for (const auto& w : scene.warnings) std::cout << "warning: " << w << "\n";
+  EXPECT_EQ(scene.cell.name, "ur5-box");
+  ASSERT_EQ(scene.cell.parts.size(), 3u);
+  EXPECT_FALSE(scene.cell.parts[0].source.meshes.empty()) << "UR5 meshes embedded";
+  EXPECT_EQ(scene.settings.planner, "mrrt");
+  EXPECT_EQ(scene.settings.plannerParameters, std::vector<std::string>{"range=0.2"});
+
+  ProblemOptions o;
+  o.acm.samples = 200;
+  ImportOptions none;  // everything is embedded: no file system needed
+  none.useRosPackagePath = false;
+  const auto problem = buildProblem(scene.cell, none, o);
+  const Model& model = *problem->model;
+  EXPECT_EQ(model.nq, 6 + 7);  // six UR5 joints and the box's floating root
+  ASSERT_EQ(model.grippers.size(), 1u);
+  EXPECT_EQ(model.grippers[0].name, "ur5/gripper");
+  EXPECT_EQ(model.handles.size(), 2u);
+  EXPECT_EQ(model.handles[1].mask, (DofMask{true, true, true, true, true, false}))
+      << "the scene's mask edit";
+  EXPECT_GE(problem->graph->numberOfGraspStates(), 3) << "free, and a grasp per handle";
+  const Vector q = problem->initial;
+  const Joint& box = model.joints[model.jointIndex("box/root_joint")];
+  EXPECT_NEAR(q[box.idxQ + 2], 0.745, 1e-12);
+  EXPECT_NEAR(q[model.joints[model.jointIndex("ur5/elbow_joint")].idxQ], 1.5708, 1e-12);
+  ASSERT_EQ(problem->goalJointValues.count("box/root_joint"), 1u);
+}
+
+}  // namespace
+}  // namespace afford

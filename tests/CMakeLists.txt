@@ -112,11 +112,15 @@ gtest_discover_tests(afford_plugin_tests DISCOVERY_MODE PRE_TEST)
 add_executable(afford_post_tests
   planning/shortcut_test.cpp
   planning/time_parametrization_test.cpp
+  planning/trajectory_export_test.cpp
 )
+# trajectory_export_test solves pick-place with the mrrt plugin and reads the JSON it writes.
 target_compile_definitions(afford_post_tests PRIVATE
-  AFFORD_SHORTCUT_DIR="$<TARGET_FILE_DIR:afford-shortcut>")
-target_link_libraries(afford_post_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
-add_dependencies(afford_post_tests afford-shortcut)
+  AFFORD_SHORTCUT_DIR="$<TARGET_FILE_DIR:afford-shortcut>"
+  AFFORD_MRRT_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>")
+target_link_libraries(afford_post_tests PRIVATE afford_test_support nlohmann_json::nlohmann_json
+  GTest::gtest_main afford::warnings)
+add_dependencies(afford_post_tests afford-shortcut afford-mrrt)
 gtest_discover_tests(afford_post_tests DISCOVERY_MODE PRE_TEST)
 # mrrt: the Manipulation-RRT plugin, loaded from the build tree's plugin folder
 add_executable(afford_mrrt_tests planning/mrrt_test.cpp)

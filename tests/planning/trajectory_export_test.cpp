@@ -1,0 +1,263 @@
+// Trajectory export (afford/planning/trajectory_export.hpp): a real pick-place solution (mrrt
+// plugin, seeded) time-parametrized, written as JSON and read back equal, checked against the
+// required fields and types of docs/trajectory.schema.json, and written as CSV.
+#include "afford/planning/trajectory_export.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "afford/cell/examples.hpp"
+#include "afford/graph/graph.hpp"
+#include "afford/io/import_error.hpp"
+#include "afford/planning/path.hpp"
+#include "afford/planning/plugin.hpp"
+#include "afford/planning/problem_builder.hpp"
+#include "test_support.hpp"
+
+namespace afford {
+namespace {
+
+using nlohmann::json;
+
+/// pick-place solved once for the suite (seed 7, as Mrrt.SameSeedSamePath) and parametrized.
+class TrajectoryExportTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ProblemOptions o;
+    o.acm.samples = 500;
+    problem_ = buildProblem(exampleCell("pick-place"), ImportOptions(), o);
+    registry_ = new PluginRegistry();
+    registry_->loadModule(std::filesystem::path(AFFORD_MRRT_PLUGIN_DIR) / "afford-mrrt.so");
+    auto planner = registry_->createPlanner("mrrt");
+    planner->setup(problem_, 7);
+    StopCondition stop;
+    stop.maxIterations = 3000;
+    stop.timeLimit = 60.0;  // a cap only: the iteration count decides
+    status_ = planner->solve(stop);
+    if (status_ == PlannerStatus::Solved)
+      trajectory_ = new Trajectory(timeParametrize(*planner->solution(), problem_->graph.get()));
+  }
+  static void TearDownTestSuite() {
+    delete trajectory_;
+    delete registry_;
+    problem_.reset();
+  }
+  void SetUp() override {
+    ASSERT_EQ(status_, PlannerStatus::Solved) << "pick-place, seed 7, 3000 iterations";
+  }
+
+  TrajectoryExport exported() const {
+    TrajectoryMetadata meta;
+    meta.cell = "pick-place";
+    meta.planner = "mrrt";
+    meta.optimizer = "none";
+    meta.seed = 7;
+    return makeTrajectoryExport(*trajectory_, *problem_->model, *problem_->graph, meta);
+  }
+
+  static inline std::shared_ptr<const Problem> problem_;
+  static inline PluginRegistry* registry_ = nullptr;
+  static inline PlannerStatus status_ = PlannerStatus::Cancelled;
+  static inline Trajectory* trajectory_ = nullptr;
+};
+
+/// Checks `value` against the subset of JSON Schema the trajectory schema uses: type, const,
+/// enum, required, properties, additionalProperties: false, items, minimum.
+void expectConforms(const json& value, const json& schema, const std::string& path) {
+  if (schema.contains("const")) {
+    EXPECT_EQ(value, schema["const"]) << path;
+  }
+  if (schema.contains("enum")) {
+    bool listed = false;
+    for (const json& e : schema["enum"]) listed = listed || e == value;
+    EXPECT_TRUE(listed) << path << ": " << value.dump();
+  }
+  if (schema.contains("type")) {
+    const std::string type = schema["type"];
+    const bool ok = type == "object"    ? value.is_object()
+                    : type == "array"   ? value.is_array()
+                    : type == "string"  ? value.is_string()
+                    : type == "integer" ? value.is_number_integer()
+                    : type == "number"  ? value.is_number()
+                                        : false;
+    ASSERT_TRUE(ok) << path << " should be " << type << ", is " << value.type_name();
+  }
+  if (schema.contains("minimum") && value.is_number()) {
+    EXPECT_GE(value.get<double>(), schema["minimum"].get<double>()) << path;
+  }
+  if (value.is_object()) {
+    for (const json& key : schema.value("required", json::array()))
+      EXPECT_TRUE(value.contains(key.get<std::string>())) << path << " lacks " << key;
+    const json properties = schema.value("properties", json::object());
+    for (const auto& [key, item] : value.items()) {
+      if (properties.contains(key))
+        expectConforms(item, properties[key], path + "." + key);
+      else
+        EXPECT_TRUE(schema.value("additionalProperties", true)) << path << " has extra " << key;
+    }
+  }
+  if (value.is_array() && schema.contains("items"))
+    for (std::size_t i = 0; i < value.size(); ++i)
+      expectConforms(value[i], schema["items"], path + "[" + std::to_string(i) + "]");
+}
+
+TEST(TrajectoryExportNames, CoordinateNamesFollowTheConfigurationLayout) {
+  const Cell cell = buildCell(exampleCell("pick-place"), ImportOptions());
+  const std::vector<std::string> names = configurationCoordinateNames(*cell.model);
+  ASSERT_EQ(static_cast<int>(names.size()), cell.model->nq);
+  EXPECT_EQ(names.front(), "arm/shoulder_pan_joint");
+  const Joint& box = cell.model->joints[cell.model->jointIndex("box/root_joint")];
+  const char* suffixes[] = {".x", ".y", ".z", ".qx", ".qy", ".qz", ".qw"};
+  for (int k = 0; k < 7; ++k)
+    EXPECT_EQ(names[box.idxQ + k], std::string("box/root_joint") + suffixes[k]);
+  for (const std::string& n : names) EXPECT_FALSE(n.empty());
+}
+
+TEST_F(TrajectoryExportTest, NamesEverySampleAndEvent) {
+  const TrajectoryExport d = exported();
+  const Model& model = *problem_->model;
+  ASSERT_EQ(d.size(), trajectory_->size());
+  EXPECT_EQ(d.coordinateNames, configurationCoordinateNames(model));
+  EXPECT_EQ(d.duration, trajectory_->duration);
+  EXPECT_EQ(d.metadata.affordVersion, AFFORD_VERSION_STRING);
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    EXPECT_EQ(d.transitions[k], problem_->graph->transition(trajectory_->transitions[k]).name);
+    ASSERT_EQ(static_cast<int>(d.configurations[k].size()), model.nq);
+  }
+  ASSERT_FALSE(d.events.empty()) << "pick-place grasps and releases the box";
+  EXPECT_EQ(d.events.front().kind, GripperEvent::Kind::Close);
+  EXPECT_EQ(d.events.front().gripper, "arm/gripper");
+  EXPECT_EQ(d.events.front().handle.rfind("box/", 0), 0u) << d.events.front().handle;
+  EXPECT_EQ(d.events.back().kind, GripperEvent::Kind::Open);
+}
+
+TEST_F(TrajectoryExportTest, JsonReadsBackEqual) {
+  const TrajectoryExport d = exported();
+  std::stringstream text;
+  writeTrajectoryJson(text, d);
+  const TrajectoryExport back = readTrajectoryJson(text, "pick-place.json");
+  EXPECT_EQ(back.metadata, d.metadata);
+  EXPECT_EQ(back.coordinateNames, d.coordinateNames);
+  EXPECT_EQ(back.duration, d.duration);
+  EXPECT_EQ(back.times, d.times) << "shortest round-trip digits: exact";
+  EXPECT_EQ(back.segments, d.segments);
+  EXPECT_EQ(back.transitions, d.transitions);
+  EXPECT_EQ(back.configurations, d.configurations);
+  EXPECT_EQ(back.events, d.events);
+}
+
+TEST_F(TrajectoryExportTest, JsonConformsToTheSchema) {
+  std::ifstream schemaFile(std::filesystem::path(AFFORD_SOURCE_DIR) /
+                           "docs/trajectory.schema.json");
+  ASSERT_TRUE(schemaFile) << "docs/trajectory.schema.json";
+  const json schema = json::parse(schemaFile);
+  EXPECT_EQ(schema["$schema"], "https://json-schema.org/draft/2020-12/schema");
+  std::stringstream text;
+  writeTrajectoryJson(text, exported());
+  const json doc = json::parse(text.str());
+  expectConforms(doc, schema, "$");
+  for (const json& sample : doc["samples"])
+    ASSERT_EQ(sample["q"].size(), doc["coordinates"].size());
+}
+
+TEST_F(TrajectoryExportTest, CsvHasOneColumnPerCoordinateAndMonotoneTimes) {
+  const TrajectoryExport d = exported();
+  std::stringstream csv;
+  writeTrajectoryCsv(csv, d);
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  const auto split = [](const std::string& row) {
+    std::vector<std::string> fields;
+    std::string field;
+    bool quoted = false;
+    for (char c : row) {
+      if (c == '"')
+        quoted = !quoted;
+      else if (c == ',' && !quoted)
+        fields.push_back(field), field.clear();
+      else
+        field += c;
+    }
+    fields.push_back(field);
+    return fields;
+  };
+  const auto header = split(line);
+  const std::size_t columns = static_cast<std::size_t>(problem_->model->nq) + 3;
+  ASSERT_EQ(header.size(), columns);
+  EXPECT_EQ(header[0], "time");
+  EXPECT_EQ(header[1], "segment");
+  EXPECT_EQ(header[2], "transition");
+  EXPECT_EQ(header[3], "arm/shoulder_pan_joint");
+  std::size_t rows = 0;
+  double previous = -1.0;
+  while (std::getline(csv, line)) {
+    const auto fields = split(line);
+    ASSERT_EQ(fields.size(), columns) << "row " << rows;
+    const double t = std::stod(fields[0]);
+    EXPECT_GE(t, previous) << "row " << rows;
+    EXPECT_EQ(fields[2], d.transitions[rows]) << "row " << rows;
+    EXPECT_EQ(std::stod(fields[3]), d.configurations[rows][0]) << "row " << rows;
+    previous = t;
+    ++rows;
+  }
+  EXPECT_EQ(rows, d.size());
+
+  std::stringstream events;
+  writeGripperEventsCsv(events, d);
+  ASSERT_TRUE(std::getline(events, line));
+  EXPECT_EQ(line, "time,duration,kind,gripper,handle");
+  std::size_t eventRows = 0;
+  while (std::getline(events, line)) {
+    EXPECT_EQ(split(line).size(), 5u) << line;
+    ++eventRows;
+  }
+  EXPECT_EQ(eventRows, d.events.size());
+}
+
+TEST(TrajectoryExportErrors, ReadNamesTheField) {
+  const auto message = [](const std::string& text) -> std::string {
+    std::istringstream in(text);
+    try {
+      readTrajectoryJson(in, "run.json");
+    } catch (const ImportError& e) {
+      return e.what();
+    }
+    return "nothing thrown";
+  };
+  EXPECT_NE(message("{\"format\": \"other\"}").find("not an Afford trajectory"), std::string::npos);
+  EXPECT_NE(message("[1,").find("run.json: malformed JSON"), std::string::npos);
+  const std::string head =
+      R"({"format": "afford-trajectory", "version": 1, "metadata": {"cell": "c", "planner": "p",
+          "optimizer": "none", "seed": 1, "afford_version": "0"}, "coordinates": ["a", "b"],
+          "duration": 1, )";
+  EXPECT_NE(
+      message(
+          head +
+          R"("samples": [{"time": 0, "segment": 0, "transition": "t", "q": [1]}], "events": []})")
+          .find("samples[0].q: 1 values for 2 coordinates"),
+      std::string::npos);
+  EXPECT_NE(
+      message(
+          head +
+          R"("samples": [], "events": [{"time": 0, "duration": 1, "kind": "squeeze", "gripper": "g", "handle": "h"}]})")
+          .find("events[0].kind"),
+      std::string::npos);
+  EXPECT_NE(message(head + R"("samples": []})").find("missing field 'events'"), std::string::npos);
+
+  TrajectoryExport bad;
+  bad.coordinateNames = {"a"};
+  bad.times = {0.0};
+  bad.configurations = {{1.0, 2.0}};
+  bad.segments = {0};
+  bad.transitions = {""};
+  std::ostringstream sink;
+  EXPECT_THROW(writeTrajectoryJson(sink, bad), std::invalid_argument);
+  EXPECT_THROW(writeTrajectoryCsv(sink, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace afford

@@ -6,6 +6,8 @@ add_executable(afford
   cli/graph.cpp
   cli/common.cpp
   cli/project.cpp
+  cli/export.cpp
+  cli/bench.cpp
   cli/render.cpp
 )
 # The plugins are found beside the executable (../lib/afford/plugins).

@@ -12,11 +12,13 @@ void registerCommand(const CLI::App* command, std::function<int()> run);
 /// Runs the parsed subcommand; returns the process exit status. Throws on bad input.
 int runSelected();
 
-void addInspectCommand(CLI::App& app);  ///< inspect.cpp
-void addExampleCommand(CLI::App& app);  ///< project.cpp
-void addProjectCommands(CLI::App& app); ///< project.cpp: info, runs, check
-void addSolveCommand(CLI::App& app);    ///< solve.cpp: solve, planners
-void addGraphCommand(CLI::App& app);    ///< graph.cpp
-void addRenderCommand(CLI::App& app);   ///< render.cpp
+void addInspectCommand(CLI::App& app);   ///< inspect.cpp
+void addExampleCommand(CLI::App& app);   ///< project.cpp
+void addProjectCommands(CLI::App& app);  ///< project.cpp: info, runs, check
+void addSolveCommand(CLI::App& app);     ///< solve.cpp: solve, planners
+void addGraphCommand(CLI::App& app);     ///< graph.cpp
+void addExportCommands(CLI::App& app);   ///< export.cpp: export, import
+void addBenchCommand(CLI::App& app);     ///< bench.cpp
+void addRenderCommand(CLI::App& app);    ///< render.cpp
 
 }  // namespace afford::cli

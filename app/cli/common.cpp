@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -9,6 +11,8 @@
 
 #include "afford/cell/examples.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/model/configuration.hpp"
+#include "afford/planning/trajectory_export.hpp"
 
 namespace afford::cli {
 
@@ -26,8 +30,8 @@ PluginRegistry& plugins() {
 
 void addCellInput(CLI::App* command, CellInput& input, const std::string& what) {
   auto* file = command->add_option("file", input.file, "Project file (.afford) " + what);
-  auto* example = command->add_option("--example", input.example,
-                                      "A built-in example instead of a file (afford example --list)");
+  auto* example = command->add_option(
+      "--example", input.example, "A built-in example instead of a file (afford example --list)");
   file->excludes(example);
 }
 
@@ -102,6 +106,75 @@ std::string formatSeconds(double seconds) {
   std::ostringstream os;
   os << std::fixed << std::setprecision(seconds < 10 ? 3 : 1) << seconds << " s";
   return os.str();
+}
+
+void writeProject(const CellDescription& cell, const SolveSettings& settings,
+                  const std::string& output, bool force) {
+  CellDescription stored = cell;
+  for (CellPart& part : stored.parts)
+    if (part.source.meshes.empty()) embedMeshes(part.source, ImportOptions());
+  validate(settings);
+  storage::OpenOptions o;
+  o.overwrite = force;
+  auto db = storage::ProjectDatabase::create(output, o);
+  db.saveCell(stored);
+  db.saveSettings(settings);
+}
+
+storage::RunRecord pickRun(const storage::ProjectDatabase& db, std::optional<storage::RunId> id,
+                           bool needTrajectory) {
+  if (!id) {
+    const auto runs = db.listRuns();
+    for (auto it = runs.rbegin(); it != runs.rend(); ++it)
+      if (it->hasTrajectory) {
+        id = it->id;
+        break;
+      }
+    if (!id)
+      throw std::invalid_argument("project '" + db.path().string() +
+                                  "' has no solved run yet; run 'afford solve " +
+                                  db.path().string() + "' first");
+  }
+  storage::RunRecord run = db.loadRun(*id);
+  if (needTrajectory && !run.trajectory)
+    throw std::invalid_argument("run " + std::to_string(*id) + " of '" + db.path().string() +
+                                "' is " + storage::toString(run.status) +
+                                " and has no trajectory; 'afford runs' lists the solved ones");
+  return run;
+}
+
+void expectSameCoordinates(const Model& model, const storage::RunTrajectory& trajectory) {
+  if (trajectory.coordinateNames != configurationCoordinateNames(model))
+    throw std::invalid_argument(
+        "the run's configuration coordinates are not those of the project's cell (the cell was "
+        "changed after the run); solve again to get a run of the current cell");
+}
+
+namespace {
+// Index k with times[k] <= t < times[k + 1] (the last index when t is at or past the end).
+std::size_t sampleBefore(const storage::RunTrajectory& trajectory, double time) {
+  const auto& times = trajectory.times;
+  if (times.empty()) throw std::invalid_argument("the run's trajectory has no sample");
+  const auto it = std::upper_bound(times.begin(), times.end(), time);
+  return it == times.begin() ? 0 : static_cast<std::size_t>(it - times.begin()) - 1;
+}
+}  // namespace
+
+Vector configurationAt(const Model& model, const storage::RunTrajectory& trajectory, double time) {
+  if (!std::isfinite(time))
+    throw std::invalid_argument("time " + std::to_string(time) + " is not a finite number");
+  const double t = std::clamp(time, 0.0, trajectory.duration);
+  const std::size_t k = sampleBefore(trajectory, t);
+  if (k + 1 >= trajectory.size()) return trajectory.configurations.back();
+  const double t0 = trajectory.times[k], t1 = trajectory.times[k + 1];
+  const double alpha = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
+  return interpolate(model, trajectory.configurations[k], trajectory.configurations[k + 1], alpha);
+}
+
+std::string transitionAt(const storage::RunTrajectory& trajectory, double time) {
+  const std::size_t k = sampleBefore(trajectory, time);
+  const int t = trajectory.transitions.at(k);
+  return t >= 0 ? trajectory.transitionNames.at(static_cast<std::size_t>(t)) : std::string();
 }
 
 }  // namespace afford::cli

@@ -75,7 +75,28 @@ class CancelOnInterrupt {
   void (*previous_)(int) = SIG_DFL;
 };
 
-/// The `--size WxH`-style parsing and other small helpers shared by commands.
 std::string formatSeconds(double seconds);
+
+/// Creates a project file holding `cell` (meshes embedded from files when not yet) and
+/// `settings`. Refuses an existing file unless `force`.
+void writeProject(const CellDescription& cell, const SolveSettings& settings,
+                  const std::string& output, bool force);
+
+/// The run `id`, or when absent the latest run that has a trajectory. Throws
+/// std::invalid_argument naming the file when there is none, or the id when it has no
+/// trajectory and `needTrajectory`.
+storage::RunRecord pickRun(const storage::ProjectDatabase& db, std::optional<storage::RunId> id,
+                           bool needTrajectory);
+
+/// Throws std::invalid_argument when the run's coordinates are not those of `model` (the cell
+/// was edited after the run).
+void expectSameCoordinates(const Model& model, const storage::RunTrajectory& trajectory);
+
+/// The configuration at `time` (clamped to [0, duration]), interpolated on the Lie group
+/// between the samples around it.
+Vector configurationAt(const Model& model, const storage::RunTrajectory& trajectory, double time);
+
+/// The transition name of the sample at or before `time` ("" when unlabelled).
+std::string transitionAt(const storage::RunTrajectory& trajectory, double time);
 
 }  // namespace afford::cli

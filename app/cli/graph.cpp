@@ -1,5 +1,5 @@
-// `afford graph`: build the constraint graph of a built-in example and print its summary, or
-// write it as Graphviz DOT (render with `dot -Tsvg FILE -o FILE.svg`).
+// `afford graph`: build the constraint graph of a project or a built-in example and print its
+// summary, or write it as Graphviz DOT (render with `dot -Tsvg FILE -o FILE.svg`).
 #include <fstream>
 #include <iostream>
 
@@ -8,12 +8,13 @@
 #include "afford/io/urdf.hpp"
 #include "afford/planning/problem_builder.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 
 namespace afford::cli {
 namespace {
 
 struct GraphCommandOptions {
-  std::string example;
+  CellInput input;
   std::string dot;
 };
 
@@ -21,9 +22,7 @@ GraphCommandOptions graphOptions;
 
 int runGraph(const GraphCommandOptions& o) {
   // The problem's graph (the cell's rules applied); no collision matrix is needed for it.
-  ProblemOptions po;
-  po.computeAcm = false;
-  const auto problem = buildProblem(exampleCell(o.example), ImportOptions(), po);
+  const auto problem = problemOf(loadCellInput(o.input).cell, 0, 1);
   const Graph& graph = *problem->graph;
   if (o.dot.empty()) {
     std::cout << summary(graph);
@@ -42,9 +41,8 @@ int runGraph(const GraphCommandOptions& o) {
 }  // namespace
 
 void addGraphCommand(CLI::App& app) {
-  auto* c = app.add_subcommand("graph", "The constraint graph of a built-in example");
-  c->add_option("--example", graphOptions.example, "Built-in example name (afford example --list)")
-      ->required();
+  auto* c = app.add_subcommand("graph", "The constraint graph of a project or a built-in example");
+  addCellInput(c, graphOptions.input, "whose graph to show");
   c->add_option("--dot", graphOptions.dot,
                 "Write the graph as Graphviz DOT to this file instead of printing its summary");
   registerCommand(c, [] { return runGraph(graphOptions); });

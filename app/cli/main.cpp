@@ -1,8 +1,8 @@
 // afford — the headless command line. Commands live in their own files; this one only wires
 // CLI11 and maps exceptions to exit codes at the boundary (the only place errors are caught).
+#include <CLI/CLI.hpp>
 #include <utility>
 #include <vector>
-#include <CLI/CLI.hpp>
 
 #include <iostream>
 
@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
   afford::cli::addProjectCommands(app);
   afford::cli::addSolveCommand(app);
   afford::cli::addGraphCommand(app);
+  afford::cli::addExportCommands(app);
+  afford::cli::addBenchCommand(app);
   afford::cli::addRenderCommand(app);
   try {
     app.parse(argc, argv);

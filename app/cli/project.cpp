@@ -40,18 +40,6 @@ const char* kindName(PartKind k) {
   return "?";
 }
 
-/// Writes `cell` with default solve settings as a new project (meshes embedded from files).
-void writeProject(const CellDescription& cell, const std::string& output, bool force) {
-  CellDescription stored = cell;
-  for (CellPart& part : stored.parts)
-    if (part.source.meshes.empty()) embedMeshes(part.source, ImportOptions());
-  storage::OpenOptions o;
-  o.overwrite = force;
-  auto db = storage::ProjectDatabase::create(output, o);
-  db.saveCell(stored);
-  db.saveSettings(SolveSettings());
-}
-
 int runExample(const ExampleOptions& o) {
   if (o.list || o.name.empty()) {
     if (!o.output.empty()) throw std::invalid_argument("-o needs an example NAME");
@@ -59,8 +47,9 @@ int runExample(const ExampleOptions& o) {
     return 0;
   }
   const CellDescription cell = exampleCell(o.name);  // throws, listing the known names
-  if (o.output.empty()) throw std::invalid_argument("give -o FILE to write example '" + o.name + "'");
-  writeProject(cell, o.output, o.force);
+  if (o.output.empty())
+    throw std::invalid_argument("give -o FILE to write example '" + o.name + "'");
+  writeProject(cell, SolveSettings(), o.output, o.force);
   std::cout << "wrote " << o.output << ": example '" << o.name << "' (" << cell.parts.size()
             << " models); next: afford solve " << o.output << "\n";
   return 0;
@@ -91,8 +80,9 @@ void printRuns(const std::vector<storage::RunSummary>& runs) {
     return;
   }
   std::cout << std::left << std::setw(5) << "id" << std::setw(17) << "status" << std::setw(10)
-            << "planner" << std::setw(7) << "seed" << std::setw(26) << "started (UTC)"
-            << std::right << std::setw(9) << "length" << std::setw(11) << "duration" << "\n";
+            << "planner" << std::setw(7) << "seed" << std::setw(26) << "started (UTC)" << std::right
+            << std::setw(9) << "length" << std::setw(11) << "duration"
+            << "\n";
   for (const auto& r : runs) {
     std::cout << std::left << std::setw(5) << r.id << std::setw(17) << storage::toString(r.status)
               << std::setw(10) << r.planner << std::setw(7) << r.seed << std::setw(26)
@@ -144,12 +134,9 @@ int runInfo(const FileOptions& o) {
                 {"transitions", problem->graph->transitions().size()}};
   for (const auto& [joint, values] : cell.initialJointValues) j["initial"][joint] = values;
   for (const auto& [joint, values] : cell.goalJointValues) j["goal"][joint] = values;
-  j["settings"] = {{"planner", settings.planner},
-                   {"parameters", settings.plannerParameters},
-                   {"optimizer", settings.optimizer},
-                   {"seed", settings.seed},
-                   {"time_limit", settings.timeLimit},
-                   {"threads", settings.threads}};
+  j["settings"] = {{"planner", settings.planner},      {"parameters", settings.plannerParameters},
+                   {"optimizer", settings.optimizer},  {"seed", settings.seed},
+                   {"time_limit", settings.timeLimit}, {"threads", settings.threads}};
   j["runs"] = runsJson(runs);
   if (o.json) {
     std::cout << j.dump(2) << "\n";
@@ -158,10 +145,10 @@ int runInfo(const FileOptions& o) {
   std::cout << o.file << " (schema " << db.schemaVersion() << "): cell '" << cell.name << "'\n  "
             << cell.summary << "\nmodels:\n";
   for (const auto& p : j["models"]) {
-    std::cout << "  " << std::left << std::setw(12) << p["name"].get<std::string>()
-              << std::setw(12) << p["kind"].get<std::string>() << "root "
-              << p["root_joint"].get<std::string>() << ", " << p["meshes"] << " mesh files, from "
-              << p["urdf"].get<std::string>() << "\n";
+    std::cout << "  " << std::left << std::setw(12) << p["name"].get<std::string>() << std::setw(12)
+              << p["kind"].get<std::string>() << "root " << p["root_joint"].get<std::string>()
+              << ", " << p["meshes"] << " mesh files, from " << p["urdf"].get<std::string>()
+              << "\n";
     for (const char* what : {"grippers", "handles", "contacts"}) {
       if (!p.contains(what)) continue;
       std::cout << "      " << what << ":";
@@ -211,12 +198,14 @@ int runCheck(const FileOptions& o) {
   }
   nlohmann::json j = {{"file", o.file}, {"ok", findings.empty()}};
   j["findings"] = nlohmann::json::array();
-  for (const auto& f : findings) j["findings"].push_back({{"subject", f.subject}, {"problem", f.problem}});
+  for (const auto& f : findings)
+    j["findings"].push_back({{"subject", f.subject}, {"problem", f.problem}});
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else if (findings.empty()) {
-    std::cout << o.file << ": ok (SQLite integrity, foreign keys, stored meshes and runs, the cell "
-                           "builds)\n";
+    std::cout << o.file
+              << ": ok (SQLite integrity, foreign keys, stored meshes and runs, the cell "
+                 "builds)\n";
   } else {
     std::cout << o.file << ": " << findings.size() << " problem(s)\n";
     for (const auto& f : findings) std::cout << "  " << f.subject << ": " << f.problem << "\n";
@@ -227,8 +216,8 @@ int runCheck(const FileOptions& o) {
 }  // namespace
 
 void addExampleCommand(CLI::App& app) {
-  auto* c = app.add_subcommand("example",
-                               "List the built-in examples, or write one as a project file");
+  auto* c =
+      app.add_subcommand("example", "List the built-in examples, or write one as a project file");
   c->add_flag("--list", exampleOptions.list, "List the built-in examples");
   c->add_option("name", exampleOptions.name, "Example to write (see --list)");
   c->add_option("-o,--output", exampleOptions.output, "Project file to create (.afford)");
@@ -237,7 +226,8 @@ void addExampleCommand(CLI::App& app) {
 }
 
 void addProjectCommands(CLI::App& app) {
-  auto* info = app.add_subcommand("info", "Models, annotations, graph size, task and runs of a project");
+  auto* info =
+      app.add_subcommand("info", "Models, annotations, graph size, task and runs of a project");
   info->add_option("file", infoOptions.file, "Project file")->required();
   info->add_flag("--json", infoOptions.json, "Print JSON");
   registerCommand(info, [] { return runInfo(infoOptions); });

@@ -122,11 +122,11 @@ void printText(const nlohmann::json& j, const std::string& summary) {
   std::cout << ": " << j["status"].get<std::string>() << " in "
             << formatSeconds(j["wall_time"].get<double>()) << "\n";
   const auto& st = j["statistics"];
-  std::cout << "  iterations " << st["iterations"] << ", nodes " << st["nodes"]
-            << ", components " << st["connected_components"] << ", states reached "
-            << st["states_reached"] << ", leaves " << st["leaves"] << ", e_distri "
-            << std::setprecision(4) << st["e_distri"].get<double>() << ", e_foliation "
-            << st["e_foliation"].get<double>() << "\n";
+  std::cout << "  iterations " << st["iterations"] << ", nodes " << st["nodes"] << ", components "
+            << st["connected_components"] << ", states reached " << st["states_reached"]
+            << ", leaves " << st["leaves"] << ", e_distri " << std::setprecision(4)
+            << st["e_distri"].get<double>() << ", e_foliation " << st["e_foliation"].get<double>()
+            << "\n";
   if (j.contains("race")) {
     for (const auto& r : j["race"])
       std::cout << "  seed " << r["seed"] << ": " << r["status"].get<std::string>() << " after "
@@ -150,16 +150,15 @@ void printText(const nlohmann::json& j, const std::string& summary) {
     std::cout << "transitions (tries / projection, continuity, collision failures / "
                  "successes):\n";
     for (const auto& t : j["transitions"])
-      std::cout << "  " << std::left << std::setw(48) << t["name"].get<std::string>()
-                << std::right << std::setw(7) << t["tries"].get<std::int64_t>() << " / "
+      std::cout << "  " << std::left << std::setw(48) << t["name"].get<std::string>() << std::right
+                << std::setw(7) << t["tries"].get<std::int64_t>() << " / "
                 << t["projection_failures"].get<std::int64_t>() << ", "
                 << t["continuity_failures"].get<std::int64_t>() << ", "
                 << t["collision_failures"].get<std::int64_t>() << " / "
                 << t["successes"].get<std::int64_t>() << "\n";
   }
   if (j.contains("run"))
-    std::cout << "stored as run " << j["run"] << " in " << j["project"].get<std::string>()
-              << "\n";
+    std::cout << "stored as run " << j["run"] << " in " << j["project"].get<std::string>() << "\n";
 }
 
 int runSolve(const SolveCommandOptions& o) {
@@ -188,8 +187,7 @@ int runSolve(const SolveCommandOptions& o) {
                               std::ostringstream os;
                               os << "solving: " << p.iterations << " iterations, " << p.nodes
                                  << " nodes, " << p.connectedComponents << " components, "
-                                 << p.leavesReached << " leaves, "
-                                 << formatSeconds(p.elapsed);
+                                 << p.leavesReached << " leaves, " << formatSeconds(p.elapsed);
                               line.update(os.str());
                             });
   } catch (const std::exception& e) {
@@ -243,11 +241,12 @@ int runPlugins(bool json) {
   if (json) {
     nlohmann::json j;
     for (const auto& p : reg.planners())
-      j["planners"].push_back({{"name", p.name},
-                               {"version", p.version},
-                               {"file", p.file.string()},
-                               {"description", p.description},
-                               {"parameters", parametersJson(reg.createPlanner(p.name)->parameters())}});
+      j["planners"].push_back(
+          {{"name", p.name},
+           {"version", p.version},
+           {"file", p.file.string()},
+           {"description", p.description},
+           {"parameters", parametersJson(reg.createPlanner(p.name)->parameters())}});
     for (const auto& p : reg.optimizers())
       j["optimizers"].push_back(
           {{"name", p.name},
@@ -295,14 +294,14 @@ void addSolveCommand(CLI::App& app) {
   addCellInput(c, solveOptions.input, "to solve; the run is stored in it");
   given.planner = c->add_option("--planner", s.planner, "Planner plugin (see 'afford plugins')")
                       ->capture_default_str();
-  given.params = c->add_option("--param", s.plannerParameters,
-                               "Planner parameter KEY=VALUE (repeatable)");
+  given.params =
+      c->add_option("--param", s.plannerParameters, "Planner parameter KEY=VALUE (repeatable)");
   given.optimizer = c->add_option("--optimizer", s.optimizer, "Optimizer plugin, or 'none'")
                         ->capture_default_str();
   given.optimizerParams = c->add_option("--optimizer-param", s.optimizerParameters,
                                         "Optimizer parameter KEY=VALUE (repeatable)");
-  given.seed =
-      c->add_option("--seed", s.seed, "Random seed (thread i uses seed + i)")->capture_default_str();
+  given.seed = c->add_option("--seed", s.seed, "Random seed (thread i uses seed + i)")
+                   ->capture_default_str();
   given.timeLimit = c->add_option("--time-limit", s.timeLimit, "Seconds")
                         ->check(CLI::PositiveNumber)
                         ->capture_default_str();

@@ -1,5 +1,7 @@
 #include "afford/storage/run.hpp"
 
+#include "afford/planning/trajectory_export.hpp"
+
 #include <map>
 #include <stdexcept>
 
@@ -15,24 +17,6 @@ constexpr RunStatus kAllStatuses[] = {
     RunStatus::InvalidGoal,    RunStatus::Failed,    RunStatus::Interrupted};
 
 /// "name" for one-coordinate joints, "name role" otherwise.
-std::string coordinateName(const Joint& joint, int k, bool velocity) {
-  static const char* floatingQ[] = {"x", "y", "z", "qx", "qy", "qz", "qw"};
-  static const char* planarQ[] = {"x", "y", "cos", "sin"};
-  static const char* continuousQ[] = {"cos", "sin"};
-  static const char* floatingV[] = {"vx", "vy", "vz", "wx", "wy", "wz"};
-  static const char* planarV[] = {"vx", "vy", "wz"};
-  switch (joint.type) {
-    case JointType::Floating:
-      return joint.name + " " + (velocity ? floatingV[k] : floatingQ[k]);
-    case JointType::Planar:
-      return joint.name + " " + (velocity ? planarV[k] : planarQ[k]);
-    case JointType::Continuous:
-      return velocity ? joint.name : joint.name + " " + continuousQ[k];
-    default:
-      return joint.name;
-  }
-}
-
 }  // namespace
 
 const char* toString(RunStatus status) {
@@ -83,29 +67,11 @@ RunStatus runStatusOf(PlannerStatus status) {
   return RunStatus::Failed;
 }
 
-std::vector<std::string> configurationNames(const Model& model) {
-  std::vector<std::string> names;
-  for (int i = 0; i < model.nq; ++i) {
-    const Joint& j = model.joints[model.jointOfQ[i]];
-    names.push_back(coordinateName(j, i - j.idxQ, false));
-  }
-  return names;
-}
-
-std::vector<std::string> velocityNames(const Model& model) {
-  std::vector<std::string> names;
-  for (int i = 0; i < model.nv; ++i) {
-    const Joint& j = model.joints[model.jointOfV[i]];
-    names.push_back(coordinateName(j, i - j.idxV, true));
-  }
-  return names;
-}
-
 RunTrajectory recordTrajectory(const Trajectory& trajectory, const Model& model,
                                const Graph* graph) {
   RunTrajectory out;
-  out.coordinateNames = configurationNames(model);
-  out.velocityNames = velocityNames(model);
+  out.coordinateNames = configurationCoordinateNames(model);
+  out.velocityNames = velocityCoordinateNames(model);
   const std::size_t n = trajectory.size();
   auto expectSize = [&](std::size_t size, const char* what) {
     if (size != n)

@@ -108,32 +108,49 @@ class JsonReader {
 
 }  // namespace
 
-std::vector<std::string> configurationCoordinateNames(const Model& model) {
-  std::vector<std::string> names(static_cast<std::size_t>(model.nq));
+namespace {
+
+// "<joint>" for one-coordinate joints, "<joint>.<role>" otherwise (docs/trajectory-format.md).
+std::vector<std::string> coordinateNames(const Model& model, bool velocity) {
+  static const std::vector<const char*> kNone = {""};
+  static const std::vector<const char*> kContinuousQ = {".cos", ".sin"};
+  static const std::vector<const char*> kPlanarQ = {".x", ".y", ".cos", ".sin"};
+  static const std::vector<const char*> kFloatingQ = {".x", ".y", ".z", ".qx", ".qy", ".qz", ".qw"};
+  static const std::vector<const char*> kPlanarV = {".vx", ".vy", ".wz"};
+  static const std::vector<const char*> kFloatingV = {".vx", ".vy", ".vz", ".wx", ".wy", ".wz"};
+  std::vector<std::string> names(static_cast<std::size_t>(velocity ? model.nv : model.nq));
   for (std::size_t j = 1; j < model.joints.size(); ++j) {
     const Joint& joint = model.joints[j];
-    std::vector<const char*> suffixes;
+    const int n = velocity ? joint.nv : joint.nq;
+    if (n == 0) continue;  // fixed, and mimic joints that follow their master
+    const std::vector<const char*>* suffixes = &kNone;
     switch (joint.type) {
-      case JointType::Revolute:
-      case JointType::Prismatic:
-        suffixes = {""};
-        break;
       case JointType::Continuous:
-        suffixes = {".cos", ".sin"};
+        suffixes = velocity ? &kNone : &kContinuousQ;
         break;
       case JointType::Planar:
-        suffixes = {".x", ".y", ".cos", ".sin"};
+        suffixes = velocity ? &kPlanarV : &kPlanarQ;
         break;
       case JointType::Floating:
-        suffixes = {".x", ".y", ".z", ".qx", ".qy", ".qz", ".qw"};
+        suffixes = velocity ? &kFloatingV : &kFloatingQ;
         break;
-      case JointType::Fixed:
+      default:
         break;
     }
-    if (joint.nq == 0) continue;  // mimic joints follow their master
-    for (int k = 0; k < joint.nq; ++k) names.at(joint.idxQ + k) = joint.name + suffixes.at(k);
+    const int start = velocity ? joint.idxV : joint.idxQ;
+    for (int k = 0; k < n; ++k) names.at(start + k) = joint.name + suffixes->at(k);
   }
   return names;
+}
+
+}  // namespace
+
+std::vector<std::string> configurationCoordinateNames(const Model& model) {
+  return coordinateNames(model, false);
+}
+
+std::vector<std::string> velocityCoordinateNames(const Model& model) {
+  return coordinateNames(model, true);
 }
 
 TrajectoryExport makeTrajectoryExport(const Trajectory& trajectory, const Model& model,

@@ -64,6 +64,9 @@ struct TrajectoryExport {
 /// continuous ".cos" ".sin"; planar ".x" ".y" ".cos" ".sin"; floating ".x" ".y" ".z" ".qx"
 /// ".qy" ".qz" ".qw". Mimic joints have no coordinate.
 std::vector<std::string> configurationCoordinateNames(const Model& model);
+/// One name per velocity coordinate: "<joint>" for one-coordinate joints, "<joint>.vx" … ".wz"
+/// for planar and floating joints (linear then angular, in the joint frame).
+std::vector<std::string> velocityCoordinateNames(const Model& model);
 
 /// The export of `trajectory`, solved on `model` whose constraint graph is `graph` (which
 /// names the transitions). `metadata` is copied as given. Throws std::invalid_argument when a

@@ -58,10 +58,10 @@ struct RunGripperEvent {
 /// coordinateNames.size() values, each velocity velocityNames.size() values, transitions are
 /// -1 (unlabelled) or indices into transitionNames, stops are sample indices.
 struct RunTrajectory {
-  /// One per configuration coordinate: the joint name, followed for multi-coordinate joints
-  /// by the coordinate's role ("box/root qx", "base/root cos").
+  /// One per configuration coordinate, as configurationCoordinateNames (trajectory_export.hpp)
+  /// names them ("box/root_joint.qx", "base/root.cos").
   std::vector<std::string> coordinateNames;
-  /// One per velocity coordinate, same convention ("box/root wx").
+  /// One per velocity coordinate, as velocityCoordinateNames ("box/root_joint.wx").
   std::vector<std::string> velocityNames;
   std::vector<double> times;
   std::vector<Vector> configurations;
@@ -84,9 +84,6 @@ struct RunTrajectory {
 RunTrajectory recordTrajectory(const Trajectory& trajectory, const Model& model,
                                const Graph* graph);
 
-/// The coordinate names recordTrajectory uses.
-std::vector<std::string> configurationNames(const Model& model);
-std::vector<std::string> velocityNames(const Model& model);
 
 /// How a run ended, given to ProjectDatabase::completeRun.
 struct RunResult {

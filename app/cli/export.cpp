@@ -1,0 +1,178 @@
+// `afford export`: a stored run's trajectory (JSON or CSV), a part's annotations (SRDF), or the
+// constraint graph (DOT), from a project file; and `afford import`: a project from a scene file.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "afford/graph/export.hpp"
+#include "afford/io/scene.hpp"
+#include "afford/io/srdf_writer.hpp"
+#include "afford/planning/trajectory_export.hpp"
+#include "afford/storage/project_database.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+
+namespace afford::cli {
+namespace {
+
+struct ExportOptions {
+  std::string file;
+  std::optional<storage::RunId> run;
+  std::string format;
+  std::string output;
+  std::string part;
+} exportOptions;
+
+struct ImportCommandOptions {
+  std::string scene;
+  std::string output;
+  std::vector<std::string> packagePaths;
+  bool force = false;
+} importOptions;
+
+TrajectoryExport exportOf(const storage::RunRecord& run, const std::string& cellName) {
+  const storage::RunTrajectory& t = *run.trajectory;
+  TrajectoryExport out;
+  out.metadata.cell = cellName;
+  out.metadata.planner = run.settings.planner;
+  out.metadata.optimizer = run.settings.optimizer;
+  out.metadata.seed = run.settings.seed;
+  out.metadata.affordVersion = run.affordVersion;
+  out.coordinateNames = t.coordinateNames;
+  out.times = t.times;
+  out.segments = t.segments;
+  out.duration = t.duration;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const Vector& q = t.configurations[k];
+    out.configurations.emplace_back(q.data(), q.data() + q.size());
+    const int label = t.transitions[k];
+    out.transitions.push_back(label >= 0 ? t.transitionNames.at(static_cast<std::size_t>(label))
+                                         : std::string());
+  }
+  for (const storage::RunGripperEvent& e : t.events)
+    out.events.push_back({e.time, e.duration, e.kind, e.gripper, e.handle});
+  return out;
+}
+
+std::ofstream openOutput(const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::invalid_argument("-o '" + path + "': cannot open the file for writing");
+  return out;
+}
+
+void closeOutput(std::ofstream& out, const std::string& path) {
+  out.close();
+  if (!out) throw std::invalid_argument("-o '" + path + "': writing failed (disk full?)");
+}
+
+// The events file beside a CSV trajectory: OUT.csv -> OUT.events.csv.
+std::string eventsPath(const std::string& output) {
+  std::filesystem::path p(output);
+  const std::string stem = p.extension() == ".csv" ? p.stem().string() : p.filename().string();
+  return (p.parent_path() / (stem + ".events.csv")).string();
+}
+
+int runExport(const ExportOptions& o) {
+  storage::OpenOptions ro;
+  ro.readOnly = true;
+  const auto db = storage::ProjectDatabase::open(o.file, ro);
+  const CellDescription cell = db.loadCell();
+  if (o.format == "json" || o.format == "csv") {
+    const storage::RunRecord run = pickRun(db, o.run, true);
+    const TrajectoryExport data = exportOf(run, cell.name);
+    std::ofstream out = openOutput(o.output);
+    if (o.format == "json") {
+      writeTrajectoryJson(out, data);
+      closeOutput(out, o.output);
+      std::cout << "wrote " << o.output << ": run " << run.id << ", " << data.size() << " samples, "
+                << data.duration << " s, " << data.events.size()
+                << " gripper events (schema: docs/trajectory.schema.json)\n";
+    } else {
+      writeTrajectoryCsv(out, data);
+      closeOutput(out, o.output);
+      const std::string events = eventsPath(o.output);
+      std::ofstream ev = openOutput(events);
+      writeGripperEventsCsv(ev, data);
+      closeOutput(ev, events);
+      std::cout << "wrote " << o.output << " (" << data.size() << " samples) and " << events << " ("
+                << data.events.size() << " gripper events): run " << run.id << "\n";
+    }
+    return 0;
+  }
+  if (o.format == "srdf") {
+    std::vector<const CellPart*> candidates;
+    std::string names;
+    for (const CellPart& p : cell.parts) {
+      names += (names.empty() ? "" : ", ") + p.prefix;
+      if (o.part.empty()
+              ? !annotationsOf(p).handles.empty() || !annotationsOf(p).grippers.empty() ||
+                    !annotationsOf(p).contacts.empty() || !p.source.srdf.empty()
+              : p.prefix == o.part)
+        candidates.push_back(&p);
+    }
+    if (candidates.empty())
+      throw std::invalid_argument("--part '" + o.part + "': no such model (models: " + names + ")");
+    if (candidates.size() > 1)
+      throw std::invalid_argument("several models have annotations; choose one with --part (" +
+                                  names + ")");
+    std::ofstream out = openOutput(o.output);
+    out << writePartSrdf(*candidates.front());
+    closeOutput(out, o.output);
+    std::cout << "wrote " << o.output << ": the SRDF of '" << candidates.front()->prefix << "'\n";
+    return 0;
+  }
+  if (o.format == "dot") {
+    const auto problem = problemOf(cell, 0, 1);
+    std::ofstream out = openOutput(o.output);
+    out << toDot(*problem->graph);
+    closeOutput(out, o.output);
+    std::cout << "wrote " << o.output << ": " << problem->graph->states().size() << " states, "
+              << problem->graph->transitions().size()
+              << " transitions (render: dot -Tsvg FILE -o FILE.svg)\n";
+    return 0;
+  }
+  throw std::invalid_argument("--format '" + o.format + "': expected json, csv, srdf or dot");
+}
+
+int runImport(const ImportCommandOptions& o) {
+  SceneOptions so;
+  for (const auto& p : o.packagePaths) so.packageRoots.emplace_back(p);
+  const SceneFile scene = loadSceneFile(o.scene, so);
+  for (const auto& w : scene.warnings) std::cerr << "afford: warning: " << w << "\n";
+  writeProject(scene.cell, scene.settings, o.output, o.force);
+  std::size_t meshes = 0;
+  for (const CellPart& p : scene.cell.parts) meshes += p.source.meshes.size();
+  std::cout << "wrote " << o.output << ": cell '" << scene.cell.name << "', "
+            << scene.cell.parts.size() << " models, " << meshes
+            << " mesh files embedded; next: afford info " << o.output << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void addExportCommands(CLI::App& app) {
+  auto* c = app.add_subcommand(
+      "export",
+      "Export from a project: a run's trajectory (json, csv: time, joint values, segment "
+      "transitions, gripper events), a model's annotations (srdf) or the constraint graph (dot)");
+  c->add_option("file", exportOptions.file, "Project file")->required();
+  c->add_option("--run", exportOptions.run, "Run id (default: the latest solved run)");
+  c->add_option("--format", exportOptions.format, "json, csv, srdf or dot")
+      ->required()
+      ->check(CLI::IsMember({"json", "csv", "srdf", "dot"}));
+  c->add_option("-o,--output", exportOptions.output, "File to write")->required();
+  c->add_option("--part", exportOptions.part, "The model whose SRDF to write (srdf)");
+  registerCommand(c, [] { return runExport(exportOptions); });
+
+  auto* i = app.add_subcommand("import",
+                               "Build a project file from a scene file (YAML, docs/scene-file.md)");
+  i->add_option("scene", importOptions.scene, "Scene file")->required();
+  i->add_option("-o,--output", importOptions.output, "Project file to create")->required();
+  i->add_option("--package-path", importOptions.packagePaths,
+                "Folder holding ROS-style packages for package:// URIs (repeatable; searched "
+                "before the scene's package_paths)");
+  i->add_flag("--force", importOptions.force, "Overwrite an existing project file");
+  registerCommand(i, [] { return runImport(importOptions); });
+}
+
+}  // namespace afford::cli

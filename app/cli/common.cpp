@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -114,11 +115,31 @@ void writeProject(const CellDescription& cell, const SolveSettings& settings,
   for (CellPart& part : stored.parts)
     if (part.source.meshes.empty()) embedMeshes(part.source, ImportOptions());
   validate(settings);
-  storage::OpenOptions o;
-  o.overwrite = force;
-  auto db = storage::ProjectDatabase::create(output, o);
-  db.saveCell(stored);
-  db.saveSettings(settings);
+  std::error_code ec;
+  if (std::filesystem::exists(output, ec) && !force)
+    throw std::invalid_argument("'" + output + "' exists; give --force to overwrite it");
+  // Written beside the target and renamed when complete, so a failure or a kill never leaves a
+  // half-written project under the target's name.
+  const std::string partial = output + ".partial";
+  struct RemoveOnFailure {
+    std::string path;
+    bool done = false;
+    ~RemoveOnFailure() {
+      if (done) return;
+      std::error_code e;
+      for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix, e);
+    }
+  } guard{partial};
+  {
+    storage::OpenOptions o;
+    o.overwrite = true;
+    auto db = storage::ProjectDatabase::create(partial, o);
+    db.saveCell(stored);
+    db.saveSettings(settings);
+  }
+  std::filesystem::rename(partial, output, ec);
+  if (ec) throw std::invalid_argument("cannot write '" + output + "': " + ec.message());
+  guard.done = true;
 }
 
 storage::RunRecord pickRun(const storage::ProjectDatabase& db, std::optional<storage::RunId> id,

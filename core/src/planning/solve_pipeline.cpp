@@ -36,8 +36,10 @@ SolveOutcome solveWithSettings(const PluginRegistry& registry,
   std::shared_ptr<const PathVector> path = out.race.planners[out.race.winner]->solution();
   out.statistics.pathLength = path->length();
   if (optimizer) {
+    // Optimization gets twice the planning time, at least 2 s, within the time limit: a user
+    // who waited 0.1 s for a plan should not wait a minute for its shortcuts.
     StopCondition ostop;
-    ostop.timeLimit = std::max(1.0, settings.timeLimit);
+    ostop.timeLimit = std::min(settings.timeLimit, std::max(2.0, 2.0 * out.race.elapsed));
     ostop.cancel = cancel;
     path = optimizer->optimize(*problem, path, out.winningSeed, ostop);
     out.statistics.optimizedLength = path->length();

@@ -34,9 +34,10 @@ struct SolveOutcome {
 };
 
 /// Solves `problem` with `settings` (validated first: std::invalid_argument names the bad
-/// field; an unknown plugin or parameter throws too, listing the known ones). A cancel raised
-/// during optimization keeps the planner's path (optimizers return a valid path when stopped).
-/// `progress` receives thread 0's reports.
+/// field; an unknown plugin or parameter throws too, listing the known ones). The optimizer
+/// runs for at most twice the planning time (at least 2 s, at most settings.timeLimit). A cancel
+/// raised during optimization keeps the planner's path (optimizers return a valid path when
+/// stopped). `progress` receives thread 0's reports.
 SolveOutcome solveWithSettings(const PluginRegistry& registry,
                                const std::shared_ptr<const Problem>& problem,
                                const SolveSettings& settings,

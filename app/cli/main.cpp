@@ -33,7 +33,10 @@ int runSelected() {
 int main(int argc, char** argv) {
   CLI::App app{
       "afford — manipulation planning for documented objects (headless).\n"
-      "Exit status: 0 success, 2 bad input or file, 3 not solved (solve), 1 internal error."};
+      "Exit status: 0 success, 2 bad input or file, 3 not solved (solve), 1 internal error.\n"
+      "Start: afford example pick-place -o cell.afford && afford solve cell.afford "
+      "(docs/cli.md).",
+      "afford"};
   app.require_subcommand(1);
   afford::cli::addInspectCommand(app);
   afford::cli::addExampleCommand(app);

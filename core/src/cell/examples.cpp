@@ -93,7 +93,7 @@ ModelSource boxSource() {
 CellDescription pickPlace() {
   CellDescription c;
   c.name = "pick-place";
-  c.summary = "one arm moves a box with five handles to another spot of the table";
+  c.summary = "one arm moves a box with six handles to another spot of the table";
   c.parts.push_back(arm(c, "arm", SE3()));
   c.parts.push_back(table(placeAt(0.55, 0.0)));
   c.parts.push_back(object("box", boxSource(), kOneArmLower, kOneArmUpper));

@@ -85,14 +85,17 @@ class MRRT final : public Planner {
                       {},
                       "use level-set transitions towards leaves reached by other components "
                       "(crossed foliation)"});
+    // 1 by default: on swap, 0.25 solved 0 of 1 seeds in 40 s and 1.0 solved 5 of 5 (median
+    // 3.8 s, loaded machine); pick-place, drawer, flip, flip-crossed were as fast or faster.
     declareParameter({"level_set_probability",
                       ParameterType::Double,
-                      0.25,
+                      1.0,
                       0.0,
                       1.0,
                       {},
                       "when leaf_tracking is on and q_near's state has level-set transitions, "
-                      "probability to extend through one towards another component's leaf"});
+                      "probability to first try one towards another component's leaf (a "
+                      "normal extension follows when it fails)"});
     declareParameter({"waypoints",
                       ParameterType::Choice,
                       std::string("chain"),
@@ -173,15 +176,21 @@ class MRRT final : public Planner {
     // Long motions (not short, not level sets) are also checked with the containing state's
     // mask: the transition mask of an edge leaving a preplace waypoint skips the object against
     // its support along the whole transfer, which would let it pass through the table.
+    // Level-set motions end in contact (the object placed, or grasped), which their transition
+    // mask allows along the whole motion; strictMasks_ also applies the containing state's
+    // mask, used on all but the end of the motion (see validate), so that the object does not
+    // pass through its support, nor the fingers through the object, on the way.
     masks_.clear();
+    strictMasks_.clear();
     for (int t = 0; t < static_cast<int>(graph_->transitions().size()); ++t) {
       const Transition& tr = graph_->transition(t);
       std::vector<char> mask = filters_->transition(t);
-      if (!tr.isShort && !tr.isLevelSet()) {
-        const std::vector<char>& inState = filters_->state(tr.containingState);
-        for (std::size_t k = 0; k < mask.size(); ++k) mask[k] = mask[k] && inState[k];
-      }
+      std::vector<char> strict = mask;
+      const std::vector<char>& inState = filters_->state(tr.containingState);
+      for (std::size_t k = 0; k < strict.size(); ++k) strict[k] = strict[k] && inState[k];
+      if (!tr.isShort && !tr.isLevelSet()) mask = strict;
       masks_.push_back(std::move(mask));
+      strictMasks_.push_back(std::move(strict));
     }
     rng_.seed(seed());
     const int nt = static_cast<int>(graph_->transitions().size());
@@ -710,7 +719,20 @@ class MRRT final : public Planner {
   bool validate(TransitionIndex t, const Path& path, PathValidationResult& result) {
     PathValidationRequest request = request_;
     request.ignoredPairs = &masks_[t];
-    return validatePath(*validation_, *vdata_, path, request, result);
+    if (!validatePath(*validation_, *vdata_, path, request, result)) return false;
+    if (!graph_->transition(t).isLevelSet()) return true;
+    // The contact of a level-set motion is made in the last kContactApproach of its length;
+    // before that, the containing state's pairs are checked too.
+    const double length = path.length();
+    const double head = length * (1.0 - kContactApproach);
+    if (head <= 0.0) return true;
+    const PathPtr part = path.extract(0.0, head);
+    if (!part) return false;
+    request.ignoredPairs = &strictMasks_[t];
+    PathValidationResult strict;
+    if (validatePath(*validation_, *vdata_, *part, request, strict)) return true;
+    result = strict;  // its valid part is a prefix of `path` too
+    return false;
   }
 
   PathPtr relabel(const PathPtr& path, TransitionIndex label) {
@@ -800,7 +822,9 @@ class MRRT final : public Planner {
   std::unique_ptr<ValidationModel> validation_;
   std::unique_ptr<ValidationData> vdata_;
   std::unique_ptr<CollisionFilters> filters_;
-  std::vector<std::vector<char>> masks_;
+  std::vector<std::vector<char>> masks_, strictMasks_;
+  /// Fraction of a level-set motion, at its end, within which the contact it makes may appear.
+  static constexpr double kContactApproach = 0.25;
   std::mt19937_64 rng_;
   std::vector<double> hessian_;
   std::vector<TransitionStatistics> stats_;
@@ -816,7 +840,7 @@ class MRRT final : public Planner {
   bool initialConnectionsPending_ = false;
   std::int64_t goalsGenerated_ = 0;
   // parameters
-  double range_ = 0.8, goalBias_ = 0.1, levelSetProbability_ = 0.25, hessianBound_ = 10.0;
+  double range_ = 0.8, goalBias_ = 0.1, levelSetProbability_ = 1.0, hessianBound_ = 10.0;
   std::int64_t maxNodes_ = 20000, goalPeriod_ = 500;
   bool leafTracking_ = true, wholeChain_ = true, dichotomy_ = false;
   int connectAttempts_ = 4, goalConfigurations_ = 2, hessianSamples_ = 20;

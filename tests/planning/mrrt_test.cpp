@@ -241,9 +241,9 @@ TEST(Mrrt, CrossedFoliationNeedsLeafTracking) {
     if (on[k].status != PlannerStatus::Solved) continue;
     SCOPED_TRACE("flip-crossed seed " + std::to_string(k + 1));
     expectSolutionValid(*problem, *on[k].path);
-    // Counted only when the independent checker accepts it too. Measured: seed 18's path has a
-    // 0.09 mm block/table penetration (restingDepth is 0.01 mm) on one segment; reported here,
-    // and the other 19 pass.
+    // Counted only when the independent checker accepts it too (it found a 0.09 mm block/table
+    // penetration on seed 18 before level-set motions were checked with their containing
+    // state's pairs; measured since: 20 of 20 accepted).
     const SolutionReport report = checkSolution(*problem, *on[k].path, SolutionCheckOptions());
     if (report.valid())
       ++solvedOn;

@@ -207,6 +207,7 @@ struct ProjectDatabase::Impl {
   void markInterruptedRuns();
   void writeCell(const CellDescription& cell);
   void writePart(const CellPart& part, int position);
+  void writeSettings(const SolveSettings& settings);
 };
 
 void ProjectDatabase::Impl::migrate() {
@@ -486,6 +487,14 @@ void ProjectDatabase::Impl::writeCell(const CellDescription& cell) {
       s.run();
     }
   }
+  {
+    connection.execute("DELETE FROM graph_weights", context);
+    Statement s(connection, "INSERT INTO graph_weights (name, weight) VALUES (?, ?)", context);
+    for (const auto& [name, weight] : cell.graphWeights) {
+      s.bindAll(name, weight);
+      s.run();
+    }
+  }
   // Mesh bytes are shared by content: drop those no part refers to any more.
   connection.execute("DELETE FROM meshes WHERE hash NOT IN (SELECT hash FROM part_meshes)",
                      context);
@@ -621,10 +630,43 @@ CellDescription ProjectDatabase::loadCell() const {
       Statement s(c, "SELECT grippers, handles, allow FROM graph_rules ORDER BY position", context);
       while (s.step()) cell.graphRules.push_back({s.text(0), s.text(1), s.integer(2) != 0});
     }
+    {
+      Statement s(c, "SELECT name, weight FROM graph_weights ORDER BY name", context);
+      while (s.step()) cell.graphWeights[s.text(0)] = s.real(1);
+    }
   } catch (const std::invalid_argument& e) {
     throw impl_->damaged(e.what());
   }
   return cell;
+}
+
+void ProjectDatabase::saveProject(const CellDescription& cell, const SolveSettings& settings,
+                                  const std::vector<CommandLogEntry>& commandLog) {
+  validate(settings);
+  for (std::size_t k = 1; k < commandLog.size(); ++k)
+    if (commandLog[k - 1].undone && !commandLog[k].undone)
+      throw std::invalid_argument("command log entry " + std::to_string(k) +
+                                  " is not undone but follows an undone entry");
+  const char* context = "saving the project";
+  WriteTransaction tx(impl_->connection, context);
+  impl_->writeCell(cell);
+  impl_->writeSettings(settings);
+  impl_->connection.execute("DELETE FROM command_log", context);
+  Statement s(impl_->connection,
+              "INSERT INTO command_log (position, command, undone) VALUES (?, ?, ?)", context);
+  for (std::size_t k = 0; k < commandLog.size(); ++k) {
+    s.bindAll(int(k), commandLog[k].command, commandLog[k].undone ? 1 : 0);
+    s.run();
+  }
+  tx.commit();
+}
+
+std::vector<CommandLogEntry> ProjectDatabase::loadCommandLog() const {
+  Statement s(impl_->connection, "SELECT command, undone FROM command_log ORDER BY position",
+              "loading the command log");
+  std::vector<CommandLogEntry> out;
+  while (s.step()) out.push_back({s.text(0), s.integer(1) != 0});
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -632,9 +674,14 @@ CellDescription ProjectDatabase::loadCell() const {
 
 void ProjectDatabase::saveSettings(const SolveSettings& settings) {
   validate(settings);
+  WriteTransaction tx(impl_->connection, "saving the solve settings");
+  impl_->writeSettings(settings);
+  tx.commit();
+}
+
+void ProjectDatabase::Impl::writeSettings(const SolveSettings& settings) {
   const char* context = "saving the solve settings";
-  WriteTransaction tx(impl_->connection, context);
-  Statement s(impl_->connection,
+  Statement s(connection,
               "INSERT OR REPLACE INTO solve_settings (id, planner, planner_parameters, optimizer, "
               "optimizer_parameters, seed, time_limit, max_iterations, threads) "
               "VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?)",
@@ -643,7 +690,6 @@ void ProjectDatabase::saveSettings(const SolveSettings& settings) {
             jsonStrings(settings.optimizerParameters), std::int64_t(settings.seed),
             settings.timeLimit, settings.maxIterations, settings.threads);
   s.run();
-  tx.commit();
 }
 
 SolveSettings ProjectDatabase::loadSettings() const {

@@ -212,10 +212,25 @@ CREATE TABLE run_gripper_events (
 );
 )sql";
 
+// Version 4: the editor. Graph weights by transition or chain name (CellDescription::
+// graphWeights), and the command log: one JSON object per edit, in order, the undone ones
+// (available to redo) flagged; written in the same transaction as the cell it produced.
+const char* const kVersion4 = R"sql(
+CREATE TABLE graph_weights (
+  name TEXT PRIMARY KEY,
+  weight REAL NOT NULL
+);
+CREATE TABLE command_log (
+  position INTEGER PRIMARY KEY,
+  command TEXT NOT NULL,
+  undone INTEGER NOT NULL CHECK (undone IN (0, 1))
+);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3};
+  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4};
   return steps;
 }
 
@@ -231,6 +246,8 @@ std::vector<std::string> requiredTables(int version) {
   if (version >= 3)
     for (const char* t : {"run_trajectories", "run_trajectory_labels", "run_gripper_events"})
       tables.push_back(t);
+  if (version >= 4)
+    for (const char* t : {"graph_weights", "command_log"}) tables.push_back(t);
   return tables;
 }
 

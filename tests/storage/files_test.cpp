@@ -132,6 +132,33 @@ TEST(StorageFiles, Version2FilesAreUpgradedAndTheirDeadWritersRunsInterrupted) {
   EXPECT_TRUE(db.check().empty());
 }
 
+TEST(StorageFiles, Version3FilesAreUpgradedWithoutWeightsOrCommandLog) {
+  TempFolder dir;
+  const auto file = dir / "v3.afford";
+  writeVersion1(file);
+  test::rawSql(file, std::string(detail::migrations()[0]) + detail::migrations()[1] +
+                         "PRAGMA user_version = 3;");
+  auto db = ProjectDatabase::open(file);
+  EXPECT_EQ(db.schemaVersion(), 4);
+  expectVersion1Data(db);
+  EXPECT_TRUE(db.loadCell().graphWeights.empty());
+  EXPECT_TRUE(db.loadCommandLog().empty());
+  EXPECT_TRUE(db.check().empty());
+  // The upgraded file stores weights and a log, in one transaction with the cell.
+  CellDescription cell = db.loadCell();
+  cell.graphWeights["transit"] = 2.5;
+  const std::vector<CommandLogEntry> log = {{R"({"command":"new"})", false},
+                                            {R"({"command":"set-weight"})", true}};
+  db.saveProject(cell, db.loadSettings(), log);
+  const auto reopened = ProjectDatabase::open(file);
+  EXPECT_EQ(reopened.loadCell().graphWeights, cell.graphWeights);
+  EXPECT_EQ(reopened.loadCommandLog(), log);
+  // An undone entry before a done one is refused, and nothing is written.
+  EXPECT_THROW(db.saveProject(CellDescription(), db.loadSettings(), {{"{}", true}, {"{}", false}}),
+               std::invalid_argument);
+  EXPECT_EQ(ProjectDatabase::open(file).loadCommandLog(), log);
+}
+
 TEST(StorageFiles, NewerSchemasAreRefused) {
   TempFolder dir;
   const auto file = dir / "newer.afford";

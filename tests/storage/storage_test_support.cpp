@@ -138,6 +138,7 @@ void expectSameCell(const CellDescription& expected, const CellDescription& actu
     EXPECT_EQ(expected.graphRules[k].handles, actual.graphRules[k].handles);
     EXPECT_EQ(expected.graphRules[k].allow, actual.graphRules[k].allow);
   }
+  EXPECT_EQ(expected.graphWeights, actual.graphWeights);
 }
 
 void expectSameTrajectory(const RunTrajectory& e, const RunTrajectory& a) {

@@ -23,6 +23,8 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
 
   GraphOptions go = options.graph;
   go.rules.insert(go.rules.end(), description.graphRules.begin(), description.graphRules.end());
+  // The cell's weights override options of the same name: they are what the user set.
+  for (const auto& [name, weight] : description.graphWeights) go.weights[name] = weight;
   problem->graph = buildGraph(cell.model, go);
 
   for (const auto& [joint, values] : description.goalJointValues) {

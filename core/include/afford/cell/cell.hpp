@@ -77,6 +77,9 @@ struct CellDescription {
   std::map<std::string, std::vector<double>> goalJointValues;
   /// Which gripper/handle pairs the constraint graph may use.
   std::vector<GraphRule> graphRules;
+  /// Weights of graph transitions or chains by name (GraphOptions::weights): how often a
+  /// planner picks them. Names the graph does not have are refused by buildGraph.
+  std::map<std::string, double> graphWeights;
 };
 
 struct Cell {

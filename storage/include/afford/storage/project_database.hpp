@@ -27,9 +27,18 @@
 
 namespace afford::storage {
 
-/// The schema version this build writes and the newest it reads (1 → 2 → 3, see
+/// The schema version this build writes and the newest it reads (1 → 2 → 3 → 4, see
 /// docs/project-file.md).
-constexpr int kSchemaVersion = 3;
+constexpr int kSchemaVersion = 4;
+
+/// One entry of the editor's command log (schema 4): a JSON object naming a command and its
+/// parameters (the format is the editor's, see docs/editing.md; storage keeps it verbatim).
+/// Undone entries are the redo branch: they follow every entry that is not undone.
+struct CommandLogEntry {
+  std::string command;  ///< JSON text
+  bool undone = false;
+  bool operator==(const CommandLogEntry&) const = default;
+};
 
 struct OpenOptions {
   /// open(): read-only connections never write, never migrate and never mark runs
@@ -88,6 +97,16 @@ class ProjectDatabase {
   /// The stored cell. Parts come back with `annotations` always set (annotationsOf of the
   /// saved part, stored as rows) and `source.meshes` filled, so buildCell needs no file.
   CellDescription loadCell() const;
+
+  /// Replaces the cell (as saveCell), the solve settings (as saveSettings) and the command log
+  /// in one transaction: the editor's save, so that the log always describes the stored cell.
+  /// Throws std::invalid_argument for invalid settings or a log whose undone entries do not
+  /// all follow the others, StorageError as saveCell; the file then holds what it held.
+  void saveProject(const CellDescription& cell, const SolveSettings& settings,
+                   const std::vector<CommandLogEntry>& commandLog);
+
+  /// The stored command log, in order (empty for files never edited by the editor).
+  std::vector<CommandLogEntry> loadCommandLog() const;
 
   /// Replaces the stored solve settings (after validate(), which throws
   /// std::invalid_argument).

@@ -37,6 +37,7 @@ find_package(yaml-cpp REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(storage)
+add_subdirectory(editor)
 add_subdirectory(plugins)
 add_subdirectory(gui)
 add_subdirectory(app)

@@ -1,0 +1,110 @@
+/// @file commands.hpp
+/// The editor's commands, made by these factory functions (the classes are private). Each
+/// returns a command not yet applied; run it through Project::execute. Names of annotations
+/// in a part (gripper, handle, contact, link) are the part's own, unprefixed; names in the
+/// task (joints, grasps, supports) are the Model's prefixed ones ("arm/gripper").
+///
+/// Log types (Command::type) and what they change are listed in docs/editing.md.
+/// Thread safety: the factories are reentrant.
+#pragma once
+
+#include <optional>
+
+#include "afford/editor/command.hpp"
+
+namespace afford::editor {
+
+/// Which joint values a task command edits.
+enum class JointRole { Initial, Goal };
+const char* toString(JointRole role);
+/// "initial" or "goal"; throws std::invalid_argument naming the text otherwise.
+JointRole jointRoleFromString(const std::string& text);
+
+// --- models ----------------------------------------------------------------------------------
+
+/// Adds `part` at the end of the cell (type "import-robot", "import-object" or
+/// "import-environment" by part.kind). Its meshes must be embedded (see import.hpp). Applying
+/// refuses an empty prefix, one with '/', one already used, and sources buildCell refuses.
+CommandPtr importPart(CellPart part);
+/// Removes the part and the initial/goal values and graph weights naming it ("remove").
+CommandPtr removePart(std::string prefix);
+/// Renames a part's prefix, rewriting the joint values, graph rules and weights that name
+/// "from/..." to "to/..." ("rename").
+CommandPtr renamePart(std::string from, std::string to);
+/// Sets the part's base pose in the world ("set-pose"); merges with the next set-pose of the
+/// same part.
+CommandPtr setBasePose(std::string prefix, SE3 pose);
+/// Sets the cell's name and summary ("set-info").
+CommandPtr setCellInfo(std::string name, std::string summary);
+
+// --- annotations (in CellPart::annotations; the SRDF's are copied there first) ---------------
+
+/// Applying refuses an unknown link, a name already used in the part, a negative clearance,
+/// and (contacts) polygons with fewer than three points or indices out of range.
+CommandPtr addGripper(std::string prefix, GripperAnnotation gripper);  ///< "add-gripper"
+CommandPtr addHandle(std::string prefix, HandleAnnotation handle);     ///< "add-handle"
+CommandPtr addContact(std::string prefix, ContactAnnotation contact);  ///< "add-contact"
+/// Replace the annotation named `name` (the new one may have another name); merge with the
+/// next edit of the same annotation (dragging a handle frame).
+CommandPtr editGripper(std::string prefix, std::string name, GripperAnnotation gripper);
+CommandPtr editHandle(std::string prefix, std::string name, HandleAnnotation handle);
+CommandPtr editContact(std::string prefix, std::string name, ContactAnnotation contact);
+CommandPtr removeGripper(std::string prefix, std::string name);
+CommandPtr removeHandle(std::string prefix, std::string name);
+CommandPtr removeContact(std::string prefix, std::string name);
+
+// --- task -------------------------------------------------------------------------------------
+
+/// Sets one joint's initial or goal values (layout of CellDescription::initialJointValues);
+/// empty `values` removes the entry ("set-joint"). Merges with the next set-joint of the same
+/// joint and role. Applying refuses an unknown joint or a wrong count.
+CommandPtr setJointValues(JointRole role, std::string joint, std::vector<double> values);
+/// Sets an object's root pose (world_M_root) as initial or goal values of its floating or
+/// planar root joint ("set-object-pose"; the goal form is what `afford edit set-goal` makes).
+/// Merges like set-joint.
+CommandPtr setObjectPose(JointRole role, std::string prefix, SE3 worldPose);
+
+/// Where to put an object down.
+struct PlaceRequest {
+  std::string object;         ///< part prefix of a free-flying object
+  std::string objectContact;  ///< prefixed contact of the object; empty: its first contact
+  std::string support;        ///< prefixed contact of the support ("table/top")
+  /// Where the object's contact centroid lands, world x and y (projected onto the support
+  /// plane along its normal), and the turn about the support normal.
+  double x = 0.0, y = 0.0, yaw = 0.0;
+  JointRole role = JointRole::Initial;
+};
+/// Puts the object on the support ("place"): the pose is built so that the contact polygons
+/// face each other at (x, y, yaw), then projected with the Newton solver onto the placement
+/// constraint the graph uses (contact in the support plane, normals opposed, centroid inside),
+/// every other joint locked; refused when the projection fails or the object then collides
+/// with anything but its support. See task_solvers.hpp.
+CommandPtr placeObject(PlaceRequest request);
+
+/// A robot's gripper on an object's handle, for an initial configuration holding the object.
+struct GraspRequest {
+  std::string gripper;  ///< prefixed, e.g. "arm/gripper"
+  std::string handle;   ///< prefixed, e.g. "box/top"
+  std::uint64_t seed = 1;
+  int attempts = 100;  ///< random restarts after the start from the current configuration
+};
+/// Solves the grasp constraint for the robot joints that carry the gripper and writes them as
+/// initial values ("grasp"). Deterministic for a given seed. See task_solvers.hpp.
+CommandPtr graspHandle(GraspRequest request);
+
+/// Replaces the graph rules ("set-rules"). Applying refuses an invalid regular expression.
+CommandPtr setGraphRules(std::vector<GraphRule> rules);
+/// Sets (or with nullopt removes) the weight of a transition or chain ("set-weight").
+/// Applying refuses a negative or non-finite weight and a name the graph does not have.
+CommandPtr setGraphWeight(std::string name, std::optional<double> weight);
+/// Replaces the solve settings: planner choice and parameters ("set-planner"). Applying
+/// refuses settings validate() refuses.
+CommandPtr setSolveSettings(SolveSettings settings);
+
+// --- log --------------------------------------------------------------------------------------
+
+/// Recreates a command from its log form {"command": type, "parameters": {...}}. Throws
+/// std::invalid_argument naming the type or the parameter that is missing or malformed.
+CommandPtr commandFromJson(const nlohmann::json& entry);
+
+}  // namespace afford::editor

@@ -1,0 +1,191 @@
+#include "afford/editor/project.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "afford/editor/commands.hpp"
+#include "afford/editor/serialization.hpp"
+
+namespace afford::editor {
+
+using nlohmann::json;
+
+namespace {
+// The first log entry of a project that was not empty when its log began: the state replays
+// start from. Not a command: it is never undone.
+constexpr const char* kBase = "base";
+
+bool isEmpty(const ProjectState& s) {
+  return s.cell.parts.empty() && s.cell.name.empty() && s.cell.summary.empty() &&
+         s.cell.initialJointValues.empty() && s.cell.goalJointValues.empty() &&
+         s.cell.graphRules.empty() && s.cell.graphWeights.empty() && s.settings == SolveSettings();
+}
+}  // namespace
+
+bool ChangeSet::contains(ChangeKind kind) const {
+  return std::any_of(changes.begin(), changes.end(),
+                     [&](const Change& c) { return c.kind == kind; });
+}
+
+Project::Project() = default;
+
+Project::Project(ProjectState state) : state_(std::move(state)) {
+  if (!isEmpty(state_)) base_ = toJson(state_);
+}
+
+Project Project::load(const storage::ProjectDatabase& db) {
+  Project p;
+  p.state_.cell = db.loadCell();
+  p.state_.settings = db.loadSettings();
+  std::vector<storage::CommandLogEntry> log = db.loadCommandLog();
+  std::size_t first = 0;
+  if (!log.empty()) {
+    const json entry = json::parse(log[0].command, nullptr, false);
+    if (entry.is_discarded())
+      throw std::invalid_argument("project '" + db.path().string() +
+                                  "': command log entry 0 is not JSON");
+    if (entry.value("command", "") == kBase) {
+      p.base_ = entry.at("parameters");
+      first = 1;
+    }
+  } else if (!isEmpty(p.state_)) {
+    p.base_ = toJson(p.state_);
+  }
+  for (std::size_t k = first; k < log.size(); ++k) {
+    json entry = json::parse(log[k].command, nullptr, false);
+    if (entry.is_discarded())
+      throw std::invalid_argument("project '" + db.path().string() + "': command log entry " +
+                                  std::to_string(k) + " is not JSON");
+    p.entries_.push_back({std::move(entry), nullptr});
+    if (!log[k].undone) p.cursor_ = p.entries_.size();
+  }
+  return p;
+}
+
+void Project::save(storage::ProjectDatabase& db) {
+  db.saveProject(state_.cell, state_.settings, commandLog());
+  dirty_ = false;
+}
+
+std::vector<storage::CommandLogEntry> Project::commandLog() const {
+  std::vector<storage::CommandLogEntry> out;
+  if (base_) out.push_back({json{{"command", kBase}, {"parameters", *base_}}.dump(), false});
+  for (std::size_t k = 0; k < entries_.size(); ++k)
+    out.push_back({entries_[k].logForm.dump(), k >= cursor_});
+  return out;
+}
+
+json Project::doneCommands() const {
+  json out = json::array();
+  for (std::size_t k = 0; k < cursor_; ++k) out.push_back(entries_[k].logForm);
+  return out;
+}
+
+void Project::execute(CommandPtr command) {
+  if (!command) throw std::invalid_argument("execute: no command");
+  std::vector<Change> changes = command->apply(state_);  // throws: nothing changed
+  Entry* previous = cursor_ > 0 && cursor_ == entries_.size() ? &entries_[cursor_ - 1] : nullptr;
+  if (mergeOpen_ && previous && previous->live && previous->live->mergeWith(*command)) {
+    previous->logForm = toJson(*previous->live);
+  } else {
+    entries_.resize(cursor_);  // a new edit discards the redo branch
+    json logForm = toJson(*command);
+    entries_.push_back({std::move(logForm), std::move(command)});
+    cursor_ = entries_.size();
+  }
+  mergeOpen_ = true;
+  dirty_ = true;
+  notify(std::move(changes));
+}
+
+ProjectState Project::baseState() const {
+  return base_ ? stateFromJson(*base_) : ProjectState();
+}
+
+void Project::undo() {
+  if (!canUndo()) throw std::logic_error("nothing to undo");
+  Entry& last = entries_[cursor_ - 1];
+  std::vector<Change> changes;
+  if (last.live && last.live->applied()) {
+    changes = last.live->undo(state_);
+  } else {
+    // An entry of the stored log: rebuild from the base by replaying the entries before it
+    // (they become live, so further undos are plain undos). All in a copy: a failing replay
+    // leaves the project as it was.
+    ProjectState rebuilt = baseState();
+    std::vector<CommandPtr> live;
+    for (std::size_t k = 0; k + 1 < cursor_; ++k) {
+      CommandPtr c = commandFromJson(entries_[k].logForm);
+      try {
+        c->apply(rebuilt);
+      } catch (const std::exception& e) {
+        throw std::invalid_argument("undo: replaying command log entry " + std::to_string(k) +
+                                    " ('" + entries_[k].logForm.value("command", "") +
+                                    "') failed: " + e.what());
+      }
+      live.push_back(std::move(c));
+    }
+    state_ = std::move(rebuilt);
+    for (std::size_t k = 0; k + 1 < cursor_; ++k) entries_[k].live = std::move(live[k]);
+    last.live.reset();
+    for (ChangeKind kind :
+         {ChangeKind::Model, ChangeKind::Annotation, ChangeKind::Task, ChangeKind::Settings})
+      changes.push_back({kind, ""});
+  }
+  --cursor_;
+  mergeOpen_ = false;
+  dirty_ = true;
+  notify(std::move(changes));
+}
+
+void Project::redo() {
+  if (!canRedo()) throw std::logic_error("nothing to redo");
+  Entry& next = entries_[cursor_];
+  if (!next.live) next.live = commandFromJson(next.logForm);
+  std::vector<Change> changes = next.live->apply(state_);
+  ++cursor_;
+  mergeOpen_ = false;
+  dirty_ = true;
+  notify(std::move(changes));
+}
+
+void Project::replay(const json& log) {
+  if (!log.is_array()) throw std::invalid_argument("replay: the command log is not a JSON array");
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    if (log[k].value("command", "") == kBase)
+      throw std::invalid_argument("replay: entry " + std::to_string(k) +
+                                  " is a base snapshot, not a command");
+    try {
+      closeMerge();
+      execute(commandFromJson(log[k]));
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("replay: command log entry " + std::to_string(k) + " ('" +
+                                  log[k].value("command", "") + "') failed: " + e.what());
+    }
+  }
+  closeMerge();
+}
+
+Project::SubscriptionId Project::subscribe(Listener listener) {
+  listeners_.emplace_back(nextSubscription_, std::move(listener));
+  return nextSubscription_++;
+}
+
+void Project::unsubscribe(SubscriptionId id) {
+  std::erase_if(listeners_, [&](const auto& l) { return l.first == id; });
+}
+
+void Project::notifyRunStored() {
+  ++revision_;
+  ChangeSet set{{{ChangeKind::Run, ""}}, revision_};
+  for (const auto& [id, listener] : std::vector(listeners_)) listener(set);
+}
+
+void Project::notify(std::vector<Change> changes) {
+  ++revision_;
+  const ChangeSet set{std::move(changes), revision_};
+  // A copy: a listener may unsubscribe itself.
+  for (const auto& [id, listener] : std::vector(listeners_)) listener(set);
+}
+
+}  // namespace afford::editor

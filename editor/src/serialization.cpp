@@ -1,0 +1,361 @@
+#include "afford/editor/serialization.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace afford::editor {
+
+using nlohmann::json;
+
+namespace {
+
+const json& field(const json& j, const char* name) {
+  if (!j.is_object() || !j.contains(name))
+    throw std::invalid_argument(std::string("command log: missing field '") + name + "' in " +
+                                j.dump().substr(0, 200));
+  return j.at(name);
+}
+
+// JSON has no infinity or NaN: bounds of free-flying roots are infinite by default, so
+// non-finite doubles are written as the strings "inf", "-inf" and "nan".
+json number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
+}
+
+double numberFrom(const json& j, const char* what) {
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) {
+    const std::string s = j.get<std::string>();
+    if (s == "inf") return std::numeric_limits<double>::infinity();
+    if (s == "-inf") return -std::numeric_limits<double>::infinity();
+    if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+  }
+  throw std::invalid_argument(std::string("command log: '") + what +
+                              "' is not a number: " + j.dump());
+}
+
+double numberField(const json& j, const char* name) {
+  return numberFrom(field(j, name), name);
+}
+
+std::string textField(const json& j, const char* name) {
+  const json& v = field(j, name);
+  if (!v.is_string())
+    throw std::invalid_argument(std::string("command log: '") + name + "' is not a string");
+  return v.get<std::string>();
+}
+
+json vector3(const Vector3& v) {
+  return json::array({number(v.x()), number(v.y()), number(v.z())});
+}
+
+Vector3 vector3From(const json& j, const char* what) {
+  if (!j.is_array() || j.size() != 3)
+    throw std::invalid_argument(std::string("command log: '") + what +
+                                "' is not 3 numbers: " + j.dump());
+  return Vector3(numberFrom(j[0], what), numberFrom(j[1], what), numberFrom(j[2], what));
+}
+
+json mask(const DofMask& m) {
+  json out = json::array();
+  for (bool b : m) out.push_back(b);
+  return out;
+}
+
+DofMask maskFrom(const json& j, const char* what) {
+  if (!j.is_array() || j.size() != 6)
+    throw std::invalid_argument(std::string("command log: '") + what +
+                                "' is not 6 booleans: " + j.dump());
+  DofMask m;
+  for (int i = 0; i < 6; ++i) m[i] = j[i].get<bool>();
+  return m;
+}
+
+const char* const kJointTypes[] = {"fixed",     "revolute", "continuous",
+                                   "prismatic", "planar",   "floating"};
+
+JointType jointTypeFrom(const std::string& text) {
+  for (int i = 0; i < 6; ++i)
+    if (text == kJointTypes[i]) return JointType(i);
+  throw std::invalid_argument("command log: root joint type '" + text + "'");
+}
+
+PartKind partKindFrom(const std::string& text) {
+  for (PartKind k : {PartKind::Robot, PartKind::Object, PartKind::Environment})
+    if (text == toString(k)) return k;
+  throw std::invalid_argument("command log: part kind '" + text + "'");
+}
+
+json valueMap(const std::map<std::string, std::vector<double>>& values) {
+  json out = json::object();
+  for (const auto& [joint, v] : values) {
+    json list = json::array();
+    for (double x : v) list.push_back(number(x));
+    out[joint] = list;
+  }
+  return out;
+}
+
+std::map<std::string, std::vector<double>> valueMapFrom(const json& j, const char* what) {
+  std::map<std::string, std::vector<double>> out;
+  for (const auto& [joint, list] : j.items()) {
+    std::vector<double> v;
+    for (const json& x : list) v.push_back(numberFrom(x, what));
+    out[joint] = v;
+  }
+  return out;
+}
+
+}  // namespace
+
+json toJson(const SE3& pose) {
+  json rotation = json::array();
+  for (int r = 0; r < 3; ++r)
+    rotation.push_back(json::array({pose.R(r, 0), pose.R(r, 1), pose.R(r, 2)}));
+  return {{"rotation", rotation}, {"translation", vector3(pose.t)}};
+}
+
+SE3 poseFromJson(const json& j) {
+  const json& rotation = field(j, "rotation");
+  if (!rotation.is_array() || rotation.size() != 3)
+    throw std::invalid_argument("command log: 'rotation' is not 3 rows: " + rotation.dump());
+  SE3 pose;
+  for (int r = 0; r < 3; ++r) pose.R.row(r) = vector3From(rotation[r], "rotation").transpose();
+  pose.t = vector3From(field(j, "translation"), "translation");
+  return pose;
+}
+
+json toJson(const GripperAnnotation& g) {
+  return {{"name", g.name},
+          {"link", g.link},
+          {"position", toJson(g.position)},
+          {"clearance", number(g.clearance)},
+          {"disabledCollisionLinks", g.disabledCollisionLinks}};
+}
+
+GripperAnnotation gripperFromJson(const json& j) {
+  GripperAnnotation g;
+  g.name = textField(j, "name");
+  g.link = textField(j, "link");
+  g.position = poseFromJson(field(j, "position"));
+  g.clearance = numberField(j, "clearance");
+  g.disabledCollisionLinks = field(j, "disabledCollisionLinks").get<std::vector<std::string>>();
+  return g;
+}
+
+json toJson(const HandleAnnotation& h) {
+  json out = {{"name", h.name},
+              {"link", h.link},
+              {"position", toJson(h.position)},
+              {"clearance", number(h.clearance)},
+              {"mask", mask(h.mask)},
+              {"approachingDirection", vector3(h.approachingDirection)}};
+  out["maskComplement"] = h.maskComplement ? mask(*h.maskComplement) : json();
+  return out;
+}
+
+HandleAnnotation handleFromJson(const json& j) {
+  HandleAnnotation h;
+  h.name = textField(j, "name");
+  h.link = textField(j, "link");
+  h.position = poseFromJson(field(j, "position"));
+  h.clearance = numberField(j, "clearance");
+  h.mask = maskFrom(field(j, "mask"), "mask");
+  if (j.contains("maskComplement") && !j.at("maskComplement").is_null())
+    h.maskComplement = maskFrom(j.at("maskComplement"), "maskComplement");
+  h.approachingDirection = vector3From(field(j, "approachingDirection"), "approachingDirection");
+  return h;
+}
+
+json toJson(const ContactAnnotation& c) {
+  json points = json::array();
+  for (const Vector3& p : c.points) points.push_back(vector3(p));
+  return {{"name", c.name}, {"link", c.link}, {"points", points}, {"polygons", c.polygons}};
+}
+
+ContactAnnotation contactFromJson(const json& j) {
+  ContactAnnotation c;
+  c.name = textField(j, "name");
+  c.link = textField(j, "link");
+  for (const json& p : field(j, "points")) c.points.push_back(vector3From(p, "points"));
+  c.polygons = field(j, "polygons").get<std::vector<std::vector<int>>>();
+  return c;
+}
+
+json toJson(const CellPart& part) {
+  json meshes = json::object();
+  for (const auto& [uri, bytes] : part.source.meshes) meshes[uri] = base64Encode(bytes);
+  json out = {{"prefix", part.prefix},
+              {"kind", toString(part.kind)},
+              {"rootJoint", kJointTypes[int(part.rootJoint)]},
+              {"basePose", toJson(part.basePose)},
+              {"rootLower", vector3(part.rootLower)},
+              {"rootUpper", vector3(part.rootUpper)},
+              {"source",
+               {{"urdfName", part.source.urdfName},
+                {"urdf", part.source.urdf},
+                {"srdfName", part.source.srdfName},
+                {"srdf", part.source.srdf},
+                {"baseDirectory", part.source.baseDirectory},
+                {"meshes", meshes}}}};
+  if (part.annotations) {
+    json grippers = json::array(), handles = json::array(), contacts = json::array();
+    for (const auto& g : part.annotations->grippers) grippers.push_back(toJson(g));
+    for (const auto& h : part.annotations->handles) handles.push_back(toJson(h));
+    for (const auto& c : part.annotations->contacts) contacts.push_back(toJson(c));
+    out["annotations"] = {{"grippers", grippers}, {"handles", handles}, {"contacts", contacts}};
+  } else {
+    out["annotations"] = nullptr;
+  }
+  return out;
+}
+
+CellPart partFromJson(const json& j) {
+  CellPart p;
+  p.prefix = textField(j, "prefix");
+  p.kind = partKindFrom(textField(j, "kind"));
+  p.rootJoint = jointTypeFrom(textField(j, "rootJoint"));
+  p.basePose = poseFromJson(field(j, "basePose"));
+  p.rootLower = vector3From(field(j, "rootLower"), "rootLower");
+  p.rootUpper = vector3From(field(j, "rootUpper"), "rootUpper");
+  const json& s = field(j, "source");
+  p.source.urdfName = textField(s, "urdfName");
+  p.source.urdf = textField(s, "urdf");
+  p.source.srdfName = textField(s, "srdfName");
+  p.source.srdf = textField(s, "srdf");
+  p.source.baseDirectory = textField(s, "baseDirectory");
+  for (const auto& [uri, bytes] : field(s, "meshes").items())
+    p.source.meshes[uri] = base64Decode(bytes.get<std::string>());
+  const json& a = field(j, "annotations");
+  if (!a.is_null()) {
+    PartAnnotations annotations;
+    for (const json& g : field(a, "grippers")) annotations.grippers.push_back(gripperFromJson(g));
+    for (const json& h : field(a, "handles")) annotations.handles.push_back(handleFromJson(h));
+    for (const json& c : field(a, "contacts")) annotations.contacts.push_back(contactFromJson(c));
+    p.annotations = std::move(annotations);
+  }
+  return p;
+}
+
+json toJson(const GraphRule& rule) {
+  return {{"grippers", rule.grippers}, {"handles", rule.handles}, {"allow", rule.allow}};
+}
+
+GraphRule ruleFromJson(const json& j) {
+  GraphRule r;
+  r.grippers = textField(j, "grippers");
+  r.handles = textField(j, "handles");
+  const json& allow = field(j, "allow");
+  if (!allow.is_boolean())
+    throw std::invalid_argument("command log: 'allow' is not a boolean: " + allow.dump());
+  r.allow = allow.get<bool>();
+  return r;
+}
+
+json toJson(const SolveSettings& s) {
+  return {{"planner", s.planner},
+          {"plannerParameters", s.plannerParameters},
+          {"optimizer", s.optimizer},
+          {"optimizerParameters", s.optimizerParameters},
+          {"seed", s.seed},
+          {"timeLimit", number(s.timeLimit)},
+          {"maxIterations", s.maxIterations},
+          {"threads", s.threads}};
+}
+
+SolveSettings settingsFromJson(const json& j) {
+  SolveSettings s;
+  s.planner = textField(j, "planner");
+  s.plannerParameters = field(j, "plannerParameters").get<std::vector<std::string>>();
+  s.optimizer = textField(j, "optimizer");
+  s.optimizerParameters = field(j, "optimizerParameters").get<std::vector<std::string>>();
+  s.seed = field(j, "seed").get<std::uint64_t>();
+  s.timeLimit = numberField(j, "timeLimit");
+  s.maxIterations = field(j, "maxIterations").get<std::int64_t>();
+  s.threads = field(j, "threads").get<int>();
+  return s;
+}
+
+json toJson(const ProjectState& state) {
+  const CellDescription& c = state.cell;
+  json parts = json::array(), rules = json::array(), weights = json::object();
+  for (const CellPart& p : c.parts) parts.push_back(toJson(p));
+  for (const GraphRule& r : c.graphRules) rules.push_back(toJson(r));
+  for (const auto& [name, w] : c.graphWeights) weights[name] = number(w);
+  return {{"cell",
+           {{"name", c.name},
+            {"summary", c.summary},
+            {"parts", parts},
+            {"initialJointValues", valueMap(c.initialJointValues)},
+            {"goalJointValues", valueMap(c.goalJointValues)},
+            {"graphRules", rules},
+            {"graphWeights", weights}}},
+          {"settings", toJson(state.settings)}};
+}
+
+ProjectState stateFromJson(const json& j) {
+  ProjectState state;
+  const json& c = field(j, "cell");
+  state.cell.name = textField(c, "name");
+  state.cell.summary = textField(c, "summary");
+  for (const json& p : field(c, "parts")) state.cell.parts.push_back(partFromJson(p));
+  state.cell.initialJointValues =
+      valueMapFrom(field(c, "initialJointValues"), "initialJointValues");
+  state.cell.goalJointValues = valueMapFrom(field(c, "goalJointValues"), "goalJointValues");
+  for (const json& r : field(c, "graphRules")) state.cell.graphRules.push_back(ruleFromJson(r));
+  for (const auto& [name, w] : field(c, "graphWeights").items())
+    state.cell.graphWeights[name] = numberFrom(w, "graphWeights");
+  state.settings = settingsFromJson(field(j, "settings"));
+  return state;
+}
+
+namespace {
+const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+}
+
+std::string base64Encode(const std::string& bytes) {
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const std::uint32_t n = std::uint32_t(std::uint8_t(bytes[i])) << 16 |
+                            std::uint32_t(std::uint8_t(bytes[i + 1])) << 8 |
+                            std::uint8_t(bytes[i + 2]);
+    for (int s : {18, 12, 6, 0}) out += kAlphabet[(n >> s) & 63];
+  }
+  const std::size_t rest = bytes.size() - i;
+  if (rest > 0) {
+    std::uint32_t n = std::uint32_t(std::uint8_t(bytes[i])) << 16;
+    if (rest == 2) n |= std::uint32_t(std::uint8_t(bytes[i + 1])) << 8;
+    out += kAlphabet[(n >> 18) & 63];
+    out += kAlphabet[(n >> 12) & 63];
+    out += rest == 2 ? kAlphabet[(n >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string base64Decode(const std::string& text) {
+  std::string out;
+  std::uint32_t buffer = 0;
+  int bits = 0;
+  for (char ch : text) {
+    if (ch == '=') break;
+    const char* at = std::char_traits<char>::find(kAlphabet, 64, ch);
+    if (!at)
+      throw std::invalid_argument(std::string("base64: character '") + ch +
+                                  "' is not in the alphabet");
+    buffer = (buffer << 6) | std::uint32_t(at - kAlphabet);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out += char((buffer >> bits) & 0xff);
+    }
+  }
+  return out;
+}
+
+}  // namespace afford::editor

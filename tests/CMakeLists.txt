@@ -50,10 +50,11 @@ target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_m
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
 
 # The command line, run as a real process.
-add_executable(afford_cli_tests app/cli_test.cpp app/project_cli_test.cpp)
+add_executable(afford_cli_tests app/cli_test.cpp app/project_cli_test.cpp app/edit_cli_test.cpp)
 target_compile_definitions(afford_cli_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:afford>"
   AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(afford_cli_tests PRIVATE afford_test_support nlohmann_json::nlohmann_json
+# edit_cli_test reads the files `afford edit` writes through afford::storage.
+target_link_libraries(afford_cli_tests PRIVATE afford_test_support afford::storage nlohmann_json::nlohmann_json
   GTest::gtest_main afford::warnings)
 add_dependencies(afford_cli_tests afford)
 gtest_discover_tests(afford_cli_tests DISCOVERY_MODE PRE_TEST)
@@ -154,3 +155,14 @@ target_link_libraries(afford_storage_tests PRIVATE afford::storage afford_test_s
   SQLite::SQLite3 GTest::gtest_main afford::warnings)
 add_dependencies(afford_storage_tests afford-mrrt)
 gtest_discover_tests(afford_storage_tests DISCOVERY_MODE PRE_TEST)
+# editor: the project document and its commands (undo/redo, merges, command log replay),
+# contact from face, handle suggestions, place and grasp; real project files in a temp folder.
+add_executable(afford_editor_tests
+  editor/editor_test_support.cpp
+  editor/commands_test.cpp
+  editor/geometry_test.cpp
+  editor/task_test.cpp
+)
+target_link_libraries(afford_editor_tests PRIVATE afford::editor afford_test_support
+  GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_editor_tests DISCOVERY_MODE PRE_TEST)

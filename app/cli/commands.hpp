@@ -20,5 +20,6 @@ void addGraphCommand(CLI::App& app);     ///< graph.cpp
 void addExportCommands(CLI::App& app);   ///< export.cpp: export, import
 void addBenchCommand(CLI::App& app);     ///< bench.cpp
 void addRenderCommand(CLI::App& app);    ///< render.cpp
+void addEditCommand(CLI::App& app);      ///< edit.cpp: edit FILE COMMAND
 
 }  // namespace afford::cli

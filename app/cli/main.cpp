@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   afford::cli::addExportCommands(app);
   afford::cli::addBenchCommand(app);
   afford::cli::addRenderCommand(app);
+  afford::cli::addEditCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

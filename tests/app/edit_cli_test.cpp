@@ -1,0 +1,143 @@
+// `afford edit` as a real process on real project files: the pick-place cell of the built-in
+// examples rebuilt from an empty file with edit commands solves; undo and redo across
+// invocations; a failing command leaves the file as it was.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "afford/cell/examples.hpp"
+#include "afford/storage/project_database.hpp"
+
+namespace afford {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status = -1;
+  std::string out;  // stdout and stderr
+};
+
+CliRun afford(const std::string& args) {
+  const std::string cmd = std::string(AFFORD_CLI) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+class EditCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / (std::string("afford_edit_cli_") + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // The example sources, as files a user would have.
+    for (const char* name : {"arm", "table", "box"})
+      for (const char* ext : {".urdf", ".srdf"})
+        fs::copy_file(
+            fs::path(AFFORD_SOURCE_DIR) / "core/examples/common" / (name + std::string(ext)),
+            dir_ / (name + std::string(ext)));
+    file_ = (dir_ / "cell.afford").string();
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string in(const std::string& name) const { return (dir_ / name).string(); }
+  void edit(const std::string& args) {
+    const CliRun r = afford("edit " + file_ + " " + args);
+    ASSERT_EQ(r.status, 0) << args << ":\n" << r.out;
+  }
+  /// The pick-place cell of core/src/cell/examples.cpp, by edit commands.
+  void buildPickPlace() {
+    edit("new");
+    edit("import-robot arm " + in("arm.urdf") + " --srdf " + in("arm.srdf"));
+    edit("import-environment table " + in("table.urdf") + " --srdf " + in("table.srdf") +
+         " --xyz 0.55 0 0");
+    edit("import-object box " + in("box.urdf") + " --srdf " + in("box.srdf") +
+         " --lower 0 -0.6 0 --upper 1 0.6 1.2");
+    for (const char* joint :
+         {"shoulder_pan_joint 0", "shoulder_lift_joint 0", "elbow_joint 1", "wrist_1_joint 0",
+          "wrist_2_joint 2.14", "wrist_3_joint 0", "left_finger_joint 0.04"})
+      edit(std::string("set-joint arm/") + joint);
+    edit("place box table/top 0.45 0.2");
+    edit("place box table/top 0.6 -0.2 --yaw 1.5707963267948966 --goal");
+  }
+  storage::ProjectDatabase open() const { return storage::ProjectDatabase::open(file_); }
+  fs::path dir_;
+  std::string file_;
+};
+
+TEST_F(EditCli, APickPlaceCellBuiltByEditCommandsFromAnEmptyFileSolves) {
+  buildPickPlace();
+  const CellDescription built = open().loadCell();
+  const CellDescription example = exampleCell("pick-place");
+  EXPECT_EQ(built.initialJointValues.size(), example.initialJointValues.size());
+  for (const auto& [joint, values] : example.initialJointValues) {
+    ASSERT_TRUE(built.initialJointValues.count(joint)) << joint;
+    for (std::size_t k = 0; k < values.size(); ++k)
+      EXPECT_NEAR(built.initialJointValues.at(joint)[k], values[k], 1e-12) << joint;
+  }
+  for (std::size_t k = 0; k < 7; ++k)
+    EXPECT_NEAR(built.goalJointValues.at("box/root_joint")[k],
+                example.goalJointValues.at("box/root_joint")[k], 1e-12);
+  const CliRun solve = afford("solve " + file_ + " --time-limit 120");
+  EXPECT_EQ(solve.status, 0) << solve.out;
+  // The log survived the solve, and the run is stored beside it.
+  EXPECT_EQ(open().loadCommandLog().size(), 12u);
+  EXPECT_EQ(open().listRuns().size(), 1u);
+}
+
+TEST_F(EditCli, UndoAndRedoWorkAcrossInvocations) {
+  buildPickPlace();
+  const CellDescription before = open().loadCell();
+  edit("set-pose table --xyz 0.6 0 0");
+  edit("rename box crate");
+  EXPECT_TRUE(open().loadCell().initialJointValues.count("crate/root_joint"));
+  edit("undo");
+  edit("undo");
+  EXPECT_EQ(open().loadCell().parts[1].basePose.t.x(), 0.55);
+  EXPECT_TRUE(open().loadCell().initialJointValues.count("box/root_joint"));
+  edit("redo");
+  EXPECT_EQ(open().loadCell().parts[1].basePose.t.x(), 0.6);
+  const auto log = open().loadCommandLog();
+  ASSERT_EQ(log.size(), 14u);
+  EXPECT_FALSE(log[12].undone);
+  EXPECT_TRUE(log[13].undone);
+  const CliRun listing = afford("edit " + file_ + " log");
+  EXPECT_EQ(listing.status, 0);
+  EXPECT_NE(listing.out.find("undone  rename"), std::string::npos) << listing.out;
+  // A new command drops the redo branch.
+  edit("set-info renamed");
+  EXPECT_EQ(open().loadCommandLog().size(), 14u);
+  EXPECT_FALSE(open().loadCommandLog().back().undone);
+}
+
+TEST_F(EditCli, AFailingCommandLeavesTheFileAsItWas) {
+  edit("new");
+  edit("import-robot arm " + in("arm.urdf") + " --srdf " + in("arm.srdf"));
+  const auto logBefore = open().loadCommandLog();
+  for (const char* bad : {"set-joint arm/no_such_joint 1", "rename arm table/x", "remove nothing",
+                          "add-handle arm h no_link", "undo-not-a-command", "redo"}) {
+    const CliRun r = afford("edit " + file_ + " " + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.out;
+  }
+  EXPECT_EQ(open().loadCommandLog(), logBefore);
+  const CliRun suggestions = afford("edit " + file_ + " suggest-handles arm hand_link");
+  EXPECT_EQ(suggestions.status, 0) << suggestions.out;
+}
+
+}  // namespace
+}  // namespace afford

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "afford/editor/commands.hpp"
 #include "afford/editor/geometry.hpp"
@@ -290,9 +291,14 @@ void addEditCommand(CLI::App& app) {
     for (const ed::HandleProposal& p : ed::suggestHandles(*part, o.link, so)) {
       // URDF rpy: R = Rz(yaw) Ry(pitch) Rx(roll).
       const Vector3 rpy = p.handle.position.R.eulerAngles(2, 1, 0).reverse();
+      const auto three = [](const Vector3& v) {
+        std::ostringstream os;
+        os << v.x() << " " << v.y() << " " << v.z();
+        return os.str();
+      };
       std::cout << p.handle.name << "\t" << p.description << "\n  accept: afford edit " << o.file
                 << " add-handle " << o.prefix << " " << p.handle.name << " " << p.handle.link
-                << " --xyz " << p.handle.position.t.transpose() << " --rpy " << rpy.transpose()
+                << " --xyz " << three(p.handle.position.t) << " --rpy " << three(rpy)
                 << " --clearance " << p.handle.clearance << " --mask";
       for (bool b : p.handle.mask) std::cout << " " << (b ? 1 : 0);
       std::cout << "\n";

@@ -77,6 +77,7 @@ add_library(afford_core SHARED
   src/planning/race.cpp
   src/planning/solve_settings.cpp
   src/planning/solve_pipeline.cpp
+  src/planning/diagnostics.cpp
   src/planning/time_parametrization.cpp
   src/planning/solution_checker.cpp
   src/planning/trajectory_export.cpp

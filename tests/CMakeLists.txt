@@ -61,6 +61,7 @@ gtest_discover_tests(afford_cli_tests DISCOVERY_MODE PRE_TEST)
 # cell: the built-in example cells (build, resting contacts, reachable grasps)
 add_executable(afford_cell_tests
   cell/examples_test.cpp
+  cell/diagnostics_test.cpp
 )
 target_link_libraries(afford_cell_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_cell_tests DISCOVERY_MODE PRE_TEST)

@@ -8,35 +8,39 @@
 
 namespace afford {
 
-namespace {
-
-struct CompiledRule {
-  std::regex grippers, handles;
-  bool allow;
-};
-
-std::vector<CompiledRule> compileRules(const std::vector<GraphRule>& rules) {
-  std::vector<CompiledRule> out;
+RuleMatcher::RuleMatcher(const std::vector<GraphRule>& rules) {
   for (std::size_t i = 0; i < rules.size(); ++i) {
     try {
-      out.push_back({std::regex(rules[i].grippers, std::regex::ECMAScript),
-                     std::regex(rules[i].handles, std::regex::ECMAScript), rules[i].allow});
+      rules_.push_back({std::regex(rules[i].grippers, std::regex::ECMAScript),
+                        std::regex(rules[i].handles, std::regex::ECMAScript), rules[i].allow});
     } catch (const std::regex_error& e) {
       throw std::invalid_argument("graph rule " + std::to_string(i) + " ('" + rules[i].grippers +
                                   "', '" + rules[i].handles +
                                   "'): invalid regular expression: " + e.what());
     }
   }
-  return out;
 }
 
-bool rulesAllow(const std::vector<CompiledRule>& rules, const std::string& gripper,
-                const std::string& handle) {
-  for (const auto& r : rules)
-    if (std::regex_match(gripper, r.grippers) && std::regex_match(handle, r.handles))
-      return r.allow;
-  return true;
+bool RuleMatcher::matchesGripper(std::size_t rule, const std::string& name) const {
+  return std::regex_match(name, rules_.at(rule).grippers);
 }
+
+bool RuleMatcher::matchesHandle(std::size_t rule, const std::string& name) const {
+  return std::regex_match(name, rules_.at(rule).handles);
+}
+
+int RuleMatcher::decidingRule(const std::string& gripper, const std::string& handle) const {
+  for (std::size_t i = 0; i < rules_.size(); ++i)
+    if (matchesGripper(i, gripper) && matchesHandle(i, handle)) return static_cast<int>(i);
+  return -1;
+}
+
+bool RuleMatcher::allows(const std::string& gripper, const std::string& handle) const {
+  const int rule = decidingRule(gripper, handle);
+  return rule < 0 || rules_[static_cast<std::size_t>(rule)].allow;
+}
+
+namespace {
 
 bool listAllows(const GraphOptions& options, const std::string& gripper,
                 const std::string& handle) {
@@ -211,7 +215,7 @@ void Factory::enumerate() {
   const int ng = static_cast<int>(model_.grippers.size());
   const int nh = static_cast<int>(model_.handles.size());
   std::vector<std::vector<char>> allowed(ng, std::vector<char>(nh, 0));
-  const auto rules = compileRules(options_.rules);
+  const RuleMatcher rules(options_.rules);
   if (options_.allowedGrasps) {
     for (const auto& [gn, hn] : *options_.allowedGrasps) {
       bool gOk = false, hOk = false;
@@ -226,7 +230,7 @@ void Factory::enumerate() {
   for (int g = 0; g < ng; ++g)
     for (int h = 0; h < nh; ++h)
       allowed[g][h] = gripperPart_[g] != handlePart_[h] &&
-                      rulesAllow(rules, model_.grippers[g].name, model_.handles[h].name) &&
+                      rules.allows(model_.grippers[g].name, model_.handles[h].name) &&
                       listAllows(options_, model_.grippers[g].name, model_.handles[h].name);
   std::vector<int> a(ng, -1);
   std::vector<char> usedHandle(nh, 0);
@@ -477,8 +481,7 @@ std::shared_ptr<const Graph> Factory::build() {
 
 bool graspAllowed(const GraphOptions& options, const std::string& gripper,
                   const std::string& handle) {
-  return rulesAllow(compileRules(options.rules), gripper, handle) &&
-         listAllows(options, gripper, handle);
+  return RuleMatcher(options.rules).allows(gripper, handle) && listAllows(options, gripper, handle);
 }
 
 std::shared_ptr<const Graph> buildGraph(std::shared_ptr<const Model> model,

@@ -143,38 +143,6 @@ std::vector<WorldPolygon> worldPolygons(const Model& model, const Data& data) {
   return worldContactPolygons(model, data);
 }
 
-/// Whether `object`'s centroid lies in `support`'s plane, inside it, normals opposed.
-bool restsOn(const WorldPolygon& object, const WorldPolygon& support,
-             const SolutionCheckOptions& o) {
-  if (object.normal.dot(support.normal) > -std::cos(o.normalAngleTolerance)) return false;
-  if (std::abs(support.normal.dot(object.centroid - support.centroid)) > o.placementTolerance)
-    return false;
-  const std::size_t n = support.vertices.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vector3 edge = (support.vertices[(k + 1) % n] - support.vertices[k]).normalized();
-    if (edge.cross(object.centroid - support.vertices[k]).dot(support.normal) <
-        -o.placementTolerance)
-      return false;
-  }
-  return true;
-}
-
-bool isSupport(const Model& model, const WorldPolygon& p, int objectPart) {
-  return p.part != objectPart && model.parts[p.part].kind != PartKind::Robot;
-}
-
-/// Whether a contact polygon of `part` rests on a support polygon (of body `on`, or of any
-/// support when on < 0).
-bool partRests(const Model& model, const std::vector<WorldPolygon>& polygons, int part,
-               FrameIndex on, const SolutionCheckOptions& o) {
-  for (const WorldPolygon& a : polygons) {
-    if (a.part != part) continue;
-    for (const WorldPolygon& s : polygons)
-      if ((on < 0 || s.body == on) && isSupport(model, s, part) && restsOn(a, s, o)) return true;
-  }
-  return false;
-}
-
 SE3 annotatedPlacement(const Model& model, const Data& data, const std::string& link,
                        const SE3& position) {
   return framePlacement(model, data, model.frameIndex(link)) * position;
@@ -503,7 +471,8 @@ class Checker {
         polygons = worldPolygons(model_, data_);
         polygonsComputed = true;
       }
-      if (partRests(model_, polygons, part, on, o_)) return true;
+      if (partRests(model_, polygons, part, on, o_.placementTolerance, o_.normalAngleTolerance))
+        return true;
     }
     return false;
   }
@@ -518,7 +487,7 @@ class Checker {
     forwardKinematics(model_, data_, qEnd);
     const std::vector<WorldPolygon> polygons = worldPolygons(model_, data_);
     for (int p : placedNow)
-      if (!partRests(model_, polygons, p, -1, o_))
+      if (!partRests(model_, polygons, p, -1, o_.placementTolerance, o_.normalAngleTolerance))
         out_.add(ViolationKind::UnstableRelease, c.index, length,
                  "transition '" + tr.name + "' places '" + model_.parts[p].prefix +
                      "' but at its end no contact polygon of it rests on a support");

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <optional>
+#include <regex>
 #include <utility>
 
 #include "afford/cell/cell.hpp"
@@ -36,6 +37,30 @@ struct GraphOptions {
   /// Level-set transitions for the crossed foliation (grasps with a free grasp parameter, and
   /// releases onto a support).
   bool levelSets = true;
+};
+
+/// Graph rules compiled once, to decide many (gripper, handle) pairs.
+/// Thread safety: immutable after construction; const calls from many threads are safe.
+class RuleMatcher {
+ public:
+  /// Throws std::invalid_argument naming the rule for an invalid regular expression.
+  explicit RuleMatcher(const std::vector<GraphRule>& rules);
+  std::size_t size() const { return rules_.size(); }
+  /// Whether rule `rule`'s gripper (handle) pattern fully matches `name`.
+  bool matchesGripper(std::size_t rule, const std::string& name) const;
+  bool matchesHandle(std::size_t rule, const std::string& name) const;
+  /// The index of the first rule whose two patterns match, or -1 (no rule: allowed).
+  /// O(rules) regex matches.
+  int decidingRule(const std::string& gripper, const std::string& handle) const;
+  /// Whether the rules allow `gripper` to hold `handle`.
+  bool allows(const std::string& gripper, const std::string& handle) const;
+
+ private:
+  struct Compiled {
+    std::regex grippers, handles;
+    bool allow = true;
+  };
+  std::vector<Compiled> rules_;
 };
 
 /// Whether the rules and the explicit list allow `gripper` to hold `handle` (names prefixed).

@@ -50,10 +50,12 @@ target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_m
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
 
 # The command line, run as a real process.
-add_executable(afford_cli_tests app/cli_test.cpp app/project_cli_test.cpp)
+add_executable(afford_cli_tests app/cli_test.cpp app/project_cli_test.cpp
+  app/diagnostics_cli_test.cpp)
 target_compile_definitions(afford_cli_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:afford>"
   AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(afford_cli_tests PRIVATE afford_test_support nlohmann_json::nlohmann_json
+target_link_libraries(afford_cli_tests PRIVATE afford_test_support afford::storage
+  nlohmann_json::nlohmann_json
   GTest::gtest_main afford::warnings)
 add_dependencies(afford_cli_tests afford)
 gtest_discover_tests(afford_cli_tests DISCOVERY_MODE PRE_TEST)

@@ -8,9 +8,11 @@
 #include "afford/cell/examples.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/planning/diagnostics.hpp"
 #include "afford/storage/project_database.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "diagnostic_output.hpp"
 
 namespace afford::cli {
 namespace {
@@ -26,7 +28,13 @@ struct FileOptions {
   std::string file;
   bool json = false;
 };
-FileOptions infoOptions, runsOptions, checkOptions;
+FileOptions infoOptions, runsOptions;
+
+struct CheckOptions {
+  std::string file;
+  bool json = false;
+  int acmSamples = 2000;  // as afford solve: the same self-collision matrix, the same findings
+} checkOptions;
 
 const char* kindName(PartKind k) {
   switch (k) {
@@ -185,32 +193,44 @@ int runRuns(const FileOptions& o) {
 }
 
 // SQLite's integrity check and the database's consistency checks, then Afford's own: the cell
-// builds into a model and a constraint graph, and the task names joints that exist.
-int runCheck(const FileOptions& o) {
+// builds into a model and a constraint graph, and the task diagnostics (planning/diagnostics.hpp)
+// of its initial configuration, goal, rules and reach. Storage findings and Error diagnostics
+// fail the check; Warning and Info diagnostics are printed only.
+int runCheck(const CheckOptions& o) {
   const auto db = openReadOnly(o.file);
   std::vector<storage::CheckFinding> findings = db.check();
+  CellDiagnosis diagnosis;
   try {
     const CellDescription cell = db.loadCell();
-    const auto problem = problemOf(cell, 0, 1);
-    validate(db.loadSettings());
+    const SolveSettings settings = db.loadSettings();
+    validate(settings);
+    DiagnosticOptions options;
+    options.seed = settings.seed;
+    diagnosis = diagnoseCell(
+        cell, [&](const CellDescription& c) { return problemOf(c, o.acmSamples, settings.seed); },
+        options);
   } catch (const std::exception& e) {
     findings.push_back({"cell", e.what()});
   }
-  nlohmann::json j = {{"file", o.file}, {"ok", findings.empty()}};
+  const bool ok = findings.empty() && !diagnosis.hasErrors();
+  nlohmann::json j = {{"file", o.file}, {"ok", ok}};
   j["findings"] = nlohmann::json::array();
   for (const auto& f : findings)
     j["findings"].push_back({{"subject", f.subject}, {"problem", f.problem}});
+  j["diagnostics"] = diagnosticsJson(diagnosis.diagnostics);
   if (o.json) {
     std::cout << j.dump(2) << "\n";
-  } else if (findings.empty()) {
-    std::cout << o.file
-              << ": ok (SQLite integrity, foreign keys, stored meshes and runs, the cell "
-                 "builds)\n";
   } else {
-    std::cout << o.file << ": " << findings.size() << " problem(s)\n";
+    if (findings.empty())
+      std::cout << o.file
+                << ": storage ok (SQLite integrity, foreign keys, stored meshes and runs)\n";
+    else
+      std::cout << o.file << ": " << findings.size() << " problem(s)\n";
     for (const auto& f : findings) std::cout << "  " << f.subject << ": " << f.problem << "\n";
+    printDiagnostics(diagnosis.diagnostics, std::cout);
+    if (ok) std::cout << o.file << ": ok (the cell builds, no error diagnostic)\n";
   }
-  return findings.empty() ? 0 : 2;
+  return ok ? 0 : 2;
 }
 
 }  // namespace
@@ -239,10 +259,18 @@ void addProjectCommands(CLI::App& app) {
 
   auto* check = app.add_subcommand(
       "check",
-      "Check a project file: SQLite integrity, stored meshes and runs, and that the cell builds.\n"
-      "Exit status: 0 no problem, 2 problems found (listed) or not a readable project.");
+      "Check a project file: SQLite integrity, stored meshes and runs, that the cell builds, and "
+      "the task diagnostics (collisions, support, joint limits, rules, graph, reach; "
+      "docs/diagnostics.md).\n"
+      "Exit status: 0 no problem (warnings and info are printed), 2 problems or error "
+      "diagnostics found (listed) or not a readable project.");
   check->add_option("file", checkOptions.file, "Project file")->required();
   check->add_flag("--json", checkOptions.json, "Print JSON");
+  check
+      ->add_option("--acm-samples", checkOptions.acmSamples,
+                   "Samples of the self-collision matrix (as for solve)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   registerCommand(check, [] { return runCheck(checkOptions); });
 }
 

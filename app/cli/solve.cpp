@@ -6,11 +6,13 @@
 
 #include "afford/cell/examples.hpp"
 #include "afford/graph/graph.hpp"
+#include "afford/planning/diagnostics.hpp"
 #include "afford/planning/path.hpp"
 #include "afford/planning/solve_pipeline.hpp"
 #include "afford/storage/project_database.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "diagnostic_output.hpp"
 
 namespace afford::cli {
 namespace {
@@ -21,6 +23,7 @@ struct SolveCommandOptions {
   int acmSamples = 2000;
   bool json = false;
   bool noStore = false;
+  bool noDiagnostics = false;
 };
 
 SolveCommandOptions solveOptions;
@@ -167,7 +170,38 @@ int runSolve(const SolveCommandOptions& o) {
   validate(settings);
   PluginRegistry& reg = plugins();
   if (!reg.hasPlanner(settings.planner)) reg.createPlanner(settings.planner);  // lists the known
-  const auto problem = problemOf(loaded.cell, o.acmSamples, settings.seed);
+  const ProblemFactory factory = [&](const CellDescription& cell) {
+    return problemOf(cell, o.acmSamples, settings.seed);
+  };
+  // The task diagnostics run on the problem the planner gets; an Error refuses the solve
+  // before a run is recorded.
+  std::shared_ptr<const Problem> problem;
+  std::vector<Diagnostic> diagnostics;
+  if (o.noDiagnostics) {
+    problem = factory(loaded.cell);
+  } else {
+    DiagnosticOptions options;
+    options.seed = settings.seed;
+    CellDiagnosis diagnosis = diagnoseCell(loaded.cell, factory, options);
+    if (diagnosis.hasErrors()) {
+      if (o.json) {
+        nlohmann::json j = {{"cell", loaded.cell.name},
+                            {"source", loaded.source},
+                            {"status", "refused"},
+                            {"solved", false},
+                            {"diagnostics", diagnosticsJson(diagnosis.diagnostics)}};
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::cout << loaded.source
+                  << ": not solved: the task diagnostics found errors (fix them, or give "
+                     "--no-diagnostics to solve anyway)\n";
+        printDiagnostics(diagnosis.diagnostics, std::cout);
+      }
+      return 2;
+    }
+    problem = std::move(diagnosis.problem);
+    diagnostics = std::move(diagnosis.diagnostics);
+  }
 
   // A project run is recorded as running before the solve and completed atomically after.
   std::optional<storage::ProjectDatabase> db;
@@ -203,6 +237,7 @@ int runSolve(const SolveCommandOptions& o) {
   line.clear();
 
   nlohmann::json j = outcomeJson(loaded, settings, *problem, out);
+  j["diagnostics"] = diagnosticsJson(diagnostics);
   if (store) {
     storage::RunResult result;
     result.status = storage::runStatusOf(out.status);
@@ -216,8 +251,10 @@ int runSolve(const SolveCommandOptions& o) {
   }
   if (o.json)
     std::cout << j.dump(2) << "\n";
-  else
+  else {
     printText(j, loaded.cell.summary);
+    printDiagnostics(diagnostics, std::cout);
+  }
   return out.status == PlannerStatus::Solved ? 0 : 3;
 }
 
@@ -288,8 +325,9 @@ void addSolveCommand(CLI::App& app) {
       "solve",
       "Solve a project (the run is stored in it) or a built-in example with a planner plugin, "
       "optimize and time the path. Options given override the project's stored settings.\n"
+      "The task diagnostics (docs/diagnostics.md) run first: an error refuses the solve.\n"
       "Exit status: 0 solved, 3 not solved within the limits (or cancelled with Ctrl-C), 2 bad "
-      "input or file.");
+      "input or file, or an error diagnostic.");
   SolveSettings& s = solveOptions.settings;
   addCellInput(c, solveOptions.input, "to solve; the run is stored in it");
   given.planner = c->add_option("--planner", s.planner, "Planner plugin (see 'afford plugins')")
@@ -315,6 +353,8 @@ void addSolveCommand(CLI::App& app) {
       ->capture_default_str();
   c->add_flag("--json", solveOptions.json, "Print JSON");
   c->add_flag("--no-store", solveOptions.noStore, "Do not record the run in the project");
+  c->add_flag("--no-diagnostics", solveOptions.noDiagnostics,
+              "Solve without running the task diagnostics first");
   registerCommand(c, [] { return runSolve(solveOptions); });
   registerCommand(
       app.add_subcommand("planners", "List planner and optimizer plugins with their parameters"),

@@ -10,6 +10,9 @@
 #include <string>
 
 #include "afford/cell/examples.hpp"
+#include "afford/graph/graph.hpp"
+#include "afford/model/configuration.hpp"
+#include "afford/model/kinematics.hpp"
 #include "afford/planning/diagnostics.hpp"
 #include "afford/planning/problem_builder.hpp"
 
@@ -247,6 +250,66 @@ TEST(Diagnostics, EveryHandleOutOfReachIsError) {
   moveHandles(cell, {}, Vector3(0.0, 0.0, 3.0));
   const CellDiagnosis d = run(cell);
   expectFinding(d, "handle-unreachable", Severity::Error, {"box", "box/top", "arm/gripper"});
+}
+
+TEST(Diagnostics, GoalOutOfReachIsError) {
+  // A second table far from the arm, and the box's goal on it.
+  CellDescription cell = exampleCell("pick-place");
+  CellPart far = *std::find_if(cell.parts.begin(), cell.parts.end(),
+                               [](const CellPart& p) { return p.prefix == "table"; });
+  far.prefix = "far_table";
+  far.basePose.t.x() = 3.0;
+  cell.parts.push_back(far);
+  for (CellPart& part : cell.parts)
+    if (part.prefix == "box") part.rootUpper.x() = 4.0;
+  box(cell, true)[0] = 3.0;
+  box(cell, true)[1] = 0.0;
+  const CellDiagnosis d = run(cell);
+  EXPECT_EQ(find(d.diagnostics, "goal-floating"), nullptr) << listing(d.diagnostics);
+  expectFinding(d, "goal-handle-unreachable", Severity::Error, {"box", "box/top", "arm/gripper"});
+  EXPECT_EQ(find(d.diagnostics, "handle-unreachable")->severity, Severity::Info);
+}
+
+TEST(Diagnostics, GoalStateWithoutPathIsUnreachable) {
+  // The goal holds the box in the gripper (the arm where it starts), and the graph keeps its
+  // states but only their loops: no transition leads to the grasp state of the goal.
+  CellDescription cell = exampleCell("pick-place");
+  const auto built = problemOf(cell);
+  const Model& model = *built->model;
+  Data data(model);
+  forwardKinematics(model, data, built->initial);
+  const GripperAnnotation& gripper = model.grippers.at(0);
+  const auto handle = std::find_if(model.handles.begin(), model.handles.end(),
+                                   [](const HandleAnnotation& h) { return h.name == "box/top"; });
+  ASSERT_NE(handle, model.handles.end());
+  const Frame& link = model.frames[model.frameIndex(handle->link)];
+  const SE3 oMgripper =
+      framePlacement(model, data, model.frameIndex(gripper.link)) * gripper.position;
+  const SE3 oMroot = oMgripper * (link.placement * handle->position).inverse();
+  Vector goal = built->initial;
+  setFloatingPose(goal, model.joints[model.jointIndex("box/root_joint")].idxQ, oMroot);
+  const int i = model.joints[model.jointIndex("box/root_joint")].idxQ;
+  cell.goalJointValues["box/root_joint"] = {goal[i],     goal[i + 1], goal[i + 2], goal[i + 3],
+                                            goal[i + 4], goal[i + 5], goal[i + 6]};
+
+  const auto full = problemOf(cell);
+  std::vector<Transition> loops;
+  for (Transition t : full->graph->transitions())
+    if (t.isLoop() && !t.isLevelSet()) {
+      t.chain = t.chainStep = t.realizedBy = -1;
+      loops.push_back(t);
+    }
+  auto problem = std::make_shared<Problem>(*full);
+  problem->graph = std::make_shared<const Graph>(full->model, full->graph->states(), loops,
+                                                 std::vector<WaypointChain>());
+  const std::vector<Diagnostic> list = diagnose(cell, *problem);
+  const Diagnostic* d = find(list, "goal-state-unreachable");
+  ASSERT_NE(d, nullptr) << listing(list);
+  EXPECT_EQ(d->severity, Severity::Error);
+  EXPECT_TRUE(names(*d, "free")) << toString(*d);
+  EXPECT_NE(d->message.find("arm/gripper grasps box/top"), std::string::npos) << toString(*d);
+  // With the full graph the same goal is reachable.
+  EXPECT_EQ(find(diagnose(cell, *full), "goal-state-unreachable"), nullptr);
 }
 
 TEST(Diagnostics, Deterministic) {

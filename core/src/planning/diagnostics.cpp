@@ -549,12 +549,14 @@ class Diagnoser {
     for (StateIndex s : targets) targetNames.push_back(graph_.state(s).name);
     const std::string& startName = graph_.state(*start).name;
     if (std::none_of(targets.begin(), targets.end(), [&](StateIndex s) { return forward[s]; })) {
+      std::vector<std::string> subjects = {startName};
+      subjects.insert(subjects.end(), targetNames.begin(), targetNames.end());
       add(Severity::Error, "goal-state-unreachable",
           "no sequence of transitions of the constraint graph leads from the initial state " +
               quoted(startName) + " to " +
               (goalInState ? "a state of the goal (" : "a grasp-free state (") +
               joinQuoted(targetNames) + ")",
-          {startName}, "allow the grasps the task needs (graph rules), or change the goal");
+          subjects, "allow the grasps the task needs (graph rules), or change the goal");
       return;
     }
     for (int p : movingParts_) {

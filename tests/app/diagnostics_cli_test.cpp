@@ -2,69 +2,56 @@
 // on projects broken in one way (written with `afford example -o` and modified through the
 // storage API, since the CLI has no edit command).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "afford/storage/project_database.hpp"
+#include "test_support.hpp"
 
 namespace afford {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status = -1;
-  std::string out;  // stdout and stderr
-};
-
-CliRun afford(const std::string& args, bool withStderr = true) {
+/// The real afford executable with `args`; stderr joins stdout unless `withStderr` is false.
+test::CommandRun afford(const std::string& args, bool withStderr = true) {
   const std::string cmd = std::string(AFFORD_CLI) + " " + args + (withStderr ? " 2>&1" : "");
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return test::runCommand(cmd);
 }
 
+/// One project file per test in the temporary folder, removed (with its WAL files) at the end.
 class DiagnosticsCli : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (std::string("afford_diag_cli_") + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    file_ = (fs::temp_directory_path() / (std::string("afford_diag_") + info->name() + ".afford"))
+                .string();
+    removeFiles();
   }
-  void TearDown() override {
+  void TearDown() override { removeFiles(); }
+  void removeFiles() const {
     std::error_code ec;
-    fs::remove_all(dir_, ec);
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(file_ + suffix, ec);
   }
   /// The pick-place example as a project, with its cell changed by `edit`.
   std::string project(const std::function<void(CellDescription&)>& edit) {
-    const std::string file = (dir_ / "cell.afford").string();
-    const CliRun r = afford("example pick-place -o " + file);
+    const test::CommandRun r = afford("example pick-place -o " + file_);
     EXPECT_EQ(r.status, 0) << r.out;
-    auto db = storage::ProjectDatabase::open(file);
+    auto db = storage::ProjectDatabase::open(file_);
     CellDescription cell = db.loadCell();
     edit(cell);
     db.saveCell(cell);
-    return file;
+    return file_;
   }
   std::size_t runs(const std::string& file) {
-    const CliRun r = afford("runs " + file + " --json", false);
+    const test::CommandRun r = afford("runs " + file + " --json", false);
     EXPECT_EQ(r.status, 0) << r.out;
     return nlohmann::json::parse(r.out).size();
   }
-  fs::path dir_;
+  std::string file_;
 };
 
 void liftBox(CellDescription& cell) {
@@ -73,12 +60,12 @@ void liftBox(CellDescription& cell) {
 
 TEST_F(DiagnosticsCli, CheckReportsAFloatingBoxWithStatus2) {
   const std::string file = project(liftBox);
-  const CliRun r = afford("check " + file);
+  const test::CommandRun r = afford("check " + file);
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("error initial-floating: 'box'"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("table/top"), std::string::npos) << r.out;
 
-  const CliRun j = afford("check " + file + " --json", false);
+  const test::CommandRun j = afford("check " + file + " --json", false);
   EXPECT_EQ(j.status, 2) << j.out;
   const nlohmann::json report = nlohmann::json::parse(j.out);
   EXPECT_FALSE(report["ok"].get<bool>());
@@ -98,14 +85,14 @@ TEST_F(DiagnosticsCli, CheckPrintsWarningsButPasses) {
   const std::string file = project([](CellDescription& cell) {
     cell.graphRules.push_back({"arm/.*", "bxo/.*", false});
   });
-  const CliRun r = afford("check " + file);
+  const test::CommandRun r = afford("check " + file);
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("warning rule-matches-nothing: rule 0"), std::string::npos) << r.out;
 }
 
 TEST_F(DiagnosticsCli, CheckOfTheExampleIsOk) {
   const std::string file = project([](CellDescription&) {});
-  const CliRun r = afford("check " + file);
+  const test::CommandRun r = afford("check " + file);
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(r.out.find("  error "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ok (the cell builds, no error diagnostic)"), std::string::npos) << r.out;
@@ -113,14 +100,14 @@ TEST_F(DiagnosticsCli, CheckOfTheExampleIsOk) {
 
 TEST_F(DiagnosticsCli, SolveRefusesAnErrorAndStoresNoRun) {
   const std::string file = project(liftBox);
-  const CliRun r = afford("solve " + file + " --time-limit 5");
+  const test::CommandRun r = afford("solve " + file + " --time-limit 5");
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("not solved: the task diagnostics found errors"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("initial-floating"), std::string::npos) << r.out;
   EXPECT_EQ(runs(file), 0u);
 
-  const CliRun j = afford("solve " + file + " --json", false);
+  const test::CommandRun j = afford("solve " + file + " --json", false);
   EXPECT_EQ(j.status, 2) << j.out;
   const nlohmann::json out = nlohmann::json::parse(j.out);
   EXPECT_EQ(out["status"], "refused");
@@ -129,7 +116,8 @@ TEST_F(DiagnosticsCli, SolveRefusesAnErrorAndStoresNoRun) {
 
 TEST_F(DiagnosticsCli, NoDiagnosticsLetsTheSolveRun) {
   const std::string file = project(liftBox);
-  const CliRun r = afford("solve " + file + " --no-diagnostics --time-limit 2 --json", false);
+  const test::CommandRun r =
+      afford("solve " + file + " --no-diagnostics --time-limit 2 --json", false);
   // The planner runs and finds the start invalid (the box is in no state): not solved, 3.
   EXPECT_EQ(r.status, 3) << r.out;
   const nlohmann::json out = nlohmann::json::parse(r.out);
@@ -139,7 +127,7 @@ TEST_F(DiagnosticsCli, NoDiagnosticsLetsTheSolveRun) {
 }
 
 TEST_F(DiagnosticsCli, SolveOfAGoodCellCarriesItsInfo) {
-  const CliRun r = afford("solve --example pick-place --json", false);
+  const test::CommandRun r = afford("solve --example pick-place --json", false);
   EXPECT_EQ(r.status, 0) << r.out;
   const nlohmann::json out = nlohmann::json::parse(r.out);
   ASSERT_FALSE(out["diagnostics"].empty());

@@ -33,15 +33,8 @@ struct CliRun {
 
 CliRun afford(const std::string& args) {
   const std::string cmd = std::string(AFFORD_CLI) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  const test::CommandRun r = test::runCommand(cmd);
+  return {r.status, r.out};
 }
 
 std::string readFile(const fs::path& p) {

@@ -1,8 +1,24 @@
 #include "test_support.hpp"
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
 #include <cstdlib>
 
 namespace afford::test {
+
+CommandRun runCommand(const std::string& command) {
+  CommandRun r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
 
 std::optional<std::filesystem::path> sharedDataDir() {
   if (const char* env = std::getenv("AFFORD_SHARED_DATA"); env && *env) {

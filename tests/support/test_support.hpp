@@ -15,6 +15,15 @@
 
 namespace afford::test {
 
+/// What a shell command printed on stdout and its exit status (-1 when it did not exit
+/// normally, e.g. killed by a signal).
+struct CommandRun {
+  int status = -1;
+  std::string out;
+};
+/// Runs `command` with popen (through /bin/sh, so "2>&1" works) and waits for it.
+CommandRun runCommand(const std::string& command);
+
 /// ../shared/data next to the project root, or $AFFORD_SHARED_DATA; nullopt when absent.
 std::optional<std::filesystem::path> sharedDataDir();
 

@@ -19,6 +19,7 @@
 #include "afford/model/configuration.hpp"
 #include "afford/model/contact_polygons.hpp"
 #include "afford/model/kinematics.hpp"
+#include "short_number.hpp"
 
 namespace afford {
 
@@ -51,13 +52,6 @@ bool CellDiagnosis::hasErrors() const {
 }
 
 namespace {
-
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(3);
-  os << x;
-  return os.str();
-}
 
 std::string quoted(const std::string& name) {
   return "'" + name + "'";
@@ -142,7 +136,7 @@ class Diagnoser {
         if (bad != v.end()) {
           add(Severity::Error, "joint-value-not-finite",
               "the " + std::string(nameOf(m)) + " value of joint " + quoted(name) + " is " +
-                  num(*bad) + " (value " + std::to_string(bad - v.begin()) +
+                  shortNumber(*bad) + " (value " + std::to_string(bad - v.begin()) +
                   "), not a finite number",
               {name}, "give " + quoted(name) + " a finite " + nameOf(m) + " value");
           continue;
@@ -176,7 +170,7 @@ class Diagnoser {
           const std::string& joint = model_.joints[model_.jointOfQ[i]].name;
           add(Severity::Error, "joint-value-not-finite",
               "the problem's initial configuration has " + model_.describeQIndex(i) + " = " +
-                  num(initial_[i]),
+                  shortNumber(initial_[i]),
               {joint}, "give " + quoted(joint) + " a finite initial value");
           break;
         }
@@ -203,11 +197,11 @@ class Diagnoser {
         const std::string what =
             joint.nq == 1 ? "joint " + quoted(joint.name) : model_.describeQIndex(i);
         add(Severity::Error, codeOf(m, "out-of-limits"),
-            "the " + std::string(nameOf(m)) + " value of " + what + " is " + num(q[i]) +
-                ", outside its limits [" + num(lo) + ", " + num(hi) + "]",
+            "the " + std::string(nameOf(m)) + " value of " + what + " is " + shortNumber(q[i]) +
+                ", outside its limits [" + shortNumber(lo) + ", " + shortNumber(hi) + "]",
             {joint.name},
-            "set " + quoted(joint.name) + " within [" + num(lo) + ", " + num(hi) + "] in the " +
-                nameOf(m) + " configuration, or widen its limits in the model");
+            "set " + quoted(joint.name) + " within [" + shortNumber(lo) + ", " + shortNumber(hi) +
+                "] in the " + nameOf(m) + " configuration, or widen its limits in the model");
         break;  // one finding per joint
       }
     }
@@ -282,10 +276,11 @@ class Diagnoser {
       if (freeRobot[p1] || freeRobot[p2]) continue;
       if (tolerated(c, p1, p2, held, polygons)) continue;
       if (!reported.insert({c.body1, c.body2}).second) continue;
-      const std::string what = c.withinMarginOnly
-                                   ? "are closer (" + num(c.distance) +
-                                         " m) than their security margin (" + num(c.margin) + " m)"
-                                   : "collide (penetration " + num(c.penetrationDepth) + " m)";
+      const std::string what =
+          c.withinMarginOnly
+              ? "are closer (" + shortNumber(c.distance) + " m) than their security margin (" +
+                    shortNumber(c.margin) + " m)"
+              : "collide (penetration " + shortNumber(c.penetrationDepth) + " m)";
       add(Severity::Error, codeOf(m, "collision"),
           "in the " + std::string(nameOf(m)) + " configuration " + quoted(c.bodyName1) + " and " +
               quoted(c.bodyName2) + " " + what,
@@ -394,23 +389,23 @@ class Diagnoser {
     const std::string contact = "its contact " + quoted(bestObject->contact);
     if (lowest > o_.placementTolerance) {
       std::string message = quoted(prefix) + " is held by no gripper and rests on no support " +
-                            where + ": " + contact + " is " + num(best.height) + " m above " +
-                            quoted(bestSupport->contact);
+                            where + ": " + contact + " is " + shortNumber(best.height) +
+                            " m above " + quoted(bestSupport->contact);
       if (best.outside > o_.placementTolerance)
-        message += " and " + num(best.outside) + " m beside it";
+        message += " and " + shortNumber(best.outside) + " m beside it";
       add(Severity::Error, codeOf(m, "floating"), message, subjects, poseFix);
       return;
     }
     std::vector<std::string> why;
     const double tilt = std::acos(std::clamp(-best.alignment, -1.0, 1.0));
     if (tilt > o_.placementTolerance)
-      why.push_back("tilted by " + num(tilt * 180.0 / M_PI) + " deg");
+      why.push_back("tilted by " + shortNumber(tilt * 180.0 / M_PI) + " deg");
     if (best.height < -o_.placementTolerance)
-      why.push_back("its centre " + num(-best.height) + " m below its surface");
+      why.push_back("its centre " + shortNumber(-best.height) + " m below its surface");
     else if (best.height > o_.placementTolerance)
-      why.push_back("its centre " + num(best.height) + " m above its surface");
+      why.push_back("its centre " + shortNumber(best.height) + " m above its surface");
     if (best.outside > o_.placementTolerance)
-      why.push_back("its centre " + num(best.outside) + " m outside its edge");
+      why.push_back("its centre " + shortNumber(best.outside) + " m outside its edge");
     std::string reasons;
     for (std::size_t k = 0; k < why.size(); ++k)
       reasons += (k == 0 ? "" : k + 1 == why.size() ? " and " : ", ") + why[k];

@@ -15,6 +15,7 @@
 #include "afford/model/configuration.hpp"
 #include "afford/model/kinematics.hpp"
 #include "afford/planning/path.hpp"
+#include "short_number.hpp"
 
 namespace afford {
 
@@ -77,13 +78,6 @@ std::string SolutionReport::toString() const {
 }
 
 namespace {
-
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(3);
-  os << x;
-  return os.str();
-}
 
 // ---------------------------------------------------------------------------------------------
 // Which objects are held or placed in a state
@@ -219,7 +213,7 @@ class Checker {
       if (joint.nv == 0) continue;
       const double d = v.segment(joint.idxV, joint.nv).norm();
       if (d > o_.configurationTolerance)
-        out += (out.empty() ? ": " : ", ") + joint.name + " by " + num(d);
+        out += (out.empty() ? ": " : ", ") + joint.name + " by " + shortNumber(d);
     }
     return out;
   }
@@ -230,7 +224,7 @@ class Checker {
     const double d0 = dist(path.initial(), problem_.initial);
     if (d0 > o_.configurationTolerance)
       out_.add(ViolationKind::WrongStart, -1, 0.0,
-               "starts " + num(d0) + " away from the problem's initial configuration");
+               "starts " + shortNumber(d0) + " away from the problem's initial configuration");
     if (!o_.checkGoal || (problem_.goalConfigurations.empty() && problem_.goalJointValues.empty()))
       return;
     const Vector& end = path.end();
@@ -251,7 +245,7 @@ class Checker {
         const double d = dist(end, target);
         if (d > o_.configurationTolerance) {
           all = false;
-          why += " '" + name + "' is " + num(d) + " from its goal;";
+          why += " '" + name + "' is " + shortNumber(d) + " from its goal;";
         }
       }
       if (all) return;
@@ -272,8 +266,8 @@ class Checker {
       const double gap = dist(previous->end(), c.qStart);
       if (gap > o_.configurationTolerance)
         out_.add(ViolationKind::Discontinuity, k, 0.0,
-                 "starts " + num(gap) + " away from the end of segment " + std::to_string(k - 1) +
-                     jumpingJoints(previous->end(), c.qStart));
+                 "starts " + shortNumber(gap) + " away from the end of segment " +
+                     std::to_string(k - 1) + jumpingJoints(previous->end(), c.qStart));
     }
 
     const int t = segment.transition();
@@ -361,9 +355,9 @@ class Checker {
       if (previous.size() == q.size()) {
         const double d = dist(previous, q);
         if (d > o_.maxSampleDistance)
-          out_.add(
-              ViolationKind::Jump, c.index, t,
-              "consecutive samples " + num(d) + " apart (max " + num(o_.maxSampleDistance) + ")");
+          out_.add(ViolationKind::Jump, c.index, t,
+                   "consecutive samples " + shortNumber(d) + " apart (max " +
+                       shortNumber(o_.maxSampleDistance) + ")");
       }
       previous = q;
       checkSample(c, q, t);
@@ -380,9 +374,9 @@ class Checker {
       if (q[i] < model_.lowerPositionLimit[i] - o_.boundTolerance ||
           q[i] > model_.upperPositionLimit[i] + o_.boundTolerance) {
         out_.add(ViolationKind::OutOfBounds, c.index, t,
-                 model_.describeQIndex(i) + " = " + num(q[i]) + " outside [" +
-                     num(model_.lowerPositionLimit[i]) + ", " + num(model_.upperPositionLimit[i]) +
-                     "]");
+                 model_.describeQIndex(i) + " = " + shortNumber(q[i]) + " outside [" +
+                     shortNumber(model_.lowerPositionLimit[i]) + ", " +
+                     shortNumber(model_.upperPositionLimit[i]) + "]");
         break;
       }
     }
@@ -393,9 +387,9 @@ class Checker {
       const double dt = delta.t.norm(), dr = log3(delta.R).norm();
       if (dt > o_.rigidTolerance || dr > o_.rigidTolerance)
         out_.add(ViolationKind::GraspDrift, c.index, t,
-                 "'" + model_.handles[c.grasps[g].handle].name + "' moved " + num(dt) + " m, " +
-                     num(dr) + " rad relative to '" + model_.grippers[c.grasps[g].gripper].name +
-                     "'");
+                 "'" + model_.handles[c.grasps[g].handle].name + "' moved " + shortNumber(dt) +
+                     " m, " + shortNumber(dr) + " rad relative to '" +
+                     model_.grippers[c.grasps[g].gripper].name + "'");
     }
     if (!c.stillParts.empty()) {
       const Vector v = difference(model_, c.qStart, q);
@@ -407,7 +401,7 @@ class Checker {
           if (d > o_.rigidTolerance) {
             out_.add(ViolationKind::ObjectMoved, c.index, t,
                      "'" + joint.name + "' of '" + model_.parts[p].prefix +
-                         "', held by no gripper, moved by " + num(d));
+                         "', held by no gripper, moved by " + shortNumber(d));
             break;
           }
         }
@@ -417,7 +411,7 @@ class Checker {
       const double e = c.solver->errorNorm(*c.solverData, q);
       if (e > o_.constraintTolerance)
         out_.add(ViolationKind::PathConstraint, c.index, t,
-                 "transition '" + c.transition->name + "': error " + num(e) +
+                 "transition '" + c.transition->name + "': error " + shortNumber(e) +
                      " on its path constraints (leaf of the segment's start)");
     }
   }
@@ -435,9 +429,9 @@ class Checker {
       if (tolerated(c, contact, polygons, polygonsComputed)) continue;
       std::string what = "'" + contact.bodyName1 + "' / '" + contact.bodyName2 + "'";
       if (contact.withinMarginOnly)
-        what += " closer than their margin (distance " + num(contact.distance) + ")";
+        what += " closer than their margin (distance " + shortNumber(contact.distance) + ")";
       else
-        what += " (penetration " + num(contact.penetrationDepth) + ")";
+        what += " (penetration " + shortNumber(contact.penetrationDepth) + ")";
       out_.add(ViolationKind::Collision, c.index, t, what);
     }
   }

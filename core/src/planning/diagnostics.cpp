@@ -599,7 +599,7 @@ class Diagnoser {
   /// grasp (the object's own joints locked) from q0 and from random configurations of the
   /// joints carrying the gripper; a solution must be within bounds and collision-free for
   /// every pair involving the gripper's robot but the object against the fingers.
-  bool reaches(Moment m, int g, int h, const Vector& q0, std::uint64_t seed) const {
+  bool reaches(Moment m, int g, int h, const Vector& q0, std::uint64_t seed, int samples) const {
     const GripperAnnotation& gripper = model_.grippers[g];
     const HandleAnnotation& handle = model_.handles[h];
     const int object = partOfLink(model_, handle.link);
@@ -646,7 +646,7 @@ class Diagnoser {
 
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int start = 0; start <= o_.reachabilitySamples; ++start) {
+    for (int start = 0; start <= samples; ++start) {
       Vector q = q0;
       if (start > 0) randomize(chain, q, rng, unit);
       if (!solver.solve(sdata, q).converged()) continue;
@@ -685,10 +685,14 @@ class Diagnoser {
     }
   }
 
-  void checkObjectReachability(Moment m, int p) {
+  /// The handles of part p some allowed robot gripper reaches (`reached`) or none does
+  /// (`missed`), with `samples` random starts per (handle, gripper); handles no robot gripper
+  /// may grasp are in neither. `grippers`: the grippers tried.
+  void sortHandles(Moment m, int p, int samples, std::vector<std::string>& reached,
+                   std::vector<std::string>& missed, std::set<std::string>& grippers) const {
+    reached.clear();
+    missed.clear();
     const Vector& q = m == Moment::Initial ? initial_ : goal_;
-    std::vector<std::string> reached, missed;
-    std::set<std::string> grippersTried;
     for (int h = 0; h < static_cast<int>(model_.handles.size()); ++h) {
       if (partOfLink(model_, model_.handles[h].link) != p) continue;
       bool tried = false, ok = false;
@@ -696,19 +700,33 @@ class Diagnoser {
         const int robot = partOfLink(model_, model_.grippers[g].link);
         if (model_.parts[robot].kind != PartKind::Robot || !mayGrasp(g, h)) continue;
         tried = true;
-        grippersTried.insert(model_.grippers[g].name);
+        grippers.insert(model_.grippers[g].name);
         const std::uint64_t seed =
             o_.seed + 1000003ull * static_cast<std::uint64_t>(m == Moment::Goal) +
             7919ull * static_cast<std::uint64_t>(h) + static_cast<std::uint64_t>(g);
-        ok = reaches(m, g, h, q, seed);
+        ok = reaches(m, g, h, q, seed, samples);
       }
       if (tried) (ok ? reached : missed).push_back(model_.handles[h].name);
+    }
+  }
+
+  void checkObjectReachability(Moment m, int p) {
+    std::vector<std::string> reached, missed;
+    std::set<std::string> grippersTried;
+    int samples = o_.reachabilitySamples;
+    sortHandles(m, p, samples, reached, missed, grippersTried);
+    // Sampling can miss a narrow set of solutions: before calling an object unreachable (an
+    // Error refuses the solve), look again with the larger budget.
+    if (reached.empty() && !missed.empty() &&
+        o_.reachabilityConfirmationSamples > o_.reachabilitySamples) {
+      samples = o_.reachabilityConfirmationSamples;
+      sortHandles(m, p, samples, reached, missed, grippersTried);
     }
     if (missed.empty()) return;
     const std::string& prefix = model_.parts[p].prefix;
     const std::vector<std::string> grippers(grippersTried.begin(), grippersTried.end());
     const std::string pose = "with " + quoted(prefix) + " at its " + nameOf(m) + " pose";
-    const std::string tries = std::to_string(o_.reachabilitySamples + 1) + " starts per gripper";
+    const std::string tries = std::to_string(samples + 1) + " starts per gripper";
     const std::string code =
         m == Moment::Initial ? "handle-unreachable" : "goal-handle-unreachable";
     if (!reached.empty()) {
@@ -754,9 +772,10 @@ class Diagnoser {
 };
 
 void checkOptions(const DiagnosticOptions& o) {
-  if (o.reachabilitySamples < 0 || o.reachabilityIterations < 1)
+  if (o.reachabilitySamples < 0 || o.reachabilityConfirmationSamples < 0 ||
+      o.reachabilityIterations < 1)
     throw std::invalid_argument(
-        "diagnose: reachabilitySamples must be >= 0 and "
+        "diagnose: reachabilitySamples and reachabilityConfirmationSamples must be >= 0 and "
         "reachabilityIterations >= 1, got " +
         std::to_string(o.reachabilitySamples) + " and " + std::to_string(o.reachabilityIterations));
   for (double t : {o.placementTolerance, o.restingDepth, o.boundTolerance})

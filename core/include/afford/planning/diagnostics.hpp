@@ -67,6 +67,10 @@ struct DiagnosticOptions {
   /// the initial configuration; 0 tries the initial configuration only. The check stops at
   /// the first start that reaches the handle collision-free, so reachable handles cost few.
   int reachabilitySamples = 12;
+  /// Random starts of a second look at an object none of whose handles was reached with
+  /// reachabilitySamples, before it is reported unreachable (Error or Warning): only cells
+  /// with such an object pay for it. Not above reachabilitySamples: no second look.
+  int reachabilityConfirmationSamples = 400;
   /// Seed of the reachability starts; the same seed gives the same diagnostics.
   std::uint64_t seed = 1;
   /// Newton iterations per reachability start.
@@ -93,7 +97,8 @@ struct DiagnosticOptions {
 /// Thread safety: reentrant (own scratch per call; the Problem is only read).
 /// Complexity: a few collision queries and graph searches (O(states + transitions)), plus at
 /// most (handles × allowed grippers × 2 × (reachabilitySamples + 1)) Newton projections of
-/// reachabilityIterations steps each, with one collision query per converged projection.
+/// reachabilityIterations steps each, plus (reachabilityConfirmationSamples + 1) per pair of
+/// an object found unreachable, with one collision query per converged projection.
 std::vector<Diagnostic> diagnose(const CellDescription& cell, const Problem& problem,
                                  const DiagnosticOptions& options = DiagnosticOptions());
 

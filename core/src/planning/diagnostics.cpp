@@ -618,6 +618,7 @@ class Diagnoser {
     std::vector<JointIndex> chain;
     for (JointIndex j : model_.parts[robot].joints)
       if (model_.supports(j, tip) && model_.joints[j].nq > 0) chain.push_back(j);
+    if (beyondReach(chain, gripper, handle, q0)) return false;
 
     std::vector<char> ignored(collision_.activePairs().size(), 0);
     std::set<FrameIndex> fingers = {model_.frameIndex(gripper.link)};
@@ -654,6 +655,33 @@ class Diagnoser {
       if (!checkCollision(collision_, cdata, model_, data, q, request, result)) return true;
     }
     return false;
+  }
+
+  /// Whether the handle is farther from the first joint of `chain` than the chain can
+  /// stretch: the sum of the distances between consecutive joint origins and to the gripper
+  /// (at q0; revolute joints keep them), plus the range of prismatic joints. No bound for
+  /// chains with a planar or floating joint (a mobile base). Saves the Newton starts on
+  /// handles far out of reach.
+  bool beyondReach(const std::vector<JointIndex>& chain, const GripperAnnotation& gripper,
+                   const HandleAnnotation& handle, const Vector& q0) const {
+    if (chain.empty()) return false;
+    Data data(model_);
+    forwardKinematics(model_, data, q0);
+    double reach = 0.0;
+    for (std::size_t k = 0; k < chain.size(); ++k) {
+      const Joint& joint = model_.joints[chain[k]];
+      if (joint.type == JointType::Planar || joint.type == JointType::Floating) return false;
+      if (joint.type == JointType::Prismatic)
+        reach += std::max(std::abs(model_.lowerPositionLimit[joint.idxQ]),
+                          std::abs(model_.upperPositionLimit[joint.idxQ]));
+      const Vector3 next = k + 1 < chain.size()
+                               ? data.oMi[chain[k + 1]].t
+                               : annotationPlacement(data, gripper.link, gripper.position).t;
+      reach += (next - data.oMi[chain[k]].t).norm();
+    }
+    const Vector3 target = annotationPlacement(data, handle.link, handle.position).t;
+    if (!std::isfinite(reach)) return false;  // an unbounded prismatic joint
+    return (target - data.oMi[chain.front()].t).norm() > reach + o_.placementTolerance;
   }
 
   void randomize(const std::vector<JointIndex>& joints, Vector& q, std::mt19937_64& rng,

@@ -70,7 +70,7 @@ struct DiagnosticOptions {
   /// Random starts of a second look at an object none of whose handles was reached with
   /// reachabilitySamples, before it is reported unreachable (Error or Warning): only cells
   /// with such an object pay for it. Not above reachabilitySamples: no second look.
-  int reachabilityConfirmationSamples = 400;
+  int reachabilityConfirmationSamples = 200;
   /// Seed of the reachability starts; the same seed gives the same diagnostics.
   std::uint64_t seed = 1;
   /// Newton iterations per reachability start.

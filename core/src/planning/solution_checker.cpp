@@ -15,6 +15,7 @@
 #include "afford/model/configuration.hpp"
 #include "afford/model/kinematics.hpp"
 #include "afford/planning/path.hpp"
+#include "short_number.hpp"
 
 namespace afford {
 
@@ -78,13 +79,6 @@ std::string SolutionReport::toString() const {
 
 namespace {
 
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(3);
-  os << x;
-  return os.str();
-}
-
 // ---------------------------------------------------------------------------------------------
 // Which objects are held or placed in a state
 
@@ -141,38 +135,6 @@ using WorldPolygon = WorldContactPolygon;
 /// Requires forwardKinematics(model, data, q).
 std::vector<WorldPolygon> worldPolygons(const Model& model, const Data& data) {
   return worldContactPolygons(model, data);
-}
-
-/// Whether `object`'s centroid lies in `support`'s plane, inside it, normals opposed.
-bool restsOn(const WorldPolygon& object, const WorldPolygon& support,
-             const SolutionCheckOptions& o) {
-  if (object.normal.dot(support.normal) > -std::cos(o.normalAngleTolerance)) return false;
-  if (std::abs(support.normal.dot(object.centroid - support.centroid)) > o.placementTolerance)
-    return false;
-  const std::size_t n = support.vertices.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vector3 edge = (support.vertices[(k + 1) % n] - support.vertices[k]).normalized();
-    if (edge.cross(object.centroid - support.vertices[k]).dot(support.normal) <
-        -o.placementTolerance)
-      return false;
-  }
-  return true;
-}
-
-bool isSupport(const Model& model, const WorldPolygon& p, int objectPart) {
-  return p.part != objectPart && model.parts[p.part].kind != PartKind::Robot;
-}
-
-/// Whether a contact polygon of `part` rests on a support polygon (of body `on`, or of any
-/// support when on < 0).
-bool partRests(const Model& model, const std::vector<WorldPolygon>& polygons, int part,
-               FrameIndex on, const SolutionCheckOptions& o) {
-  for (const WorldPolygon& a : polygons) {
-    if (a.part != part) continue;
-    for (const WorldPolygon& s : polygons)
-      if ((on < 0 || s.body == on) && isSupport(model, s, part) && restsOn(a, s, o)) return true;
-  }
-  return false;
 }
 
 SE3 annotatedPlacement(const Model& model, const Data& data, const std::string& link,
@@ -251,7 +213,7 @@ class Checker {
       if (joint.nv == 0) continue;
       const double d = v.segment(joint.idxV, joint.nv).norm();
       if (d > o_.configurationTolerance)
-        out += (out.empty() ? ": " : ", ") + joint.name + " by " + num(d);
+        out += (out.empty() ? ": " : ", ") + joint.name + " by " + shortNumber(d);
     }
     return out;
   }
@@ -262,7 +224,7 @@ class Checker {
     const double d0 = dist(path.initial(), problem_.initial);
     if (d0 > o_.configurationTolerance)
       out_.add(ViolationKind::WrongStart, -1, 0.0,
-               "starts " + num(d0) + " away from the problem's initial configuration");
+               "starts " + shortNumber(d0) + " away from the problem's initial configuration");
     if (!o_.checkGoal || (problem_.goalConfigurations.empty() && problem_.goalJointValues.empty()))
       return;
     const Vector& end = path.end();
@@ -283,7 +245,7 @@ class Checker {
         const double d = dist(end, target);
         if (d > o_.configurationTolerance) {
           all = false;
-          why += " '" + name + "' is " + num(d) + " from its goal;";
+          why += " '" + name + "' is " + shortNumber(d) + " from its goal;";
         }
       }
       if (all) return;
@@ -304,8 +266,8 @@ class Checker {
       const double gap = dist(previous->end(), c.qStart);
       if (gap > o_.configurationTolerance)
         out_.add(ViolationKind::Discontinuity, k, 0.0,
-                 "starts " + num(gap) + " away from the end of segment " + std::to_string(k - 1) +
-                     jumpingJoints(previous->end(), c.qStart));
+                 "starts " + shortNumber(gap) + " away from the end of segment " +
+                     std::to_string(k - 1) + jumpingJoints(previous->end(), c.qStart));
     }
 
     const int t = segment.transition();
@@ -393,9 +355,9 @@ class Checker {
       if (previous.size() == q.size()) {
         const double d = dist(previous, q);
         if (d > o_.maxSampleDistance)
-          out_.add(
-              ViolationKind::Jump, c.index, t,
-              "consecutive samples " + num(d) + " apart (max " + num(o_.maxSampleDistance) + ")");
+          out_.add(ViolationKind::Jump, c.index, t,
+                   "consecutive samples " + shortNumber(d) + " apart (max " +
+                       shortNumber(o_.maxSampleDistance) + ")");
       }
       previous = q;
       checkSample(c, q, t);
@@ -412,9 +374,9 @@ class Checker {
       if (q[i] < model_.lowerPositionLimit[i] - o_.boundTolerance ||
           q[i] > model_.upperPositionLimit[i] + o_.boundTolerance) {
         out_.add(ViolationKind::OutOfBounds, c.index, t,
-                 model_.describeQIndex(i) + " = " + num(q[i]) + " outside [" +
-                     num(model_.lowerPositionLimit[i]) + ", " + num(model_.upperPositionLimit[i]) +
-                     "]");
+                 model_.describeQIndex(i) + " = " + shortNumber(q[i]) + " outside [" +
+                     shortNumber(model_.lowerPositionLimit[i]) + ", " +
+                     shortNumber(model_.upperPositionLimit[i]) + "]");
         break;
       }
     }
@@ -425,9 +387,9 @@ class Checker {
       const double dt = delta.t.norm(), dr = log3(delta.R).norm();
       if (dt > o_.rigidTolerance || dr > o_.rigidTolerance)
         out_.add(ViolationKind::GraspDrift, c.index, t,
-                 "'" + model_.handles[c.grasps[g].handle].name + "' moved " + num(dt) + " m, " +
-                     num(dr) + " rad relative to '" + model_.grippers[c.grasps[g].gripper].name +
-                     "'");
+                 "'" + model_.handles[c.grasps[g].handle].name + "' moved " + shortNumber(dt) +
+                     " m, " + shortNumber(dr) + " rad relative to '" +
+                     model_.grippers[c.grasps[g].gripper].name + "'");
     }
     if (!c.stillParts.empty()) {
       const Vector v = difference(model_, c.qStart, q);
@@ -439,7 +401,7 @@ class Checker {
           if (d > o_.rigidTolerance) {
             out_.add(ViolationKind::ObjectMoved, c.index, t,
                      "'" + joint.name + "' of '" + model_.parts[p].prefix +
-                         "', held by no gripper, moved by " + num(d));
+                         "', held by no gripper, moved by " + shortNumber(d));
             break;
           }
         }
@@ -449,7 +411,7 @@ class Checker {
       const double e = c.solver->errorNorm(*c.solverData, q);
       if (e > o_.constraintTolerance)
         out_.add(ViolationKind::PathConstraint, c.index, t,
-                 "transition '" + c.transition->name + "': error " + num(e) +
+                 "transition '" + c.transition->name + "': error " + shortNumber(e) +
                      " on its path constraints (leaf of the segment's start)");
     }
   }
@@ -467,9 +429,9 @@ class Checker {
       if (tolerated(c, contact, polygons, polygonsComputed)) continue;
       std::string what = "'" + contact.bodyName1 + "' / '" + contact.bodyName2 + "'";
       if (contact.withinMarginOnly)
-        what += " closer than their margin (distance " + num(contact.distance) + ")";
+        what += " closer than their margin (distance " + shortNumber(contact.distance) + ")";
       else
-        what += " (penetration " + num(contact.penetrationDepth) + ")";
+        what += " (penetration " + shortNumber(contact.penetrationDepth) + ")";
       out_.add(ViolationKind::Collision, c.index, t, what);
     }
   }
@@ -503,7 +465,8 @@ class Checker {
         polygons = worldPolygons(model_, data_);
         polygonsComputed = true;
       }
-      if (partRests(model_, polygons, part, on, o_)) return true;
+      if (partRests(model_, polygons, part, on, o_.placementTolerance, o_.normalAngleTolerance))
+        return true;
     }
     return false;
   }
@@ -518,7 +481,7 @@ class Checker {
     forwardKinematics(model_, data_, qEnd);
     const std::vector<WorldPolygon> polygons = worldPolygons(model_, data_);
     for (int p : placedNow)
-      if (!partRests(model_, polygons, p, -1, o_))
+      if (!partRests(model_, polygons, p, -1, o_.placementTolerance, o_.normalAngleTolerance))
         out_.add(ViolationKind::UnstableRelease, c.index, length,
                  "transition '" + tr.name + "' places '" + model_.parts[p].prefix +
                      "' but at its end no contact polygon of it rests on a support");

@@ -1,5 +1,6 @@
-# afford::storage — the SQLite project database (docs/project-file.md). Links core and SQLite,
-# never Qt.
+# afford::storage — the SQLite project database (docs/project-file.md), and what the CLI and
+# the studio both do with it: replay and export of runs, a solve stored as a run, writing a
+# new project. Links core and SQLite, never Qt.
 find_package(SQLite3 REQUIRED)
 
 add_library(afford_storage STATIC
@@ -8,6 +9,9 @@ add_library(afford_storage STATIC
   src/schema.cpp
   src/run.cpp
   src/project_database.cpp
+  src/replay.cpp
+  src/solve_run.cpp
+  src/project_writer.cpp
 )
 add_library(afford::storage ALIAS afford_storage)
 target_include_directories(afford_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

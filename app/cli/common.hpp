@@ -14,6 +14,8 @@
 #include "afford/planning/problem_builder.hpp"
 #include "afford/planning/solve_settings.hpp"
 #include "afford/storage/project_database.hpp"
+#include "afford/storage/project_writer.hpp"
+#include "afford/storage/replay.hpp"
 
 namespace afford::cli {
 
@@ -77,26 +79,17 @@ class CancelOnInterrupt {
 
 std::string formatSeconds(double seconds);
 
-/// Creates a project file holding `cell` (meshes embedded from files when not yet) and
-/// `settings`. Refuses an existing file unless `force`.
-void writeProject(const CellDescription& cell, const SolveSettings& settings,
-                  const std::string& output, bool force);
+// Shared with the studio (afford::storage): replaying and exporting runs, writing projects.
+using storage::configurationAt;
+using storage::expectSameCoordinates;
+using storage::pickRun;
+using storage::trajectoryExportOf;
+using storage::transitionAt;
 
-/// The run `id`, or when absent the latest run that has a trajectory. Throws
-/// std::invalid_argument naming the file when there is none, or the id when it has no
-/// trajectory and `needTrajectory`.
-storage::RunRecord pickRun(const storage::ProjectDatabase& db, std::optional<storage::RunId> id,
-                           bool needTrajectory);
-
-/// Throws std::invalid_argument when the run's coordinates are not those of `model` (the cell
-/// was edited after the run).
-void expectSameCoordinates(const Model& model, const storage::RunTrajectory& trajectory);
-
-/// The configuration at `time` (clamped to [0, duration]), interpolated on the Lie group
-/// between the samples around it.
-Vector configurationAt(const Model& model, const storage::RunTrajectory& trajectory, double time);
-
-/// The transition name of the sample at or before `time` ("" when unlabelled).
-std::string transitionAt(const storage::RunTrajectory& trajectory, double time);
+/// storage::writeProject, refusing an existing file unless `force`.
+inline void writeProject(const CellDescription& cell, const SolveSettings& settings,
+                         const std::string& output, bool force) {
+  storage::writeProject(cell, settings, output, force);
+}
 
 }  // namespace afford::cli

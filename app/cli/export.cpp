@@ -30,30 +30,6 @@ struct ImportCommandOptions {
   bool force = false;
 } importOptions;
 
-TrajectoryExport exportOf(const storage::RunRecord& run, const std::string& cellName) {
-  const storage::RunTrajectory& t = *run.trajectory;
-  TrajectoryExport out;
-  out.metadata.cell = cellName;
-  out.metadata.planner = run.settings.planner;
-  out.metadata.optimizer = run.settings.optimizer;
-  out.metadata.seed = run.settings.seed;
-  out.metadata.affordVersion = run.affordVersion;
-  out.coordinateNames = t.coordinateNames;
-  out.times = t.times;
-  out.segments = t.segments;
-  out.duration = t.duration;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const Vector& q = t.configurations[k];
-    out.configurations.emplace_back(q.data(), q.data() + q.size());
-    const int label = t.transitions[k];
-    out.transitions.push_back(label >= 0 ? t.transitionNames.at(static_cast<std::size_t>(label))
-                                         : std::string());
-  }
-  for (const storage::RunGripperEvent& e : t.events)
-    out.events.push_back({e.time, e.duration, e.kind, e.gripper, e.handle});
-  return out;
-}
-
 std::ofstream openOutput(const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::invalid_argument("-o '" + path + "': cannot open the file for writing");
@@ -79,7 +55,7 @@ int runExport(const ExportOptions& o) {
   const CellDescription cell = db.loadCell();
   if (o.format == "json" || o.format == "csv") {
     const storage::RunRecord run = pickRun(db, o.run, true);
-    const TrajectoryExport data = exportOf(run, cell.name);
+    const TrajectoryExport data = trajectoryExportOf(run, cell.name);
     std::ofstream out = openOutput(o.output);
     if (o.format == "json") {
       writeTrajectoryJson(out, data);

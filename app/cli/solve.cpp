@@ -9,6 +9,7 @@
 #include "afford/planning/path.hpp"
 #include "afford/planning/solve_pipeline.hpp"
 #include "afford/storage/project_database.hpp"
+#include "afford/storage/solve_run.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 
@@ -169,55 +170,49 @@ int runSolve(const SolveCommandOptions& o) {
   if (!reg.hasPlanner(settings.planner)) reg.createPlanner(settings.planner);  // lists the known
   const auto problem = problemOf(loaded.cell, o.acmSamples, settings.seed);
 
-  // A project run is recorded as running before the solve and completed atomically after.
-  std::optional<storage::ProjectDatabase> db;
-  storage::RunId run = 0;
+  // A project run is recorded as running before the solve and completed atomically after
+  // (storage::solveAndStore, which the studio's Solve button uses too).
   const bool store = !o.input.file.empty() && !o.noStore;
-  if (store) {
-    db = storage::ProjectDatabase::open(o.input.file);
-    run = db->beginRun(settings);
-  }
-
   ProgressLine line;
   CancelOnInterrupt interrupt;
+  const auto progress = [&](const Progress& p) {
+    std::ostringstream os;
+    os << "solving: " << p.iterations << " iterations, " << p.nodes << " nodes, "
+       << p.connectedComponents << " components, " << p.leavesReached << " leaves, "
+       << formatSeconds(p.elapsed);
+    line.update(os.str());
+  };
   SolveOutcome out;
+  storage::RunId run = 0;
   try {
-    out = solveWithSettings(reg, problem, settings, &CancelOnInterrupt::flag(),
-                            [&](const Progress& p) {
-                              std::ostringstream os;
-                              os << "solving: " << p.iterations << " iterations, " << p.nodes
-                                 << " nodes, " << p.connectedComponents << " components, "
-                                 << p.leavesReached << " leaves, " << formatSeconds(p.elapsed);
-                              line.update(os.str());
-                            });
-  } catch (const std::exception& e) {
-    line.clear();
     if (store) {
-      storage::RunResult failed;
-      failed.status = storage::RunStatus::Failed;
-      failed.message = e.what();
-      db->completeRun(run, failed);
+      auto db = storage::ProjectDatabase::open(o.input.file);
+      storage::StoredSolve stored =
+          storage::solveAndStore(db, reg, problem, settings, &CancelOnInterrupt::flag(), progress);
+      run = stored.run;
+      out = std::move(stored.outcome);
+    } else {
+      out = solveWithSettings(reg, problem, settings, &CancelOnInterrupt::flag(), progress);
     }
+  } catch (const std::exception&) {
+    line.clear();
     throw;
   }
   line.clear();
 
   nlohmann::json j = outcomeJson(loaded, settings, *problem, out);
   if (store) {
-    storage::RunResult result;
-    result.status = storage::runStatusOf(out.status);
-    result.statistics = out.statistics;
-    if (out.trajectory)
-      result.trajectory =
-          storage::recordTrajectory(*out.trajectory, *problem->model, problem->graph.get());
-    db->completeRun(run, result);
     j["run"] = run;
     j["project"] = o.input.file;
   }
   if (o.json)
     std::cout << j.dump(2) << "\n";
-  else
+  else {
     printText(j, loaded.cell.summary);
+    for (const std::string& sentence :
+         storage::explainOutcome(storage::runStatusOf(out.status), out.statistics))
+      std::cout << sentence << "\n";
+  }
   return out.status == PlannerStatus::Solved ? 0 : 3;
 }
 

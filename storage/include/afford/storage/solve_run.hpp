@@ -1,0 +1,44 @@
+/// @file solve_run.hpp
+/// One solve of a project recorded as a run, exactly as `afford solve FILE` and the studio's
+/// Solve button do it (DESIGN §4 step 5): the run is begun (status running) before planning
+/// and completed in one transaction with its status, statistics, per-transition counts and
+/// trajectory; a solve that throws is stored as failed with the message, then rethrown. Also
+/// the words that explain an unsolved run from its per-transition counts.
+///
+/// Thread safety: solveAndStore uses `db` (one connection) on the calling thread for the whole
+/// call; give it a connection of its own when the caller's other threads read the file.
+/// `cancel` may be raised from any thread.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "afford/planning/plugin.hpp"
+#include "afford/planning/solve_pipeline.hpp"
+#include "afford/storage/project_database.hpp"
+
+namespace afford::storage {
+
+struct StoredSolve {
+  RunId run = 0;
+  SolveOutcome outcome;
+};
+
+/// Begins a run with `settings`, solves with solveWithSettings and completes the run. Throws
+/// what solveWithSettings throws (after storing the run as failed) and what the database
+/// throws.
+StoredSolve solveAndStore(ProjectDatabase& db, const PluginRegistry& registry,
+                          const std::shared_ptr<const Problem>& problem,
+                          const SolveSettings& settings, const std::atomic<bool>* cancel = nullptr,
+                          const ProgressCallback& progress = {});
+
+/// Sentences saying why a solve ended without a path: the status in words, then the
+/// transitions that were tried and never succeeded (most tries first, at most `maxItems`),
+/// each with its dominant failure cause (projection, continuity, collision). Empty for a
+/// solved run.
+std::vector<std::string> explainOutcome(RunStatus status, const PlannerStatistics& statistics,
+                                        std::size_t maxItems = 8);
+
+}  // namespace afford::storage

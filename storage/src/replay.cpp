@@ -1,0 +1,93 @@
+#include "afford/storage/replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "afford/model/configuration.hpp"
+
+namespace afford::storage {
+
+RunRecord pickRun(const ProjectDatabase& db, std::optional<RunId> id, bool needTrajectory) {
+  if (!id) {
+    const auto runs = db.listRuns();
+    for (auto it = runs.rbegin(); it != runs.rend(); ++it)
+      if (it->hasTrajectory) {
+        id = it->id;
+        break;
+      }
+    if (!id)
+      throw std::invalid_argument("project '" + db.path().string() +
+                                  "' has no solved run yet; run 'afford solve " +
+                                  db.path().string() + "' first");
+  }
+  RunRecord run = db.loadRun(*id);
+  if (needTrajectory && !run.trajectory)
+    throw std::invalid_argument("run " + std::to_string(*id) + " of '" + db.path().string() +
+                                "' is " + toString(run.status) +
+                                " and has no trajectory; 'afford runs' lists the solved ones");
+  return run;
+}
+
+void expectSameCoordinates(const Model& model, const RunTrajectory& trajectory) {
+  if (trajectory.coordinateNames != configurationCoordinateNames(model))
+    throw std::invalid_argument(
+        "the run's configuration coordinates are not those of the project's cell (the cell was "
+        "changed after the run); solve again to get a run of the current cell");
+}
+
+namespace {
+// Index k with times[k] <= t < times[k + 1] (the last index when t is at or past the end).
+std::size_t sampleBefore(const RunTrajectory& trajectory, double time) {
+  const auto& times = trajectory.times;
+  if (times.empty()) throw std::invalid_argument("the run's trajectory has no sample");
+  const auto it = std::upper_bound(times.begin(), times.end(), time);
+  return it == times.begin() ? 0 : static_cast<std::size_t>(it - times.begin()) - 1;
+}
+}  // namespace
+
+Vector configurationAt(const Model& model, const RunTrajectory& trajectory, double time) {
+  if (!std::isfinite(time))
+    throw std::invalid_argument("time " + std::to_string(time) + " is not a finite number");
+  const double t = std::clamp(time, 0.0, trajectory.duration);
+  const std::size_t k = sampleBefore(trajectory, t);
+  if (k + 1 >= trajectory.size()) return trajectory.configurations.back();
+  const double t0 = trajectory.times[k], t1 = trajectory.times[k + 1];
+  const double alpha = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
+  return interpolate(model, trajectory.configurations[k], trajectory.configurations[k + 1], alpha);
+}
+
+std::string transitionAt(const RunTrajectory& trajectory, double time) {
+  const std::size_t k = sampleBefore(trajectory, time);
+  const int t = trajectory.transitions.at(k);
+  return t >= 0 ? trajectory.transitionNames.at(static_cast<std::size_t>(t)) : std::string();
+}
+
+TrajectoryExport trajectoryExportOf(const RunRecord& run, const std::string& cellName) {
+  if (!run.trajectory)
+    throw std::invalid_argument("run " + std::to_string(run.id) + " is " + toString(run.status) +
+                                " and has no trajectory to export");
+  const RunTrajectory& t = *run.trajectory;
+  TrajectoryExport out;
+  out.metadata.cell = cellName;
+  out.metadata.planner = run.settings.planner;
+  out.metadata.optimizer = run.settings.optimizer;
+  out.metadata.seed = run.settings.seed;
+  out.metadata.affordVersion = run.affordVersion;
+  out.coordinateNames = t.coordinateNames;
+  out.times = t.times;
+  out.segments = t.segments;
+  out.duration = t.duration;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const Vector& q = t.configurations[k];
+    out.configurations.emplace_back(q.data(), q.data() + q.size());
+    const int label = t.transitions[k];
+    out.transitions.push_back(label >= 0 ? t.transitionNames.at(static_cast<std::size_t>(label))
+                                         : std::string());
+  }
+  for (const RunGripperEvent& e : t.events)
+    out.events.push_back({e.time, e.duration, e.kind, e.gripper, e.handle});
+  return out;
+}
+
+}  // namespace afford::storage

@@ -6,7 +6,7 @@
 #  - afford_render (afford::render): the OSMesa renderer, PNG output, snapshots and contact
 #    sheets. Static on purpose: the GL dispatch in src/offscreen_renderer.cpp needs OSMesa to
 #    be a direct dependency of the executable (ahead of libGL, which libosg pulls in).
-find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgDB osgUtil osgViewer osgText)
+find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgDB osgUtil osgViewer osgText osgGA)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(ZLIB REQUIRED)
@@ -32,3 +32,39 @@ add_library(afford::render ALIAS afford_render)
 target_link_libraries(afford_render PUBLIC afford::render_scene PkgConfig::OSMESA
   ${OSGVIEWER_LIBRARIES} ${OSGTEXT_LIBRARIES} ${OSGDB_LIBRARIES} ${OSG_LIBRARIES}
   ${CMAKE_DL_LIBS} PRIVATE ZLIB::ZLIB afford::warnings)
+
+# afford::gui — the studio's widgets, panels and document adapter (Qt 6). With the render
+# targets, the only Qt code of the project (besides the studio executable).
+#
+# The viewport has two back-ends that cannot share a process (viewport.hpp, docs/render.md):
+# each executable links afford::gui and exactly one of afford::gui_opengl (QOpenGLWidget + OSG,
+# libGL) and afford::gui_software (afford::render's OSMesa renderer into a QImage).
+find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGLWidgets)
+pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc libcgraph)
+
+add_library(afford_gui STATIC
+  include/afford/gui/studio_document.hpp
+  include/afford/gui/viewport.hpp
+  include/afford/gui/main_window.hpp
+  src/panels.hpp
+  src/studio_document.cpp
+  src/viewport.cpp
+  src/inspector.cpp
+  src/graph_panel.cpp
+  src/solve_panels.cpp
+  src/main_window.cpp
+)
+add_library(afford::gui ALIAS afford_gui)
+set_target_properties(afford_gui PROPERTIES AUTOMOC ON)
+target_include_directories(afford_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(afford_gui PUBLIC afford::render_scene afford::storage Qt6::Widgets
+  PRIVATE PkgConfig::GVC afford::warnings)
+
+add_library(afford_gui_opengl STATIC src/opengl_viewport.cpp)
+add_library(afford::gui_opengl ALIAS afford_gui_opengl)
+target_link_libraries(afford_gui_opengl PUBLIC afford::gui Qt6::OpenGLWidgets
+  ${OSGVIEWER_LIBRARIES} ${OSGGA_LIBRARIES} ${OSGDB_LIBRARIES} PRIVATE afford::warnings)
+
+add_library(afford_gui_software STATIC src/software_viewport.cpp)
+add_library(afford::gui_software ALIAS afford_gui_software)
+target_link_libraries(afford_gui_software PUBLIC afford::gui afford::render PRIVATE afford::warnings)

@@ -1,5 +1,7 @@
 #include "common.hpp"
 
+#include "afford/storage/solve_run.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -56,11 +58,7 @@ LoadedCell loadCellInput(const CellInput& input) {
 
 std::shared_ptr<const Problem> problemOf(const CellDescription& cell, int acmSamples,
                                          std::uint64_t seed) {
-  ProblemOptions po;
-  po.computeAcm = acmSamples > 0;
-  po.acm.samples = std::max(acmSamples, 1);
-  po.acm.seed = seed;
-  return buildProblem(cell, ImportOptions(), po);
+  return storage::buildSolveProblem(cell, acmSamples, seed);
 }
 
 ProgressLine::ProgressLine() : terminal_(::isatty(::fileno(stderr)) == 1) {}

@@ -3,7 +3,19 @@
 #include <algorithm>
 #include <sstream>
 
+#include "afford/io/urdf.hpp"
+#include "afford/planning/problem_builder.hpp"
+
 namespace afford::storage {
+
+std::shared_ptr<const Problem> buildSolveProblem(const CellDescription& cell, int acmSamples,
+                                                 std::uint64_t seed) {
+  ProblemOptions po;
+  po.computeAcm = acmSamples > 0;
+  po.acm.samples = std::max(acmSamples, 1);
+  po.acm.seed = seed;
+  return buildProblem(cell, ImportOptions(), po);
+}
 
 StoredSolve solveAndStore(ProjectDatabase& db, const PluginRegistry& registry,
                           const std::shared_ptr<const Problem>& problem,

@@ -1,0 +1,98 @@
+/// @file main_window.hpp
+/// The studio's main window: scene tree, 3D viewport, inspector, and the Task, Graph, Solve,
+/// Runs and Timeline panels as dock widgets, around one StudioDocument.
+///
+/// Errors from the project (a damaged file, a bad edit, a failed export) are caught here, at
+/// the GUI boundary, and shown in a message box; nothing below throws into Qt's event loop.
+///
+/// Thread safety: GUI thread only; the solve runs in a worker thread of its own.
+#pragma once
+
+#include <QMainWindow>
+#include <QString>
+#include <memory>
+
+#include "afford/gui/studio_document.hpp"
+
+class QAction;
+class QMenu;
+class QTreeWidget;
+class QTreeWidgetItem;
+class QLabel;
+
+namespace afford::render {
+class Scene;
+}
+
+namespace afford::gui {
+
+class Viewport;
+class Inspector;
+class TaskPanel;
+class GraphPanel;
+class SolvePanel;
+class RunsPanel;
+class TimelinePanel;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// Opens a project; on failure shows an error dialog and keeps the current document.
+  /// Returns whether it opened.
+  bool openFile(const QString& path);
+  /// Saves the document; on failure shows an error dialog. Returns whether it saved.
+  bool save();
+  StudioDocument* document() const { return document_.get(); }
+  Viewport* viewport() const { return viewport_; }
+  /// Writes the viewport's picture to a PNG file. Returns whether it was written.
+  bool saveViewportImage(const QString& path);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void buildMenus();
+  void buildDocks();
+  void setDocument(std::unique_ptr<StudioDocument> document);
+  void rebuildScene();
+  void rebuildTree();
+  void selectTreeItem(QTreeWidgetItem* item);
+  void selectBody(const QString& frameName);
+  void showConfiguration(const Vector& q);
+  bool maybeSave();
+  void addRecentFile(const QString& path);
+  void updateRecentMenu();
+  void updateTitle();
+  void showError(const QString& title, const std::exception& error);
+  void openDialog();
+  void newFromExample(const QString& example);
+  void exportTrajectory(bool csv);
+  void exportSrdf();
+  void exportDot();
+  void exportImage();
+
+  std::unique_ptr<StudioDocument> document_;
+  std::shared_ptr<render::Scene> scene_;
+  Viewport* viewport_ = nullptr;
+  QTreeWidget* tree_ = nullptr;
+  Inspector* inspector_ = nullptr;
+  TaskPanel* task_ = nullptr;
+  GraphPanel* graph_ = nullptr;
+  SolvePanel* solve_ = nullptr;
+  RunsPanel* runs_ = nullptr;
+  TimelinePanel* timeline_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
+  QMenu* viewMenu_ = nullptr;
+  QAction* undoAction_ = nullptr;
+  QAction* redoAction_ = nullptr;
+  QAction* showFrames_ = nullptr;
+  QAction* showContacts_ = nullptr;
+  QAction* showGoal_ = nullptr;
+  QLabel* backendLabel_ = nullptr;
+  bool replaying_ = false;  ///< the viewport shows a run's configuration, not the initial one
+};
+
+}  // namespace afford::gui

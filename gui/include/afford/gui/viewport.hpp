@@ -1,0 +1,90 @@
+/// @file viewport.hpp
+/// The 3D view of the studio: a render::Scene seen by an orbit camera, with picking of bodies.
+///
+/// Two back-ends draw the same osg scene with the same camera and lights:
+///  - OpenGL (`afford_gui_opengl`): a QOpenGLWidget driving an embedded osgViewer, on screen;
+///  - software (`afford_gui_software`): afford::render's OSMesa renderer into a QImage painted
+///    by a plain QWidget, for platforms without OpenGL (QT_QPA_PLATFORM=offscreen, CI).
+/// They cannot share a process: linking afford::render binds every gl* call of the process to
+/// OSMesa (docs/render.md), which would leave the OpenGL back-end drawing nothing. So each
+/// executable links exactly one back-end library, which defines createViewport() and
+/// viewportBackend() below; `afford-studio` (OpenGL) hands over to `afford-studio-software`
+/// at start when the platform offers no OpenGL (docs/user-guide.md, "Viewport back-ends").
+///
+/// Thread safety: GUI thread only.
+#pragma once
+
+#include <QImage>
+#include <QPoint>
+#include <QWidget>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "afford/render/camera.hpp"
+#include "afford/render/scene.hpp"
+
+namespace osg {
+class Group;
+}
+
+namespace afford::gui {
+
+enum class ViewportBackend { OpenGL, Software };
+const char* toString(ViewportBackend backend);
+
+/// Base of both back-ends: camera (orbit with the left button, pan with the middle or
+/// shift+left, zoom with the wheel), fit and standard views, picking, and the lights of
+/// afford::render (headlight plus a key light fixed in the world).
+class Viewport : public QWidget {
+  Q_OBJECT
+ public:
+  explicit Viewport(QWidget* parent = nullptr);
+  ~Viewport() override;
+
+  /// Shows `scene` (kept alive by the caller; null: empty view).
+  void setScene(std::shared_ptr<render::Scene> scene);
+  const std::shared_ptr<render::Scene>& scene() const { return scene_; }
+  const render::Camera& camera() const { return camera_; }
+  void setCamera(const render::Camera& camera);
+  /// Frames the scene from a named view (5 % margin), as `afford render --view` does.
+  void fit(render::View view);
+  /// Fits again from the last named view (after the scene changed size).
+  void fitLastView();
+  /// The prefixed name of the body frame under widget pixel `position`, ghost excluded.
+  std::optional<std::string> bodyAt(QPoint position) const;
+  /// The picture as last drawn, at the widget's size.
+  virtual QImage grabFrame() = 0;
+  /// Redraws (after the scene's configuration or overlays changed).
+  virtual void refresh() = 0;
+  virtual ViewportBackend backend() const = 0;
+
+ signals:
+  /// A click (without drag) on a body.
+  void bodyPicked(const QString& frameName);
+
+ protected:
+  /// The node the back-end draws: lights and the scene's root.
+  osg::Group* drawRoot() const;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  double aspect() const;
+
+ private:
+  std::shared_ptr<render::Scene> scene_;
+  render::Camera camera_;
+  render::View lastView_ = render::View::Iso;
+  struct Lights;
+  std::unique_ptr<Lights> lights_;
+  QPoint pressPosition_, lastPosition_;
+  bool dragged_ = false;
+};
+
+/// The back-end this executable links (defined by the back-end library).
+ViewportBackend viewportBackend();
+/// A viewport of that back-end.
+Viewport* createViewport(QWidget* parent);
+
+}  // namespace afford::gui

@@ -1,0 +1,167 @@
+// The Graph panel: the constraint graph's DOT (graph/export.hpp) laid out by Graphviz's layout
+// library (gvLayout with "dot"), positions read back and drawn in a QGraphicsView.
+#include <graphviz/cgraph.h>
+#include <graphviz/gvc.h>
+
+#include <QGraphicsEllipseItem>
+#include <QGraphicsPathItem>
+#include <QGraphicsRectItem>
+#include <QGraphicsScene>
+#include <QGraphicsSimpleTextItem>
+#include <QHeaderView>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <map>
+#include <set>
+
+#include "afford/graph/export.hpp"
+#include "afford/graph/graph.hpp"
+#include "panels.hpp"
+
+namespace afford::gui {
+namespace {
+
+const QColor kState(250, 250, 252), kStateOn(255, 214, 120), kEdge(120, 120, 130),
+    kEdgeOn(220, 120, 20);
+
+// Graphviz keeps a context per layout; freed in every path (gvFreeLayout, agclose,
+// gvFreeContext).
+struct Layout {
+  GVC_t* context = gvContext();
+  Agraph_t* graph = nullptr;
+  ~Layout() {
+    if (graph) {
+      gvFreeLayout(context, graph);
+      agclose(graph);
+    }
+    gvFreeContext(context);
+  }
+};
+
+}  // namespace
+
+GraphPanel::GraphPanel(QWidget* parent) : QWidget(parent) {
+  scene_ = new QGraphicsScene(this);
+  view_ = new QGraphicsView(scene_);
+  view_->setObjectName("graphView");
+  view_->setRenderHint(QPainter::Antialiasing);
+  view_->setDragMode(QGraphicsView::ScrollHandDrag);
+  statistics_ = new QTableWidget(0, 6);
+  statistics_->setObjectName("transitionStatistics");
+  statistics_->setHorizontalHeaderLabels({tr("transition"), tr("tries"), tr("projection"),
+                                          tr("continuity"), tr("collision"), tr("successes")});
+  statistics_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  statistics_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  statistics_->setSortingEnabled(true);
+  auto* split = new QSplitter(Qt::Vertical);
+  split->addWidget(view_);
+  split->addWidget(statistics_);
+  split->setStretchFactor(0, 3);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(split);
+}
+
+void GraphPanel::setDocument(StudioDocument* document) {
+  document_ = document;
+  scene_->clear();
+  stateItems_.clear();
+  transitionItems_.clear();
+  statistics_->setRowCount(0);
+  highlighted_ = 0;
+  if (document_) layout();
+}
+
+void GraphPanel::layout() {
+  const Graph& graph = *document_->graphProblem()->graph;
+  const std::string dot = toDot(graph);
+  Layout gv;
+  gv.graph = agmemread(dot.c_str());
+  if (!gv.graph) throw std::runtime_error("Graphviz could not read the constraint graph's DOT");
+  if (gvLayout(gv.context, gv.graph, "dot") != 0)
+    throw std::runtime_error("Graphviz could not lay out the constraint graph");
+  // Graphviz works in points with y up; the scene has y down.
+  const double top = GD_bb(gv.graph).UR.y;
+  auto point = [top](pointf p) { return QPointF(p.x, top - p.y); };
+  stateItems_.assign(graph.states().size(), nullptr);
+  transitionItems_.assign(graph.transitions().size(), {});
+  std::map<std::string, TransitionIndex> byName;
+  for (std::size_t t = 0; t < graph.transitions().size(); ++t)
+    byName[graph.transitions()[t].name] = TransitionIndex(t);
+  for (Agnode_t* n = agfstnode(gv.graph); n; n = agnxtnode(gv.graph, n)) {
+    const std::string id = agnameof(n);  // "s<state index>"
+    const int s = std::stoi(id.substr(1));
+    const QPointF c = point(ND_coord(n));
+    const double w = 72.0 * ND_width(n), h = 72.0 * ND_height(n);
+    auto* box = scene_->addRect(c.x() - w / 2, c.y() - h / 2, w, h, QPen(kEdge), QBrush(kState));
+    box->setToolTip(QString::fromStdString(graph.state(s).name));
+    box->setZValue(1);
+    auto* label = scene_->addSimpleText(QString::fromStdString(graph.state(s).name));
+    QFont f = label->font();
+    f.setPointSizeF(7);
+    label->setFont(f);
+    label->setPos(c -
+                  QPointF(label->boundingRect().width() / 2, label->boundingRect().height() / 2));
+    label->setZValue(2);
+    stateItems_.at(std::size_t(s)) = box;
+    for (Agedge_t* e = agfstout(gv.graph, n); e; e = agnxtout(gv.graph, e)) {
+      if (!ED_spl(e) || ED_spl(e)->size == 0) continue;
+      const bezier& b = ED_spl(e)->list[0];
+      QPainterPath path(point(b.list[0]));
+      for (int k = 1; k + 2 < b.size; k += 3)
+        path.cubicTo(point(b.list[k]), point(b.list[k + 1]), point(b.list[k + 2]));
+      if (b.eflag) path.lineTo(point(b.ep));
+      auto* item = scene_->addPath(path, QPen(kEdge, 1.0));
+      // The DOT label is "<transition name>\nw=<weight>".
+      const char* text = agget(e, const_cast<char*>("label"));
+      const std::string name =
+          text ? std::string(text).substr(0, std::string(text).find('\n')) : "";
+      item->setToolTip(QString::fromStdString(name));
+      if (auto it = byName.find(name); it != byName.end())
+        transitionItems_[std::size_t(it->second)].push_back(item);
+    }
+  }
+  scene_->setSceneRect(scene_->itemsBoundingRect().adjusted(-10, -10, 10, 10));
+  view_->fitInView(scene_->sceneRect(), Qt::KeepAspectRatio);
+}
+
+void GraphPanel::showRun(const storage::RunRecord& run) {
+  if (!document_) return;
+  const Graph& graph = *document_->graphProblem()->graph;
+  for (auto* item : stateItems_)
+    if (auto* r = dynamic_cast<QGraphicsRectItem*>(item)) r->setBrush(kState);
+  for (auto& items : transitionItems_)
+    for (auto* item : items) static_cast<QGraphicsPathItem*>(item)->setPen(QPen(kEdge, 1.0));
+  std::set<StateIndex> states;
+  if (run.trajectory)
+    for (const std::string& name : run.trajectory->transitionNames)
+      if (const auto t = graph.findTransition(name)) {
+        states.insert(graph.transition(*t).from);
+        states.insert(graph.transition(*t).to);
+        for (auto* item : transitionItems_[std::size_t(*t)])
+          static_cast<QGraphicsPathItem*>(item)->setPen(QPen(kEdgeOn, 2.5));
+      }
+  for (StateIndex s : states)
+    if (auto* r = dynamic_cast<QGraphicsRectItem*>(stateItems_.at(std::size_t(s))))
+      r->setBrush(kStateOn);
+  highlighted_ = int(states.size());
+  statistics_->setSortingEnabled(false);
+  statistics_->setRowCount(0);
+  for (const TransitionStatistics& t : run.statistics.transitions) {
+    if (t.tries == 0) continue;
+    const int row = statistics_->rowCount();
+    statistics_->insertRow(row);
+    statistics_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(t.name)));
+    const std::int64_t values[5] = {t.tries, t.projectionFailures, t.continuityFailures,
+                                    t.collisionFailures, t.successes};
+    for (int k = 0; k < 5; ++k) {
+      auto* item = new QTableWidgetItem;
+      item->setData(Qt::DisplayRole, qlonglong(values[k]));
+      statistics_->setItem(row, k + 1, item);
+    }
+  }
+  statistics_->setSortingEnabled(true);
+}
+
+}  // namespace afford::gui

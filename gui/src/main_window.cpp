@@ -1,0 +1,524 @@
+#include "afford/gui/main_window.hpp"
+
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTreeWidget>
+#include <QTreeWidgetItemIterator>
+#include <fstream>
+#include <sstream>
+
+#include "afford/cell/examples.hpp"
+#include "afford/graph/export.hpp"
+#include "afford/gui/viewport.hpp"
+#include "afford/io/srdf_writer.hpp"
+#include "afford/render/scene.hpp"
+#include "afford/storage/project_writer.hpp"
+#include "afford/storage/replay.hpp"
+#include "panels.hpp"
+
+namespace afford::gui {
+namespace {
+
+constexpr int kRecentFiles = 8;
+constexpr int kSelectionRole = Qt::UserRole;
+
+QTreeWidgetItem* addItem(QTreeWidgetItem* parent, const QString& text, Selection::Kind kind,
+                         const std::string& part, const std::string& name) {
+  auto* item = new QTreeWidgetItem(parent, {text});
+  item->setData(0, kSelectionRole, int(kind));
+  item->setData(0, kSelectionRole + 1, QString::fromStdString(part));
+  item->setData(0, kSelectionRole + 2, QString::fromStdString(name));
+  return item;
+}
+
+void writeText(const QString& path, const std::string& text) {
+  std::ofstream out(path.toStdString(), std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::invalid_argument("cannot write '" + path.toStdString() + "'");
+}
+
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  setObjectName("afford-studio");
+  resize(1280, 800);
+  viewport_ = createViewport(this);
+  viewport_->setObjectName("viewport");
+  setCentralWidget(viewport_);
+  connect(viewport_, &Viewport::bodyPicked, this, &MainWindow::selectBody);
+  buildDocks();
+  buildMenus();
+  backendLabel_ = new QLabel(tr("viewport: %1").arg(toString(viewport_->backend())));
+  statusBar()->addPermanentWidget(backendLabel_);
+  statusBar()->showMessage(
+      tr("Open a project (Ctrl+O) or start from an example (File > New "
+         "from example)."));
+  updateTitle();
+}
+
+MainWindow::~MainWindow() {
+  if (solve_) solve_->cancel();
+}
+
+void MainWindow::buildDocks() {
+  auto dock = [this](QWidget* widget, const QString& title, Qt::DockWidgetArea area) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(title + "Dock");
+    d->setWidget(widget);
+    addDockWidget(area, d);
+    return d;
+  };
+  tree_ = new QTreeWidget;
+  tree_->setObjectName("sceneTree");
+  tree_->setHeaderHidden(true);
+  connect(tree_, &QTreeWidget::currentItemChanged, this,
+          [this](QTreeWidgetItem* item) { selectTreeItem(item); });
+  dock(tree_, tr("Scene"), Qt::LeftDockWidgetArea);
+  inspector_ = new Inspector;
+  inspector_->setObjectName("inspector");
+  inspector_->onError = [this](const std::exception& e) { showError(tr("Edit refused"), e); };
+  dock(inspector_, tr("Inspector"), Qt::LeftDockWidgetArea);
+  task_ = new TaskPanel;
+  auto* taskDock = dock(task_, tr("Task"), Qt::RightDockWidgetArea);
+  solve_ = new SolvePanel;
+  solve_->setObjectName("solvePanel");
+  solve_->onError = [this](const std::exception& e) { showError(tr("Solve"), e); };
+  auto* solveDock = dock(solve_, tr("Solve"), Qt::RightDockWidgetArea);
+  graph_ = new GraphPanel;
+  graph_->setObjectName("graphPanel");
+  auto* graphDock = dock(graph_, tr("Graph"), Qt::RightDockWidgetArea);
+  tabifyDockWidget(taskDock, graphDock);
+  tabifyDockWidget(graphDock, solveDock);
+  runs_ = new RunsPanel;
+  runs_->setObjectName("runsPanel");
+  auto* runsDock = dock(runs_, tr("Runs"), Qt::BottomDockWidgetArea);
+  timeline_ = new TimelinePanel;
+  timeline_->setObjectName("timelinePanel");
+  auto* timelineDock = dock(timeline_, tr("Timeline"), Qt::BottomDockWidgetArea);
+  splitDockWidget(runsDock, timelineDock, Qt::Horizontal);
+  connect(timeline_, &TimelinePanel::configurationAt, this, [this](const Vector& q) {
+    replaying_ = true;
+    showConfiguration(q);
+  });
+  connect(runs_, &RunsPanel::runPicked, this, [this](qint64 id) {
+    if (!document_) return;
+    try {
+      const storage::RunRecord run = document_->loadRun(id);
+      graph_->showRun(run);
+      if (run.trajectory) {
+        timeline_->setRun(document_->model(), run);
+        statusBar()->showMessage(tr("Run %1 loaded in the timeline.").arg(id));
+      } else {
+        timeline_->clear();
+        statusBar()->showMessage(
+            tr("Run %1 is %2: no trajectory to play.").arg(id).arg(storage::toString(run.status)));
+      }
+    } catch (const std::exception& e) {
+      timeline_->clear();
+      showError(tr("Cannot play the run"), e);
+    }
+  });
+  connect(solve_, &SolvePanel::solveFinished, this, [this](qint64 run, bool solved) {
+    if (run > 0) runs_->selectRun(run);
+    statusBar()->showMessage(solved
+                                 ? tr("Solved: run %1 stored; press Play in the timeline.").arg(run)
+                                 : tr("Not solved; the Solve panel says why."));
+  });
+  solveDock->raise();
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  QAction* open = file->addAction(tr("&Open..."), this, &MainWindow::openDialog);
+  open->setShortcut(QKeySequence::Open);
+  open->setObjectName("actionOpen");
+  QMenu* examples = file->addMenu(tr("New from &example"));
+  for (const ExampleInfo& e : listExamples()) {
+    QAction* a = examples->addAction(
+        QString::fromStdString(e.name), this,
+        [this, name = QString::fromStdString(e.name)] { newFromExample(name); });
+    a->setToolTip(QString::fromStdString(e.summary));
+  }
+  recentMenu_ = file->addMenu(tr("Open &recent"));
+  updateRecentMenu();
+  QAction* saveAction = file->addAction(tr("&Save"), this, [this] { save(); });
+  saveAction->setShortcut(QKeySequence::Save);
+  saveAction->setObjectName("actionSave");
+  QMenu* exportMenu = file->addMenu(tr("&Export"));
+  exportMenu->addAction(tr("Trajectory as &JSON..."), this, [this] { exportTrajectory(false); });
+  exportMenu->addAction(tr("Trajectory as &CSV..."), this, [this] { exportTrajectory(true); });
+  exportMenu->addAction(tr("Annotations as &SRDF..."), this, &MainWindow::exportSrdf);
+  exportMenu->addAction(tr("Constraint graph as &DOT..."), this, &MainWindow::exportDot);
+  exportMenu->addAction(tr("Viewport as &PNG..."), this, &MainWindow::exportImage);
+  file->addSeparator();
+  QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+  quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  undoAction_ = edit->addAction(tr("&Undo"), this, [this] {
+    if (document_) document_->undo();
+  });
+  undoAction_->setShortcut(QKeySequence::Undo);
+  undoAction_->setObjectName("actionUndo");
+  redoAction_ = edit->addAction(tr("&Redo"), this, [this] {
+    if (document_) document_->redo();
+  });
+  redoAction_->setShortcut(QKeySequence::Redo);
+  redoAction_->setObjectName("actionRedo");
+  undoAction_->setEnabled(false);
+  redoAction_->setEnabled(false);
+
+  viewMenu_ = menuBar()->addMenu(tr("&View"));
+  QAction* fit = viewMenu_->addAction(tr("&Fit"), viewport_, &Viewport::fitLastView);
+  fit->setShortcut(QKeySequence(Qt::Key_F));
+  const std::pair<render::View, QString> views[] = {{render::View::Iso, tr("&Iso")},
+                                                    {render::View::Front, tr("F&ront")},
+                                                    {render::View::Side, tr("&Side")},
+                                                    {render::View::Top, tr("&Top")}};
+  int key = Qt::Key_1;
+  for (const auto& [view, name] : views) {
+    QAction* a = viewMenu_->addAction(name, this, [this, v = view] { viewport_->fit(v); });
+    a->setShortcut(QKeySequence(key++));
+  }
+  viewMenu_->addSeparator();
+  auto toggle = [this](const QString& name, bool on) {
+    QAction* a = viewMenu_->addAction(name, this, &MainWindow::rebuildScene);
+    a->setCheckable(true);
+    a->setChecked(on);
+    return a;
+  };
+  showFrames_ = toggle(tr("Gripper and handle &frames"), true);
+  showContacts_ = toggle(tr("&Contact surfaces"), true);
+  showGoal_ = toggle(tr("&Goal ghost"), true);
+  viewMenu_->addSeparator();
+  viewMenu_->addAction(tr("Show the &initial configuration"), this, [this] {
+    replaying_ = false;
+    if (document_) showConfiguration(document_->initialConfiguration());
+  });
+  viewMenu_->addSeparator();
+  for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu_->addAction(d->toggleViewAction());
+}
+
+void MainWindow::showError(const QString& title, const std::exception& error) {
+  QMessageBox::critical(this, title, QString::fromStdString(error.what()));
+}
+
+bool MainWindow::openFile(const QString& path) {
+  if (!maybeSave()) return false;
+  try {
+    setDocument(StudioDocument::open(path.toStdString()));
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(tr("Could not open %1").arg(path));
+    showError(tr("Cannot open the project"), e);
+    return false;
+  }
+  addRecentFile(QFileInfo(path).absoluteFilePath());
+  statusBar()->showMessage(tr("Opened %1: %2 models, %3 runs.")
+                               .arg(path)
+                               .arg(document_->cell().parts.size())
+                               .arg(document_->runs().size()));
+  return true;
+}
+
+void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
+  if (solve_->solving()) solve_->cancel();
+  replaying_ = false;
+  timeline_->clear();
+  document_ = std::move(document);
+  StudioDocument* d = document_.get();
+  connect(d, &StudioDocument::initialConfigurationChanged, this, [this] {
+    replaying_ = false;
+    showConfiguration(document_->initialConfiguration());
+    inspector_->refreshValues();
+    task_->refresh();
+  });
+  connect(d, &StudioDocument::goalChanged, this, [this] {
+    if (scene_ && scene_->hasGhost()) scene_->setGhostConfiguration(document_->goalConfiguration());
+    viewport_->refresh();
+    inspector_->refreshValues();
+    task_->refresh();
+  });
+  connect(d, &StudioDocument::modelChanged, this, [this] {
+    rebuildScene();
+    inspector_->refreshValues();
+    timeline_->clear();
+    try {
+      graph_->setDocument(document_.get());
+    } catch (const std::exception& e) {
+      showError(tr("Graph"), e);
+    }
+  });
+  connect(d, &StudioDocument::undoStateChanged, this, [this] {
+    undoAction_->setEnabled(document_->canUndo());
+    redoAction_->setEnabled(document_->canRedo());
+    undoAction_->setText(tr("&Undo %1").arg(document_->undoText()));
+    redoAction_->setText(tr("&Redo %1").arg(document_->redoText()));
+  });
+  connect(d, &StudioDocument::modifiedChanged, this, &MainWindow::updateTitle);
+  undoAction_->setEnabled(false);
+  redoAction_->setEnabled(false);
+  rebuildScene();
+  viewport_->fit(render::View::Iso);
+  rebuildTree();
+  inspector_->setDocument(d);
+  task_->setDocument(d);
+  solve_->setDocument(d);
+  runs_->setDocument(d);
+  try {
+    graph_->setDocument(d);
+  } catch (const std::exception& e) {
+    showError(tr("Graph"), e);
+  }
+  updateTitle();
+}
+
+void MainWindow::rebuildScene() {
+  if (!document_) return;
+  render::SceneOptions options;
+  options.showFrames = showFrames_->isChecked();
+  options.showContacts = showContacts_->isChecked();
+  if (showGoal_->isChecked() && !document_->cell().goalJointValues.empty())
+    options.ghostConfiguration = document_->goalConfiguration();
+  const Vector q =
+      replaying_ && scene_ ? scene_->configuration() : document_->initialConfiguration();
+  scene_ = std::make_shared<render::Scene>(
+      document_->model(),
+      q.size() == document_->model()->nq ? q : document_->initialConfiguration(), options);
+  viewport_->setScene(scene_);
+}
+
+void MainWindow::showConfiguration(const Vector& q) {
+  if (!scene_) return;
+  scene_->setConfiguration(q);
+  viewport_->refresh();
+}
+
+void MainWindow::rebuildTree() {
+  const QSignalBlocker block(tree_);
+  tree_->clear();
+  if (!document_) return;
+  const CellDescription& cell = document_->cell();
+  const Model& model = *document_->model();
+  const std::pair<PartKind, QString> groups[] = {{PartKind::Robot, tr("Robots")},
+                                                 {PartKind::Object, tr("Objects")},
+                                                 {PartKind::Environment, tr("Environment")}};
+  for (const auto& [kind, title] : groups) {
+    auto* group = new QTreeWidgetItem(tree_, {title});
+    group->setData(0, kSelectionRole, int(Selection::Kind::None));
+    for (const CellPart& part : cell.parts) {
+      if (part.kind != kind) continue;
+      auto* p = addItem(group, QString::fromStdString(part.prefix), Selection::Kind::Part,
+                        part.prefix, part.prefix);
+      auto* links = addItem(p, tr("Links"), Selection::Kind::None, part.prefix, "");
+      for (const Part& mp : model.parts)
+        if (mp.prefix == part.prefix)
+          for (FrameIndex f : mp.bodies)
+            addItem(links,
+                    QString::fromStdString(model.frames[f].name.substr(part.prefix.size() + 1)),
+                    Selection::Kind::Link, part.prefix, model.frames[f].name);
+      const PartAnnotations a = annotationsOf(part);
+      auto section = [&](const QString& name, Selection::Kind k, const auto& list) {
+        if (list.empty()) return;
+        auto* s = addItem(p, name, Selection::Kind::None, part.prefix, "");
+        for (const auto& x : list)
+          addItem(s, QString::fromStdString(x.name), k, part.prefix, x.name);
+      };
+      section(tr("Grippers"), Selection::Kind::Gripper, a.grippers);
+      section(tr("Handles"), Selection::Kind::Handle, a.handles);
+      section(tr("Contact surfaces"), Selection::Kind::Contact, a.contacts);
+    }
+  }
+  tree_->expandToDepth(1);
+}
+
+void MainWindow::selectTreeItem(QTreeWidgetItem* item) {
+  Selection s;
+  if (item) {
+    s.kind = Selection::Kind(item->data(0, kSelectionRole).toInt());
+    s.part = item->data(0, kSelectionRole + 1).toString().toStdString();
+    s.name = item->data(0, kSelectionRole + 2).toString().toStdString();
+  }
+  inspector_->setSelection(s);
+}
+
+void MainWindow::selectBody(const QString& frameName) {
+  for (QTreeWidgetItemIterator it(tree_); *it; ++it)
+    if (Selection::Kind((*it)->data(0, kSelectionRole).toInt()) == Selection::Kind::Link &&
+        (*it)->data(0, kSelectionRole + 2).toString() == frameName) {
+      tree_->setCurrentItem(*it);
+      statusBar()->showMessage(tr("Selected %1").arg(frameName));
+      return;
+    }
+}
+
+bool MainWindow::save() {
+  if (!document_) return false;
+  try {
+    document_->save();
+  } catch (const std::exception& e) {
+    showError(tr("Cannot save the project"), e);
+    return false;
+  }
+  statusBar()->showMessage(tr("Saved %1").arg(QString::fromStdString(document_->path().string())));
+  return true;
+}
+
+bool MainWindow::maybeSave() {
+  if (!document_ || !document_->isModified()) return true;
+  const auto answer = QMessageBox::warning(
+      this, tr("Unsaved changes"),
+      tr("%1 has unsaved changes.")
+          .arg(QString::fromStdString(document_->path().filename().string())),
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (answer == QMessageBox::Save) return save();
+  return answer == QMessageBox::Discard;
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (maybeSave()) {
+    if (solve_->solving()) solve_->cancel();
+    event->accept();
+  } else {
+    event->ignore();
+  }
+}
+
+void MainWindow::openDialog() {
+  const QString path = QFileDialog::getOpenFileName(
+      this, tr("Open a project"), QString(), tr("Afford projects (*.afford);;All files (*)"));
+  if (!path.isEmpty()) openFile(path);
+}
+
+void MainWindow::newFromExample(const QString& example) {
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Write the example as"), example + ".afford", tr("Afford projects (*.afford)"));
+  if (path.isEmpty()) return;
+  try {
+    // The file dialog asked about overwriting already.
+    storage::writeProject(exampleCell(example.toStdString()), SolveSettings(), path.toStdString(),
+                          true);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot write the example"), e);
+    return;
+  }
+  openFile(path);
+}
+
+void MainWindow::addRecentFile(const QString& path) {
+  QSettings settings;
+  QStringList files = settings.value("recentFiles").toStringList();
+  files.removeAll(path);
+  files.prepend(path);
+  while (files.size() > kRecentFiles) files.removeLast();
+  settings.setValue("recentFiles", files);
+  updateRecentMenu();
+}
+
+void MainWindow::updateRecentMenu() {
+  recentMenu_->clear();
+  const QStringList files = QSettings().value("recentFiles").toStringList();
+  for (const QString& f : files) recentMenu_->addAction(f, this, [this, f] { openFile(f); });
+  recentMenu_->setEnabled(!files.isEmpty());
+}
+
+void MainWindow::updateTitle() {
+  if (!document_) {
+    setWindowTitle(tr("Afford Studio"));
+    return;
+  }
+  setWindowTitle(QString::fromStdString(document_->path().filename().string()) + "[*] — " +
+                 QString::fromStdString(document_->cell().name) + " — Afford Studio");
+  setWindowModified(document_->isModified());
+}
+
+bool MainWindow::saveViewportImage(const QString& path) {
+  const QImage image = viewport_->grabFrame();
+  return !image.isNull() && image.save(path, "PNG");
+}
+
+void MainWindow::exportTrajectory(bool csv) {
+  if (!document_) return;
+  try {
+    storage::OpenOptions ro;
+    ro.readOnly = true;
+    const auto db = storage::ProjectDatabase::open(document_->path(), ro);
+    const storage::RunRecord run = storage::pickRun(db, std::nullopt, true);
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Export run %1").arg(run.id), csv ? "trajectory.csv" : "trajectory.json",
+        csv ? tr("CSV (*.csv)") : tr("JSON (*.json)"));
+    if (path.isEmpty()) return;
+    const TrajectoryExport data = storage::trajectoryExportOf(run, document_->cell().name);
+    std::ostringstream out;
+    if (csv) {
+      writeTrajectoryCsv(out, data);
+      writeText(path, out.str());
+      std::ostringstream events;
+      writeGripperEventsCsv(events, data);
+      const QFileInfo info(path);
+      writeText(info.dir().filePath(info.completeBaseName() + ".events.csv"), events.str());
+    } else {
+      writeTrajectoryJson(out, data);
+      writeText(path, out.str());
+    }
+    statusBar()->showMessage(tr("Exported run %1 to %2").arg(run.id).arg(path));
+  } catch (const std::exception& e) {
+    showError(tr("Cannot export the trajectory"), e);
+  }
+}
+
+void MainWindow::exportSrdf() {
+  if (!document_) return;
+  Selection s;
+  if (QTreeWidgetItem* item = tree_->currentItem())
+    s.part = item->data(0, kSelectionRole + 1).toString().toStdString();
+  const CellPart* part = nullptr;
+  for (const CellPart& p : document_->cell().parts)
+    if (p.prefix == s.part) part = &p;
+  if (!part) {
+    QMessageBox::information(this, tr("Export SRDF"),
+                             tr("Select a model (or one of its items) in the scene tree first."));
+    return;
+  }
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Export the SRDF of %1").arg(QString::fromStdString(part->prefix)),
+      QString::fromStdString(part->prefix) + ".srdf", tr("SRDF (*.srdf)"));
+  if (path.isEmpty()) return;
+  try {
+    writeText(path, writePartSrdf(*part));
+  } catch (const std::exception& e) {
+    showError(tr("Cannot export the SRDF"), e);
+  }
+}
+
+void MainWindow::exportDot() {
+  if (!document_) return;
+  const QString path = QFileDialog::getSaveFileName(this, tr("Export the constraint graph"),
+                                                    "graph.dot", tr("DOT (*.dot)"));
+  if (path.isEmpty()) return;
+  try {
+    writeText(path, toDot(*document_->graphProblem()->graph));
+  } catch (const std::exception& e) {
+    showError(tr("Cannot export the graph"), e);
+  }
+}
+
+void MainWindow::exportImage() {
+  const QString path =
+      QFileDialog::getSaveFileName(this, tr("Save the view"), "view.png", tr("PNG (*.png)"));
+  if (path.isEmpty()) return;
+  if (!saveViewportImage(path))
+    QMessageBox::critical(this, tr("Cannot save the view"), tr("Could not write %1").arg(path));
+}
+
+}  // namespace afford::gui

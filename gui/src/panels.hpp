@@ -1,0 +1,225 @@
+// The studio's panels (private to afford::gui): each one view of the StudioDocument, updated on
+// its change signals; every change a panel makes goes through StudioDocument::apply.
+#pragma once
+
+#include <QElapsedTimer>
+#include <QGraphicsView>
+#include <QThread>
+#include <QWidget>
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "afford/gui/studio_document.hpp"
+#include "afford/planning/plugin.hpp"
+#include "afford/storage/run.hpp"
+
+class QComboBox;
+class QDoubleSpinBox;
+class QFormLayout;
+class QLabel;
+class QListWidget;
+class QPlainTextEdit;
+class QProgressBar;
+class QPushButton;
+class QSlider;
+class QSpinBox;
+class QTableWidget;
+class QTimer;
+class QTreeWidget;
+class QGraphicsScene;
+
+namespace afford::gui {
+
+/// What the scene tree or a pick selected.
+struct Selection {
+  enum class Kind { None, Part, Link, Gripper, Handle, Contact };
+  Kind kind = Kind::None;
+  std::string part;  ///< prefix
+  std::string name;  ///< annotation name or prefixed link (frame) name
+};
+
+/// Numeric fields of the selection. Joint sliders and object poses edit the initial
+/// configuration and the goal; handle and gripper fields edit the annotation.
+class Inspector : public QWidget {
+  Q_OBJECT
+ public:
+  explicit Inspector(QWidget* parent = nullptr);
+  void setDocument(StudioDocument* document);
+  void setSelection(const Selection& selection);
+  /// Rereads the values of the fields (after an edit, an undo or a redo).
+  void refreshValues();
+  /// Reports an edit the document refused.
+  std::function<void(const std::exception&)> onError;
+
+ private:
+  void rebuild();
+  void addPartFields(const CellPart& part);
+  void addPoseFields(const QString& key, const std::function<SE3()>& get,
+                     const std::function<void(const SE3&)>& set);
+  QDoubleSpinBox* addNumber(const QString& key, const QString& label, double minimum,
+                            double maximum, int decimals, const std::function<double()>& get,
+                            const std::function<void(double)>& set);
+  void applyEdit(std::unique_ptr<DocumentEdit> edit);
+  StudioDocument* document_ = nullptr;
+  Selection selection_;
+  QFormLayout* form_ = nullptr;
+  QWidget* body_ = nullptr;
+  std::vector<std::function<void()>> updaters_;
+};
+
+/// The task: initial and goal values of the joints the cell lists.
+class TaskPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit TaskPanel(QWidget* parent = nullptr);
+  void setDocument(StudioDocument* document);
+  void refresh();
+
+ private:
+  StudioDocument* document_ = nullptr;
+  QTreeWidget* list_ = nullptr;
+};
+
+/// The constraint graph laid out by Graphviz (dot), the states of a run highlighted, and the
+/// per-transition statistics of the run.
+class GraphPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit GraphPanel(QWidget* parent = nullptr);
+  /// Lays out the document's graph (no run highlighted). Throws what buildProblem throws.
+  void setDocument(StudioDocument* document);
+  /// Highlights the states and transitions `run` went through and shows its statistics.
+  void showRun(const storage::RunRecord& run);
+  int highlightedStates() const { return highlighted_; }
+
+ private:
+  void layout();
+  StudioDocument* document_ = nullptr;
+  QGraphicsScene* scene_ = nullptr;
+  QGraphicsView* view_ = nullptr;
+  QTableWidget* statistics_ = nullptr;
+  std::vector<QGraphicsItem*> stateItems_;
+  std::vector<std::vector<QGraphicsItem*>> transitionItems_;
+  int highlighted_ = 0;
+};
+
+/// The solve worker: builds the problem, solves and stores the run on its own connection.
+class SolveWorker : public QThread {
+  Q_OBJECT
+ public:
+  SolveWorker(std::filesystem::path path, CellDescription cell, SolveSettings settings,
+              QObject* parent);
+  std::atomic<bool> cancel{false};
+  /// After finished(): the stored run, or the error text.
+  storage::RunId storedRun = 0;
+  std::optional<PlannerStatus> status;
+  PlannerStatistics statistics;
+  QString error;
+
+ signals:
+  void progress(qint64 iterations, qulonglong nodes, qulonglong leaves, double elapsed);
+
+ protected:
+  void run() override;
+
+ private:
+  std::filesystem::path path_;
+  CellDescription cell_;
+  SolveSettings settings_;
+  QElapsedTimer lastReport_;
+};
+
+/// Planner choice, its parameters (a form generated from the declared parameters), limits,
+/// Solve and Cancel with live progress, and the solve log.
+class SolvePanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit SolvePanel(QWidget* parent = nullptr);
+  void setDocument(StudioDocument* document);
+  bool solving() const { return worker_ != nullptr; }
+  /// Starts a solve of the document as saved (asks to save first when modified).
+  void solve();
+  void cancel();
+  std::function<void(const std::exception&)> onError;
+
+ signals:
+  /// A run was stored (solved or not).
+  void solveFinished(qint64 run, bool solved);
+
+ private:
+  void rebuildParameters();
+  void storeSettings();
+  void finished();
+  StudioDocument* document_ = nullptr;
+  QComboBox* planner_ = nullptr;
+  QFormLayout* parameters_ = nullptr;
+  QWidget* parametersBox_ = nullptr;
+  QDoubleSpinBox* timeLimit_ = nullptr;
+  QSpinBox* seed_ = nullptr;
+  QPushButton* solveButton_ = nullptr;
+  QPushButton* cancelButton_ = nullptr;
+  QLabel* progress_ = nullptr;
+  QPlainTextEdit* log_ = nullptr;
+  SolveWorker* worker_ = nullptr;
+  std::vector<std::function<std::string()>> assignments_;
+  bool updating_ = false;
+};
+
+/// The stored runs with their statistics; picking one plays it.
+class RunsPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit RunsPanel(QWidget* parent = nullptr);
+  void setDocument(StudioDocument* document);
+  void refresh();
+  void selectRun(storage::RunId id);
+
+ signals:
+  void runPicked(qint64 run);
+
+ private:
+  StudioDocument* document_ = nullptr;
+  QTableWidget* table_ = nullptr;
+};
+
+/// Scrub and play a run's trajectory at a chosen speed, with the transition being followed and
+/// the gripper events.
+class TimelinePanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit TimelinePanel(QWidget* parent = nullptr);
+  /// Loads `run`'s trajectory for `model`. Throws std::invalid_argument when the run has no
+  /// trajectory or its coordinates are not the model's.
+  void setRun(std::shared_ptr<const Model> model, const storage::RunRecord& run);
+  void clear();
+  bool hasRun() const { return trajectory_.has_value(); }
+  double duration() const { return trajectory_ ? trajectory_->duration : 0.0; }
+  /// Moves to `time` (clamped) and emits configurationAt.
+  void seek(double time);
+
+ signals:
+  void configurationAt(const Vector& q);
+
+ private:
+  void step();
+  std::shared_ptr<const Model> model_;
+  std::optional<storage::RunTrajectory> trajectory_;
+  QSlider* slider_ = nullptr;
+  QPushButton* play_ = nullptr;
+  QComboBox* speed_ = nullptr;
+  QLabel* time_ = nullptr;
+  QLabel* segment_ = nullptr;
+  QListWidget* events_ = nullptr;
+  QTimer* timer_ = nullptr;
+  QElapsedTimer clock_;
+  double playStart_ = 0.0;
+  double current_ = 0.0;
+};
+
+/// The planner registry of the studio (plugins beside the executable, in the install and in
+/// AFFORD_PLUGIN_PATH), loaded once; load errors are kept for the solve log.
+const PluginRegistry& studioPlugins(std::vector<std::string>* loadErrors = nullptr);
+
+}  // namespace afford::gui

@@ -1,0 +1,475 @@
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QListWidget>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QSlider>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "afford/planning/parameters.hpp"
+#include "afford/storage/replay.hpp"
+#include "afford/storage/solve_run.hpp"
+#include "panels.hpp"
+
+namespace afford::gui {
+
+const PluginRegistry& studioPlugins(std::vector<std::string>* loadErrors) {
+  static std::vector<std::string> errors;
+  static PluginRegistry registry;
+  static const bool loaded = (registry.loadDefault(&errors), true);
+  (void)loaded;
+  if (loadErrors) *loadErrors = errors;
+  return registry;
+}
+
+// --- solve ---------------------------------------------------------------------------------
+
+SolveWorker::SolveWorker(std::filesystem::path path, CellDescription cell, SolveSettings settings,
+                         QObject* parent)
+    : QThread(parent),
+      path_(std::move(path)),
+      cell_(std::move(cell)),
+      settings_(std::move(settings)) {}
+
+void SolveWorker::run() {
+  try {
+    // Exactly what `afford solve FILE` does, on a connection of this thread.
+    constexpr int kAcmSamples = 2000;  // the CLI's default
+    const auto problem = storage::buildSolveProblem(cell_, kAcmSamples, settings_.seed);
+    auto db = storage::ProjectDatabase::open(path_);
+    lastReport_.start();
+    const storage::StoredSolve stored = storage::solveAndStore(
+        db, studioPlugins(), problem, settings_, &cancel, [this](const Progress& p) {
+          if (lastReport_.elapsed() < 100) return;  // the GUI needs 10 updates a second at most
+          lastReport_.restart();
+          emit progress(p.iterations, p.nodes, p.leavesReached, p.elapsed);
+        });
+    storedRun = stored.run;
+    status = stored.outcome.status;
+    statistics = stored.outcome.statistics;
+  } catch (const std::exception& e) {
+    error = QString::fromStdString(e.what());
+  }
+}
+
+SolvePanel::SolvePanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  planner_ = new QComboBox;
+  planner_->setObjectName("plannerChoice");
+  form->addRow(tr("planner"), planner_);
+  timeLimit_ = new QDoubleSpinBox;
+  timeLimit_->setObjectName("timeLimit");
+  timeLimit_->setRange(0.1, 3600);
+  timeLimit_->setSuffix(" s");
+  form->addRow(tr("time limit"), timeLimit_);
+  seed_ = new QSpinBox;
+  seed_->setObjectName("seed");
+  seed_->setRange(0, 1 << 30);
+  form->addRow(tr("seed"), seed_);
+  layout->addLayout(form);
+  parametersBox_ = new QWidget;
+  parameters_ = new QFormLayout(parametersBox_);
+  parameters_->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(parametersBox_);
+  auto* buttons = new QHBoxLayout;
+  solveButton_ = new QPushButton(tr("Solve"));
+  solveButton_->setObjectName("solveButton");
+  solveButton_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  solveButton_->setToolTip(tr("Solve the saved project and store the run (Ctrl+R)"));
+  cancelButton_ = new QPushButton(tr("Cancel"));
+  cancelButton_->setObjectName("cancelButton");
+  cancelButton_->setEnabled(false);
+  buttons->addWidget(solveButton_);
+  buttons->addWidget(cancelButton_);
+  layout->addLayout(buttons);
+  progress_ = new QLabel;
+  progress_->setObjectName("solveProgress");
+  layout->addWidget(progress_);
+  log_ = new QPlainTextEdit;
+  log_->setObjectName("solveLog");
+  log_->setReadOnly(true);
+  layout->addWidget(log_, 1);
+  connect(solveButton_, &QPushButton::clicked, this, &SolvePanel::solve);
+  connect(cancelButton_, &QPushButton::clicked, this, &SolvePanel::cancel);
+  connect(planner_, &QComboBox::currentTextChanged, this, [this] {
+    if (updating_) return;
+    rebuildParameters();
+    storeSettings();
+  });
+  connect(timeLimit_, &QDoubleSpinBox::editingFinished, this, &SolvePanel::storeSettings);
+  connect(seed_, &QSpinBox::editingFinished, this, &SolvePanel::storeSettings);
+  std::vector<std::string> errors;
+  const PluginRegistry& registry = studioPlugins(&errors);
+  for (const auto& e : errors)
+    log_->appendPlainText(tr("plugin warning: ") + QString::fromStdString(e));
+  for (const PluginInfo& p : registry.planners()) planner_->addItem(QString::fromStdString(p.name));
+  setEnabled(false);
+}
+
+void SolvePanel::setDocument(StudioDocument* document) {
+  document_ = document;
+  setEnabled(document_ != nullptr);
+  if (!document_) return;
+  connect(document_, &StudioDocument::settingsChanged, this, [this] {
+    if (!updating_) setDocument(document_);
+  });
+  const SolveSettings& s = document_->settings();
+  updating_ = true;
+  if (planner_->findText(QString::fromStdString(s.planner)) < 0)
+    log_->appendPlainText(tr("The project's planner '%1' is not installed here.")
+                              .arg(QString::fromStdString(s.planner)));
+  else
+    planner_->setCurrentText(QString::fromStdString(s.planner));
+  timeLimit_->setValue(s.timeLimit);
+  seed_->setValue(int(s.seed));
+  updating_ = false;
+  rebuildParameters();
+}
+
+void SolvePanel::rebuildParameters() {
+  assignments_.clear();
+  while (parameters_->rowCount() > 0) parameters_->removeRow(0);
+  const std::string planner = planner_->currentText().toStdString();
+  if (planner.empty() || !document_) return;
+  ParameterSet params = studioPlugins().createPlanner(planner)->parameters();
+  // The project's assignments apply on top of the declared defaults (ignored when they do not
+  // fit this planner: the form then shows the defaults).
+  if (document_->settings().planner == planner)
+    for (const std::string& a : document_->settings().plannerParameters) try {
+        params.setFromAssignment(a);
+      } catch (const std::exception& e) {
+        log_->appendPlainText(QString::fromStdString(e.what()));
+      }
+  // One editor per declared parameter, by type (DESIGN §8.4): no per-planner code.
+  for (const ParameterSpec& spec : params.specs()) {
+    const ParameterValue value = params.get(spec.name);
+    QWidget* editor = nullptr;
+    std::function<std::string()> read;
+    switch (spec.type) {
+      case ParameterType::Bool: {
+        auto* box = new QCheckBox;
+        box->setChecked(std::get<bool>(value));
+        connect(box, &QCheckBox::toggled, this, &SolvePanel::storeSettings);
+        read = [box] { return std::string(box->isChecked() ? "true" : "false"); };
+        editor = box;
+        break;
+      }
+      case ParameterType::Int: {
+        auto* box = new QSpinBox;
+        box->setRange(int(std::max(spec.minimum, -2e9)), int(std::min(spec.maximum, 2e9)));
+        box->setValue(int(std::get<std::int64_t>(value)));
+        connect(box, &QSpinBox::editingFinished, this, &SolvePanel::storeSettings);
+        read = [box] { return std::to_string(box->value()); };
+        editor = box;
+        break;
+      }
+      case ParameterType::Double: {
+        auto* box = new QDoubleSpinBox;
+        box->setDecimals(4);
+        box->setRange(std::max(spec.minimum, -1e9), std::min(spec.maximum, 1e9));
+        box->setValue(std::holds_alternative<double>(value)
+                          ? std::get<double>(value)
+                          : double(std::get<std::int64_t>(value)));
+        connect(box, &QDoubleSpinBox::editingFinished, this, &SolvePanel::storeSettings);
+        read = [box] { return formatParameterValue(box->value()); };
+        editor = box;
+        break;
+      }
+      case ParameterType::Choice: {
+        auto* box = new QComboBox;
+        for (const auto& c : spec.choices) box->addItem(QString::fromStdString(c));
+        box->setCurrentText(QString::fromStdString(std::get<std::string>(value)));
+        connect(box, &QComboBox::currentTextChanged, this, &SolvePanel::storeSettings);
+        read = [box] { return box->currentText().toStdString(); };
+        editor = box;
+        break;
+      }
+    }
+    editor->setObjectName(QString::fromStdString("param:" + spec.name));
+    editor->setToolTip(QString::fromStdString(spec.help));
+    const std::string name = spec.name;
+    const std::string byDefault = formatParameterValue(spec.defaultValue);
+    // Only values that differ from the default are stored, as `--param` would give them.
+    assignments_.push_back([read, name, byDefault] {
+      const std::string v = read();
+      return v == byDefault ? std::string() : name + "=" + v;
+    });
+    parameters_->addRow(QString::fromStdString(spec.name), editor);
+  }
+}
+
+void SolvePanel::storeSettings() {
+  if (!document_ || updating_) return;
+  SolveSettings s = document_->settings();
+  s.planner = planner_->currentText().toStdString();
+  s.timeLimit = timeLimit_->value();
+  s.seed = std::uint64_t(seed_->value());
+  s.plannerParameters.clear();
+  for (const auto& assignment : assignments_)
+    if (std::string a = assignment(); !a.empty()) s.plannerParameters.push_back(a);
+  if (s == document_->settings()) return;
+  updating_ = true;
+  try {
+    document_->apply(std::make_unique<SetSolveSettings>(document_->settings(), s));
+  } catch (const std::exception& e) {
+    if (onError) onError(e);
+  }
+  updating_ = false;
+}
+
+void SolvePanel::solve() {
+  if (!document_ || worker_) return;
+  if (document_->isModified()) {
+    // A run belongs to the cell in the file: solve what is saved.
+    const auto answer = QMessageBox::question(
+        this, tr("Save before solving"),
+        tr("The project has unsaved changes. A run is stored with the project file's cell, so "
+           "the project is saved first."),
+        QMessageBox::Save | QMessageBox::Cancel, QMessageBox::Save);
+    if (answer != QMessageBox::Save) return;
+    try {
+      document_->save();
+    } catch (const std::exception& e) {
+      if (onError) onError(e);
+      return;
+    }
+  }
+  worker_ = new SolveWorker(document_->path(), document_->cell(), document_->settings(), this);
+  connect(worker_, &SolveWorker::progress, this,
+          [this](qint64 iterations, qulonglong nodes, qulonglong leaves, double elapsed) {
+            progress_->setText(tr("%1 iterations, %2 nodes, %3 leaves, %4 s")
+                                   .arg(iterations)
+                                   .arg(nodes)
+                                   .arg(leaves)
+                                   .arg(elapsed, 0, 'f', 1));
+          });
+  connect(worker_, &QThread::finished, this, &SolvePanel::finished);
+  solveButton_->setEnabled(false);
+  cancelButton_->setEnabled(true);
+  const SolveSettings& s = document_->settings();
+  log_->appendPlainText(tr("Solving with %1 (seed %2, at most %3 s)...")
+                            .arg(QString::fromStdString(s.planner))
+                            .arg(s.seed)
+                            .arg(s.timeLimit));
+  progress_->setText(tr("building the problem..."));
+  worker_->start();
+}
+
+void SolvePanel::cancel() {
+  if (worker_) worker_->cancel = true;
+}
+
+void SolvePanel::finished() {
+  SolveWorker* w = std::exchange(worker_, nullptr);
+  w->deleteLater();
+  solveButton_->setEnabled(true);
+  cancelButton_->setEnabled(false);
+  progress_->clear();
+  if (!w->error.isEmpty() && !w->status) {
+    log_->appendPlainText(tr("The solve failed: ") + w->error);
+    if (document_) document_->refreshRuns();  // a failed solve is stored as a failed run
+    emit solveFinished(0, false);
+    return;
+  }
+  const PlannerStatistics& st = w->statistics;
+  const bool solved = *w->status == PlannerStatus::Solved;
+  log_->appendPlainText(
+      tr("Run %1: %2 in %3 s; %4 iterations, %5 nodes, %6 states reached, %7 leaves.")
+          .arg(w->storedRun)
+          .arg(toString(*w->status))
+          .arg(st.time, 0, 'f', 3)
+          .arg(st.iterations)
+          .arg(st.nodes)
+          .arg(st.statesReached)
+          .arg(st.leaves));
+  if (solved)
+    log_->appendPlainText(tr("Path length %1 (optimized %2), duration %3 s.")
+                              .arg(st.pathLength, 0, 'g', 4)
+                              .arg(st.optimizedLength, 0, 'g', 4)
+                              .arg(st.duration, 0, 'f', 2));
+  for (const std::string& sentence : storage::explainOutcome(storage::runStatusOf(*w->status), st))
+    log_->appendPlainText(QString::fromStdString(sentence));
+  if (document_) document_->refreshRuns();
+  emit solveFinished(w->storedRun, solved);
+}
+
+// --- runs ----------------------------------------------------------------------------------
+
+RunsPanel::RunsPanel(QWidget* parent) : QWidget(parent) {
+  table_ = new QTableWidget(0, 7);
+  table_->setObjectName("runsTable");
+  table_->setHorizontalHeaderLabels({tr("run"), tr("status"), tr("planner"), tr("seed"),
+                                     tr("started (UTC)"), tr("length"), tr("duration")});
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->verticalHeader()->hide();
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(table_);
+  connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
+    const auto rows = table_->selectionModel()->selectedRows();
+    if (!rows.isEmpty())
+      emit runPicked(table_->item(rows.front().row(), 0)->data(Qt::UserRole).toLongLong());
+  });
+}
+
+void RunsPanel::setDocument(StudioDocument* document) {
+  document_ = document;
+  if (document_) connect(document_, &StudioDocument::runsChanged, this, &RunsPanel::refresh);
+  refresh();
+}
+
+void RunsPanel::refresh() {
+  const QSignalBlocker block(table_);
+  table_->setRowCount(0);
+  if (!document_) return;
+  for (const storage::RunSummary& r : document_->runs()) {
+    const int row = table_->rowCount();
+    table_->insertRow(row);
+    auto* id = new QTableWidgetItem(QString::number(r.id));
+    id->setData(Qt::UserRole, qlonglong(r.id));
+    table_->setItem(row, 0, id);
+    table_->setItem(row, 1, new QTableWidgetItem(storage::toString(r.status)));
+    table_->setItem(row, 2, new QTableWidgetItem(QString::fromStdString(r.planner)));
+    table_->setItem(row, 3, new QTableWidgetItem(QString::number(r.seed)));
+    table_->setItem(row, 4, new QTableWidgetItem(QString::fromStdString(r.startedAt)));
+    const auto length =
+        r.optimizedLength && *r.optimizedLength > 0 ? r.optimizedLength : r.pathLength;
+    table_->setItem(row, 5, new QTableWidgetItem(length ? QString::number(*length, 'f', 3) : ""));
+    table_->setItem(
+        row, 6,
+        new QTableWidgetItem(r.duration ? QString::number(*r.duration, 'f', 2) + " s" : ""));
+  }
+}
+
+void RunsPanel::selectRun(storage::RunId id) {
+  for (int row = 0; row < table_->rowCount(); ++row)
+    if (table_->item(row, 0)->data(Qt::UserRole).toLongLong() == id) table_->selectRow(row);
+}
+
+// --- timeline ------------------------------------------------------------------------------
+
+namespace {
+constexpr int kSliderSteps = 1000;
+}
+
+TimelinePanel::TimelinePanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  auto* row = new QHBoxLayout;
+  play_ = new QPushButton(tr("Play"));
+  play_->setObjectName("playButton");
+  play_->setCheckable(true);
+  play_->setShortcut(QKeySequence(Qt::Key_Space));
+  speed_ = new QComboBox;
+  speed_->setObjectName("playSpeed");
+  for (const char* s : {"0.25x", "0.5x", "1x", "2x", "4x"}) speed_->addItem(s);
+  speed_->setCurrentText("1x");
+  slider_ = new QSlider(Qt::Horizontal);
+  slider_->setObjectName("timelineSlider");
+  slider_->setRange(0, kSliderSteps);
+  time_ = new QLabel;
+  time_->setObjectName("timelineTime");
+  time_->setMinimumWidth(110);
+  row->addWidget(play_);
+  row->addWidget(speed_);
+  row->addWidget(slider_, 1);
+  row->addWidget(time_);
+  layout->addLayout(row);
+  segment_ = new QLabel;
+  segment_->setObjectName("timelineSegment");
+  layout->addWidget(segment_);
+  events_ = new QListWidget;
+  events_->setObjectName("gripperEvents");
+  events_->setMaximumHeight(90);
+  layout->addWidget(events_);
+  timer_ = new QTimer(this);
+  timer_->setInterval(33);
+  connect(timer_, &QTimer::timeout, this, &TimelinePanel::step);
+  connect(slider_, &QSlider::valueChanged, this,
+          [this](int v) { seek(duration() * v / kSliderSteps); });
+  connect(play_, &QPushButton::toggled, this, [this](bool on) {
+    if (on) {
+      if (current_ >= duration()) seek(0.0);
+      playStart_ = current_;
+      clock_.start();
+      timer_->start();
+    } else {
+      timer_->stop();
+    }
+    play_->setText(on ? tr("Pause") : tr("Play"));
+  });
+  connect(events_, &QListWidget::itemActivated, this,
+          [this](QListWidgetItem* item) { seek(item->data(Qt::UserRole).toDouble()); });
+  clear();
+}
+
+void TimelinePanel::clear() {
+  play_->setChecked(false);
+  trajectory_.reset();
+  model_.reset();
+  events_->clear();
+  segment_->setText(tr("No run loaded: solve, or pick a solved run in the Runs panel."));
+  time_->clear();
+  setEnabled(false);
+}
+
+void TimelinePanel::setRun(std::shared_ptr<const Model> model, const storage::RunRecord& run) {
+  if (!run.trajectory)
+    throw std::invalid_argument("run " + std::to_string(run.id) + " is " +
+                                storage::toString(run.status) + " and has no trajectory to play");
+  storage::expectSameCoordinates(*model, *run.trajectory);
+  play_->setChecked(false);
+  model_ = std::move(model);
+  trajectory_ = *run.trajectory;
+  events_->clear();
+  for (const storage::RunGripperEvent& e : trajectory_->events) {
+    auto* item = new QListWidgetItem(
+        QString("%1 s  %2 %3 on %4")
+            .arg(e.time, 0, 'f', 2)
+            .arg(e.kind == GripperEvent::Kind::Close ? tr("close") : tr("open"))
+            .arg(QString::fromStdString(e.gripper), QString::fromStdString(e.handle)));
+    item->setData(Qt::UserRole, e.time);
+    events_->addItem(item);
+  }
+  setEnabled(true);
+  seek(0.0);
+}
+
+void TimelinePanel::seek(double time) {
+  if (!trajectory_) return;
+  current_ = std::clamp(time, 0.0, trajectory_->duration);
+  {
+    const QSignalBlocker block(slider_);
+    slider_->setValue(trajectory_->duration > 0
+                          ? int(std::lround(kSliderSteps * current_ / trajectory_->duration))
+                          : 0);
+  }
+  time_->setText(
+      QString("%1 / %2 s").arg(current_, 0, 'f', 2).arg(trajectory_->duration, 0, 'f', 2));
+  const std::string transition = storage::transitionAt(*trajectory_, current_);
+  segment_->setText(tr("following: ") +
+                    (transition.empty() ? tr("(unlabelled)") : QString::fromStdString(transition)));
+  emit configurationAt(storage::configurationAt(*model_, *trajectory_, current_));
+}
+
+void TimelinePanel::step() {
+  const double speed = speed_->currentText().chopped(1).toDouble();
+  const double t = playStart_ + speed * clock_.elapsed() / 1000.0;
+  seek(t);
+  if (t >= duration()) play_->setChecked(false);
+}
+
+}  // namespace afford::gui

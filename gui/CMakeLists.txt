@@ -60,11 +60,14 @@ target_include_directories(afford_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(afford_gui PUBLIC afford::render_scene afford::storage Qt6::Widgets
   PRIVATE PkgConfig::GVC afford::warnings)
 
-add_library(afford_gui_opengl STATIC src/opengl_viewport.cpp)
+# Object libraries: their createViewport() must be in the executable whatever the link order.
+add_library(afford_gui_opengl OBJECT src/opengl_viewport.cpp)
 add_library(afford::gui_opengl ALIAS afford_gui_opengl)
 target_link_libraries(afford_gui_opengl PUBLIC afford::gui Qt6::OpenGLWidgets
   ${OSGVIEWER_LIBRARIES} ${OSGGA_LIBRARIES} ${OSGDB_LIBRARIES} PRIVATE afford::warnings)
 
-add_library(afford_gui_software STATIC src/software_viewport.cpp)
+add_library(afford_gui_software OBJECT src/software_viewport.cpp)
 add_library(afford::gui_software ALIAS afford_gui_software)
-target_link_libraries(afford_gui_software PUBLIC afford::gui afford::render PRIVATE afford::warnings)
+# afford::render first: libOSMesa then precedes the libGL/libOpenGL that Qt6::Gui brings on the
+# link line, so its gl* are found first (OffscreenRenderer checks it at run time).
+target_link_libraries(afford_gui_software PUBLIC afford::render afford::gui PRIVATE afford::warnings)

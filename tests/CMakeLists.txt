@@ -154,3 +154,21 @@ target_link_libraries(afford_storage_tests PRIVATE afford::storage afford_test_s
   SQLite::SQLite3 GTest::gtest_main afford::warnings)
 add_dependencies(afford_storage_tests afford-mrrt)
 gtest_discover_tests(afford_storage_tests DISCOVERY_MODE PRE_TEST)
+# studio: the main window on Qt's offscreen platform with the software (OSMesa) viewport; the
+# studio executables run as processes for the back-end choice at start (and under Xvfb when
+# xvfb-run exists). AFFORD_WRITE_SCREENSHOTS=1 writes docs/images/studio/ (target
+# studio-screenshots).
+add_executable(afford_studio_tests studio/studio_test.cpp)
+target_compile_definitions(afford_studio_tests PRIVATE
+  AFFORD_STUDIO="$<TARGET_FILE:afford-studio>")
+target_link_libraries(afford_studio_tests PRIVATE afford::gui_software afford_test_support
+  GTest::gtest afford::warnings)
+add_dependencies(afford_studio_tests afford-studio afford-studio-software ${AFFORD_PLUGINS})
+gtest_discover_tests(afford_studio_tests DISCOVERY_MODE PRE_TEST)
+add_custom_target(studio-screenshots
+  COMMAND ${CMAKE_COMMAND} -E env AFFORD_WRITE_SCREENSHOTS=1
+    AFFORD_SCREENSHOT_DIR=${PROJECT_SOURCE_DIR}/docs/images/studio
+    $<TARGET_FILE:afford_studio_tests> --gtest_filter=StudioTest.Opens*:StudioTest.Selecting*:StudioTest.Solve*
+  DEPENDS afford_studio_tests
+  COMMENT "Writing docs/images/studio/*.png"
+  VERBATIM)

@@ -1,0 +1,294 @@
+// Offscreen smoke tests of afford-studio: the real main window on Qt's offscreen platform with
+// the software (OSMesa) viewport, on real project files, with the real planner plugins.
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QImage>
+#include <QMessageBox>
+#include <QProcess>
+#include <QPushButton>
+#include <QSlider>
+#include <QStandardPaths>
+#include <QTimer>
+#include <QTreeWidget>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "afford/cell/examples.hpp"
+#include "afford/gui/main_window.hpp"
+#include "afford/gui/viewport.hpp"
+#include "afford/storage/project_writer.hpp"
+#include "afford/storage/solve_run.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using afford::gui::MainWindow;
+
+namespace {
+
+// Screenshots for docs/images/studio/ (the studio-screenshots target sets both variables).
+void keepScreenshot(const QImage& image, const std::string& name) {
+  const char* write = std::getenv("AFFORD_WRITE_SCREENSHOTS");
+  if (!write || std::string(write) != "1") return;
+  const char* dir = std::getenv("AFFORD_SCREENSHOT_DIR");
+  const fs::path folder = dir ? fs::path(dir) : fs::path(AFFORD_SOURCE_DIR) / "docs/images/studio";
+  fs::create_directories(folder);
+  ASSERT_TRUE(image.save(QString::fromStdString((folder / name).string()), "PNG"));
+}
+
+// Lets queued events and paints run.
+void settle() {
+  for (int i = 0; i < 5; ++i) QApplication::processEvents();
+}
+
+// Waits until `done` holds, at most `seconds` (a bound on a hung solve, not a timing claim).
+template <class Condition>
+bool waitFor(Condition done, int seconds) {
+  QElapsedTimer clock;
+  clock.start();
+  while (!done()) {
+    if (clock.elapsed() > 1000 * seconds) return false;
+    QApplication::processEvents(QEventLoop::AllEvents, 50);
+  }
+  return true;
+}
+
+// Fraction of pixels of the central half of `image` that differ from its corner pixel (the
+// background).
+double centralCoverage(const QImage& image) {
+  const QRgb background = image.pixel(1, 1);
+  int differ = 0, total = 0;
+  for (int y = image.height() / 4; y < 3 * image.height() / 4; ++y)
+    for (int x = image.width() / 4; x < 3 * image.width() / 4; ++x, ++total)
+      differ += image.pixel(x, y) != background;
+  return double(differ) / total;
+}
+
+class StudioTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(testing::TempDir()) /
+           ("studio-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    project_ = (dir_ / "pick-place.afford").string();
+    afford::storage::writeProject(afford::exampleCell("pick-place"), afford::SolveSettings(),
+                                  project_, false);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  QTreeWidgetItem* treeItem(MainWindow& w, const QString& text, const QString& parentText) {
+    auto* tree = w.findChild<QTreeWidget*>("sceneTree");
+    for (QTreeWidgetItemIterator it(tree); *it; ++it)
+      if ((*it)->text(0) == text && (*it)->parent() && (*it)->parent()->text(0) == parentText)
+        return *it;
+    return nullptr;
+  }
+
+  fs::path dir_;
+  std::string project_;
+};
+
+TEST_F(StudioTest, OpensPickPlaceAndDrawsTheCell) {
+  MainWindow w;
+  w.resize(1280, 860);
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  settle();
+  EXPECT_EQ(w.viewport()->backend(), afford::gui::ViewportBackend::Software);
+  const QImage view = w.viewport()->grabFrame();
+  ASSERT_FALSE(view.isNull());
+  // The arm, the table and the box fill much of the middle of the picture.
+  EXPECT_GT(centralCoverage(view), 0.2);
+  const QString png = QString::fromStdString((dir_ / "view.png").string());
+  ASSERT_TRUE(w.saveViewportImage(png));
+  EXPECT_GT(centralCoverage(QImage(png)), 0.2);
+  keepScreenshot(w.grab().toImage(), "01-opened.png");
+}
+
+TEST_F(StudioTest, SelectingAHandleShowsItsValuesInTheInspector) {
+  MainWindow w;
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  QTreeWidgetItem* item = treeItem(w, "top", "Handles");
+  ASSERT_NE(item, nullptr);
+  w.findChild<QTreeWidget*>("sceneTree")->setCurrentItem(item);
+  settle();
+  afford::HandleAnnotation top;
+  for (const auto& part : w.document()->cell().parts)
+    for (const auto& h : afford::annotationsOf(part).handles)
+      if (part.prefix == "box" && h.name == "top") top = h;
+  auto* clearance = w.findChild<QDoubleSpinBox*>("handle.clearance");
+  ASSERT_NE(clearance, nullptr);
+  EXPECT_NEAR(clearance->value(), top.clearance, 1e-4);
+  auto* z = w.findChild<QDoubleSpinBox*>("handle.z");
+  ASSERT_NE(z, nullptr);
+  EXPECT_NEAR(z->value(), top.position.t.z(), 1e-4);
+  keepScreenshot(w.grab().toImage(), "02-handle-selected.png");
+}
+
+TEST_F(StudioTest, SolveStoresARunAndEnablesTheTimelineThenScrubbingMovesTheArm) {
+  MainWindow w;
+  w.resize(1280, 860);
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  auto* solve = w.findChild<QPushButton*>("solveButton");
+  auto* timeline = w.findChild<QWidget*>("timelinePanel");
+  ASSERT_NE(solve, nullptr);
+  ASSERT_FALSE(timeline->isEnabled());
+  solve->click();
+  EXPECT_FALSE(solve->isEnabled());  // while the worker runs
+  ASSERT_TRUE(waitFor([&] { return solve->isEnabled(); }, 300)) << "the solve did not end";
+  settle();
+
+  afford::storage::OpenOptions ro;
+  ro.readOnly = true;
+  const auto db = afford::storage::ProjectDatabase::open(project_, ro);
+  const auto runs = db.listRuns();
+  ASSERT_EQ(runs.size(), 1u);
+  ASSERT_EQ(runs.front().status, afford::storage::RunStatus::Solved);
+  EXPECT_TRUE(timeline->isEnabled());
+  keepScreenshot(w.grab().toImage(), "03-solved.png");
+
+  auto* slider = w.findChild<QSlider*>("timelineSlider");
+  slider->setValue(slider->minimum());
+  settle();
+  const QImage start = w.viewport()->grabFrame();
+  slider->setValue((slider->minimum() + slider->maximum()) / 2);
+  settle();
+  const QImage middle = w.viewport()->grabFrame();
+  EXPECT_NE(start, middle);
+  keepScreenshot(w.grab().toImage(), "04-replay-middle.png");
+}
+
+TEST_F(StudioTest, ADamagedFileShowsAnErrorDialogAndKeepsTheWindow) {
+  const std::string damaged = (dir_ / "damaged.afford").string();
+  {
+    std::ofstream out(damaged, std::ios::binary);
+    out << "SQLite format 3" << std::string(4000, '\x7f');
+  }
+  MainWindow w;
+  w.show();
+  QString shown;
+  // The dialog is modal: read and close it from the event loop it runs.
+  QTimer::singleShot(0, [&] {
+    waitFor([] { return qobject_cast<QMessageBox*>(QApplication::activeModalWidget()); }, 30);
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+      shown = box->text();
+      box->accept();
+    }
+  });
+  EXPECT_FALSE(w.openFile(QString::fromStdString(damaged)));
+  EXPECT_TRUE(shown.contains("damaged.afford")) << shown.toStdString();
+  EXPECT_EQ(w.document(), nullptr);
+  // The window still works: a good file opens afterwards.
+  EXPECT_TRUE(w.openFile(QString::fromStdString(project_)));
+}
+
+TEST_F(StudioTest, UndoAndRedoAJointSliderThroughTheEditMenu) {
+  MainWindow w;
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  w.findChild<QTreeWidget*>("sceneTree")->setCurrentItem(treeItem(w, "arm", "Robots"));
+  settle();
+  const std::string joint = "arm/shoulder_pan_joint";
+  auto* slider = w.findChild<QSlider*>(QString::fromStdString("joint:" + joint));
+  ASSERT_NE(slider, nullptr);
+  auto value = [&] {
+    const auto& v = w.document()->cell().initialJointValues;
+    return v.count(joint) ? v.at(joint).front() : 0.0;
+  };
+  const double before = value();
+  const QImage viewBefore = w.viewport()->grabFrame();
+  slider->setValue(slider->value() + 200);
+  settle();
+  const double after = value();
+  EXPECT_NE(after, before);
+  EXPECT_TRUE(w.document()->isModified());
+  EXPECT_NE(w.viewport()->grabFrame(), viewBefore);  // the arm turned in the view
+
+  auto* undo = w.findChild<QAction*>("actionUndo");
+  auto* redo = w.findChild<QAction*>("actionRedo");
+  ASSERT_TRUE(undo->isEnabled());
+  undo->trigger();
+  EXPECT_DOUBLE_EQ(value(), before);
+  EXPECT_FALSE(w.document()->isModified());
+  ASSERT_TRUE(redo->isEnabled());
+  redo->trigger();
+  EXPECT_DOUBLE_EQ(value(), after);
+  // Saved, the edit is in the file.
+  ASSERT_TRUE(w.save());
+  afford::storage::OpenOptions ro;
+  ro.readOnly = true;
+  EXPECT_DOUBLE_EQ(afford::storage::ProjectDatabase::open(project_, ro)
+                       .loadCell()
+                       .initialJointValues.at(joint)
+                       .front(),
+                   after);
+}
+
+// The executable chooses its back-end at start: on the offscreen platform afford-studio hands
+// over to afford-studio-software; under Xvfb it keeps OpenGL.
+QProcess::ProcessError runStudio(const QStringList& args, const QProcessEnvironment& env,
+                                 QString& output, int& status) {
+  QProcess p;
+  p.setProcessEnvironment(env);
+  p.setProcessChannelMode(QProcess::MergedChannels);
+  p.start(args.front(), args.mid(1));
+  p.waitForFinished(120000);
+  output = QString::fromLocal8Bit(p.readAll());
+  status = p.exitCode();
+  return p.error();
+}
+
+TEST_F(StudioTest, TheStudioExecutableHandsOverToSoftwareWithoutOpenGl) {
+  const QString png = QString::fromStdString((dir_ / "window.png").string());
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("QT_QPA_PLATFORM", "offscreen");
+  QString output;
+  int status = -1;
+  runStudio({AFFORD_STUDIO, QString::fromStdString(project_), "--screenshot", png}, env, output,
+            status);
+  EXPECT_EQ(status, 0) << output.toStdString();
+  EXPECT_TRUE(output.contains("software (OSMesa)")) << output.toStdString();
+  const QImage image(png);
+  ASSERT_FALSE(image.isNull());
+  EXPECT_GT(centralCoverage(image), 0.1);
+}
+
+TEST_F(StudioTest, OpenGlBackEndUnderXvfb) {
+  const QString xvfbRun = QStandardPaths::findExecutable("xvfb-run");
+  if (xvfbRun.isEmpty())
+    GTEST_SKIP() << "xvfb-run is not installed (package xvfb): the OpenGL "
+                    "back-end is not exercised";
+  const QString png = QString::fromStdString((dir_ / "window-gl.png").string());
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("QT_QPA_PLATFORM", "xcb");
+  QString output;
+  int status = -1;
+  runStudio({xvfbRun, "-a", "-s", "-screen 0 1280x1024x24", AFFORD_STUDIO,
+             QString::fromStdString(project_), "--screenshot", png},
+            env, output, status);
+  EXPECT_EQ(status, 0) << output.toStdString();
+  EXPECT_TRUE(output.contains("viewport: OpenGL")) << output.toStdString();
+  const QImage image(png);
+  ASSERT_FALSE(image.isNull());
+  EXPECT_GT(centralCoverage(image), 0.1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The offscreen platform and the software viewport: no display needed.
+  qputenv("QT_QPA_PLATFORM", "offscreen");
+  QStandardPaths::setTestModeEnabled(true);  // recent files go to a test settings folder
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("Afford");
+  QApplication::setApplicationName("afford-studio-tests");
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

@@ -126,6 +126,16 @@ void GraphPanel::layout() {
   view_->fitInView(scene_->sceneRect(), Qt::KeepAspectRatio);
 }
 
+void GraphPanel::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  if (!scene_->items().isEmpty()) view_->fitInView(scene_->sceneRect(), Qt::KeepAspectRatio);
+}
+
+void GraphPanel::showEvent(QShowEvent* event) {
+  QWidget::showEvent(event);
+  if (!scene_->items().isEmpty()) view_->fitInView(scene_->sceneRect(), Qt::KeepAspectRatio);
+}
+
 void GraphPanel::showRun(const storage::RunRecord& run) {
   if (!document_) return;
   const Graph& graph = *document_->graphProblem()->graph;

@@ -94,6 +94,11 @@ class GraphPanel : public QWidget {
   void showRun(const storage::RunRecord& run);
   int highlightedStates() const { return highlighted_; }
 
+ protected:
+  /// Keeps the whole graph in view (the first layout happens before the dock has a size).
+  void resizeEvent(QResizeEvent* event) override;
+  void showEvent(QShowEvent* event) override;
+
  private:
   void layout();
   StudioDocument* document_ = nullptr;

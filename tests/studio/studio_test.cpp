@@ -4,6 +4,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QImage>
@@ -163,6 +164,12 @@ TEST_F(StudioTest, SolveStoresARunAndEnablesTheTimelineThenScrubbingMovesTheArm)
   const QImage middle = w.viewport()->grabFrame();
   EXPECT_NE(start, middle);
   keepScreenshot(w.grab().toImage(), "04-replay-middle.png");
+  // The graph with the run's states highlighted and its per-transition statistics.
+  auto* graphDock = w.findChild<QDockWidget*>("GraphDock");
+  ASSERT_NE(graphDock, nullptr);
+  graphDock->raise();
+  settle();
+  keepScreenshot(w.grab().toImage(), "05-graph.png");
 }
 
 TEST_F(StudioTest, ADamagedFileShowsAnErrorDialogAndKeepsTheWindow) {

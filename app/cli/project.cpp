@@ -36,18 +36,6 @@ struct CheckOptions {
   int acmSamples = 2000;  // as afford solve: the same self-collision matrix, the same findings
 } checkOptions;
 
-const char* kindName(PartKind k) {
-  switch (k) {
-    case PartKind::Robot:
-      return "robot";
-    case PartKind::Object:
-      return "object";
-    case PartKind::Environment:
-      return "environment";
-  }
-  return "?";
-}
-
 int runExample(const ExampleOptions& o) {
   if (o.list || o.name.empty()) {
     if (!o.output.empty()) throw std::invalid_argument("-o needs an example NAME");
@@ -128,7 +116,7 @@ int runInfo(const FileOptions& o) {
   for (const CellPart& part : cell.parts) {
     const PartAnnotations a = annotationsOf(part);
     nlohmann::json p = {{"name", part.prefix},
-                        {"kind", kindName(part.kind)},
+                        {"kind", toString(part.kind)},
                         {"root_joint", toString(part.rootJoint)},
                         {"urdf", part.source.urdfName},
                         {"srdf", part.source.srdfName},

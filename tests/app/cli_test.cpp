@@ -12,20 +12,15 @@
 #include "afford/graph/graph.hpp"
 #include "afford/io/urdf.hpp"
 #include "afford/planning/problem_builder.hpp"
-#include "test_support.hpp"
+#include "cli_runner.hpp"
 
 namespace afford {
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;  // stdout and stderr
-};
+using test::CliRun;
 
 CliRun run(const std::string& args) {
-  const std::string cmd = std::string(AFFORD_CLI) + " " + args + " 2>&1";
-  const test::CommandRun r = test::runCommand(cmd);
-  return {r.status, r.out};
+  return test::runAfford(args);
 }
 
 TEST(Cli, InspectExampleAsJsonDescribesTheBuiltModel) {

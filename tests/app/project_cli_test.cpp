@@ -19,22 +19,17 @@
 #include <thread>
 
 #include "afford/io/srdf.hpp"
-#include "test_support.hpp"
+#include "cli_runner.hpp"
 
 namespace afford {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status = -1;
-  std::string out;  // stdout and stderr
-};
+using test::CliRun;
 
 CliRun afford(const std::string& args) {
-  const std::string cmd = std::string(AFFORD_CLI) + " " + args + " 2>&1";
-  const test::CommandRun r = test::runCommand(cmd);
-  return {r.status, r.out};
+  return test::runAfford(args);
 }
 
 std::string readFile(const fs::path& p) {

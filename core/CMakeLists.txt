@@ -32,6 +32,7 @@ add_custom_command(
 # (one set of type_info, one urdfdom log handler).
 add_library(afford_core SHARED
   src/math/se3.cpp
+  src/math/statistics.cpp
   src/model/model.cpp
   src/model/configuration.cpp
   src/model/kinematics.cpp

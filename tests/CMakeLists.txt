@@ -12,6 +12,7 @@ target_link_libraries(afford_test_support PUBLIC afford::core GTest::gtest PRIVA
 
 add_executable(afford_core_tests
   core/se3_test.cpp
+  core/statistics_test.cpp
   core/configuration_test.cpp
   core/kinematics_test.cpp
 )

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <numeric>
 
+#include "afford/math/statistics.hpp"
 #include "afford/planning/solve_pipeline.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -25,17 +25,6 @@ struct BenchOptions {
   std::string csv;
   int acmSamples = 2000;
 } benchOptions;
-
-double mean(const std::vector<double>& x) {
-  return x.empty() ? 0.0 : std::accumulate(x.begin(), x.end(), 0.0) / x.size();
-}
-
-double median(std::vector<double> x) {
-  if (x.empty()) return 0.0;
-  std::sort(x.begin(), x.end());
-  const std::size_t n = x.size();
-  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
 
 int runBench(const BenchOptions& o) {
   if (o.seeds < 1)

@@ -2,11 +2,11 @@
 // folder (AFFORD_BENCH_PLUGIN_DIR, set per target) and summary statistics over seeds.
 #pragma once
 
-#include <algorithm>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "afford/math/statistics.hpp"
 #include "afford/planning/plugin.hpp"
 
 namespace afford::bench {
@@ -23,18 +23,8 @@ inline PluginRegistry& registry() {
   return r;
 }
 
-inline double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-inline double mean(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  double s = 0.0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
+// The statistics over seeds come from core (also used by `afford bench`).
+using afford::mean;
+using afford::median;
 
 }  // namespace afford::bench

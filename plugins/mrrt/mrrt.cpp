@@ -96,6 +96,15 @@ class MRRT final : public Planner {
                       "when leaf_tracking is on and q_near's state has level-set transitions, "
                       "probability to first try one towards another component's leaf (a "
                       "normal extension follows when it fails)"});
+    declareParameter({"leaf_first",
+                      ParameterType::Double,
+                      0.0,
+                      0.0,
+                      1.0,
+                      {},
+                      "probability that q_near is the nearest node of a leaf drawn uniformly "
+                      "among the component's leaves, instead of the component's nearest node: "
+                      "spreads extensions over the leaves (e_distri) rather than over space"});
     declareParameter({"waypoints",
                       ParameterType::Choice,
                       std::string("chain"),
@@ -104,6 +113,15 @@ class MRRT final : public Planner {
                       {"chain", "edge"},
                       "chain: a selected waypoint chain is expanded edge by edge in one "
                       "iteration; edge: one edge per iteration (later edges from waypoint nodes)"});
+    declareParameter({"resting_objects",
+                      ParameterType::Choice,
+                      std::string("locked"),
+                      0,
+                      0,
+                      {"locked", "constrained"},
+                      "objects resting on a fixed support during a motion: locked at their pose "
+                      "(explicit, six fewer unknowns each) or kept by their placement and "
+                      "complement constraints (the graph's form; slower, same solutions)"});
     declareParameter({"projector",
                       ParameterType::Choice,
                       std::string("progressive"),
@@ -204,7 +222,7 @@ class MRRT final : public Planner {
     parent_.clear();
     members_.clear();
     adjacency_.clear();
-    conditionCache_.assign(nt, {});
+    levelSetTargets_.assign(nt, {});
     goalsGenerated_ = 0;
     goalCount_ = 0;
     initialConnectionsPending_ = false;
@@ -309,8 +327,11 @@ class MRRT final : public Planner {
     maxNodes_ = ps.getInt("max_nodes");
     leafTracking_ = ps.getBool("leaf_tracking");
     levelSetProbability_ = ps.getDouble("level_set_probability");
+    leafFirst_ = ps.getDouble("leaf_first");
     wholeChain_ = ps.getChoice("waypoints") == "chain";
     dichotomy_ = ps.getChoice("projector") == "dichotomy";
+    resting_ = ps.getChoice("resting_objects") == "locked" ? RestingObjects::Locked
+                                                           : RestingObjects::Constrained;
     const std::string& v = ps.getChoice("validation");
     request_ = PathValidationRequest();
     request_.method = v == "dichotomy"     ? ValidationMethod::Dichotomy
@@ -389,8 +410,7 @@ class MRRT final : public Planner {
     return static_cast<std::size_t>(std::count(seen.begin(), seen.end(), 1));
   }
 
-  int leafIndex(StateIndex state, const Vector& q) {
-    const std::vector<Vector> parts = graph_->leafOf(graph_->state(state).parametrization, q);
+  static Vector flatten(const std::vector<Vector>& parts) {
     Eigen::Index n = 0;
     for (const Vector& v : parts) n += v.size();
     Vector rhs(n);
@@ -399,6 +419,11 @@ class MRRT final : public Planner {
       rhs.segment(n, v.size()) = v;
       n += v.size();
     }
+    return rhs;
+  }
+
+  int leafIndex(StateIndex state, const Vector& q) {
+    const Vector rhs = flatten(graph_->leafOf(graph_->state(state).parametrization, q));
     for (int i = 0; i < static_cast<int>(leaves_.size()); ++i)
       if (leaves_[i].state == state && leaves_[i].rhs.size() == rhs.size() &&
           (leaves_[i].rhs - rhs).norm() <= 1e-6)
@@ -564,9 +589,18 @@ class MRRT final : public Planner {
       if (root(r) != r) continue;  // merged during this iteration
       Vector target = qRand;
       if (biased && root(biasNode) != r) target = nodes_[biasNode].q;
+      int leaf = -1;
+      if (leafFirst_ > 0.0 && uniform() < leafFirst_) {
+        std::vector<int> leaves;
+        for (int n : members_[r]) leaves.push_back(nodes_[n].leaf);
+        std::sort(leaves.begin(), leaves.end());
+        leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
+        leaf = pick(leaves);
+      }
       int near = -1;
       double best = std::numeric_limits<double>::infinity();
       for (int n : members_[r]) {
+        if (leaf >= 0 && nodes_[n].leaf != leaf) continue;
         const double d = distance(m, nodes_[n].q, target, weights_);
         if (d < best) {
           best = d, near = n;
@@ -609,7 +643,7 @@ class MRRT final : public Planner {
     int current = near;
     for (TransitionIndex t = chosen;;) {
       const Transition& tr = graph_->transition(t);
-      Solver solver = graph_->targetSolver(t, &nodes_[current].q);
+      Solver solver = graph_->targetSolver(t, &nodes_[current].q, SolverOptions(), resting_);
       // Short (approach, lift) edges project from where the robot is; others towards target.
       Vector q = tr.isShort ? nodes_[current].q : target;
       const int next = extend(current, t, solver, q);
@@ -623,28 +657,49 @@ class MRRT final : public Planner {
   }
 
   /// Crossed foliation: a level-set transition towards a leaf reached by another component.
+  /// The target is drawn uniformly among the distinct *target leaves* (values of
+  /// levelSet.targetLeaf, e.g. one object's placement) that other components reached, not
+  /// among their state leaves: a goal-side component keeps the object it does not move at the
+  /// same placement in hundreds of leaves, and drawing leaves would almost always offer that
+  /// one placement (on swap, where it is occupied by the other box, 9 tries in 10).
   int extendLevelSet(int near, TransitionIndex t, const Vector& target) {
     const Transition& tr = graph_->transition(t);
     const int myRoot = root(near);
-    auto& cache = conditionCache_[t];
-    if (cache.size() < leaves_.size()) cache.resize(leaves_.size(), -1);
-    std::vector<int> candidates;
-    std::unique_ptr<Solver> condition;
-    std::unique_ptr<SolverData> cdata;
-    for (int l = 0; l < static_cast<int>(leaves_.size()); ++l) {
-      const int rep = leaves_[l].representative;
-      if (root(rep) == myRoot) continue;
-      if (cache[l] < 0) {
+    LevelSetTargets& targets = levelSetTargets_[t];
+    if (targets.groupOfLeaf.size() < leaves_.size()) {
+      std::unique_ptr<Solver> condition;
+      std::unique_ptr<SolverData> cdata;
+      for (int l = static_cast<int>(targets.groupOfLeaf.size());
+           l < static_cast<int>(leaves_.size()); ++l) {
         if (!condition) {
           condition = std::make_unique<Solver>(model_, tr.levelSet->condition);
           cdata = std::make_unique<SolverData>(*condition);
         }
-        cache[l] = condition->isSatisfied(*cdata, nodes_[rep].q, kStateTolerance) ? 1 : 0;
+        const Vector& q = nodes_[leaves_[l].representative].q;
+        int group = -1;
+        if (condition->isSatisfied(*cdata, q, kStateTolerance)) {
+          const Vector rhs = flatten(graph_->leafOf(tr.levelSet->targetLeaf, q));
+          for (int g = 0; g < static_cast<int>(targets.groups.size()) && group < 0; ++g)
+            if ((targets.groups[g].rhs - rhs).norm() <= 1e-6) group = g;
+          if (group < 0) {
+            group = static_cast<int>(targets.groups.size());
+            targets.groups.push_back({rhs, {}});
+          }
+          targets.groups[group].leaves.push_back(l);
+        }
+        targets.groupOfLeaf.push_back(group);
       }
-      if (cache[l] == 1) candidates.push_back(l);
+    }
+    // Groups with a leaf of another component, and those leaves.
+    std::vector<std::vector<int>> candidates;
+    for (const LevelSetTargets::Group& g : targets.groups) {
+      std::vector<int> usable;
+      for (int l : g.leaves)
+        if (root(leaves_[l].representative) != myRoot) usable.push_back(l);
+      if (!usable.empty()) candidates.push_back(std::move(usable));
     }
     if (candidates.empty()) return -1;
-    const int l = pick(candidates);
+    const int l = pick(pick(candidates));
     Solver solver = graph_->levelSetSolver(t, nodes_[near].q, nodes_[leaves_[l].representative].q);
     Vector q = target;
     return extend(near, t, solver, q);
@@ -663,7 +718,7 @@ class MRRT final : public Planner {
     }
     const Transition& tr = graph_->transition(t);
     const Vector& qNear = nodes_[near].q;
-    const Solver pathSolver = graph_->pathSolver(t, &qNear);
+    const Solver pathSolver = graph_->pathSolver(t, &qNear, SolverOptions(), resting_);
     bool complete = false;
     ConstrainedPath::Ptr path = projectPath(t, pathSolver, qNear, q, complete);
     if (!path) {
@@ -765,7 +820,7 @@ class MRRT final : public Planner {
     for (TransitionIndex t : graph_->outgoing(s)) {
       const Transition& tr = graph_->transition(t);
       if (tr.isLevelSet()) continue;
-      const Solver pathSolver = graph_->pathSolver(t, &nodes_[n].q);
+      const Solver pathSolver = graph_->pathSolver(t, &nodes_[n].q, SolverOptions(), resting_);
       SolverData pdata(pathSolver);
       // Candidates by component, closest first.
       std::vector<std::pair<double, int>> cand;
@@ -796,7 +851,7 @@ class MRRT final : public Planner {
           if (reverse_[t] < 0) continue;
           a = m, b = n, label = reverse_[t];
         }
-        const Solver solver = graph_->pathSolver(label, &nodes_[a].q);
+        const Solver solver = graph_->pathSolver(label, &nodes_[a].q, SolverOptions(), resting_);
         bool complete = false;
         ConstrainedPath::Ptr path = projectPath(label, solver, nodes_[a].q, nodes_[b].q, complete);
         ++stats_[label].tries;
@@ -835,15 +890,27 @@ class MRRT final : public Planner {
   std::vector<int> parent_;
   std::vector<std::vector<int>> members_;
   std::vector<std::vector<int>> adjacency_;
-  std::vector<std::vector<signed char>> conditionCache_;
+  /// Per level-set transition: the distinct target leaves among the leaves reached (grown as
+  /// leaves are added; a leaf's representative never changes).
+  struct LevelSetTargets {
+    struct Group {
+      Vector rhs;
+      std::vector<int> leaves;
+    };
+    std::vector<Group> groups;
+    std::vector<int> groupOfLeaf;  ///< per leaf: its group, -1 when the condition fails
+  };
+  std::vector<LevelSetTargets> levelSetTargets_;
   int goalCount_ = 0;
   bool initialConnectionsPending_ = false;
   std::int64_t goalsGenerated_ = 0;
   // parameters
-  double range_ = 0.8, goalBias_ = 0.1, levelSetProbability_ = 1.0, hessianBound_ = 10.0;
+  double range_ = 0.8, goalBias_ = 0.1, levelSetProbability_ = 1.0, hessianBound_ = 10.0,
+         leafFirst_ = 0.0;
   std::int64_t maxNodes_ = 20000, goalPeriod_ = 500;
   bool leafTracking_ = true, wholeChain_ = true, dichotomy_ = false;
   int connectAttempts_ = 4, goalConfigurations_ = 2, hessianSamples_ = 20;
+  RestingObjects resting_ = RestingObjects::Locked;
   PathValidationRequest request_;
 };
 

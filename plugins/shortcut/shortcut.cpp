@@ -214,7 +214,8 @@ class ShortcutOptimizer : public Optimizer {
       r.transition = label;
       r.segments.push_back(seg);
       if (label >= 0 && label < nt) {
-        auto solver = std::make_shared<Solver>(graph.pathSolver(label, &seg->initial()));
+        auto solver = std::make_shared<Solver>(
+            graph.pathSolver(label, &seg->initial(), SolverOptions(), RestingObjects::Locked));
         SolverData d(*solver);
         // A segment that does not stay in its own leaf is kept as it is.
         if (solver->errorNorm(d, seg->initial()) <= tol && solver->errorNorm(d, seg->end()) <= tol)

@@ -4,12 +4,15 @@
 #include <graphviz/cgraph.h>
 #include <gtest/gtest.h>
 
+#include <random>
 #include <set>
 
 #include "afford/cell/examples.hpp"
+#include "afford/constraints/functions.hpp"
 #include "afford/graph/export.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/model/configuration.hpp"
 #include "afford/planning/problem_builder.hpp"
 
 namespace afford {
@@ -196,4 +199,86 @@ TEST(ExampleGraphs, DotNamesEveryState) {
 }
 
 }  // namespace
+}  // namespace afford
+
+namespace afford {
+
+// --- resting objects locked (lockRestingObjects, RestingObjects::Locked) ----------------------
+
+namespace {
+
+int countPlacementFunctions(const Solver& solver) {
+  int n = 0;
+  for (const auto& c : solver.implicitConstraints())
+    if (dynamic_cast<const ContactPlacement*>(c->function().get())) ++n;
+  return n;
+}
+
+std::shared_ptr<const Problem> exampleProblem(const std::string& name) {
+  ProblemOptions o;
+  o.computeAcm = false;
+  return buildProblem(exampleCell(name), ImportOptions(), o);
+}
+
+}  // namespace
+
+TEST(RestingObjects, TransitLocksEveryCubeOfTheStackAndKeepsTheSolutions) {
+  const auto problem = exampleProblem("stack");
+  const Graph& graph = *problem->graph;
+  const Model& model = graph.model();
+  const auto transit = graph.findTransition("loop | f");
+  ASSERT_TRUE(transit);
+  const Vector& q0 = problem->initial;
+  const Solver full = graph.pathSolver(*transit, &q0);
+  const Solver locked = graph.pathSolver(*transit, &q0, SolverOptions(), RestingObjects::Locked);
+  EXPECT_EQ(countPlacementFunctions(full), 8);  // placement and complement of four cubes
+  EXPECT_EQ(countPlacementFunctions(locked), 0);
+  EXPECT_EQ(locked.explicitConstraints().size(), 4u);
+  EXPECT_EQ(locked.reducedSize(), full.reducedSize() - 24);
+  // Projections of random configurations: the locked solver's answers satisfy the graph's
+  // constraints with the cubes exactly where they were.
+  std::mt19937_64 rng(7);
+  SolverData fd(full), ld(locked);
+  for (int k = 0; k < 20; ++k) {
+    Vector q = randomConfiguration(model, rng);
+    ASSERT_TRUE(locked.solve(ld, q).converged());
+    EXPECT_LE(full.errorNorm(fd, q), 1e-8);
+    for (const char* cube : {"cube_a", "cube_b", "cube_c", "cube_d"}) {
+      const Joint& j = model.joints[model.jointIndex(std::string(cube) + "/root_joint")];
+      EXPECT_LE((q.segment(j.idxQ, j.nq) - q0.segment(j.idxQ, j.nq)).norm(), 1e-12) << cube;
+    }
+  }
+}
+
+TEST(RestingObjects, ACubeOnAHeldCubeIsNotLockedButOneOnARestingCubeIs) {
+  const auto problem = exampleProblem("stack");
+  const Graph& graph = *problem->graph;
+  const Model& model = graph.model();
+  // The tower of the goal: a on the table, b on a, c on b, d on c.
+  Vector q = problem->initial;
+  for (const auto& [joint, values] : exampleCell("stack").goalJointValues)
+    setJointConfiguration(model, model.jointIndex(joint), values, q);
+  const auto transit = graph.findTransition("loop | f");
+  ASSERT_TRUE(transit);
+  const ConstraintSet all =
+      lockRestingObjects(model, graph.transition(*transit).pathConstraints, q);
+  // The four are locked: a on the table, and b, c, d through the supports they select (a
+  // cube between two others may select the one above, see lockRestingObjects).
+  EXPECT_EQ(all.explicitConstraints.size(), 4u);
+  // Holding cube_a (the grasp is explicit): b, c, d rest on a moving support; nothing locks.
+  const auto hold = graph.findTransition("loop | arm/gripper grasps cube_a/top");
+  ASSERT_TRUE(hold);
+  const ConstraintSet held = lockRestingObjects(model, graph.transition(*hold).pathConstraints, q);
+  for (const auto& x : held.explicitConstraints)
+    EXPECT_EQ(dynamic_cast<const ExplicitLockedJoint*>(x.get()), nullptr) << x->name();
+  // A cube lifted off its support is not at rest.
+  Vector lifted = q;
+  lifted[model.joints[model.jointIndex("cube_d/root_joint")].idxQ + 2] += 0.01;
+  const ConstraintSet three =
+      lockRestingObjects(model, graph.transition(*transit).pathConstraints, lifted);
+  EXPECT_EQ(three.explicitConstraints.size(), 3u);
+  EXPECT_THROW(lockRestingObjects(model, graph.transition(*transit).pathConstraints, Vector(3)),
+               std::invalid_argument);
+}
+
 }  // namespace afford

@@ -1,4 +1,5 @@
 #include "afford/constraints/constraint.hpp"
+#include "afford/constraints/functions.hpp"
 #include "afford/model/configuration.hpp"
 
 #include <algorithm>
@@ -360,6 +361,166 @@ ConstraintSet lockedJoint(const Model& model, const std::string& joint) {
   ConstraintSet set;
   set.add(std::make_shared<ImplicitConstraint>(f, Comparison::Equality));
   return set;
+}
+
+ExplicitLockedJoint::ExplicitLockedJoint(const Model& model, JointIndex joint)
+    : ExplicitConstraint("locked " + model.joints.at(joint).name, joint, {},
+                         std::make_shared<ImplicitConstraint>(
+                             std::make_shared<JointValue>(model, joint), Comparison::Equality)) {
+  if (model.joints.at(joint).nq == 0)
+    throw std::invalid_argument("locked joint '" + model.joints.at(joint).name +
+                                "' has no configuration");
+}
+
+void ExplicitLockedJoint::doComputeOutput(const Model& model, Data&, Vector& q,
+                                          const Vector& rhs) const {
+  const Joint& j = model.joints[outputJoint()];
+  q.segment(j.idxQ, j.nq) = rhs;
+}
+
+void ExplicitLockedJoint::doOutputJacobian(const Model& model, Data&, const Vector&, const Vector&,
+                                           Matrix& G) const {
+  G.setZero(model.joints[outputJoint()].nv, model.nv);
+}
+
+namespace {
+
+/// A placement-like constraint (rows z, rx, ry [, inside]) or a complement (rows x, y, θ).
+enum class PlacementRole { None, Placement, Complement };
+
+PlacementRole placementRole(const ImplicitConstraint& c) {
+  using CP = ContactPlacement;
+  const std::vector<int>& r = c.rows();
+  const std::vector<Comparison>& cmp = c.comparison();
+  if (r == std::vector<int>{CP::kTx, CP::kTy, CP::kRz}) {
+    for (Comparison x : cmp)
+      if (x != Comparison::Equality) return PlacementRole::None;
+    return PlacementRole::Complement;
+  }
+  if (r.size() < 3 || r[0] != CP::kTz || r[1] != CP::kRx || r[2] != CP::kRy)
+    return PlacementRole::None;
+  if (r.size() > 4 || (r.size() == 4 && r[3] != CP::kInside)) return PlacementRole::None;
+  for (int k = 0; k < 3; ++k)
+    if (cmp[k] != Comparison::EqualToZero) return PlacementRole::None;
+  if (r.size() == 4 && cmp[3] != Comparison::LessOrEqual) return PlacementRole::None;
+  return PlacementRole::Placement;
+}
+
+bool sameContacts(const ContactPlacement& a, const ContactPlacement& b) {
+  auto same = [](const std::vector<ContactPlacement::Polygon>& x,
+                 const std::vector<ContactPlacement::Polygon>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (x[i].frame.joint != y[i].frame.joint ||
+          !x[i].frame.placement.isApprox(y[i].frame.placement, 1e-12))
+        return false;
+    return true;
+  };
+  return same(a.objectPolygons(), b.objectPolygons()) &&
+         same(a.supportPolygons(), b.supportPolygons());
+}
+
+}  // namespace
+
+ConstraintSet lockRestingObjects(const Model& model, const ConstraintSet& set, const Vector& q,
+                                 double tolerance) {
+  if (q.size() != model.nq)
+    throw std::invalid_argument("lockRestingObjects: configuration of size " +
+                                std::to_string(q.size()) +
+                                " for a model with nq = " + std::to_string(model.nq));
+  struct Resting {
+    std::size_t placement, complement;
+    JointIndex object, support;
+  };
+  Data data(model);
+  forwardKinematics(model, data, q);
+  std::vector<Resting> candidates;
+  const auto& implicit = set.implicitConstraints;
+  for (std::size_t i = 0; i < implicit.size(); ++i) {
+    if (placementRole(*implicit[i]) != PlacementRole::Placement) continue;
+    const auto* f = dynamic_cast<const ContactPlacement*>(implicit[i]->function().get());
+    if (!f || f->objectPolygons().empty()) continue;
+    const JointIndex object = f->objectPolygons().front().frame.joint;
+    bool oneBody = true;
+    for (const auto& p : f->objectPolygons()) oneBody = oneBody && p.frame.joint == object;
+    const Joint& j = model.joints.at(object);
+    if (!oneBody || j.type != JointType::Floating || j.parent != 0 || j.mimicMaster >= 0) continue;
+    std::size_t complement = implicit.size();
+    for (std::size_t k = 0; k < implicit.size() && complement == implicit.size(); ++k) {
+      if (placementRole(*implicit[k]) != PlacementRole::Complement) continue;
+      const auto* g = dynamic_cast<const ContactPlacement*>(implicit[k]->function().get());
+      if (g && sameContacts(*f, *g)) complement = k;
+    }
+    if (complement == implicit.size()) continue;
+    Vector e;
+    implicit[i]->error(model, data, q, implicit[i]->neutralRightHandSide(), e);
+    bool holds = true;
+    for (int r = 0; r < e.size(); ++r)
+      holds = holds && (implicit[i]->comparison()[r] == Comparison::LessOrEqual
+                            ? e[r] <= tolerance
+                            : std::abs(e[r]) <= tolerance);
+    if (!holds) continue;
+    const JointIndex support = f->supportPolygons()[f->selectPair(data).second].frame.joint;
+    candidates.push_back({i, complement, object, support});
+  }
+  // An object is locked when its support is on the world, or on an object locked itself, or
+  // when the supports of resting objects form a cycle: a cube between two others may select
+  // the upper one as its support (both faces touch), and the cube above selects it back. The
+  // graph's constraints then let the pair float together, which no solution needs; locking
+  // keeps the subset in which they stay where they are.
+  std::vector<int> candidateOf(model.joints.size(), -1);
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+    if (candidateOf[candidates[c].object] < 0)
+      candidateOf[candidates[c].object] = static_cast<int>(c);
+  std::vector<char> locked(model.joints.size(), 0);
+  std::vector<char> taken(candidates.size(), 0);
+  for (std::size_t c0 = 0; c0 < candidates.size(); ++c0) {
+    if (candidateOf[candidates[c0].object] != static_cast<int>(c0)) continue;
+    std::vector<int> chain;
+    std::vector<char> onChain(candidates.size(), 0);
+    bool anchored = false;
+    for (int c = static_cast<int>(c0);;) {
+      if (taken[c]) {
+        anchored = true;
+        break;
+      }
+      if (onChain[c]) {
+        anchored = true;  // a cycle of resting objects
+        break;
+      }
+      onChain[c] = 1;
+      chain.push_back(c);
+      const JointIndex s = candidates[c].support;
+      if (s == 0) {
+        anchored = true;
+        break;
+      }
+      if (candidateOf[s] < 0) break;  // carried by a joint that may move
+      c = candidateOf[s];
+    }
+    if (!anchored) continue;
+    for (int c : chain) {
+      taken[c] = 1;
+      locked[candidates[c].object] = 1;
+    }
+  }
+  std::vector<char> dropImplicit(implicit.size(), 0);
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+    if (taken[c])
+      dropImplicit[candidates[c].placement] = dropImplicit[candidates[c].complement] = 1;
+  ConstraintSet out;
+  for (std::size_t i = 0; i < implicit.size(); ++i)
+    if (!dropImplicit[i]) out.implicitConstraints.push_back(implicit[i]);
+  for (const auto& x : set.explicitConstraints) {
+    if (locked[x->outputJoint()] && x->outputJoint() != 0)
+      out.implicitConstraints.push_back(x->implicitForm());
+    else
+      out.explicitConstraints.push_back(x);
+  }
+  for (JointIndex j = 1; j < static_cast<JointIndex>(model.joints.size()); ++j)
+    if (locked[j])
+      out.explicitConstraints.push_back(std::make_shared<ExplicitLockedJoint>(model, j));
+  return out;
 }
 
 }  // namespace afford

@@ -252,8 +252,8 @@ std::pair<int, int> ContactPlacement::selectPair(const Data& data) const {
       const SE3 Ms = placementOf(data, supports_[s].frame);
       const Vector3 p = Ms.actInv(Mo.t);
       const double out = insideValue(supports_[s], p.head<2>(), nullptr);
-      const double cost =
-          std::abs(p.z()) + std::max(0.0, out) + 0.1 * (1.0 - Ms.R.col(2).dot(Mo.R.col(2)));
+      const double cost = std::abs(p.z()) + std::max(0.0, out) +
+                          0.1 * (1.0 - Ms.R.col(2).dot(Mo.R.col(2))) + 0.1 * (1.0 - Ms.R(2, 2));
       if (cost < bestCost) {
         bestCost = cost;
         best = {static_cast<int>(o), static_cast<int>(s)};

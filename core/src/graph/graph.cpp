@@ -148,18 +148,26 @@ std::optional<StateIndex> Graph::stateOf(const Vector& q, double tolerance,
   return std::nullopt;
 }
 
-Solver Graph::pathSolver(TransitionIndex t, const Vector* qStart,
-                         const SolverOptions& options) const {
-  Solver solver(model_, transitions_.at(t).pathConstraints, options);
-  if (qStart) solver.setRightHandSideFromConfiguration(*qStart);
+namespace {
+Solver solverFrom(const std::shared_ptr<const Model>& model, const ConstraintSet& set,
+                  const Vector* qStart, const SolverOptions& options, RestingObjects resting) {
+  if (!qStart) return Solver(model, set, options);
+  Solver solver(model,
+                resting == RestingObjects::Locked ? lockRestingObjects(*model, set, *qStart) : set,
+                options);
+  solver.setRightHandSideFromConfiguration(*qStart);
   return solver;
 }
+}  // namespace
 
-Solver Graph::targetSolver(TransitionIndex t, const Vector* qStart,
-                           const SolverOptions& options) const {
-  Solver solver(model_, transitions_.at(t).targetConstraints, options);
-  if (qStart) solver.setRightHandSideFromConfiguration(*qStart);
-  return solver;
+Solver Graph::pathSolver(TransitionIndex t, const Vector* qStart, const SolverOptions& options,
+                         RestingObjects resting) const {
+  return solverFrom(model_, transitions_.at(t).pathConstraints, qStart, options, resting);
+}
+
+Solver Graph::targetSolver(TransitionIndex t, const Vector* qStart, const SolverOptions& options,
+                           RestingObjects resting) const {
+  return solverFrom(model_, transitions_.at(t).targetConstraints, qStart, options, resting);
 }
 
 std::vector<Vector> Graph::leafOf(const ConstraintSet& set, const Vector& q) const {

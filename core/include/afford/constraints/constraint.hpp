@@ -130,6 +130,21 @@ class ExplicitRelativePose : public ExplicitConstraint {
   AttachedFrame handle_, gripper_;
 };
 
+/// A joint held at its right-hand side, q_joint = rhs: the explicit form of lockedJoint (its
+/// implicit form is lockedJoint's JointValue with Equality rows, so rhs come from a
+/// configuration the same way). It has no inputs: a solver removes the joint's velocities from
+/// its free variables.
+class ExplicitLockedJoint : public ExplicitConstraint {
+ public:
+  /// Throws std::invalid_argument for an unknown joint or one with no configuration.
+  ExplicitLockedJoint(const Model& model, JointIndex joint);
+
+ protected:
+  void doComputeOutput(const Model& model, Data& data, Vector& q, const Vector& rhs) const override;
+  void doOutputJacobian(const Model& model, Data& data, const Vector& q, const Vector& rhs,
+                        Matrix& G) const override;
+};
+
 /// The constraints of a state or a transition. Sets merge (state + transition constraints):
 /// shared constraints (same object) appear once.
 struct ConstraintSet {
@@ -185,5 +200,23 @@ ConstraintSet preplacement(const Model& model, const std::vector<std::string>& o
                            double margin = 0.0);
 /// Locked joint: the joint's value on its own group equals a rhs (Equality rows).
 ConstraintSet lockedJoint(const Model& model, const std::string& joint);
+
+/// `set` with every object that rests on a support that does not move replaced by a locked
+/// joint, for projections and motions starting from `q` (HPP's placement-as-explicit
+/// constraint). An object rests when `set` holds, for a free-flying root joint, both a
+/// placement (rows z, rx, ry equal to zero, optionally inside ≤ 0, any lift) and its
+/// complement (rows x, y, θ as Equality) built on the same contacts, the placement holds at q
+/// within `tolerance`, and the support polygon the placement selects at q is on the world or
+/// on an object locked the same way (a cube on a resting cube). Both constraints then fix the
+/// object's pose once their rhs are taken from q, so the result has the same solutions near q
+/// with six fewer unknowns per object and no placement function to evaluate; an explicit
+/// constraint that already computes the object (an explicit grasp of a placed object) is
+/// turned into its implicit form.
+/// Preconditions: the rhs of every Equality row of the result is set from q
+/// (Solver::setRightHandSideFromConfiguration(q)); a solver that needs another leaf for the
+/// complement (a level-set target) must use `set` itself. q has model.nq values.
+/// Thread safety: reentrant.
+ConstraintSet lockRestingObjects(const Model& model, const ConstraintSet& set, const Vector& q,
+                                 double tolerance = 1e-6);
 
 }  // namespace afford

@@ -70,7 +70,9 @@ class JointValue : public DifferentiableFunction {
 /// into the object; at a placement it coincides in z with the support frame's z. Among all
 /// (object polygon, support polygon) pairs, the function uses the one whose object centroid is
 /// closest to the support polygon (height above the plane plus distance outside the polygon) —
-/// a piecewise-smooth choice, stable while the object stays above one polygon.
+/// a piecewise-smooth choice, stable while the object stays above one polygon. Support
+/// polygons facing down in the world cost more (0.1 per unit of 1 - n_z), so that a cube
+/// sandwiched between two others selects the one below it, not the one resting on it.
 ///
 /// Output R^3 x SO(3) x R, tangent rows (rows 0-5 in the support polygon's parameter frame,
 /// see Polygon::parameterFrame):

@@ -83,6 +83,12 @@ struct LevelSet {
   ConstraintSet condition;   ///< a reached configuration names a usable leaf when these hold
 };
 
+/// How a solver built for a motion from a configuration treats objects at rest.
+enum class RestingObjects {
+  Constrained,  ///< by their placement and its complement, as the graph states them
+  Locked,       ///< locked at their pose in the start configuration (lockRestingObjects)
+};
+
 struct Transition {
   std::string name;
   TransitionKind kind = TransitionKind::Transit;
@@ -173,13 +179,21 @@ class Graph {
   /// A solver on the state's validation constraints (rhs neutral; set it from a configuration
   /// to select the leaf for Equality rows, e.g. locked joints).
   const Solver& stateSolver(StateIndex state) const { return stateSolvers_.at(state); }
-  /// A solver on the transition's path constraints (rhs from `qStart` when given).
+  /// A solver on the transition's path constraints (rhs from `qStart` when given). With
+  /// RestingObjects::Locked (and qStart), objects resting on a support that does not move are
+  /// locked at their pose in qStart instead (lockRestingObjects): the same solutions near
+  /// qStart, found with six fewer unknowns per object; what planners use for motions.
   Solver pathSolver(TransitionIndex t, const Vector* qStart = nullptr,
-                    const SolverOptions& options = SolverOptions()) const;
+                    const SolverOptions& options = SolverOptions(),
+                    RestingObjects resting = RestingObjects::Constrained) const;
   /// A solver on the transition's targetConstraints (Algorithm 6.1's extendSet), rhs from
-  /// `qStart` when given: projecting onto it gives an end reachable from qStart.
+  /// `qStart` when given: projecting onto it gives an end reachable from qStart. `resting` as
+  /// for pathSolver; Locked also keeps an unheld object from jumping to another support
+  /// polygon with the same placement parameter (x, y, θ are measured in a frame shared by the
+  /// polygons of one link).
   Solver targetSolver(TransitionIndex t, const Vector* qStart = nullptr,
-                      const SolverOptions& options = SolverOptions()) const;
+                      const SolverOptions& options = SolverOptions(),
+                      RestingObjects resting = RestingObjects::Constrained) const;
   /// Level-set transitions: a solver on targetConstraints ∪ levelSet.targetLeaf, with every rhs
   /// from qSource (the source leaf) and the targetLeaf rhs from qLeaf (a reached configuration
   /// that names the target leaf). Throws std::invalid_argument when t is not a level set.

@@ -137,9 +137,15 @@ add_dependencies(afford_mrrt_tests afford-mrrt)
 gtest_discover_tests(afford_mrrt_tests DISCOVERY_MODE PRE_TEST)
 # render: the OSG scene and the OSMesa offscreen renderer (software GL, no display)
 find_package(ZLIB REQUIRED)  # the test decodes the PNG bytes itself
-add_executable(afford_render_tests render/render_test.cpp)
-target_link_libraries(afford_render_tests PRIVATE afford::render afford_test_support ZLIB::ZLIB
-  GTest::gtest_main afford::warnings)
+# (afford::editor only for contactFromFace in the face-pick round trip; it does not depend on
+# the render libraries)
+add_executable(afford_render_tests
+  render/render_test.cpp
+  render/picking_test.cpp
+  render/overlay_test.cpp
+)
+target_link_libraries(afford_render_tests PRIVATE afford::render afford::editor afford_test_support
+  ZLIB::ZLIB GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_render_tests DISCOVERY_MODE PRE_TEST)
 # storage: the SQLite project database on real files in a temp folder (one test solves the
 # drawer example with the mrrt plugin from the build tree)

@@ -99,24 +99,6 @@ void checkOptions(const RenderOptions& o) {
   checkUnit(o.background, "background colour");
 }
 
-void checkCamera(const Camera& c) {
-  if (!c.eye.allFinite() || !c.target.allFinite() || !c.up.allFinite())
-    throw std::invalid_argument("camera: eye, target and up must be finite");
-  const Vector3 forward = c.target - c.eye;
-  if (!(forward.norm() > 0.0)) throw std::invalid_argument("camera: eye and target coincide");
-  if (!(forward.normalized().cross(c.up).norm() > 1e-9 * c.up.norm()) || !(c.up.norm() > 0.0))
-    throw std::invalid_argument("camera: up is zero or parallel to the view direction");
-  if (c.projection == Projection::Perspective &&
-      !(c.verticalFovDegrees > 0.0 && c.verticalFovDegrees < 180.0))
-    throw std::invalid_argument("camera: vertical field of view is " +
-                                std::to_string(c.verticalFovDegrees) +
-                                " degrees, expected a value in (0, 180)");
-  if (c.projection == Projection::Orthographic &&
-      !(c.orthoHalfHeight > 0.0 && std::isfinite(c.orthoHalfHeight)))
-    throw std::invalid_argument("camera: orthographic half height is " +
-                                std::to_string(c.orthoHalfHeight) + ", expected a positive value");
-}
-
 osg::Vec3d toOsg(const Vector3& v) {
   return osg::Vec3d(v.x(), v.y(), v.z());
 }

@@ -11,11 +11,11 @@
 #include <osg/Shape>
 #include <osg/ShapeDrawable>
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "afford/model/kinematics.hpp"
 
@@ -155,6 +155,66 @@ void addContactPolygon(osg::Geode& geode, const std::vector<Vector3>& points,
   geode.addDrawable(outline.get());
 }
 
+// A geometry (visual or collision) as a transform, body_M_geometry, over one drawable; null
+// for a mesh that was not loaded.
+osg::ref_ptr<osg::MatrixTransform> shapeNode(const Model& m, const GeometryObject& g,
+                                             const osg::Vec4& c) {
+  const Frame& body = m.frames.at(g.body);
+  osg::ref_ptr<osg::Drawable> drawable;
+  if (const auto* box = std::get_if<Box>(&g.shape)) {
+    drawable = primitive(
+        new osg::Box(osg::Vec3(), float(box->size.x()), float(box->size.y()), float(box->size.z())),
+        c);
+  } else if (const auto* cyl = std::get_if<Cylinder>(&g.shape)) {
+    drawable = primitive(new osg::Cylinder(osg::Vec3(), float(cyl->radius), float(cyl->length)), c);
+  } else if (const auto* sphere = std::get_if<Sphere>(&g.shape)) {
+    drawable = primitive(new osg::Sphere(osg::Vec3(), float(sphere->radius)), c);
+  } else if (const auto* mesh = std::get_if<MeshShape>(&g.shape)) {
+    if (!mesh->mesh) return nullptr;
+    drawable = meshGeometry(*mesh->mesh, c);
+  }
+  assert(drawable);
+  osg::ref_ptr<osg::MatrixTransform> placed = new osg::MatrixTransform;
+  placed->setName(g.name);
+  // body_M_geometry: both placements are relative to the same parent joint.
+  placed->setMatrix(toOsg(body.placement.inverse() * g.placement));
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->addDrawable(drawable.get());
+  placed->addChild(geode.get());
+  return placed;
+}
+
+// The approach axis through the frame origin, `reach` on each side (body frame).
+osg::ref_ptr<osg::Geode> approachLine(const SE3& bodyMframe, const Vector3& approach, double reach,
+                                      const Colour& colour) {
+  const Vector3 a = bodyMframe.R * approach.normalized();
+  osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+  v->push_back(toOsg(Vector3(bodyMframe.t - reach * a)));
+  v->push_back(toOsg(Vector3(bodyMframe.t + reach * a)));
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  g->setVertexArray(v.get());
+  const osg::Vec4 c = toOsg(colour);
+  osg::ref_ptr<osg::Vec4Array> colours = new osg::Vec4Array(1, &c);
+  g->setColorArray(colours.get(), osg::Array::BIND_OVERALL);
+  g->addPrimitiveSet(new osg::DrawArrays(GL_LINES, 0, 2));
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->setName("approach");
+  geode->addDrawable(g.get());
+  makeUnlit(geode->getOrCreateStateSet());
+  geode->getOrCreateStateSet()->setAttributeAndModes(new osg::LineWidth(1.5f));
+  return geode;
+}
+
+osg::ref_ptr<osg::Geode> clearanceSphere(const Vector3& centre, double radius,
+                                         const Colour& colour) {
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->setName("clearance");
+  geode->addDrawable(primitive(new osg::Sphere(toOsg(centre), float(radius)), toOsg(colour)));
+  makeUnlit(geode->getOrCreateStateSet());
+  makeTranslucent(geode->getOrCreateStateSet());
+  return geode;
+}
+
 }  // namespace
 
 void AxisAlignedBox::extend(const AxisAlignedBox& other) {
@@ -179,6 +239,7 @@ void checkConfiguration(const Model& model, const Vector& q, const char* what) {
 
 Scene::Scene(std::shared_ptr<const Model> model, const Vector& q, const SceneOptions& options)
     : model_(model ? std::move(model) : throw std::invalid_argument("Scene: the model is null")),
+      options_(options),
       data_(*model_) {
   checkConfiguration(*model_, q);
   if (options.ghostConfiguration)
@@ -188,10 +249,16 @@ Scene::Scene(std::shared_ptr<const Model> model, const Vector& q, const SceneOpt
   checkColour(options.environmentColour, "environment colour");
   checkColour(options.contactColour, "contact colour");
   checkColour(options.ghostColour, "ghost colour");
+  checkColour(options.approachColour, "approach colour");
+  checkColour(options.clearanceColour, "clearance colour");
+  checkColour(options.collisionColour, "collision colour");
   if (!(options.frameAxisLength > 0.0) || !std::isfinite(options.frameAxisLength))
     throw std::invalid_argument("frame axis length is " + std::to_string(options.frameAxisLength) +
                                 ", expected a positive length");
   const Model& m = *model_;
+  nodeOfFrame_.assign(m.frames.size(), -1);
+  q_ = q;
+  framesForwardKinematics(m, data_, q_);
 
   root_ = new osg::Group;
   root_->setName("afford scene");
@@ -201,33 +268,6 @@ Scene::Scene(std::shared_ptr<const Model> model, const Vector& q, const SceneOpt
   material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.15f, 0.15f, 0.15f, 1));
   material->setShininess(osg::Material::FRONT_AND_BACK, 24.0f);
   root_->getOrCreateStateSet()->setAttributeAndModes(material.get());
-
-  // One node per body that draws something, created on first use.
-  std::unordered_map<FrameIndex, std::size_t> bodyNodeOf;
-  std::vector<osg::ref_ptr<osg::Group>> visualsOf;  // parallel to bodies_, shared with the ghost
-  std::vector<osg::ref_ptr<osg::Geode>> overlaysOf;
-  auto bodyNode = [&](FrameIndex frame) -> std::size_t {
-    assert(frame >= 0 && frame < int(m.frames.size()));
-    if (auto it = bodyNodeOf.find(frame); it != bodyNodeOf.end()) return it->second;
-    BodyNode b;
-    b.frame = frame;
-    b.transform = new osg::MatrixTransform;
-    b.transform->setName(m.frames[frame].name);
-    root_->addChild(b.transform.get());
-    bodies_.push_back(b);
-    visualsOf.push_back(new osg::Group);
-    bodies_.back().transform->addChild(visualsOf.back().get());
-    overlaysOf.emplace_back();
-    bodyNodeOf[frame] = bodies_.size() - 1;
-    return bodies_.size() - 1;
-  };
-  auto overlay = [&](std::size_t node) -> osg::Geode& {
-    if (!overlaysOf[node]) {
-      overlaysOf[node] = new osg::Geode;
-      bodies_[node].transform->addChild(overlaysOf[node].get());
-    }
-    return *overlaysOf[node];
-  };
 
   for (const GeometryObject& g : m.visualGeometries) {
     const Frame& body = m.frames.at(g.body);
@@ -249,47 +289,36 @@ Scene::Scene(std::shared_ptr<const Model> model, const Vector& q, const SceneOpt
           break;
       }
     }
-    const osg::Vec4 c = toOsg(colour);
-    osg::ref_ptr<osg::Drawable> drawable;
-    if (const auto* box = std::get_if<Box>(&g.shape)) {
-      drawable = primitive(new osg::Box(osg::Vec3(), float(box->size.x()), float(box->size.y()),
-                                        float(box->size.z())),
-                           c);
-    } else if (const auto* cyl = std::get_if<Cylinder>(&g.shape)) {
-      drawable =
-          primitive(new osg::Cylinder(osg::Vec3(), float(cyl->radius), float(cyl->length)), c);
-    } else if (const auto* sphere = std::get_if<Sphere>(&g.shape)) {
-      drawable = primitive(new osg::Sphere(osg::Vec3(), float(sphere->radius)), c);
-    } else if (const auto* mesh = std::get_if<MeshShape>(&g.shape)) {
-      if (!mesh->mesh) {
-        ++skippedGeometries_;
-        continue;
-      }
-      drawable = meshGeometry(*mesh->mesh, c);
+    osg::ref_ptr<osg::MatrixTransform> placed = shapeNode(m, g, toOsg(colour));
+    if (!placed) {
+      ++skippedGeometries_;
+      continue;
     }
-    assert(drawable);
-    osg::ref_ptr<osg::MatrixTransform> placed = new osg::MatrixTransform;
-    placed->setName(g.name);
-    // body_M_geometry: both placements are relative to the same parent joint.
-    placed->setMatrix(toOsg(body.placement.inverse() * g.placement));
-    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
-    geode->addDrawable(drawable.get());
-    if (colour[3] < 1.0) makeTranslucent(geode->getOrCreateStateSet());
-    placed->addChild(geode.get());
-    visualsOf[bodyNode(g.body)]->addChild(placed.get());
+    if (colour[3] < 1.0) makeTranslucent(placed->getChild(0)->getOrCreateStateSet());
+    nodeFor(g.body).visuals->addChild(placed.get());
   }
 
   if (options.showFrames) {
+    const auto annotate = [&](const std::string& link, const SE3& position, double length,
+                              const Vector3& approach, double clearance) {
+      BodyNode& node = nodeFor(m.frameIndex(link));
+      overlaysOf(node).addChild(axisTriad(position, length).get());
+      if (!options.showApproach) return;
+      overlaysOf(node).addChild(
+          approachLine(position, approach, 2.0 * length + clearance, options.approachColour).get());
+      if (clearance > 0.0)
+        overlaysOf(node).addChild(
+            clearanceSphere(position.t, clearance, options.clearanceColour).get());
+    };
     for (const GripperAnnotation& a : m.grippers)
-      overlay(bodyNode(m.frameIndex(a.link)))
-          .addChild(axisTriad(a.position, options.frameAxisLength).get());
+      annotate(a.link, a.position, options.frameAxisLength, Vector3::UnitX(), a.clearance);
     for (const HandleAnnotation& a : m.handles)
-      overlay(bodyNode(m.frameIndex(a.link)))
-          .addChild(axisTriad(a.position, 0.7 * options.frameAxisLength).get());
+      annotate(a.link, a.position, 0.7 * options.frameAxisLength, a.approachingDirection,
+               a.clearance);
   }
   if (options.showContacts) {
     for (const ContactAnnotation& c : m.contacts) {
-      osg::Geode& geode = overlay(bodyNode(m.frameIndex(c.link)));
+      osg::Geode& geode = overlaysOf(nodeFor(m.frameIndex(c.link)));
       makeUnlit(geode.getOrCreateStateSet());
       for (const auto& polygon : c.polygons) {
         std::vector<Vector3> points;
@@ -313,15 +342,122 @@ Scene::Scene(std::shared_ptr<const Model> model, const Vector& q, const SceneOpt
     s->setAttributeAndModes(ghostMaterial.get(),
                             osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE);
     makeTranslucent(s);
-    for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      bodies_[i].ghostTransform = new osg::MatrixTransform;
-      bodies_[i].ghostTransform->addChild(visualsOf[i].get());
-      ghostRoot_->addChild(bodies_[i].ghostTransform.get());
+    for (BodyNode& b : bodies_) {
+      b.ghostTransform = new osg::MatrixTransform;
+      b.ghostTransform->addChild(b.visuals.get());
+      ghostRoot_->addChild(b.ghostTransform.get());
     }
     root_->addChild(ghostRoot_.get());
-    place(m, data_, *options.ghostConfiguration, bodies_, true);
+    Data ghostData(m);
+    place(m, ghostData, *options.ghostConfiguration, bodies_, true);
   }
-  setConfiguration(q);
+  if (options.showCollision) setCollisionVisible(true);
+}
+
+Scene::BodyNode& Scene::nodeFor(FrameIndex frame) {
+  const Model& m = *model_;
+  assert(frame >= 0 && frame < int(m.frames.size()));
+  if (nodeOfFrame_[std::size_t(frame)] >= 0) return bodies_[std::size_t(nodeOfFrame_[frame])];
+  BodyNode b;
+  b.frame = frame;
+  b.transform = new osg::MatrixTransform;
+  b.transform->setName(m.frames[frame].name);
+  b.transform->setMatrix(toOsg(data_.oMf[frame]));
+  b.highlight = new osg::Group;
+  b.highlight->setName("visual");
+  b.visuals = new osg::Group;
+  b.highlight->addChild(b.visuals.get());
+  b.transform->addChild(b.highlight.get());
+  root_->addChild(b.transform.get());
+  nodeOfFrame_[std::size_t(frame)] = int(bodies_.size());
+  bodies_.push_back(b);
+  return bodies_.back();
+}
+
+osg::Geode& Scene::overlaysOf(BodyNode& node) {
+  if (!node.overlays) {
+    node.overlays = new osg::Geode;
+    node.overlays->setName("overlays");
+    node.transform->addChild(node.overlays.get());
+  }
+  return *node.overlays;
+}
+
+void Scene::buildCollision() {
+  const Model& m = *model_;
+  const osg::Vec4 colour = toOsg(options_.collisionColour);
+  for (const GeometryObject& g : m.collisionGeometries) {
+    osg::ref_ptr<osg::MatrixTransform> placed = shapeNode(m, g, colour);
+    if (!placed) continue;  // the builder requires collision meshes: never happens
+    BodyNode& node = nodeFor(g.body);
+    if (!node.collision) {
+      node.collision = new osg::Group;
+      node.collision->setName("collision");
+      makeTranslucent(node.collision->getOrCreateStateSet());
+      // Drawn over the visual geometry that usually coincides with it.
+      node.collision->getOrCreateStateSet()->setAttributeAndModes(
+          new osg::PolygonOffset(-1.0f, -1.0f));
+      node.transform->addChild(node.collision.get());
+    }
+    node.collision->addChild(placed.get());
+  }
+  collisionBuilt_ = true;
+  for (BodyNode& node : bodies_) applyHighlight(node);
+}
+
+void Scene::setCollisionVisible(bool visible) {
+  if (visible && !collisionBuilt_) buildCollision();
+  collisionVisible_ = visible;
+  for (BodyNode& node : bodies_)
+    if (node.collision) node.collision->setNodeMask(visible ? ~0u : 0u);
+}
+
+void Scene::applyHighlight(BodyNode& node) const {
+  const bool on = std::binary_search(highlighted_.begin(), highlighted_.end(), node.frame);
+  const auto set = [&](osg::Group* group, double alpha) {
+    if (!group) return;
+    osg::StateSet* s = group->getOrCreateStateSet();
+    if (osg::StateAttribute* old = s->getAttribute(osg::StateAttribute::MATERIAL))
+      s->removeAttribute(old);
+    if (!on) return;
+    // Colour material off: the highlight replaces the geometry's vertex colours.
+    osg::ref_ptr<osg::Material> material = new osg::Material;
+    material->setColorMode(osg::Material::OFF);
+    osg::Vec4 c = toOsg(highlightColour_);
+    c.a() = float(alpha);
+    material->setDiffuse(osg::Material::FRONT_AND_BACK, c);
+    material->setAmbient(osg::Material::FRONT_AND_BACK, c * 0.6f);
+    material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.15f, 0.15f, 0.15f, 1));
+    material->setShininess(osg::Material::FRONT_AND_BACK, 24.0f);
+    s->setAttributeAndModes(material.get(), osg::StateAttribute::ON);
+  };
+  set(node.highlight.get(), highlightColour_[3]);
+  set(node.collision.get(), options_.collisionColour[3]);
+}
+
+void Scene::setHighlightedBodies(const std::vector<FrameIndex>& bodies, const Colour& colour) {
+  checkColour(colour, "highlight colour");
+  for (FrameIndex f : bodies)
+    if (f < 0 || f >= int(model_->frames.size()))
+      throw std::invalid_argument("setHighlightedBodies: frame index " + std::to_string(f) +
+                                  " is out of range (the model has " +
+                                  std::to_string(model_->frames.size()) + " frames)");
+  highlighted_ = bodies;
+  std::sort(highlighted_.begin(), highlighted_.end());
+  highlighted_.erase(std::unique(highlighted_.begin(), highlighted_.end()), highlighted_.end());
+  highlightColour_ = colour;
+  for (BodyNode& node : bodies_) applyHighlight(node);
+}
+
+osg::MatrixTransform* Scene::bodyNode(FrameIndex body) const {
+  if (body < 0 || body >= int(nodeOfFrame_.size()) || nodeOfFrame_[std::size_t(body)] < 0)
+    return nullptr;
+  return bodies_[std::size_t(nodeOfFrame_[std::size_t(body)])].transform.get();
+}
+
+std::optional<PickHit> Scene::pick(const Ray& ray, double maxDistance,
+                                   const PartFilter& accept) const {
+  return pickCollision(*model_, data_, ray, maxDistance, accept);
 }
 
 void Scene::place(const Model& model, Data& data, const Vector& q, std::vector<BodyNode>& bodies,
@@ -329,7 +465,7 @@ void Scene::place(const Model& model, Data& data, const Vector& q, std::vector<B
   framesForwardKinematics(model, data, q);
   for (BodyNode& b : bodies) {
     osg::MatrixTransform* t = ghost ? b.ghostTransform.get() : b.transform.get();
-    assert(t);
+    if (!t) continue;  // a body node made after the ghost (collision geometry only)
     t->setMatrix(toOsg(data.oMf[b.frame]));
   }
 }
@@ -345,7 +481,8 @@ void Scene::setGhostConfiguration(const Vector& q) {
     throw std::invalid_argument(
         "setGhostConfiguration: the scene was built without a ghost configuration");
   checkConfiguration(*model_, q, "ghost configuration");
-  place(*model_, data_, q, bodies_, true);
+  Data ghostData(*model_);
+  place(*model_, ghostData, q, bodies_, true);
 }
 
 AxisAlignedBox Scene::bounds(const Matrix3& axes) const {

@@ -32,6 +32,11 @@ struct Camera {
   double orthoHalfHeight = 1.0;      ///< orthographic: half the visible height, in metres
 };
 
+/// Throws std::invalid_argument for a camera that cannot be drawn: a non-finite eye, target or
+/// up, eye == target, up zero or parallel to the view direction, a perspective field of view
+/// outside (0, 180) degrees or a non-positive orthographic half height.
+void checkCamera(const Camera& camera);
+
 struct CameraFit {
   View view = View::Iso;
   Projection projection = Projection::Perspective;

@@ -1,8 +1,17 @@
 /// @file scene.hpp
 /// The OpenSceneGraph scene of a cell's Model: one osg::MatrixTransform per body that has
 /// something to draw, so that a new configuration only rewrites transforms (the geometry is
-/// built once). Optional overlays: gripper and handle frames as axis triads, contact polygons,
-/// and a translucent "ghost" of a second configuration (e.g. the goal).
+/// built once). Optional overlays: gripper and handle frames as axis triads (with their
+/// approach axis and clearance), contact polygons, the collision geometry, bodies highlighted
+/// in a colour (colliding pairs: collisions.hpp), and a translucent "ghost" of a second
+/// configuration (e.g. the goal). Scene::pick casts a ray on the collision geometry
+/// (picking.hpp).
+///
+/// Node layout (names in quotes), for callers that inspect the graph: root "afford scene" ->
+/// one MatrixTransform per body, named after its body frame -> "visual" (a Group carrying the
+/// highlight state) -> the visual geometry (shared with the ghost); beside it the overlays
+/// (Geodes) and "collision" (the collision geometry, built on first show). The ghost is the
+/// Group "ghost" under the root.
 ///
 /// No GL context is needed to build or update a scene; the offscreen renderer and the studio
 /// viewport both draw `Scene::root()`.
@@ -11,6 +20,7 @@
 /// renderer draws it. The Model is shared read-only.
 #pragma once
 
+#include <osg/Geode>
 #include <osg/Group>
 #include <osg/MatrixTransform>
 #include <osg/ref_ptr>
@@ -21,6 +31,7 @@
 #include <vector>
 
 #include "afford/model/model.hpp"
+#include "afford/render/picking.hpp"
 
 namespace afford::render {
 
@@ -48,7 +59,21 @@ struct SceneOptions {
   /// A translucent copy of the model at this configuration (size nq), e.g. the goal pose.
   std::optional<Vector> ghostConfiguration;
   Colour ghostColour{0.35, 0.65, 1.0, 0.35};
+  /// With showFrames: each gripper's and handle's approach axis (x of a gripper frame,
+  /// HandleAnnotation::approachingDirection of a handle) as a line through the frame origin,
+  /// reaching 2 frameAxisLength (grippers; 1.4 for handles) plus the clearance on each side,
+  /// and its clearance as a translucent sphere of that radius (none for a zero clearance).
+  bool showApproach = false;
+  Colour approachColour{0.95, 0.7, 0.05, 1.0};
+  Colour clearanceColour{0.95, 0.7, 0.05, 0.18};
+  /// The collision geometry (Model::collisionGeometries) drawn translucent over the visual
+  /// geometry; switch it later with Scene::setCollisionVisible.
+  bool showCollision = false;
+  Colour collisionColour{1.0, 0.45, 0.1, 0.35};
 };
+
+/// The default colour of Scene::setHighlightedBodies: colliding bodies in red.
+inline const Colour kCollidingColour{0.9, 0.08, 0.08, 1.0};
 
 /// Throws std::invalid_argument naming `what` and the offending coordinate when q does not
 /// have model.nq values or holds a NaN or infinity.
@@ -70,6 +95,35 @@ class Scene {
   /// without a ghost configuration.
   void setGhostConfiguration(const Vector& q);
 
+  /// The nearest hit of `ray` on the collision geometry at configuration() (not the ghost):
+  /// pickCollision(model(), data(), ray, maxDistance, accept). Throws as pickCollision does.
+  std::optional<PickHit> pick(const Ray& ray,
+                              double maxDistance = std::numeric_limits<double>::infinity(),
+                              const PartFilter& accept = {}) const;
+
+  /// Shows or hides the collision geometry (SceneOptions::showCollision), building its nodes
+  /// on first show. Collision meshes are drawn as loaded; bodies with collision geometry but
+  /// no visual geometry get a body node then.
+  void setCollisionVisible(bool visible);
+  bool collisionVisible() const { return collisionVisible_; }
+
+  /// Draws the visual geometry of exactly `bodies` (body frames) in `colour`, lit, replacing
+  /// the previous highlight (an empty list clears it); their collision geometry, when shown,
+  /// takes the colour too, with the collision colour's alpha. Bodies that draw nothing are
+  /// remembered but show nothing. The ghost keeps its own colour.
+  /// Throws std::invalid_argument for a frame index out of range or a colour component
+  /// outside [0, 1].
+  void setHighlightedBodies(const std::vector<FrameIndex>& bodies,
+                            const Colour& colour = kCollidingColour);
+  /// Sorted, each once.
+  const std::vector<FrameIndex>& highlightedBodies() const { return highlighted_; }
+
+  /// The transform of a body frame's node (named after the frame), or null when the body
+  /// draws nothing.
+  osg::MatrixTransform* bodyNode(FrameIndex body) const;
+  /// Forward kinematics at configuration().
+  const Data& data() const { return data_; }
+
   /// The node to draw (bodies, overlays, ghost). Shared: callers may add it to their own graph.
   osg::ref_ptr<osg::Group> root() const { return root_; }
   const Model& model() const { return *model_; }
@@ -84,15 +138,30 @@ class Scene {
   struct BodyNode {
     FrameIndex frame = -1;
     osg::ref_ptr<osg::MatrixTransform> transform;
+    osg::ref_ptr<osg::Group> highlight;  ///< "visual": transform -> highlight -> visuals
+    osg::ref_ptr<osg::Group> visuals;    ///< shared with the ghost
+    osg::ref_ptr<osg::Geode> overlays;   ///< null without overlays
+    osg::ref_ptr<osg::Group> collision;  ///< null until the collision geometry is first shown
     osg::ref_ptr<osg::MatrixTransform> ghostTransform;  ///< null without a ghost
   };
+  /// The node of `frame`, created (and placed at the current configuration) on first use.
+  BodyNode& nodeFor(FrameIndex frame);
+  osg::Geode& overlaysOf(BodyNode& node);
+  void buildCollision();
+  void applyHighlight(BodyNode& node) const;
   static void place(const Model& model, Data& data, const Vector& q, std::vector<BodyNode>& bodies,
                     bool ghost);
 
   std::shared_ptr<const Model> model_;
-  Data data_;
+  SceneOptions options_;
+  Data data_;  ///< always at q_
   Vector q_;
   std::vector<BodyNode> bodies_;
+  std::vector<int> nodeOfFrame_;  ///< index into bodies_, -1 when none
+  bool collisionVisible_ = false;
+  bool collisionBuilt_ = false;
+  std::vector<FrameIndex> highlighted_;
+  Colour highlightColour_ = kCollidingColour;
   osg::ref_ptr<osg::Group> root_;
   osg::ref_ptr<osg::Group> ghostRoot_;
   int skippedGeometries_ = 0;

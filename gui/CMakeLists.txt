@@ -2,7 +2,7 @@
 #
 # Two static libraries:
 #  - afford_render_scene (afford::render_scene): the scene builder, camera fit, picking,
-#    colliding pairs, OSG only.
+#    colliding pairs and the gizmo, OSG only.
 #    The studio's viewport links this one: it must not get OSMesa's GL symbols.
 #  - afford_render (afford::render): the OSMesa renderer, PNG output, snapshots and contact
 #    sheets. Static on purpose: the GL dispatch in src/offscreen_renderer.cpp needs OSMesa to
@@ -17,6 +17,7 @@ add_library(afford_render_scene STATIC
   render/src/camera.cpp
   render/src/picking.cpp
   render/src/collisions.cpp
+  render/src/gizmo.cpp
 )
 add_library(afford::render_scene ALIAS afford_render_scene)
 target_include_directories(afford_render_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render/include)

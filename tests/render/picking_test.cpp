@@ -9,12 +9,18 @@
 #include <osg/Shape>
 #include <osg/ShapeDrawable>
 
+#include <unistd.h>
+
+#include <array>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 
 #include "afford/cell/examples.hpp"
 #include "afford/editor/geometry.hpp"
+#include "afford/editor/import.hpp"
 #include "afford/io/urdf.hpp"
 #include "afford/model/builder.hpp"
 #include "afford/model/kinematics.hpp"
@@ -408,6 +414,78 @@ TEST(Picking, TheExampleTableTopFromAboveMakesAContactFacingUp) {
   editor::polygonArea(editor::contactFromFace(*table, leg->link, leg->geometry, leg->face, "leg"),
                       &legNormal);
   EXPECT_LT((legNormal + Vector3::UnitY()).norm(), 1e-12);
+}
+
+/// A closed box mesh as binary STL, two triangles per face in the order +x, -x, +y, -y, +z, -z.
+void writeBoxStl(const std::filesystem::path& file, const Vector3& size) {
+  const Vector3 h = size / 2;
+  std::ofstream out(file, std::ios::binary);
+  const char header[80] = "afford render test box";
+  out.write(header, 80);
+  const std::uint32_t count = 12;
+  out.write(reinterpret_cast<const char*>(&count), 4);
+  for (int axis = 0; axis < 3; ++axis)
+    for (const double sign : {1.0, -1.0}) {
+      const Vector3 n = sign * Vector3::Unit(axis);
+      const Vector3 u = Vector3::Unit((axis + 1) % 3), v = n.cross(u);
+      const Vector3 c = n.cwiseProduct(h);
+      const double hu = u.cwiseAbs().dot(h), hv = v.cwiseAbs().dot(h);
+      const Vector3 p[4] = {c + hu * u + hv * v, c - hu * u + hv * v, c - hu * u - hv * v,
+                            c + hu * u - hv * v};
+      for (const auto& t :
+           {std::array<Vector3, 3>{p[0], p[1], p[2]}, std::array<Vector3, 3>{p[0], p[2], p[3]}}) {
+        const float normal[3] = {float(n.x()), float(n.y()), float(n.z())};
+        out.write(reinterpret_cast<const char*>(normal), 12);
+        for (const Vector3& q : t) {
+          const float f[3] = {float(q.x()), float(q.y()), float(q.z())};
+          out.write(reinterpret_cast<const char*>(f), 12);
+        }
+        const std::uint16_t attributes = 0;
+        out.write(reinterpret_cast<const char*>(&attributes), 2);
+      }
+    }
+}
+
+TEST(Picking, AMeshObjectFacePickMakesTheContactOfThatFace) {
+  // An imported mesh object (editor::meshObjectPart), turned and moved: each face picked from
+  // outside gives the triangle whose contactFromFace polygon is that face.
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("afford-render-pick-" + std::to_string(::getpid()) + ".stl");
+  const Vector3 size(0.04, 0.06, 0.08);
+  writeBoxStl(file, size);
+  CellDescription description;
+  description.name = "mesh pick";
+  description.parts.push_back(
+      editor::meshObjectPart("part", file, Vector3::Constant(-1), Vector3::Constant(1)));
+  std::filesystem::remove(file);  // the bytes are embedded in the part
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(0.6, Vector3(1, 2, 3).normalized()));
+  const Vector3 centre(0.2, -0.1, 0.3);
+  description.initialJointValues["part/root_joint"] = {centre.x(), centre.y(), centre.z(), turn.x(),
+                                                       turn.y(),   turn.z(),   turn.w()};
+  const Cell cell = buildCell(description, ImportOptions());
+  Scene scene(cell.model, cell.initialConfiguration);
+  const SE3 worldMlink = scene.data().oMf[cell.model->frameIndex("part/base_link")];
+  for (int face = 0; face < 6; ++face) {
+    SCOPED_TRACE(face);
+    const Vector3 n = worldMlink.R * ((face % 2 == 0 ? 1.0 : -1.0) * Vector3::Unit(face / 2));
+    const Vector3 u = worldMlink.R * Vector3::Unit((face / 2 + 1) % 3);
+    const Vector3 target = centre + 0.5 * size[face / 2] * n + 0.005 * u;
+    const auto hit = scene.pick(ray(target + 0.5 * (n + 0.3 * u), -(n + 0.3 * u)));
+    ASSERT_TRUE(hit);
+    EXPECT_EQ(hit->part, "part");
+    EXPECT_EQ(hit->link, "base_link");
+    EXPECT_EQ(hit->geometry, 0);
+    EXPECT_TRUE(hit->face == 2 * face || hit->face == 2 * face + 1) << hit->face;
+    EXPECT_LT((hit->point - target).norm(), 1e-6);  // float STL
+    EXPECT_LT((hit->normal - n).norm(), 1e-6);
+    const ContactAnnotation contact =
+        editor::contactFromFace(description.parts[0], hit->link, hit->geometry, hit->face, "pad");
+    Vector3 normal;
+    EXPECT_NEAR(editor::polygonArea(contact, &normal), size.prod() / size[face / 2], 1e-9);
+    EXPECT_LT((worldMlink.R * normal - hit->normal).norm(), 1e-6);
+    // The picked point is on the contact's plane.
+    EXPECT_NEAR((worldMlink.actInv(hit->point) - contact.points[0]).dot(normal), 0.0, 1e-6);
+  }
 }
 
 TEST(Picking, BadInputThrowsNamingTheValue) {

@@ -43,14 +43,27 @@ osg::Node* child(osg::Node* node, const std::string& name) {
   return nullptr;
 }
 
-/// The diffuse colour of the material set on the body's "visual" group, if any.
-std::optional<osg::Vec4> highlightOf(const Scene& scene, FrameIndex body) {
+/// The material set on the body's "visual" group, if any.
+const osg::Material* materialOf(const Scene& scene, FrameIndex body) {
   osg::Node* visual = child(scene.bodyNode(body), "visual");
-  if (!visual || !visual->getStateSet()) return std::nullopt;
-  const auto* m = dynamic_cast<const osg::Material*>(
+  if (!visual || !visual->getStateSet()) return nullptr;
+  return dynamic_cast<const osg::Material*>(
       visual->getStateSet()->getAttribute(osg::StateAttribute::MATERIAL));
-  if (!m) return std::nullopt;
+}
+
+/// The highlight colour of a body: the diffuse colour of a material that replaces the vertex
+/// colours (colour mode off), if any.
+std::optional<osg::Vec4> highlightOf(const Scene& scene, FrameIndex body) {
+  const osg::Material* m = materialOf(scene, body);
+  if (!m || m->getColorMode() != osg::Material::OFF) return std::nullopt;
   return m->getDiffuse(osg::Material::FRONT);
+}
+
+bool glows(const Scene& scene, FrameIndex body) {
+  const osg::Material* m = materialOf(scene, body);
+  if (!m) return false;
+  const osg::Vec4& e = m->getEmission(osg::Material::FRONT);
+  return e.r() + e.g() + e.b() > 0.1f;
 }
 
 long differingPixels(const Image& a, const Image& b) {
@@ -186,6 +199,41 @@ TEST(SceneOverlays, HighlightColoursExactlyThoseBodies) {
   EXPECT_THROW(scene.setHighlightedBodies({FrameIndex(model.frames.size())}),
                std::invalid_argument);
   EXPECT_THROW(scene.setHighlightedBodies({box}, Colour(1.5, 0, 0, 1)), std::invalid_argument);
+}
+
+TEST(SceneOverlays, SelectionGlowsAndKeepsTheHighlight) {
+  const Cell& cell = pickPlace();
+  const Model& model = *cell.model;
+  Scene scene(cell.model, cell.initialConfiguration);
+  OffscreenRenderer renderer(RenderOptions{200, 150});
+  const Camera camera = fitCamera(scene.bounds(), 200.0 / 150.0);
+  const Image before = renderer.render(*scene.root(), camera);
+  const FrameIndex box = model.frameIndex("box/base_link");
+  const FrameIndex table = model.frameIndex("table/table_link");
+  scene.setSelectedBodies({box});
+  EXPECT_EQ(scene.selectedBodies(), std::vector<FrameIndex>{box});
+  EXPECT_TRUE(glows(scene, box));
+  EXPECT_FALSE(highlightOf(scene, box));  // its own colours, brighter
+  EXPECT_EQ(materialOf(scene, box)->getColorMode(), osg::Material::AMBIENT_AND_DIFFUSE);
+  EXPECT_FALSE(glows(scene, table));
+  // Brighter at the box's centre pixel.
+  const Vector2 px = *projectToPixel(camera, 200, 150, scene.data().oMf[box].t);
+  const Image selected = renderer.render(*scene.root(), camera);
+  const std::uint8_t* a = before.pixel(int(px.x()), int(px.y()));
+  const std::uint8_t* b = selected.pixel(int(px.x()), int(px.y()));
+  EXPECT_GT(int(b[0]) + b[1] + b[2], int(a[0]) + a[1] + a[2] + 30);
+  // Selected and colliding: red and glowing; the selection survives a new highlight.
+  scene.setHighlightedBodies({box, table});
+  EXPECT_TRUE(highlightOf(scene, box));
+  EXPECT_TRUE(glows(scene, box));
+  EXPECT_TRUE(highlightOf(scene, table));
+  EXPECT_FALSE(glows(scene, table));
+  scene.setHighlightedBodies({});
+  EXPECT_TRUE(glows(scene, box));
+  scene.setSelectedBodies({});
+  EXPECT_EQ(materialOf(scene, box), nullptr);
+  EXPECT_EQ(renderer.render(*scene.root(), camera).rgba, before.rgba);
+  EXPECT_THROW(scene.setSelectedBodies({-1}), std::invalid_argument);
 }
 
 TEST(CollidingPairs, TheExampleBoxPushedIntoTheTable) {

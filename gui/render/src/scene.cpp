@@ -155,6 +155,9 @@ void addContactPolygon(osg::Geode& geode, const std::vector<Vector3>& points,
   geode.addDrawable(outline.get());
 }
 
+// What selection adds to a body's material: a warm glow, whatever its colour.
+const osg::Vec4 kSelectionGlow(0.32f, 0.26f, 0.04f, 1.0f);
+
 // A geometry (visual or collision) as a transform, body_M_geometry, over one drawable; null
 // for a mesh that was not loaded.
 osg::ref_ptr<osg::MatrixTransform> shapeNode(const Model& m, const GeometryObject& g,
@@ -414,38 +417,57 @@ void Scene::setCollisionVisible(bool visible) {
 
 void Scene::applyHighlight(BodyNode& node) const {
   const bool on = std::binary_search(highlighted_.begin(), highlighted_.end(), node.frame);
+  const bool selected = std::binary_search(selected_.begin(), selected_.end(), node.frame);
   const auto set = [&](osg::Group* group, double alpha) {
     if (!group) return;
     osg::StateSet* s = group->getOrCreateStateSet();
     if (osg::StateAttribute* old = s->getAttribute(osg::StateAttribute::MATERIAL))
       s->removeAttribute(old);
-    if (!on) return;
-    // Colour material off: the highlight replaces the geometry's vertex colours.
+    if (!on && !selected) return;
     osg::ref_ptr<osg::Material> material = new osg::Material;
-    material->setColorMode(osg::Material::OFF);
-    osg::Vec4 c = toOsg(highlightColour_);
-    c.a() = float(alpha);
-    material->setDiffuse(osg::Material::FRONT_AND_BACK, c);
-    material->setAmbient(osg::Material::FRONT_AND_BACK, c * 0.6f);
     material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.15f, 0.15f, 0.15f, 1));
     material->setShininess(osg::Material::FRONT_AND_BACK, 24.0f);
+    if (on) {
+      // Colour material off: the highlight replaces the geometry's vertex colours.
+      material->setColorMode(osg::Material::OFF);
+      osg::Vec4 c = toOsg(highlightColour_);
+      c.a() = float(alpha);
+      material->setDiffuse(osg::Material::FRONT_AND_BACK, c);
+      material->setAmbient(osg::Material::FRONT_AND_BACK, c * 0.6f);
+    } else {
+      material->setColorMode(osg::Material::AMBIENT_AND_DIFFUSE);  // the geometry's colours
+    }
+    if (selected) material->setEmission(osg::Material::FRONT_AND_BACK, kSelectionGlow);
     s->setAttributeAndModes(material.get(), osg::StateAttribute::ON);
   };
   set(node.highlight.get(), highlightColour_[3]);
   set(node.collision.get(), options_.collisionColour[3]);
 }
 
+namespace {
+std::vector<FrameIndex> checkedBodies(const Model& model, const std::vector<FrameIndex>& bodies,
+                                      const char* what) {
+  for (FrameIndex f : bodies)
+    if (f < 0 || f >= int(model.frames.size()))
+      throw std::invalid_argument(std::string(what) + ": frame index " + std::to_string(f) +
+                                  " is out of range (the model has " +
+                                  std::to_string(model.frames.size()) + " frames)");
+  std::vector<FrameIndex> out = bodies;
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+}  // namespace
+
 void Scene::setHighlightedBodies(const std::vector<FrameIndex>& bodies, const Colour& colour) {
   checkColour(colour, "highlight colour");
-  for (FrameIndex f : bodies)
-    if (f < 0 || f >= int(model_->frames.size()))
-      throw std::invalid_argument("setHighlightedBodies: frame index " + std::to_string(f) +
-                                  " is out of range (the model has " +
-                                  std::to_string(model_->frames.size()) + " frames)");
-  highlighted_ = bodies;
-  std::sort(highlighted_.begin(), highlighted_.end());
-  highlighted_.erase(std::unique(highlighted_.begin(), highlighted_.end()), highlighted_.end());
+  highlighted_ = checkedBodies(*model_, bodies, "setHighlightedBodies");
   highlightColour_ = colour;
+  for (BodyNode& node : bodies_) applyHighlight(node);
+}
+
+void Scene::setSelectedBodies(const std::vector<FrameIndex>& bodies) {
+  selected_ = checkedBodies(*model_, bodies, "setSelectedBodies");
   for (BodyNode& node : bodies_) applyHighlight(node);
 }
 

@@ -3,8 +3,8 @@
 /// something to draw, so that a new configuration only rewrites transforms (the geometry is
 /// built once). Optional overlays: gripper and handle frames as axis triads (with their
 /// approach axis and clearance), contact polygons, the collision geometry, bodies highlighted
-/// in a colour (colliding pairs: collisions.hpp), and a translucent "ghost" of a second
-/// configuration (e.g. the goal). Scene::pick casts a ray on the collision geometry
+/// in a colour (colliding pairs: collisions.hpp), selected bodies, and a translucent "ghost" of a
+/// second configuration (e.g. the goal). Scene::pick casts a ray on the collision geometry
 /// (picking.hpp).
 ///
 /// Node layout (names in quotes), for callers that inspect the graph: root "afford scene" ->
@@ -118,6 +118,14 @@ class Scene {
   /// Sorted, each once.
   const std::vector<FrameIndex>& highlightedBodies() const { return highlighted_; }
 
+  /// Marks the selection (e.g. the body picked or chosen in the tree): those bodies glow (a
+  /// warm emissive term added to their material), keeping their colour or their highlight
+  /// colour, so a selected colliding body stays red. Replaces the previous selection; empty
+  /// clears it. Throws std::invalid_argument for a frame index out of range.
+  void setSelectedBodies(const std::vector<FrameIndex>& bodies);
+  /// Sorted, each once.
+  const std::vector<FrameIndex>& selectedBodies() const { return selected_; }
+
   /// The transform of a body frame's node (named after the frame), or null when the body
   /// draws nothing.
   osg::MatrixTransform* bodyNode(FrameIndex body) const;
@@ -161,6 +169,7 @@ class Scene {
   bool collisionVisible_ = false;
   bool collisionBuilt_ = false;
   std::vector<FrameIndex> highlighted_;
+  std::vector<FrameIndex> selected_;
   Colour highlightColour_ = kCollidingColour;
   osg::ref_ptr<osg::Group> root_;
   osg::ref_ptr<osg::Group> ghostRoot_;

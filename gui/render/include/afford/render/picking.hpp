@@ -6,8 +6,10 @@
 /// face pick turns into a contact surface:
 ///
 ///     const Ray ray = rayThroughPixel(camera, width, height, x + 0.5, y + 0.5);
-///     if (auto hit = scene.pick(ray); hit && hit->face >= 0)
-///       contactFromFace(partNamed(hit->part), hit->link, hit->geometry, hit->face, "pad");
+///     if (const auto hit = scene.pick(ray); hit && hit->face >= 0)
+///       for (const CellPart& part : cellDescription.parts)
+///         if (part.prefix == hit->part)
+///           contact = editor::contactFromFace(part, hit->link, hit->geometry, hit->face, name);
 ///
 /// How a geometry maps to (part, link, geometry): ModelBuilder names collision geometry
 /// "<part prefix>/<link>/collision_<k>", k counting the link's <collision> elements from 0,
@@ -91,7 +93,8 @@ using PartFilter = std::function<bool(int part)>;
 
 /// The nearest hit of `ray` on the collision geometry of `model`, each geometry at its world
 /// pose data.oMi[geometry.parentJoint] * geometry.placement (so `data` must hold forward
-/// kinematics of the configuration to pick in: forwardKinematics or framesForwardKinematics).
+/// kinematics of the configuration to pick in: forwardKinematics or framesForwardKinematics;
+/// precondition: made for `model`).
 /// Exact tests: slabs for boxes (the face entered), the side and both caps for cylinders
 /// (axis z), the quadratic for spheres, Möller–Trumbore for every non-degenerate mesh
 /// triangle (mesh vertices already carry the URDF scale, MeshShape::scale). Primitives are hit

@@ -59,12 +59,15 @@ Project Project::load(const storage::ProjectDatabase& db) {
     p.entries_.push_back({std::move(entry), nullptr});
     if (!log[k].undone) p.cursor_ = p.entries_.size();
   }
+  p.savedCursor_ = p.cursor_;
   return p;
 }
 
 void Project::save(storage::ProjectDatabase& db) {
   db.saveProject(state_.cell, state_.settings, commandLog());
-  dirty_ = false;
+  savedCursor_ = cursor_;
+  savedKnown_ = true;
+  mergeOpen_ = false;
 }
 
 std::vector<storage::CommandLogEntry> Project::commandLog() const {
@@ -87,14 +90,15 @@ void Project::execute(CommandPtr command) {
   Entry* previous = cursor_ > 0 && cursor_ == entries_.size() ? &entries_[cursor_ - 1] : nullptr;
   if (mergeOpen_ && previous && previous->live && previous->live->mergeWith(*command)) {
     previous->logForm = toJson(*previous->live);
+    if (savedCursor_ == cursor_) savedKnown_ = false;  // the saved entry changed
   } else {
-    entries_.resize(cursor_);  // a new edit discards the redo branch
+    if (savedCursor_ > cursor_) savedKnown_ = false;  // the saved state was on the redo branch
+    entries_.resize(cursor_);                         // a new edit discards the redo branch
     json logForm = toJson(*command);
     entries_.push_back({std::move(logForm), std::move(command)});
     cursor_ = entries_.size();
   }
   mergeOpen_ = true;
-  dirty_ = true;
   notify(std::move(changes));
 }
 
@@ -134,7 +138,6 @@ void Project::undo() {
   }
   --cursor_;
   mergeOpen_ = false;
-  dirty_ = true;
   notify(std::move(changes));
 }
 
@@ -145,8 +148,19 @@ void Project::redo() {
   std::vector<Change> changes = next.live->apply(state_);
   ++cursor_;
   mergeOpen_ = false;
-  dirty_ = true;
   notify(std::move(changes));
+}
+
+std::string Project::undoDescription() const {
+  if (!canUndo()) return {};
+  const Entry& e = entries_[cursor_ - 1];
+  return e.live ? e.live->description() : commandFromJson(e.logForm)->description();
+}
+
+std::string Project::redoDescription() const {
+  if (!canRedo()) return {};
+  const Entry& e = entries_[cursor_];
+  return e.live ? e.live->description() : commandFromJson(e.logForm)->description();
 }
 
 void Project::replay(const json& log) {

@@ -234,6 +234,44 @@ TEST(EditorCommands, DragsMergeIntoOneUndoStep) {
   EXPECT_SAME_STATE(handle.state(), pickPlace());
 }
 
+TEST(EditorCommands, DirtyFollowsTheSavedHistoryPositionAndUndoTextsDescribeTheEntries) {
+  test::TempFolder dir;
+  auto db = storage::ProjectDatabase::create(dir / "p.afford");
+  Project project(pickPlace());
+  EXPECT_FALSE(project.dirty());
+  EXPECT_EQ(project.undoDescription(), "");
+  project.execute(setBasePose("table", SE3::translation(Vector3(0.6, 0, 0))));
+  const std::string moved = project.undoDescription();
+  EXPECT_FALSE(moved.empty());
+  EXPECT_TRUE(project.dirty());
+  project.undo();
+  EXPECT_FALSE(project.dirty());  // back where it was constructed
+  EXPECT_EQ(project.redoDescription(), moved);
+  project.redo();
+  project.save(db);
+  EXPECT_FALSE(project.dirty());
+  // A drag after the save does not merge into the saved entry: undo goes back to the save.
+  project.execute(setBasePose("table", SE3::translation(Vector3(0.7, 0, 0))));
+  EXPECT_TRUE(project.dirty());
+  project.undo();
+  EXPECT_FALSE(project.dirty());
+  EXPECT_EQ(project.cell().parts[1].basePose.t.x(), 0.6);
+  // Undo past the save, then a new edit: the saved position is gone for good.
+  project.undo();
+  EXPECT_TRUE(project.dirty());
+  project.execute(setJointValues(JointRole::Initial, "arm/elbow_joint", {0.5}));
+  project.undo();
+  EXPECT_TRUE(project.dirty());
+  // Loaded from the file, the stored entries describe themselves like live ones.
+  Project loaded = Project::load(db);
+  EXPECT_FALSE(loaded.dirty());
+  EXPECT_EQ(loaded.undoDescription(), moved);
+  loaded.undo();
+  EXPECT_TRUE(loaded.dirty());
+  loaded.redo();
+  EXPECT_FALSE(loaded.dirty());
+}
+
 TEST(EditorCommands, ViewsAreNotifiedOfWhatChanged) {
   Project project(pickPlace());
   std::vector<ChangeSet> seen;

@@ -45,8 +45,9 @@ class Project {
   /// Reads the cell, the settings and the command log of `db`. Throws StorageError for a bad
   /// file and std::invalid_argument for a command log that is not the editor's JSON.
   static Project load(const storage::ProjectDatabase& db);
-  /// Writes cell, settings and command log in one transaction (saveProject) and clears the
-  /// dirty flag. Throws StorageError (the file then holds what it held).
+  /// Writes cell, settings and command log in one transaction (saveProject), clears the
+  /// dirty flag and closes the merge (a drag after a save is a new history entry). Throws
+  /// StorageError (the file then holds what it held).
   void save(storage::ProjectDatabase& db);
 
   const ProjectState& state() const { return state_; }
@@ -54,8 +55,10 @@ class Project {
   const SolveSettings& settings() const { return state_.settings; }
   /// Increases by one at every execute, merge, undo and redo; never decreases.
   std::uint64_t revision() const { return revision_; }
-  /// Changed since load, construction or the last save.
-  bool dirty() const { return dirty_; }
+  /// The state differs from the one loaded, constructed or last saved: undoing (or redoing)
+  /// back to that history position clears it, unless the entry there was since discarded
+  /// (a new command after undoing past it).
+  bool dirty() const { return !savedKnown_ || cursor_ != savedCursor_; }
 
   /// Applies `command` and records it (discarding the redo branch). When the previous command
   /// is still open for merging (no undo, redo or closeMerge since) and accepts it, the two
@@ -66,6 +69,10 @@ class Project {
 
   bool canUndo() const { return cursor_ > 0; }
   bool canRedo() const { return cursor_ < entries_.size(); }
+  /// The description() of the command undo() / redo() would act on (for an entry of a stored
+  /// log, of the command recreated from it), e.g. "move part 'box'"; empty when there is none.
+  std::string undoDescription() const;
+  std::string redoDescription() const;
   /// Throws std::logic_error when there is nothing to undo / redo.
   void undo();
   void redo();
@@ -99,7 +106,8 @@ class Project {
   std::size_t cursor_ = 0;  ///< entries_[0, cursor_) are applied
   bool mergeOpen_ = false;
   std::uint64_t revision_ = 0;
-  bool dirty_ = false;
+  std::size_t savedCursor_ = 0;  ///< cursor_ when loaded, constructed or saved
+  bool savedKnown_ = true;       ///< false once the saved entry was merged into or discarded
   std::vector<std::pair<SubscriptionId, Listener>> listeners_;
   SubscriptionId nextSubscription_ = 1;
 };

@@ -33,7 +33,7 @@ target_link_libraries(afford_render PUBLIC afford::render_scene PkgConfig::OSMES
   ${OSGVIEWER_LIBRARIES} ${OSGTEXT_LIBRARIES} ${OSGDB_LIBRARIES} ${OSG_LIBRARIES}
   ${CMAKE_DL_LIBS} PRIVATE ZLIB::ZLIB afford::warnings)
 
-# afford::gui — the studio's widgets, panels and document adapter (Qt 6). With the render
+# afford::gui — the studio's widgets, panels and document adapter (Qt 6) over afford::editor. With the render
 # targets, the only Qt code of the project (besides the studio executable).
 #
 # The viewport has two back-ends that cannot share a process (viewport.hpp, docs/render.md):
@@ -57,7 +57,7 @@ add_library(afford_gui STATIC
 add_library(afford::gui ALIAS afford_gui)
 set_target_properties(afford_gui PROPERTIES AUTOMOC ON)
 target_include_directories(afford_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(afford_gui PUBLIC afford::render_scene afford::storage Qt6::Widgets
+target_link_libraries(afford_gui PUBLIC afford::render_scene afford::editor afford::storage Qt6::Widgets
   PRIVATE PkgConfig::GVC afford::warnings)
 
 # Object libraries: their createViewport() must be in the executable whatever the link order.

@@ -10,6 +10,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "afford/editor/commands.hpp"
 #include "afford/model/kinematics.hpp"
 #include "panels.hpp"
 
@@ -68,9 +69,9 @@ void Inspector::refreshValues() {
   for (const auto& update : updaters_) update();
 }
 
-void Inspector::applyEdit(std::unique_ptr<DocumentEdit> edit) {
+void Inspector::applyEdit(editor::CommandPtr command) {
   try {
-    document_->apply(std::move(edit));
+    document_->execute(std::move(command));
   } catch (const std::exception& e) {
     refreshValues();
     if (onError) onError(e);
@@ -89,6 +90,7 @@ QDoubleSpinBox* Inspector::addNumber(const QString& key, const QString& label, d
   box->setKeyboardTracking(false);  // one edit per value entered, not per digit typed
   box->setValue(get());
   connect(box, &QDoubleSpinBox::valueChanged, this, [set](double v) { set(v); });
+  connect(box, &QDoubleSpinBox::editingFinished, this, [this] { closeMerge(); });
   updaters_.push_back([box, get] {
     const QSignalBlocker block(box);
     box->setValue(get());
@@ -131,8 +133,8 @@ void Inspector::addPartFields(const CellPart& part) {
       const std::string name = j.name;
       if (j.type == JointType::Floating) {
         // Object poses: the initial pose and the goal pose, as x y z roll pitch yaw.
-        for (const auto target : {SetJointValues::Target::Initial, SetJointValues::Target::Goal}) {
-          const bool initial = target == SetJointValues::Target::Initial;
+        for (const auto role : {editor::JointRole::Initial, editor::JointRole::Goal}) {
+          const bool initial = role == editor::JointRole::Initial;
           const QString key = QString::fromStdString(name) + (initial ? ".initial" : ".goal");
           auto get = [this, ji, initial] {
             const Vector q =
@@ -142,12 +144,9 @@ void Inspector::addPartFields(const CellPart& part) {
                                           q[jj.idxQ + 5]);
             return SE3(quat, Vector3(q[jj.idxQ], q[jj.idxQ + 1], q[jj.idxQ + 2]));
           };
-          auto set = [this, name, target](const SE3& pose) {
-            const Quaternion quat = pose.quaternion();
-            applyEdit(std::make_unique<SetJointValues>(
-                document_->cell(), target, name,
-                std::vector<double>{pose.t.x(), pose.t.y(), pose.t.z(), quat.x(), quat.y(),
-                                    quat.z(), quat.w()}));
+          const std::string prefix = part.prefix;
+          auto set = [this, prefix, role](const SE3& pose) {
+            applyEdit(editor::setObjectPose(role, prefix, pose));
           };
           addPoseFields(key, get, set);
         }
@@ -160,8 +159,7 @@ void Inspector::addPartFields(const CellPart& part) {
         return jointValues(*document_->model(), document_->initialConfiguration(), ji).front();
       };
       auto set = [this, name](double v) {
-        applyEdit(std::make_unique<SetJointValues>(
-            document_->cell(), SetJointValues::Target::Initial, name, std::vector<double>{v}));
+        applyEdit(editor::setJointValues(editor::JointRole::Initial, name, {v}));
       };
       auto* row = new QWidget;
       auto* h = new QHBoxLayout(row);
@@ -189,6 +187,9 @@ void Inspector::addPartFields(const CellPart& part) {
       connect(slider, &QSlider::valueChanged, this,
               [set, low, high](int s) { set(low + (high - low) * s / 1000.0); });
       connect(box, &QDoubleSpinBox::valueChanged, this, [set](double v) { set(v); });
+      // A drag or a typed value is one undo step: the merge closes when it ends.
+      connect(slider, &QSlider::sliderReleased, this, [this] { closeMerge(); });
+      connect(box, &QDoubleSpinBox::editingFinished, this, [this] { closeMerge(); });
       form_->addRow(QString::fromStdString(name.substr(part.prefix.size() + 1)), row);
     }
   }
@@ -247,12 +248,11 @@ void Inspector::rebuild() {
         }
         throw std::invalid_argument("annotation '" + name + "' is gone");
       };
-      auto put = [this, prefix](std::variant<HandleAnnotation, GripperAnnotation> a) {
+      auto put = [this, prefix, name](std::variant<HandleAnnotation, GripperAnnotation> a) {
         if (auto* h = std::get_if<HandleAnnotation>(&a))
-          applyEdit(std::make_unique<SetAnnotation>(document_->cell(), prefix, *h));
+          applyEdit(editor::editHandle(prefix, name, *h));
         else
-          applyEdit(std::make_unique<SetAnnotation>(document_->cell(), prefix,
-                                                    std::get<GripperAnnotation>(a)));
+          applyEdit(editor::editGripper(prefix, name, std::get<GripperAnnotation>(a)));
       };
       const auto a = current();
       const std::string link =

@@ -251,6 +251,7 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
   });
   connect(d, &StudioDocument::modelChanged, this, [this] {
     rebuildScene();
+    rebuildTree();
     inspector_->refreshValues();
     timeline_->clear();
     try {
@@ -306,6 +307,10 @@ void MainWindow::showConfiguration(const Vector& q) {
 
 void MainWindow::rebuildTree() {
   const QSignalBlocker block(tree_);
+  // The current item is found again after the rebuild (by kind, part and name).
+  QVariantList current;
+  if (QTreeWidgetItem* item = tree_->currentItem())
+    for (int k = 0; k < 3; ++k) current << item->data(0, kSelectionRole + k);
   tree_->clear();
   if (!document_) return;
   const CellDescription& cell = document_->cell();
@@ -340,6 +345,16 @@ void MainWindow::rebuildTree() {
     }
   }
   tree_->expandToDepth(1);
+  if (current.isEmpty()) return;
+  for (QTreeWidgetItemIterator it(tree_); *it; ++it) {
+    bool same = true;
+    for (int k = 0; k < 3; ++k) same = same && (*it)->data(0, kSelectionRole + k) == current[k];
+    if (same) {
+      tree_->setCurrentItem(*it);
+      return;
+    }
+  }
+  inspector_->setSelection(Selection());  // the selected item is gone (removed, renamed)
 }
 
 void MainWindow::selectTreeItem(QTreeWidgetItem* item) {

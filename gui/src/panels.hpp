@@ -1,5 +1,6 @@
 // The studio's panels (private to afford::gui): each one view of the StudioDocument, updated on
-// its change signals; every change a panel makes goes through StudioDocument::apply.
+// its change signals; every change a panel makes is an editor command given to
+// StudioDocument::execute.
 #pragma once
 
 #include <QElapsedTimer>
@@ -61,7 +62,10 @@ class Inspector : public QWidget {
   QDoubleSpinBox* addNumber(const QString& key, const QString& label, double minimum,
                             double maximum, int decimals, const std::function<double()>& get,
                             const std::function<void(double)>& set);
-  void applyEdit(std::unique_ptr<DocumentEdit> edit);
+  void applyEdit(editor::CommandPtr command);
+  void closeMerge() {
+    if (document_) document_->closeMerge();
+  }
   StudioDocument* document_ = nullptr;
   Selection selection_;
   QFormLayout* form_ = nullptr;

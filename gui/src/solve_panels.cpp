@@ -1,3 +1,5 @@
+#include "afford/editor/commands.hpp"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -221,7 +223,7 @@ void SolvePanel::storeSettings() {
   if (s == document_->settings()) return;
   updating_ = true;
   try {
-    document_->apply(std::make_unique<SetSolveSettings>(document_->settings(), s));
+    document_->execute(editor::setSolveSettings(s));
   } catch (const std::exception& e) {
     if (onError) onError(e);
   }
@@ -278,7 +280,7 @@ void SolvePanel::finished() {
   progress_->clear();
   if (!w->error.isEmpty() && !w->status) {
     log_->appendPlainText(tr("The solve failed: ") + w->error);
-    if (document_) document_->refreshRuns();  // a failed solve is stored as a failed run
+    if (document_) document_->notifyRunStored();  // a failed solve is stored as a failed run
     emit solveFinished(0, false);
     return;
   }
@@ -300,7 +302,7 @@ void SolvePanel::finished() {
                               .arg(st.duration, 0, 'f', 2));
   for (const std::string& sentence : storage::explainOutcome(storage::runStatusOf(*w->status), st))
     log_->appendPlainText(QString::fromStdString(sentence));
-  if (document_) document_->refreshRuns();
+  if (document_) document_->notifyRunStored();
   emit solveFinished(w->storedRun, solved);
 }
 

@@ -8,118 +8,6 @@
 
 namespace afford::gui {
 
-// --- edits ---------------------------------------------------------------------------------
-
-SetJointValues::SetJointValues(const CellDescription& cell, Target target, std::string joint,
-                               std::vector<double> after)
-    : target_(target), joint_(std::move(joint)), after_(std::move(after)) {
-  const auto& values = target_ == Target::Initial ? cell.initialJointValues : cell.goalJointValues;
-  if (auto it = values.find(joint_); it != values.end()) before_ = it->second;
-}
-
-QString SetJointValues::text() const {
-  return (target_ == Target::Initial ? QStringLiteral("initial value of ")
-                                     : QStringLiteral("goal of ")) +
-         QString::fromStdString(joint_);
-}
-
-ChangeKind SetJointValues::change() const {
-  return target_ == Target::Initial ? ChangeKind::InitialConfiguration : ChangeKind::Goal;
-}
-
-void SetJointValues::redo(CellDescription& cell, SolveSettings&) const {
-  auto& values = target_ == Target::Initial ? cell.initialJointValues : cell.goalJointValues;
-  values[joint_] = after_;
-}
-
-void SetJointValues::undo(CellDescription& cell, SolveSettings&) const {
-  auto& values = target_ == Target::Initial ? cell.initialJointValues : cell.goalJointValues;
-  if (before_)
-    values[joint_] = *before_;
-  else
-    values.erase(joint_);
-}
-
-bool SetJointValues::mergeWith(const DocumentEdit& next) {
-  const auto* same = dynamic_cast<const SetJointValues*>(&next);
-  if (!same || same->target_ != target_ || same->joint_ != joint_) return false;
-  after_ = same->after_;
-  return true;
-}
-
-namespace {
-CellPart& partNamed(CellDescription& cell, const std::string& prefix) {
-  for (CellPart& p : cell.parts)
-    if (p.prefix == prefix) return p;
-  throw std::invalid_argument("the cell has no model '" + prefix + "'");
-}
-template <class Annotation>
-bool replaceNamed(std::vector<Annotation>& list, const Annotation& a) {
-  for (Annotation& x : list)
-    if (x.name == a.name) {
-      x = a;
-      return true;
-    }
-  return false;
-}
-}  // namespace
-
-SetAnnotation::SetAnnotation(const CellDescription& cell, const std::string& part,
-                             HandleAnnotation after)
-    : part_(part), name_(after.name) {
-  before_ = annotationsOf(partNamed(const_cast<CellDescription&>(cell), part));
-  after_ = before_;
-  if (!replaceNamed(after_.handles, after))
-    throw std::invalid_argument("model '" + part + "' has no handle '" + after.name + "'");
-}
-
-SetAnnotation::SetAnnotation(const CellDescription& cell, const std::string& part,
-                             GripperAnnotation after)
-    : part_(part), name_(after.name) {
-  before_ = annotationsOf(partNamed(const_cast<CellDescription&>(cell), part));
-  after_ = before_;
-  if (!replaceNamed(after_.grippers, after))
-    throw std::invalid_argument("model '" + part + "' has no gripper '" + after.name + "'");
-}
-
-QString SetAnnotation::text() const {
-  return QStringLiteral("annotation ") + QString::fromStdString(part_ + "/" + name_);
-}
-
-void SetAnnotation::put(CellDescription& cell, const PartAnnotations& annotations) const {
-  partNamed(cell, part_).annotations = annotations;
-}
-
-void SetAnnotation::redo(CellDescription& cell, SolveSettings&) const {
-  put(cell, after_);
-}
-
-void SetAnnotation::undo(CellDescription& cell, SolveSettings&) const {
-  put(cell, before_);
-}
-
-bool SetAnnotation::mergeWith(const DocumentEdit& next) {
-  const auto* same = dynamic_cast<const SetAnnotation*>(&next);
-  if (!same || same->part_ != part_ || same->name_ != name_) return false;
-  after_ = same->after_;
-  return true;
-}
-
-SetSolveSettings::SetSolveSettings(const SolveSettings& before, SolveSettings after)
-    : before_(before), after_(std::move(after)) {
-  validate(after_);
-}
-
-void SetSolveSettings::redo(CellDescription&, SolveSettings& settings) const {
-  settings = after_;
-}
-
-void SetSolveSettings::undo(CellDescription&, SolveSettings& settings) const {
-  settings = before_;
-}
-
-// --- document ------------------------------------------------------------------------------
-
 std::vector<double> jointValues(const Model& model, const Vector& q, JointIndex joint) {
   const Joint& j = model.joints.at(static_cast<std::size_t>(joint));
   const double* v = q.data() + j.idxQ;
@@ -133,22 +21,27 @@ std::vector<double> jointValues(const Model& model, const Vector& q, JointIndex 
   }
 }
 
-StudioDocument::StudioDocument(std::filesystem::path path) : path_(std::move(path)) {}
+StudioDocument::StudioDocument(std::filesystem::path path,
+                               std::unique_ptr<storage::ProjectDatabase> db,
+                               editor::Project project)
+    : path_(std::move(path)), db_(std::move(db)), project_(std::move(project)) {
+  project_.subscribe([this](const editor::ChangeSet& changes) { changed(changes); });
+}
 
 StudioDocument::~StudioDocument() = default;
 
 std::unique_ptr<StudioDocument> StudioDocument::open(const std::filesystem::path& path) {
-  std::unique_ptr<StudioDocument> doc(new StudioDocument(path));
-  doc->db_ = std::make_unique<storage::ProjectDatabase>(storage::ProjectDatabase::open(path));
-  doc->cell_ = doc->db_->loadCell();
-  doc->settings_ = doc->db_->loadSettings();
+  auto db = std::make_unique<storage::ProjectDatabase>(storage::ProjectDatabase::open(path));
+  editor::Project project = editor::Project::load(*db);
+  std::unique_ptr<StudioDocument> doc(new StudioDocument(path, std::move(db), std::move(project)));
   doc->runs_ = doc->db_->listRuns();
   doc->rebuild();
+  doc->updateUndoTexts();
   return doc;
 }
 
 void StudioDocument::rebuild() {
-  Cell built = buildCell(cell_, ImportOptions());
+  Cell built = buildCell(project_.cell(), ImportOptions());
   model_ = built.model;
   initial_ = built.initialConfiguration;
   graphProblem_.reset();
@@ -156,13 +49,14 @@ void StudioDocument::rebuild() {
 
 Vector StudioDocument::goalConfiguration() const {
   Vector q = initial_;
-  for (const auto& [joint, values] : cell_.goalJointValues)
+  for (const auto& [joint, values] : project_.cell().goalJointValues)
     if (auto j = model_->findJoint(joint)) setJointConfiguration(*model_, *j, values, q);
   return q;
 }
 
 std::shared_ptr<const Problem> StudioDocument::graphProblem() const {
-  if (!graphProblem_) graphProblem_ = storage::buildSolveProblem(cell_, 0, settings_.seed);
+  if (!graphProblem_)
+    graphProblem_ = storage::buildSolveProblem(project_.cell(), 0, project_.settings().seed);
   return graphProblem_;
 }
 
@@ -170,94 +64,70 @@ storage::RunRecord StudioDocument::loadRun(storage::RunId id) const {
   return db_->loadRun(id);
 }
 
-void StudioDocument::refreshRuns() {
-  runs_ = db_->listRuns();
-  emit runsChanged();
+void StudioDocument::notifyRunStored() {
+  project_.notifyRunStored();
 }
 
-void StudioDocument::notify(ChangeKind change) {
-  switch (change) {
-    case ChangeKind::InitialConfiguration: {
-      // The built configuration follows the cell's joint values; the model is unchanged.
-      initial_ = buildCell(cell_, ImportOptions()).initialConfiguration;
-      emit initialConfigurationChanged();
-      break;
-    }
-    case ChangeKind::Goal:
-      emit goalChanged();
-      break;
-    case ChangeKind::Annotations:
-      rebuild();
-      emit modelChanged();
-      break;
-    case ChangeKind::SolveSettings:
-      emit settingsChanged();
-      break;
+void StudioDocument::updateUndoTexts() {
+  undoText_ = QString::fromStdString(project_.undoDescription());
+  redoText_ = QString::fromStdString(project_.redoDescription());
+}
+
+void StudioDocument::changed(const editor::ChangeSet& changes) {
+  using editor::ChangeKind;
+  if (changes.contains(ChangeKind::Run)) {
+    runs_ = db_->listRuns();
+    emit runsChanged();
+  }
+  const bool model =
+      changes.contains(ChangeKind::Model) || changes.contains(ChangeKind::Annotation);
+  const bool task = changes.contains(ChangeKind::Task);
+  if (!model && !task && !changes.contains(ChangeKind::Settings)) return;  // a run only
+  // Throws when the edited cell does not build; execute() then undoes the command.
+  if (model) {
+    rebuild();
+  } else if (task) {
+    // The built configuration follows the cell's joint values; the model is unchanged.
+    initial_ = buildCell(project_.cell(), ImportOptions()).initialConfiguration;
+    graphProblem_.reset();
+  }
+  updateUndoTexts();
+  if (model) emit modelChanged();
+  if (task || model) {
+    emit initialConfigurationChanged();
+    emit goalChanged();
+  }
+  if (task) emit taskChanged();
+  if (changes.contains(ChangeKind::Settings)) {
+    graphProblem_.reset();  // the seed is part of the problem
+    emit settingsChanged();
   }
   emit undoStateChanged();
   emit modifiedChanged(isModified());
 }
 
-void StudioDocument::apply(std::unique_ptr<DocumentEdit> edit) {
-  CellDescription cell = cell_;
-  SolveSettings settings = settings_;
-  edit->redo(cell, settings);
-  // The edited cell must still build before it replaces the current one.
-  const CellDescription previous = std::exchange(cell_, std::move(cell));
+void StudioDocument::execute(editor::CommandPtr command) {
+  const std::uint64_t before = project_.revision();
   try {
-    if (edit->change() == ChangeKind::Annotations ||
-        edit->change() == ChangeKind::InitialConfiguration)
-      buildCell(cell_, ImportOptions());
+    project_.execute(std::move(command));
   } catch (...) {
-    cell_ = previous;
+    // The command applied but the cell does not build: back to the state before it.
+    if (project_.revision() != before && project_.canUndo()) project_.undo();
     throw;
   }
-  settings_ = std::move(settings);
-  const ChangeKind change = edit->change();
-  redo_.clear();
-  if (!undo_.empty() && undo_.size() != savedDepth_ && undo_.back()->mergeWith(*edit)) {
-    // merged: one undo step for the whole drag
-  } else {
-    if (undo_.size() < savedDepth_) savedDepthLost_ = true;
-    undo_.push_back(std::move(edit));
-  }
-  notify(change);
-}
-
-QString StudioDocument::undoText() const {
-  return undo_.empty() ? QString() : undo_.back()->text();
-}
-
-QString StudioDocument::redoText() const {
-  return redo_.empty() ? QString() : redo_.back()->text();
 }
 
 void StudioDocument::undo() {
-  if (undo_.empty()) return;
-  std::unique_ptr<DocumentEdit> edit = std::move(undo_.back());
-  undo_.pop_back();
-  edit->undo(cell_, settings_);
-  const ChangeKind change = edit->change();
-  redo_.push_back(std::move(edit));
-  notify(change);
+  if (project_.canUndo()) project_.undo();
 }
 
 void StudioDocument::redo() {
-  if (redo_.empty()) return;
-  std::unique_ptr<DocumentEdit> edit = std::move(redo_.back());
-  redo_.pop_back();
-  edit->redo(cell_, settings_);
-  const ChangeKind change = edit->change();
-  undo_.push_back(std::move(edit));
-  notify(change);
+  if (project_.canRedo()) project_.redo();
 }
 
 void StudioDocument::save() {
-  db_->saveCell(cell_);
-  db_->saveSettings(settings_);
-  savedDepth_ = undo_.size();
-  savedDepthLost_ = false;
-  emit modifiedChanged(false);
+  project_.save(*db_);
+  emit modifiedChanged(isModified());
 }
 
 }  // namespace afford::gui

@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "afford/cell/examples.hpp"
 #include "afford/gui/main_window.hpp"
@@ -227,15 +228,22 @@ TEST_F(StudioTest, UndoAndRedoAJointSliderThroughTheEditMenu) {
   ASSERT_TRUE(redo->isEnabled());
   redo->trigger();
   EXPECT_DOUBLE_EQ(value(), after);
-  // Saved, the edit is in the file.
+  EXPECT_TRUE(undo->text().contains("elbow") || undo->text().contains("shoulder_pan"))
+      << undo->text().toStdString();
+  // Saved, the edit is in the file, and so is the command log that made it: the base
+  // snapshot of the example, then the one set-joint of the drag, not undone.
   ASSERT_TRUE(w.save());
+  EXPECT_FALSE(w.document()->isModified());
   afford::storage::OpenOptions ro;
   ro.readOnly = true;
-  EXPECT_DOUBLE_EQ(afford::storage::ProjectDatabase::open(project_, ro)
-                       .loadCell()
-                       .initialJointValues.at(joint)
-                       .front(),
-                   after);
+  const auto db = afford::storage::ProjectDatabase::open(project_, ro);
+  EXPECT_DOUBLE_EQ(db.loadCell().initialJointValues.at(joint).front(), after);
+  const auto log = db.loadCommandLog();
+  ASSERT_EQ(log.size(), 2u);
+  const auto entry = nlohmann::json::parse(log.back().command);
+  EXPECT_EQ(entry.at("command"), "set-joint");
+  EXPECT_EQ(entry.at("parameters").at("joint"), joint);
+  EXPECT_FALSE(log.back().undone);
 }
 
 // The executable chooses its back-end at start: on the offscreen platform afford-studio hands

@@ -11,6 +11,7 @@
 #include <QHeaderView>
 #include <QSplitter>
 #include <QTableWidget>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <map>
 #include <set>
@@ -54,6 +55,18 @@ GraphPanel::GraphPanel(QWidget* parent) : QWidget(parent) {
   statistics_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
   statistics_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   statistics_->setSortingEnabled(true);
+  relayout_ = new QTimer(this);
+  relayout_->setSingleShot(true);
+  relayout_->setInterval(300);
+  connect(relayout_, &QTimer::timeout, this, [this] {
+    if (!isVisible()) return;  // showEvent lays it out
+    try {
+      ensureLayout();
+    } catch (const std::exception& e) {
+      scene_->clear();
+      scene_->addSimpleText(tr("The constraint graph cannot be built: %1").arg(e.what()));
+    }
+  });
   auto* split = new QSplitter(Qt::Vertical);
   split->addWidget(view_);
   split->addWidget(statistics_);
@@ -70,7 +83,16 @@ void GraphPanel::setDocument(StudioDocument* document) {
   transitionItems_.clear();
   statistics_->setRowCount(0);
   highlighted_ = 0;
-  if (document_) layout();
+  // Laid out when shown, and after edits only once they pause (300 ms): Graphviz takes
+  // seconds for the larger graphs, and every model or task edit changes the graph.
+  stale_ = document_ != nullptr;
+  if (stale_) relayout_->start();
+}
+
+void GraphPanel::ensureLayout() {
+  if (!stale_ || !document_) return;
+  stale_ = false;
+  layout();
 }
 
 void GraphPanel::layout() {
@@ -133,11 +155,18 @@ void GraphPanel::resizeEvent(QResizeEvent* event) {
 
 void GraphPanel::showEvent(QShowEvent* event) {
   QWidget::showEvent(event);
+  try {
+    ensureLayout();
+  } catch (const std::exception& e) {
+    scene_->clear();
+    scene_->addSimpleText(tr("The constraint graph cannot be built: %1").arg(e.what()));
+  }
   if (!scene_->items().isEmpty()) view_->fitInView(scene_->sceneRect(), Qt::KeepAspectRatio);
 }
 
 void GraphPanel::showRun(const storage::RunRecord& run) {
   if (!document_) return;
+  ensureLayout();
   const Graph& graph = *document_->graphProblem()->graph;
   for (auto* item : stateItems_)
     if (auto* r = dynamic_cast<QGraphicsRectItem*>(item)) r->setBrush(kState);

@@ -1,16 +1,22 @@
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QPushButton>
 #include <QScrollArea>
 #include <QSlider>
 #include <QTreeWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "afford/editor/commands.hpp"
+#include "afford/editor/geometry.hpp"
 #include "afford/model/kinematics.hpp"
 #include "panels.hpp"
 
@@ -44,14 +50,12 @@ std::pair<double, double> sliderRange(const Model& m, const Joint& j) {
 }  // namespace
 
 Inspector::Inspector(QWidget* parent) : QWidget(parent) {
-  auto* scroll = new QScrollArea(this);
-  scroll->setWidgetResizable(true);
-  body_ = new QWidget;
-  form_ = new QFormLayout(body_);
-  scroll->setWidget(body_);
+  scroll_ = new QScrollArea(this);
+  scroll_->setWidgetResizable(true);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(scroll);
+  layout->addWidget(scroll_);
+  rebuild();
 }
 
 void Inspector::setDocument(StudioDocument* document) {
@@ -66,16 +70,26 @@ void Inspector::setSelection(const Selection& selection) {
 }
 
 void Inspector::refreshValues() {
-  for (const auto& update : updaters_) update();
+  for (const auto& update : updaters_) try {
+      update();
+    } catch (const std::invalid_argument&) {
+      // The annotation is gone (undone); the scene tree clears the selection next.
+    }
 }
 
-void Inspector::applyEdit(editor::CommandPtr command) {
+bool Inspector::applyEdit(editor::CommandPtr command) {
   try {
     document_->execute(std::move(command));
+    return true;
   } catch (const std::exception& e) {
     refreshValues();
     if (onError) onError(e);
+    return false;
   }
+}
+
+void Inspector::select(const Selection& selection) {
+  if (onSelect) onSelect(selection);
 }
 
 QDoubleSpinBox* Inspector::addNumber(const QString& key, const QString& label, double minimum,
@@ -89,14 +103,50 @@ QDoubleSpinBox* Inspector::addNumber(const QString& key, const QString& label, d
   box->setSingleStep(decimals >= 3 ? 0.01 : 0.1);
   box->setKeyboardTracking(false);  // one edit per value entered, not per digit typed
   box->setValue(get());
-  connect(box, &QDoubleSpinBox::valueChanged, this, [set](double v) { set(v); });
-  connect(box, &QDoubleSpinBox::editingFinished, this, [this] { closeMerge(); });
-  updaters_.push_back([box, get] {
-    const QSignalBlocker block(box);
-    box->setValue(get());
-  });
+  if (set) {
+    connect(box, &QDoubleSpinBox::valueChanged, this, [set](double v) { set(v); });
+    connect(box, &QDoubleSpinBox::editingFinished, this, [this] { closeMerge(); });
+    updaters_.push_back([box, get] {
+      const QSignalBlocker block(box);
+      box->setValue(get());
+    });
+  }
   form_->addRow(label, box);
   return box;
+}
+
+QPushButton* Inspector::addButton(const QString& key, const QString& text,
+                                  const std::function<void()>& onClick) {
+  auto* button = new QPushButton(text);
+  button->setObjectName(key);
+  connect(button, &QPushButton::clicked, this, [onClick] { onClick(); });
+  form_->addRow(button);
+  return button;
+}
+
+QComboBox* Inspector::addChoice(const QString& key, const QString& label,
+                                const std::vector<std::string>& items) {
+  auto* combo = new QComboBox;
+  combo->setObjectName(key);
+  for (const std::string& item : items) combo->addItem(QString::fromStdString(item));
+  form_->addRow(label, combo);
+  return combo;
+}
+
+void Inspector::addNameField(const QString& key, const std::string& name,
+                             const std::function<void(const std::string&)>& rename) {
+  auto* edit = new QLineEdit(QString::fromStdString(name));
+  edit->setObjectName(key);
+  // Once renamed, the field is stale (focus loss while it is being replaced must not rename
+  // again).
+  auto done = std::make_shared<bool>(false);
+  connect(edit, &QLineEdit::editingFinished, this, [edit, name, rename, done] {
+    const std::string text = edit->text().trimmed().toStdString();
+    if (*done || text.empty() || text == name) return;
+    *done = true;
+    rename(text);
+  });
+  form_->addRow("name", edit);
 }
 
 void Inspector::addPoseFields(const QString& key, const std::function<SE3()>& get,
@@ -125,6 +175,17 @@ void Inspector::addPartFields(const CellPart& part) {
   form_->addRow("kind", new QLabel(toString(part.kind)));
   form_->addRow("source", new QLabel(QString::fromStdString(part.source.urdfName)));
   form_->addRow("root joint", new QLabel(toString(part.rootJoint)));
+  const std::string prefix = part.prefix;
+  if (part.rootJoint == JointType::Fixed) {
+    // Robots and environments: where the part stands in the world.
+    addPoseFields(
+        "base",
+        [this, prefix] {
+          const CellPart* p = findPart(document_->cell(), prefix);
+          return p ? p->basePose : SE3();
+        },
+        [this, prefix](const SE3& pose) { applyEdit(editor::setBasePose(prefix, pose)); });
+  }
   for (const Part& p : model.parts) {
     if (p.prefix != part.prefix) continue;
     for (JointIndex ji : p.joints) {
@@ -144,12 +205,12 @@ void Inspector::addPartFields(const CellPart& part) {
                                           q[jj.idxQ + 5]);
             return SE3(quat, Vector3(q[jj.idxQ], q[jj.idxQ + 1], q[jj.idxQ + 2]));
           };
-          const std::string prefix = part.prefix;
           auto set = [this, prefix, role](const SE3& pose) {
             applyEdit(editor::setObjectPose(role, prefix, pose));
           };
           addPoseFields(key, get, set);
         }
+        if (part.kind == PartKind::Object) addPlaceFields(part, ji);
         continue;
       }
       if (j.type == JointType::Planar) continue;  // no built-in example has one
@@ -195,9 +256,130 @@ void Inspector::addPartFields(const CellPart& part) {
   }
 }
 
+void Inspector::addPlaceFields(const CellPart& object, JointIndex rootJoint) {
+  // Supports: the contact surfaces of every other part, by prefixed name.
+  std::vector<std::string> supports;
+  for (const CellPart& p : document_->cell().parts)
+    if (p.prefix != object.prefix)
+      for (const ContactAnnotation& c : annotationsOf(p).contacts)
+        supports.push_back(p.prefix + "/" + c.name);
+  if (supports.empty() || annotationsOf(object).contacts.empty()) return;
+  auto* title = new QLabel(tr("<b>Place on a support</b>"));
+  form_->addRow(title);
+  QComboBox* support = addChoice("placeSupport", "support", supports);
+  QComboBox* role = addChoice("placeRole", "as", {"initial", "goal"});
+  const Vector& q = document_->initialConfiguration();
+  const Joint& j = document_->model()->joints[rootJoint];
+  const double x0 = q[j.idxQ], y0 = q[j.idxQ + 1];
+  QDoubleSpinBox* x = addNumber(
+      "placeX", "x", -100.0, 100.0, 4, [x0] { return x0; }, nullptr);
+  QDoubleSpinBox* y = addNumber(
+      "placeY", "y", -100.0, 100.0, 4, [y0] { return y0; }, nullptr);
+  QDoubleSpinBox* yaw = addNumber(
+      "placeYaw", "yaw", -M_PI, M_PI, 4, [] { return 0.0; }, nullptr);
+  const std::string prefix = object.prefix;
+  addButton("placeButton", tr("Place on the support"), [=, this] {
+    editor::PlaceRequest request;
+    request.object = prefix;
+    request.support = support->currentText().toStdString();
+    request.x = x->value();
+    request.y = y->value();
+    request.yaw = yaw->value();
+    request.role = editor::jointRoleFromString(role->currentText().toStdString());
+    applyEdit(editor::placeObject(request));
+  });
+}
+
+void Inspector::addLinkFields(const CellPart& part, const std::string& frame) {
+  const Model& m = *document_->model();
+  Data data(m);
+  forwardKinematics(m, data, document_->initialConfiguration());
+  updateFramePlacements(m, data);
+  const SE3 pose = data.oMf[m.frameIndex(frame)];
+  form_->addRow("world x y z", new QLabel(number(pose.t.x()) + "  " + number(pose.t.y()) + "  " +
+                                          number(pose.t.z())));
+  const Vector3 rpy = rpyOf(pose.R);
+  form_->addRow("roll pitch yaw",
+                new QLabel(number(rpy[0]) + "  " + number(rpy[1]) + "  " + number(rpy[2])));
+  const std::string prefix = part.prefix;
+  const std::string link = frame.substr(prefix.size() + 1);
+  const PartAnnotations a = annotationsOf(part);
+  auto fresh = [&a](const std::string& base) {
+    auto used = [&a](const std::string& n) {
+      auto named = [&n](const auto& x) { return x.name == n; };
+      return std::any_of(a.grippers.begin(), a.grippers.end(), named) ||
+             std::any_of(a.handles.begin(), a.handles.end(), named) ||
+             std::any_of(a.contacts.begin(), a.contacts.end(), named);
+    };
+    std::string n = base;
+    for (int k = 2; used(n); ++k) n = base + "_" + std::to_string(k);
+    return n;
+  };
+  const std::string handleName = fresh(link + "_handle"), gripperName = fresh(link + "_gripper");
+  addButton("addHandleButton", tr("Add a handle on this link"), [=, this] {
+    HandleAnnotation h;
+    h.name = handleName;
+    h.link = link;
+    h.clearance = 0.02;
+    if (applyEdit(editor::addHandle(prefix, h)))
+      select({Selection::Kind::Handle, prefix, handleName});
+  });
+  addButton("addGripperButton", tr("Add a gripper on this link"), [=, this] {
+    GripperAnnotation g;
+    g.name = gripperName;
+    g.link = link;
+    g.clearance = 0.01;
+    if (applyEdit(editor::addGripper(prefix, g)))
+      select({Selection::Kind::Gripper, prefix, gripperName});
+  });
+  auto* suggestions = new QListWidget;
+  suggestions->setObjectName("handleSuggestions");
+  suggestions->setMinimumHeight(60);
+  addButton("suggestHandlesButton", tr("Suggest handles"), [=, this] {
+    suggestions->clear();
+    proposals_.clear();
+    try {
+      const CellPart* p = findPart(document_->cell(), prefix);
+      if (!p) return;
+      proposals_ = editor::suggestHandles(*p, link);
+    } catch (const std::exception& e) {
+      if (onError) onError(e);
+      return;
+    }
+    for (const editor::HandleProposal& proposal : proposals_)
+      suggestions->addItem(
+          QString::fromStdString(proposal.handle.name + ": " + proposal.description));
+    if (proposals_.empty())
+      suggestions->addItem(tr("No handle fits this link's geometry."));
+    else
+      suggestions->setCurrentRow(0);
+  });
+  form_->addRow(suggestions);
+  addButton("acceptSuggestionButton", tr("Add the suggested handle"), [=, this] {
+    const int row = suggestions->currentRow();
+    if (row < 0 || row >= int(proposals_.size())) return;
+    const HandleAnnotation h = proposals_[std::size_t(row)].handle;
+    if (applyEdit(editor::addHandle(prefix, h))) select({Selection::Kind::Handle, prefix, h.name});
+  });
+}
+
 void Inspector::rebuild() {
   updaters_.clear();
-  while (form_->rowCount() > 0) form_->removeRow(0);
+  proposals_.clear();
+  // The old fields are deleted later: rebuild() may run inside one of their signals (a Remove
+  // button whose edit rebuilt the scene tree). Detached now, so that no one finds them.
+  if (QWidget* old = scroll_->takeWidget()) {
+    old->hide();
+    old->setParent(nullptr);
+    old->deleteLater();
+  }
+  body_ = new QWidget;
+  form_ = new QFormLayout(body_);
+  populate();
+  scroll_->setWidget(body_);
+}
+
+void Inspector::populate() {
   if (!document_ || selection_.kind == Selection::Kind::None) {
     form_->addRow(
         new QLabel(tr("Select a model, link or annotation in the scene tree or the "
@@ -216,21 +398,13 @@ void Inspector::rebuild() {
     case Selection::Kind::Part:
       title->setText("<b>" + QString::fromStdString(prefix) + "</b>");
       addPartFields(*part);
+      addButton("removePartButton", tr("Remove this model"),
+                [this, prefix] { applyEdit(editor::removePart(prefix)); });
       break;
-    case Selection::Kind::Link: {
-      const Model& m = *document_->model();
-      Data data(m);
-      forwardKinematics(m, data, document_->initialConfiguration());
-      updateFramePlacements(m, data);
-      const SE3 pose = data.oMf[m.frameIndex(name)];
+    case Selection::Kind::Link:
       title->setText("<b>" + QString::fromStdString(name) + "</b>");
-      form_->addRow("world x y z", new QLabel(number(pose.t.x()) + "  " + number(pose.t.y()) +
-                                              "  " + number(pose.t.z())));
-      const Vector3 rpy = rpyOf(pose.R);
-      form_->addRow("roll pitch yaw",
-                    new QLabel(number(rpy[0]) + "  " + number(rpy[1]) + "  " + number(rpy[2])));
+      addLinkFields(*part, name);
       break;
-    }
     case Selection::Kind::Handle:
     case Selection::Kind::Gripper: {
       const bool handle = selection_.kind == Selection::Kind::Handle;
@@ -238,7 +412,9 @@ void Inspector::rebuild() {
       // Each field reads the annotation back from the document, so undo shows in the form.
       auto current = [this, prefix, name,
                       handle]() -> std::variant<HandleAnnotation, GripperAnnotation> {
-        const PartAnnotations a = annotationsOf(*findPart(document_->cell(), prefix));
+        const CellPart* p = findPart(document_->cell(), prefix);
+        if (!p) throw std::invalid_argument("model '" + prefix + "' is gone");
+        const PartAnnotations a = annotationsOf(*p);
         if (handle) {
           for (const auto& h : a.handles)
             if (h.name == name) return h;
@@ -250,13 +426,18 @@ void Inspector::rebuild() {
       };
       auto put = [this, prefix, name](std::variant<HandleAnnotation, GripperAnnotation> a) {
         if (auto* h = std::get_if<HandleAnnotation>(&a))
-          applyEdit(editor::editHandle(prefix, name, *h));
-        else
-          applyEdit(editor::editGripper(prefix, name, std::get<GripperAnnotation>(a)));
+          return applyEdit(editor::editHandle(prefix, name, *h));
+        return applyEdit(editor::editGripper(prefix, name, std::get<GripperAnnotation>(a)));
       };
       const auto a = current();
       const std::string link =
           handle ? std::get<HandleAnnotation>(a).link : std::get<GripperAnnotation>(a).link;
+      addNameField(key + ".name", name,
+                   [this, current, put, prefix, kind = selection_.kind](const std::string& to) {
+                     auto renamed = current();
+                     std::visit([&](auto& x) { x.name = to; }, renamed);
+                     if (put(renamed)) select({kind, prefix, to});
+                   });
       form_->addRow("link", new QLabel(QString::fromStdString(link)));
       auto pose = [current] {
         const auto a = current();
@@ -300,16 +481,56 @@ void Inspector::rebuild() {
         const Vector3 d = std::get<HandleAnnotation>(a).approachingDirection;
         form_->addRow("approach",
                       new QLabel(number(d.x()) + "  " + number(d.y()) + "  " + number(d.z())));
+        // Grasp: the initial configuration with a robot's gripper on this handle.
+        std::vector<std::string> grippers;
+        for (const CellPart& p : document_->cell().parts)
+          if (p.prefix != prefix)
+            for (const GripperAnnotation& g : annotationsOf(p).grippers)
+              grippers.push_back(p.prefix + "/" + g.name);
+        if (!grippers.empty()) {
+          QComboBox* gripper = addChoice("graspGripper", tr("grasp with"), grippers);
+          addButton("graspButton", tr("Start holding it (grasp)"), [=, this] {
+            editor::GraspRequest request;
+            request.gripper = gripper->currentText().toStdString();
+            request.handle = prefix + "/" + name;
+            applyEdit(editor::graspHandle(request));
+          });
+        }
       }
+      addButton("removeAnnotationButton",
+                handle ? tr("Remove this handle") : tr("Remove this gripper"),
+                [this, prefix, name, handle] {
+                  applyEdit(handle ? editor::removeHandle(prefix, name)
+                                   : editor::removeGripper(prefix, name));
+                });
       break;
     }
     case Selection::Kind::Contact: {
-      for (const auto& c : annotations.contacts)
-        if (c.name == name) {
-          form_->addRow("link", new QLabel(QString::fromStdString(c.link)));
-          form_->addRow("points", new QLabel(QString::number(c.points.size())));
-          form_->addRow("polygons", new QLabel(QString::number(c.polygons.size())));
+      for (const auto& c : annotations.contacts) {
+        if (c.name != name) continue;
+        addNameField("contact.name", name, [this, prefix, name, c](const std::string& to) {
+          ContactAnnotation renamed = c;
+          renamed.name = to;
+          if (applyEdit(editor::editContact(prefix, name, renamed)))
+            select({Selection::Kind::Contact, prefix, to});
+        });
+        form_->addRow("link", new QLabel(QString::fromStdString(c.link)));
+        form_->addRow("points", new QLabel(QString::number(c.points.size())));
+        form_->addRow("polygons", new QLabel(QString::number(c.polygons.size())));
+        if (!c.polygons.empty() && c.polygons.front().size() >= 3) {
+          Vector3 normal;
+          const double area = editor::polygonArea(c, &normal);
+          auto* areaLabel = new QLabel(number(area));
+          areaLabel->setObjectName("contact.area");
+          form_->addRow(tr("area (m²)"), areaLabel);
+          auto* normalLabel = new QLabel(number(normal.x()) + "  " + number(normal.y()) + "  " +
+                                         number(normal.z()));
+          normalLabel->setObjectName("contact.normal");
+          form_->addRow(tr("normal (link)"), normalLabel);
         }
+        addButton("removeAnnotationButton", tr("Remove this contact surface"),
+                  [this, prefix, name] { applyEdit(editor::removeContact(prefix, name)); });
+      }
       break;
     }
     case Selection::Kind::None:

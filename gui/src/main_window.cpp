@@ -87,7 +87,11 @@ void MainWindow::buildDocks() {
   dock(tree_, tr("Scene"), Qt::LeftDockWidgetArea);
   inspector_ = new Inspector;
   inspector_->setObjectName("inspector");
-  inspector_->onError = [this](const std::exception& e) { showError(tr("Edit refused"), e); };
+  inspector_->onError = [this](const std::exception& e) {
+    statusBar()->showMessage(tr("Edit refused: %1").arg(QString::fromStdString(e.what())));
+    showError(tr("Edit refused"), e);
+  };
+  inspector_->onSelect = [this](const Selection& s) { selectItem(s); };
   dock(inspector_, tr("Inspector"), Qt::LeftDockWidgetArea);
   task_ = new TaskPanel;
   auto* taskDock = dock(task_, tr("Task"), Qt::RightDockWidgetArea);
@@ -260,6 +264,7 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
       showError(tr("Graph"), e);
     }
   });
+  connect(d, &StudioDocument::taskChanged, this, [this] { graph_->setDocument(document_.get()); });
   connect(d, &StudioDocument::undoStateChanged, this, [this] {
     undoAction_->setEnabled(document_->canUndo());
     redoAction_->setEnabled(document_->canRedo());
@@ -365,6 +370,17 @@ void MainWindow::selectTreeItem(QTreeWidgetItem* item) {
     s.name = item->data(0, kSelectionRole + 2).toString().toStdString();
   }
   inspector_->setSelection(s);
+}
+
+void MainWindow::selectItem(const Selection& s) {
+  for (QTreeWidgetItemIterator it(tree_); *it; ++it)
+    if (Selection::Kind((*it)->data(0, kSelectionRole).toInt()) == s.kind &&
+        (*it)->data(0, kSelectionRole + 1).toString().toStdString() == s.part &&
+        (*it)->data(0, kSelectionRole + 2).toString().toStdString() == s.name) {
+      tree_->setCurrentItem(*it);
+      tree_->scrollToItem(*it);
+      return;
+    }
 }
 
 void MainWindow::selectBody(const QString& frameName) {

@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "afford/editor/geometry.hpp"
 #include "afford/gui/studio_document.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/storage/run.hpp"
@@ -24,6 +25,7 @@ class QListWidget;
 class QPlainTextEdit;
 class QProgressBar;
 class QPushButton;
+class QScrollArea;
 class QSlider;
 class QSpinBox;
 class QTableWidget;
@@ -41,36 +43,56 @@ struct Selection {
   std::string name;  ///< annotation name or prefixed link (frame) name
 };
 
-/// Numeric fields of the selection. Joint sliders and object poses edit the initial
-/// configuration and the goal; handle and gripper fields edit the annotation.
+/// Numeric fields of the selection, each edit an editor command. Joint sliders and object poses
+/// edit the initial configuration and the goal; a robot's or environment's base pose; handle,
+/// gripper and contact fields (name, pose, clearance, mask) edit the annotation; a link adds
+/// handles and grippers and lists handle suggestions; an object is placed on a support; a
+/// handle is grasped by a gripper for the initial configuration; Remove buttons remove.
 class Inspector : public QWidget {
   Q_OBJECT
  public:
   explicit Inspector(QWidget* parent = nullptr);
   void setDocument(StudioDocument* document);
   void setSelection(const Selection& selection);
+  const Selection& selection() const { return selection_; }
   /// Rereads the values of the fields (after an edit, an undo or a redo).
   void refreshValues();
-  /// Reports an edit the document refused.
+  /// Reports an edit the document refused (the document is unchanged).
   std::function<void(const std::exception&)> onError;
+  /// Asks the window to select an item (an annotation just added or renamed).
+  std::function<void(const Selection&)> onSelect;
 
  private:
   void rebuild();
+  void populate();
   void addPartFields(const CellPart& part);
+  void addPlaceFields(const CellPart& object, JointIndex rootJoint);
+  void addLinkFields(const CellPart& part, const std::string& frame);
   void addPoseFields(const QString& key, const std::function<SE3()>& get,
                      const std::function<void(const SE3&)>& set);
+  /// A number field; without `set`, an input read by a button (not refreshed).
   QDoubleSpinBox* addNumber(const QString& key, const QString& label, double minimum,
                             double maximum, int decimals, const std::function<double()>& get,
                             const std::function<void(double)>& set);
-  void applyEdit(editor::CommandPtr command);
+  QPushButton* addButton(const QString& key, const QString& text,
+                         const std::function<void()>& onClick);
+  QComboBox* addChoice(const QString& key, const QString& label,
+                       const std::vector<std::string>& items);
+  void addNameField(const QString& key, const std::string& name,
+                    const std::function<void(const std::string&)>& rename);
+  /// Executes `command`; reports a refusal through onError. Returns whether it applied.
+  bool applyEdit(editor::CommandPtr command);
+  void select(const Selection& selection);
   void closeMerge() {
     if (document_) document_->closeMerge();
   }
   StudioDocument* document_ = nullptr;
   Selection selection_;
+  QScrollArea* scroll_ = nullptr;
   QFormLayout* form_ = nullptr;
   QWidget* body_ = nullptr;
   std::vector<std::function<void()>> updaters_;
+  std::vector<editor::HandleProposal> proposals_;
 };
 
 /// The task: initial and goal values of the joints the cell lists.
@@ -92,8 +114,11 @@ class GraphPanel : public QWidget {
   Q_OBJECT
  public:
   explicit GraphPanel(QWidget* parent = nullptr);
-  /// Lays out the document's graph (no run highlighted). Throws what buildProblem throws.
+  /// Shows the document's graph (no run highlighted), laid out 300 ms later when the panel is
+  /// visible (edits in a row lay out once), else when it is shown.
   void setDocument(StudioDocument* document);
+  /// Lays out the graph if it changed since the last layout. Throws what buildProblem throws.
+  void ensureLayout();
   /// Highlights the states and transitions `run` went through and shows its statistics.
   void showRun(const storage::RunRecord& run);
   int highlightedStates() const { return highlighted_; }
@@ -112,6 +137,8 @@ class GraphPanel : public QWidget {
   std::vector<QGraphicsItem*> stateItems_;
   std::vector<std::vector<QGraphicsItem*>> transitionItems_;
   int highlighted_ = 0;
+  bool stale_ = false;
+  QTimer* relayout_ = nullptr;
 };
 
 /// The solve worker: builds the problem, solves and stores the run on its own connection.

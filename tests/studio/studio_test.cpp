@@ -4,15 +4,21 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QImage>
+#include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
 #include <QMessageBox>
 #include <QProcess>
 #include <QPushButton>
 #include <QSlider>
 #include <QStandardPaths>
+#include <QStatusBar>
 #include <QTimer>
 #include <QTreeWidget>
 #include <cstdlib>
@@ -44,7 +50,10 @@ void keepScreenshot(const QImage& image, const std::string& name) {
 
 // Lets queued events and paints run.
 void settle() {
-  for (int i = 0; i < 5; ++i) QApplication::processEvents();
+  for (int i = 0; i < 5; ++i) {
+    QApplication::processEvents();
+    QApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);
+  }
 }
 
 // Waits until `done` holds, at most `seconds` (a bound on a hung solve, not a timing claim).
@@ -91,9 +100,62 @@ class StudioTest : public ::testing::Test {
     return nullptr;
   }
 
+  // The tree item of a selection (kind as afford::gui::Selection::Kind, part, name).
+  QTreeWidgetItem* itemFor(MainWindow& w, int kind, const QString& part, const QString& name) {
+    auto* tree = w.findChild<QTreeWidget*>("sceneTree");
+    for (QTreeWidgetItemIterator it(tree); *it; ++it)
+      if ((*it)->data(0, Qt::UserRole).toInt() == kind &&
+          (*it)->data(0, Qt::UserRole + 1).toString() == part &&
+          (*it)->data(0, Qt::UserRole + 2).toString() == name)
+        return *it;
+    return nullptr;
+  }
+  bool select(MainWindow& w, int kind, const QString& part, const QString& name) {
+    QTreeWidgetItem* item = itemFor(w, kind, part, name);
+    if (!item) return false;
+    w.findChild<QTreeWidget*>("sceneTree")->setCurrentItem(item);
+    settle();
+    return true;
+  }
+  template <class T>
+  T* field(MainWindow& w, const QString& name) {
+    return w.findChild<T*>(name);
+  }
+
   fs::path dir_;
   std::string project_;
 };
+
+// Selection kinds of the scene tree (afford::gui::Selection::Kind).
+constexpr int kPart = 1, kLink = 2, kGripper = 3, kHandle = 4, kContact = 5;
+
+const afford::HandleAnnotation* handleNamed(const afford::CellDescription& cell,
+                                            const std::string& part, const std::string& name,
+                                            afford::PartAnnotations& storage) {
+  for (const auto& p : cell.parts)
+    if (p.prefix == part) {
+      storage = afford::annotationsOf(p);
+      for (const auto& h : storage.handles)
+        if (h.name == name) return &h;
+    }
+  return nullptr;
+}
+
+// Runs `action`, which opens a modal message box, and returns the box's text (the box is
+// closed from the event loop it runs).
+template <class Action>
+QString messageBoxTextOf(Action action) {
+  QString shown;
+  QTimer::singleShot(0, [&] {
+    waitFor([] { return qobject_cast<QMessageBox*>(QApplication::activeModalWidget()); }, 30);
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+      shown = box->text();
+      box->accept();
+    }
+  });
+  action();
+  return shown;
+}
 
 TEST_F(StudioTest, OpensPickPlaceAndDrawsTheCell) {
   MainWindow w;
@@ -244,6 +306,145 @@ TEST_F(StudioTest, UndoAndRedoAJointSliderThroughTheEditMenu) {
   EXPECT_EQ(entry.at("command"), "set-joint");
   EXPECT_EQ(entry.at("parameters").at("joint"), joint);
   EXPECT_FALSE(log.back().undone);
+}
+
+TEST_F(StudioTest, EditingAHandleInTheInspectorIsAnUndoableEditorCommand) {
+  MainWindow w;
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  ASSERT_TRUE(select(w, kHandle, "box", "top"));
+  afford::PartAnnotations a;
+  const double clearance = handleNamed(w.document()->cell(), "box", "top", a)->clearance;
+  field<QDoubleSpinBox>(w, "handle.clearance")->setValue(0.05);
+  EXPECT_DOUBLE_EQ(handleNamed(w.document()->cell(), "box", "top", a)->clearance, 0.05);
+  field<QDoubleSpinBox>(w, "handle.z")->setValue(0.07);
+  EXPECT_NEAR(handleNamed(w.document()->cell(), "box", "top", a)->position.t.z(), 0.07, 1e-12);
+  auto* rz = field<QCheckBox>(w, "handle.mask.rz");
+  const bool rzBefore = rz->isChecked();
+  rz->setChecked(!rzBefore);
+  EXPECT_EQ(handleNamed(w.document()->cell(), "box", "top", a)->mask[5], !rzBefore);
+  // Renamed: the tree and the inspector follow the new name.
+  auto* name = field<QLineEdit>(w, "handle.name");
+  name->setText("lid");
+  emit name->editingFinished();
+  settle();
+  EXPECT_EQ(handleNamed(w.document()->cell(), "box", "top", a), nullptr);
+  ASSERT_NE(handleNamed(w.document()->cell(), "box", "lid", a), nullptr);
+  EXPECT_NE(itemFor(w, kHandle, "box", "lid"), nullptr);
+  EXPECT_TRUE(field<QLabel>(w, "inspectorTitle")->text().contains("box/lid"));
+  // Four undo steps (clearance, z, mask, rename) give back the original handle.
+  auto* undo = field<QAction>(w, "actionUndo");
+  EXPECT_TRUE(undo->text().contains("lid") || undo->text().contains("top"))
+      << undo->text().toStdString();
+  for (int k = 0; k < 4; ++k) undo->trigger();
+  settle();
+  const auto* top = handleNamed(w.document()->cell(), "box", "top", a);
+  ASSERT_NE(top, nullptr);
+  EXPECT_DOUBLE_EQ(top->clearance, clearance);
+  EXPECT_EQ(top->mask[5], rzBefore);
+  EXPECT_FALSE(w.document()->isModified());
+  // Removed with the inspector's button; undo brings it back.
+  ASSERT_TRUE(select(w, kHandle, "box", "top"));
+  field<QPushButton>(w, "removeAnnotationButton")->click();
+  settle();
+  EXPECT_EQ(handleNamed(w.document()->cell(), "box", "top", a), nullptr);
+  EXPECT_EQ(itemFor(w, kHandle, "box", "top"), nullptr);
+  undo->trigger();
+  settle();
+  EXPECT_NE(handleNamed(w.document()->cell(), "box", "top", a), nullptr);
+  EXPECT_NE(itemFor(w, kHandle, "box", "top"), nullptr);
+}
+
+TEST_F(StudioTest, ARefusedEditShowsTheErrorAndChangesNothing) {
+  MainWindow w;
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  ASSERT_TRUE(select(w, kHandle, "box", "top"));
+  const std::uint64_t revision = w.document()->project().revision();
+  auto* name = field<QLineEdit>(w, "handle.name");
+  name->setText("top_crossed");  // taken by another handle of the box
+  const QString shown = messageBoxTextOf([&] { emit name->editingFinished(); });
+  EXPECT_TRUE(shown.contains("top_crossed")) << shown.toStdString();
+  EXPECT_EQ(w.document()->project().revision(), revision);
+  EXPECT_FALSE(w.document()->isModified());
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("top_crossed"));
+}
+
+TEST_F(StudioTest, AddingGrippersAndHandlesAndAcceptingASuggestion) {
+  MainWindow w;
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  ASSERT_TRUE(select(w, kLink, "box", "box/base_link"));
+  field<QPushButton>(w, "suggestHandlesButton")->click();
+  auto* list = field<QListWidget>(w, "handleSuggestions");
+  ASSERT_NE(list, nullptr);
+  // The 10 cm box: from each face, across each other axis (every width fits the gripper).
+  ASSERT_GE(list->count(), 6);
+  list->setCurrentRow(1);
+  const std::string proposed = list->item(1)->text().section(':', 0, 0).toStdString();
+  field<QPushButton>(w, "acceptSuggestionButton")->click();
+  settle();
+  afford::PartAnnotations a;
+  EXPECT_NE(handleNamed(w.document()->cell(), "box", proposed, a), nullptr) << proposed;
+  // The new handle is selected.
+  EXPECT_TRUE(
+      field<QLabel>(w, "inspectorTitle")->text().contains(QString::fromStdString(proposed)));
+  // A gripper on the table's link, a bare handle on the box.
+  ASSERT_TRUE(select(w, kLink, "table", "table/table_link"));
+  field<QPushButton>(w, "addGripperButton")->click();
+  settle();
+  EXPECT_NE(itemFor(w, kGripper, "table", "table_link_gripper"), nullptr);
+  ASSERT_TRUE(select(w, kLink, "box", "box/base_link"));
+  field<QPushButton>(w, "addHandleButton")->click();
+  settle();
+  EXPECT_NE(handleNamed(w.document()->cell(), "box", "base_link_handle", a), nullptr);
+  // Three edits, three undo steps.
+  for (int k = 0; k < 3; ++k) w.document()->undo();
+  EXPECT_FALSE(w.document()->isModified());
+}
+
+TEST_F(StudioTest, PosesPlaceAndGraspFromTheInspector) {
+  MainWindow w;
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  // The table's base pose.
+  ASSERT_TRUE(select(w, kPart, "table", "table"));
+  field<QDoubleSpinBox>(w, "base.x")->setValue(0.6);
+  EXPECT_DOUBLE_EQ(w.document()->cell().parts[1].basePose.t.x(), 0.6);
+  w.document()->undo();
+  EXPECT_DOUBLE_EQ(w.document()->cell().parts[1].basePose.t.x(), 0.55);
+  // The box's initial pose field, then "Place on" the table top at (0.5, -0.15).
+  ASSERT_TRUE(select(w, kPart, "box", "box"));
+  const auto& values = w.document()->cell().initialJointValues;
+  field<QDoubleSpinBox>(w, "box/root_joint.initial.x")->setValue(0.4);
+  EXPECT_NEAR(values.at("box/root_joint")[0], 0.4, 1e-12);
+  auto* support = field<QComboBox>(w, "placeSupport");
+  ASSERT_NE(support, nullptr);
+  support->setCurrentText("table/top");
+  field<QDoubleSpinBox>(w, "placeX")->setValue(0.5);
+  field<QDoubleSpinBox>(w, "placeY")->setValue(-0.15);
+  field<QPushButton>(w, "placeButton")->click();
+  settle();
+  const std::vector<double> placed = values.at("box/root_joint");
+  // The 10 cm box stands on the table top (z 0.4): its centre 5 cm above, at (x, y).
+  EXPECT_NEAR(placed[0], 0.5, 1e-6);
+  EXPECT_NEAR(placed[1], -0.15, 1e-6);
+  EXPECT_NEAR(placed[2], 0.45, 1e-6);
+  // Grasp the top handle with the arm's gripper: the arm's initial values change, the box
+  // stays.
+  ASSERT_TRUE(select(w, kHandle, "box", "top"));
+  auto* gripper = field<QComboBox>(w, "graspGripper");
+  ASSERT_NE(gripper, nullptr);
+  EXPECT_EQ(gripper->currentText(), "arm/gripper");
+  const auto armBefore =
+      values.count("arm/elbow_joint") ? values.at("arm/elbow_joint") : std::vector<double>{};
+  field<QPushButton>(w, "graspButton")->click();
+  settle();
+  ASSERT_TRUE(values.count("arm/elbow_joint"));
+  EXPECT_NE(values.at("arm/elbow_joint"), armBefore);
+  EXPECT_EQ(values.at("box/root_joint"), placed);
+  EXPECT_TRUE(w.findChild<QAction*>("actionUndo")->text().contains("grasp"))
+      << w.findChild<QAction*>("actionUndo")->text().toStdString();
 }
 
 // The executable chooses its back-end at start: on the offscreen platform afford-studio hands

@@ -33,6 +33,7 @@ class GraphPanel;
 class SolvePanel;
 class RunsPanel;
 class TimelinePanel;
+struct Selection;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -61,6 +62,8 @@ class MainWindow : public QMainWindow {
   void rebuildTree();
   void selectTreeItem(QTreeWidgetItem* item);
   void selectBody(const QString& frameName);
+  /// Makes the tree item of `selection` current (the inspector follows); none: no change.
+  void selectItem(const Selection& selection);
   void showConfiguration(const Vector& q);
   bool maybeSave();
   void addRecentFile(const QString& path);

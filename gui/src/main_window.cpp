@@ -12,12 +12,16 @@
 #include <QMessageBox>
 #include <QSettings>
 #include <QStatusBar>
+#include <QToolBar>
 #include <QTreeWidget>
 #include <QTreeWidgetItemIterator>
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "afford/cell/examples.hpp"
+#include "afford/editor/commands.hpp"
+#include "afford/editor/geometry.hpp"
 #include "afford/graph/export.hpp"
 #include "afford/gui/viewport.hpp"
 #include "afford/io/srdf_writer.hpp"
@@ -57,6 +61,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   viewport_->setObjectName("viewport");
   setCentralWidget(viewport_);
   connect(viewport_, &Viewport::bodyPicked, this, &MainWindow::selectBody);
+  connect(viewport_, &Viewport::facePicked, this, &MainWindow::addContactFromFace);
+  connect(viewport_, &Viewport::facePickMissed, this,
+          [this] { statusBar()->showMessage(tr("No collision geometry under the mouse.")); });
   buildDocks();
   buildMenus();
   backendLabel_ = new QLabel(tr("viewport: %1").arg(toString(viewport_->backend())));
@@ -182,6 +189,25 @@ void MainWindow::buildMenus() {
   redoAction_->setObjectName("actionRedo");
   undoAction_->setEnabled(false);
   redoAction_->setEnabled(false);
+
+  edit->addSeparator();
+  contactFromFace_ = edit->addAction(tr("&Contact from face"));
+  contactFromFace_->setObjectName("actionContactFromFace");
+  contactFromFace_->setCheckable(true);
+  contactFromFace_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_K));
+  contactFromFace_->setToolTip(
+      tr("Click a flat face of a collision geometry in the 3D view to make it a contact "
+         "surface"));
+  connect(contactFromFace_, &QAction::toggled, this, [this](bool on) {
+    viewport_->setFacePicking(on);
+    statusBar()->showMessage(on ? tr("Contact from face: click a flat face in the 3D view.")
+                                : tr("Contact from face: off."));
+  });
+  QToolBar* tools = addToolBar(tr("Tools"));
+  tools->setObjectName("toolsToolBar");
+  tools->addAction(undoAction_);
+  tools->addAction(redoAction_);
+  tools->addAction(contactFromFace_);
 
   viewMenu_ = menuBar()->addMenu(tr("&View"));
   QAction* fit = viewMenu_->addAction(tr("&Fit"), viewport_, &Viewport::fitLastView);
@@ -370,6 +396,41 @@ void MainWindow::selectTreeItem(QTreeWidgetItem* item) {
     s.name = item->data(0, kSelectionRole + 2).toString().toStdString();
   }
   inspector_->setSelection(s);
+}
+
+void MainWindow::addContactFromFace(const FacePick& pick) {
+  if (!document_) return;
+  if (pick.face < 0) {
+    statusBar()->showMessage(
+        tr("%1/%2: no flat face there (a sphere or the side of a cylinder).")
+            .arg(QString::fromStdString(pick.part), QString::fromStdString(pick.link)));
+    return;
+  }
+  const CellPart* part = nullptr;
+  for (const CellPart& p : document_->cell().parts)
+    if (p.prefix == pick.part) part = &p;
+  if (!part) return;
+  const PartAnnotations a = annotationsOf(*part);
+  std::string name = pick.link + "_face";
+  auto used = [&a](const std::string& n) {
+    return std::any_of(a.contacts.begin(), a.contacts.end(),
+                       [&n](const ContactAnnotation& c) { return c.name == n; });
+  };
+  for (int k = 2; used(name); ++k) name = pick.link + "_face_" + std::to_string(k);
+  try {
+    document_->execute(editor::addContact(
+        pick.part, editor::contactFromFace(*part, pick.link, pick.geometry, pick.face, name)));
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(tr("Edit refused: %1").arg(QString::fromStdString(e.what())));
+    showError(tr("Cannot make a contact from this face"), e);
+    return;
+  }
+  selectItem({Selection::Kind::Contact, pick.part, name});
+  statusBar()->showMessage(tr("Contact %1/%2 added (face %3 of collision geometry %4 of %5).")
+                               .arg(QString::fromStdString(pick.part), QString::fromStdString(name))
+                               .arg(pick.face)
+                               .arg(pick.geometry)
+                               .arg(QString::fromStdString(pick.link)));
 }
 
 void MainWindow::selectItem(const Selection& s) {

@@ -14,6 +14,7 @@
 #include <QLineEdit>
 #include <QListWidget>
 #include <QMessageBox>
+#include <QMouseEvent>
 #include <QProcess>
 #include <QPushButton>
 #include <QSlider>
@@ -27,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "afford/cell/examples.hpp"
+#include "afford/editor/geometry.hpp"
 #include "afford/gui/main_window.hpp"
 #include "afford/gui/viewport.hpp"
 #include "afford/storage/project_writer.hpp"
@@ -445,6 +447,73 @@ TEST_F(StudioTest, PosesPlaceAndGraspFromTheInspector) {
   EXPECT_EQ(values.at("box/root_joint"), placed);
   EXPECT_TRUE(w.findChild<QAction*>("actionUndo")->text().contains("grasp"))
       << w.findChild<QAction*>("actionUndo")->text().toStdString();
+}
+
+// A left click (press and release without a move) at widget pixel `at`.
+void click(QWidget* widget, QPointF at) {
+  QMouseEvent press(QEvent::MouseButtonPress, at, widget->mapToGlobal(at), Qt::LeftButton,
+                    Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(widget, &press);
+  QMouseEvent release(QEvent::MouseButtonRelease, at, widget->mapToGlobal(at), Qt::LeftButton,
+                      Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(widget, &release);
+  settle();
+}
+
+TEST_F(StudioTest, AContactSurfaceFromAFacePickOnTheTableTop) {
+  MainWindow w;
+  w.resize(1280, 860);
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  settle();
+  afford::gui::Viewport* view = w.viewport();
+  view->fit(afford::render::View::Top);
+  // The centre of the table top: the table stands at x 0.55, its top 0.4 m high.
+  const auto pixel = view->pixelOf(afford::Vector3(0.55, 0.0, 0.4));
+  ASSERT_TRUE(pixel);
+  ASSERT_TRUE(view->rect().contains(pixel->toPoint()));
+  const auto pick = view->facePickAt(pixel->toPoint());
+  ASSERT_TRUE(pick);
+  EXPECT_EQ(pick->part, "table");
+  EXPECT_EQ(pick->geometry, 0);  // the top board, the first collision box
+  EXPECT_EQ(pick->face, 4);      // its +z face
+  EXPECT_NEAR(pick->point.z(), 0.4, 1e-6);
+  EXPECT_NEAR(pick->point.x(), 0.55, 2e-3);
+
+  auto* tool = w.findChild<QAction*>("actionContactFromFace");
+  ASSERT_NE(tool, nullptr);
+  tool->setChecked(true);
+  const std::size_t before = afford::annotationsOf(w.document()->cell().parts[1]).contacts.size();
+  click(view, *pixel);
+  const auto contacts = afford::annotationsOf(w.document()->cell().parts[1]).contacts;
+  ASSERT_EQ(contacts.size(), before + 1);
+  const afford::ContactAnnotation& made = contacts.back();
+  EXPECT_EQ(made.link, "table_link");
+  afford::Vector3 normal;
+  EXPECT_NEAR(afford::editor::polygonArea(made, &normal), 0.6 * 0.8, 1e-9);
+  EXPECT_NEAR(normal.z(), 1.0, 1e-12);  // the table link is not turned: +z in the world
+  // The new contact is selected, with its normal in the inspector.
+  EXPECT_TRUE(
+      field<QLabel>(w, "inspectorTitle")->text().contains(QString::fromStdString(made.name)));
+  keepScreenshot(w.grab().toImage(), "06-contact-from-face.png");
+
+  // Undone, it is gone; redone and saved, it is in the file.
+  w.findChild<QAction*>("actionUndo")->trigger();
+  EXPECT_EQ(afford::annotationsOf(w.document()->cell().parts[1]).contacts.size(), before);
+  w.findChild<QAction*>("actionRedo")->trigger();
+  ASSERT_TRUE(w.save());
+  afford::storage::OpenOptions ro;
+  ro.readOnly = true;
+  const auto stored = afford::annotationsOf(
+      afford::storage::ProjectDatabase::open(project_, ro).loadCell().parts[1]);
+  ASSERT_EQ(stored.contacts.size(), before + 1);
+  EXPECT_EQ(stored.contacts.back().name, made.name);
+  EXPECT_EQ(stored.contacts.back().points.size(), made.points.size());
+  // Out of the tool, a click selects the body again.
+  tool->setChecked(false);
+  click(view, *pixel);
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("table/table_link"))
+      << w.statusBar()->currentMessage().toStdString();
 }
 
 // The executable chooses its back-end at start: on the offscreen platform afford-studio hands

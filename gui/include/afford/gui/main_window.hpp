@@ -34,6 +34,7 @@ class SolvePanel;
 class RunsPanel;
 class TimelinePanel;
 struct Selection;
+struct FacePick;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -62,6 +63,9 @@ class MainWindow : public QMainWindow {
   void rebuildTree();
   void selectTreeItem(QTreeWidgetItem* item);
   void selectBody(const QString& frameName);
+  /// Contact-from-face tool: a contact surface from the picked face (editor::contactFromFace,
+  /// addContact), then selected.
+  void addContactFromFace(const FacePick& pick);
   /// Makes the tree item of `selection` current (the inspector follows); none: no change.
   void selectItem(const Selection& selection);
   void showConfiguration(const Vector& q);
@@ -91,6 +95,7 @@ class MainWindow : public QMainWindow {
   QMenu* viewMenu_ = nullptr;
   QAction* undoAction_ = nullptr;
   QAction* redoAction_ = nullptr;
+  QAction* contactFromFace_ = nullptr;
   QAction* showFrames_ = nullptr;
   QAction* showContacts_ = nullptr;
   QAction* showGoal_ = nullptr;

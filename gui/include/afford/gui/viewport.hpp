@@ -31,6 +31,20 @@ class Group;
 namespace afford::gui {
 
 enum class ViewportBackend { OpenGL, Software };
+
+/// A point on a face of a link's collision geometry under the mouse (what a contact from face
+/// needs). The fields are those of render::PickHit (afford/render/picking.hpp).
+struct FacePick {
+  std::string part;  ///< prefix
+  std::string link;  ///< the part's own link name, unprefixed
+  int geometry = 0;  ///< index among the link's collision geometries
+  /// As editor::contactFromFace takes it: a triangle of a mesh, 0..5 for a box's +x -x +y -y
+  /// +z -z, 0 / 1 for a cylinder's +z / -z cap; -1 for no flat face (a sphere, a cylinder's
+  /// side).
+  int face = -1;
+  Vector3 point, normal;  ///< world frame; the normal out of the body
+  double distance = 0.0;  ///< from the ray's origin
+};
 const char* toString(ViewportBackend backend);
 
 /// Base of both back-ends: camera (orbit with the left button, pan with the middle or
@@ -53,6 +67,15 @@ class Viewport : public QWidget {
   void fitLastView();
   /// The prefixed name of the body frame under widget pixel `position`, ghost excluded.
   std::optional<std::string> bodyAt(QPoint position) const;
+  /// The nearest face of the collision geometry (of the configuration shown) under widget
+  /// pixel `position`; nullopt when the ray meets none.
+  std::optional<FacePick> facePickAt(QPoint position) const;
+  /// Where the world point `p` is drawn, in widget pixels; nullopt behind the camera.
+  std::optional<QPointF> pixelOf(const Vector3& p) const;
+  /// In face-picking mode a click reports facePicked (or facePickMissed) instead of
+  /// bodyPicked.
+  void setFacePicking(bool on) { facePicking_ = on; }
+  bool facePicking() const { return facePicking_; }
   /// The picture as last drawn, at the widget's size.
   virtual QImage grabFrame() = 0;
   /// Redraws (after the scene's configuration or overlays changed).
@@ -62,6 +85,9 @@ class Viewport : public QWidget {
  signals:
   /// A click (without drag) on a body.
   void bodyPicked(const QString& frameName);
+  /// A click in face-picking mode on collision geometry, and one that met none.
+  void facePicked(const afford::gui::FacePick& pick);
+  void facePickMissed();
 
  protected:
   /// The node the back-end draws: lights and the scene's root.
@@ -78,8 +104,11 @@ class Viewport : public QWidget {
   render::View lastView_ = render::View::Iso;
   struct Lights;
   std::unique_ptr<Lights> lights_;
+  /// World ray through the centre of widget pixel `position`: origin and unit direction.
+  std::pair<Vector3, Vector3> rayAt(QPoint position) const;
   QPoint pressPosition_, lastPosition_;
   bool dragged_ = false;
+  bool facePicking_ = false;
 };
 
 /// The back-end this executable links (defined by the back-end library).

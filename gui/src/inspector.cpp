@@ -10,6 +10,9 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSlider>
+#include <QSplitter>
+#include <QStyle>
+#include <QTimer>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -18,6 +21,7 @@
 #include "afford/editor/commands.hpp"
 #include "afford/editor/geometry.hpp"
 #include "afford/model/kinematics.hpp"
+#include "afford/storage/solve_run.hpp"
 #include "panels.hpp"
 
 namespace afford::gui {
@@ -539,17 +543,46 @@ void Inspector::populate() {
 }
 
 TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent) {
-  list_ = new QTreeWidget(this);
+  list_ = new QTreeWidget;
   list_->setObjectName("taskList");
   list_->setHeaderLabels({tr("joint"), tr("initial"), tr("goal")});
   list_->setRootIsDecorated(false);
+  summary_ = new QLabel;
+  summary_->setObjectName("diagnosticsSummary");
+  summary_->setWordWrap(true);
+  diagnosticsList_ = new QTreeWidget;
+  diagnosticsList_->setObjectName("diagnosticsList");
+  diagnosticsList_->setHeaderLabels({tr("diagnostic"), tr("message")});
+  diagnosticsList_->setRootIsDecorated(false);
+  diagnosticsList_->setWordWrap(true);
+  connect(diagnosticsList_, &QTreeWidget::itemClicked, this, [this](QTreeWidgetItem* item) {
+    emit subjectsActivated(item->data(0, Qt::UserRole).toStringList());
+  });
+  timer_ = new QTimer(this);
+  timer_->setSingleShot(true);
+  timer_->setInterval(300);
+  connect(timer_, &QTimer::timeout, this, &TaskPanel::runDiagnostics);
+  auto* split = new QSplitter(Qt::Vertical);
+  split->addWidget(list_);
+  auto* diagnosticsBox = new QWidget;
+  auto* v = new QVBoxLayout(diagnosticsBox);
+  v->setContentsMargins(0, 0, 0, 0);
+  v->addWidget(summary_);
+  v->addWidget(diagnosticsList_, 1);
+  split->addWidget(diagnosticsBox);
+  split->setStretchFactor(1, 2);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(list_);
+  layout->addWidget(split);
 }
 
 void TaskPanel::setDocument(StudioDocument* document) {
   document_ = document;
+  diagnostics_.clear();
+  diagnosedRevision_.reset();
+  diagnosticsList_->setProperty("diagnosedRevision", QVariant());
+  diagnosticsList_->clear();
+  summary_->clear();
   refresh();
 }
 
@@ -569,6 +602,64 @@ void TaskPanel::refresh() {
     new QTreeWidgetItem(list_, {QString::fromStdString(joint), texts.first,
                                 texts.second.isEmpty() ? tr("free") : texts.second});
   list_->header()->resizeSections(QHeaderView::ResizeToContents);
+  if (!diagnosedRevision_ || document_->project().revision() != *diagnosedRevision_) {
+    summary_->setText(tr("Checking the task..."));
+    timer_->start();  // restarted by every edit: one run when they pause
+  }
+}
+
+void TaskPanel::runDiagnostics() {
+  timer_->stop();
+  if (!document_) return;
+  const CellDescription cell = document_->cell();
+  const SolveSettings settings = document_->settings();
+  DiagnosticOptions options;
+  options.seed = settings.seed;
+  diagnostics_.clear();
+  try {
+    // As `afford check` and Solve: the same problem (collision matrix of 2000 samples).
+    diagnostics_ = diagnoseCell(
+                       cell,
+                       [&](const CellDescription& c) {
+                         return storage::buildSolveProblem(c, 2000, settings.seed);
+                       },
+                       options)
+                       .diagnostics;
+  } catch (const std::exception& e) {
+    diagnostics_.push_back({Severity::Error, "diagnostics-failed", e.what(), {}, ""});
+  }
+  diagnosedRevision_ = document_->project().revision();
+  // For tests and accessibility tools: which revision the list describes.
+  diagnosticsList_->setProperty("diagnosedRevision", qulonglong(*diagnosedRevision_));
+  diagnosticsList_->clear();
+  int counts[3] = {0, 0, 0};
+  for (const Diagnostic& d : diagnostics_) {
+    ++counts[int(d.severity)];
+    auto* item = new QTreeWidgetItem(
+        diagnosticsList_, {QString::fromStdString(d.code), QString::fromStdString(d.message)});
+    const QStyle::StandardPixmap icon =
+        d.severity == Severity::Error     ? QStyle::SP_MessageBoxCritical
+        : d.severity == Severity::Warning ? QStyle::SP_MessageBoxWarning
+                                          : QStyle::SP_MessageBoxInformation;
+    item->setIcon(0, style()->standardIcon(icon));
+    QStringList subjects;
+    for (const std::string& subject : d.subjects) subjects << QString::fromStdString(subject);
+    item->setData(0, Qt::UserRole, subjects);
+    item->setData(0, Qt::UserRole + 1, QString(toString(d.severity)));
+    const QString tip =
+        QString::fromStdString(d.message) +
+        (d.fix.empty() ? QString() : "\n" + tr("Fix: ") + QString::fromStdString(d.fix));
+    item->setToolTip(0, tip);
+    item->setToolTip(1, tip);
+  }
+  diagnosticsList_->resizeColumnToContents(0);
+  summary_->setText(diagnostics_.empty()
+                        ? tr("No finding: the task is ready to solve.")
+                        : tr("%1 error(s), %2 warning(s), %3 info — click one to see the "
+                             "object concerned.")
+                              .arg(counts[0])
+                              .arg(counts[1])
+                              .arg(counts[2]));
 }
 
 }  // namespace afford::gui

@@ -101,6 +101,8 @@ void MainWindow::buildDocks() {
   inspector_->onSelect = [this](const Selection& s) { selectItem(s); };
   dock(inspector_, tr("Inspector"), Qt::LeftDockWidgetArea);
   task_ = new TaskPanel;
+  task_->setObjectName("taskPanel");
+  connect(task_, &TaskPanel::subjectsActivated, this, &MainWindow::focusSubjects);
   auto* taskDock = dock(task_, tr("Task"), Qt::RightDockWidgetArea);
   solve_ = new SolvePanel;
   solve_->setObjectName("solvePanel");
@@ -290,7 +292,11 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
       showError(tr("Graph"), e);
     }
   });
-  connect(d, &StudioDocument::taskChanged, this, [this] { graph_->setDocument(document_.get()); });
+  connect(d, &StudioDocument::taskChanged, this, [this] {
+    graph_->setDocument(document_.get());
+    task_->refresh();
+  });
+  connect(d, &StudioDocument::settingsChanged, this, [this] { task_->refresh(); });
   connect(d, &StudioDocument::undoStateChanged, this, [this] {
     undoAction_->setEnabled(document_->canUndo());
     redoAction_->setEnabled(document_->canRedo());
@@ -431,6 +437,63 @@ void MainWindow::addContactFromFace(const FacePick& pick) {
                                .arg(pick.face)
                                .arg(pick.geometry)
                                .arg(QString::fromStdString(pick.link)));
+}
+
+void MainWindow::focusSubjects(const QStringList& subjects) {
+  if (!document_) return;
+  const Model& model = *document_->model();
+  // The first subject the scene tree shows is selected; the bodies of every subject framed.
+  std::vector<std::string> bodies;
+  std::optional<Selection> chosen;
+  for (const QString& text : subjects) {
+    const std::string subject = text.toStdString();
+    std::optional<Selection> s;
+    const auto slash = subject.find('/');
+    const std::string prefix = subject.substr(0, slash);
+    const CellPart* part = nullptr;
+    for (const CellPart& p : document_->cell().parts)
+      if (p.prefix == prefix) part = &p;
+    if (!part) continue;  // "rule N"
+    const int partIndex = [&] {
+      for (std::size_t k = 0; k < model.parts.size(); ++k)
+        if (model.parts[k].prefix == prefix) return int(k);
+      return -1;
+    }();
+    if (slash == std::string::npos) {
+      s = Selection{Selection::Kind::Part, prefix, prefix};
+      if (partIndex >= 0)
+        for (FrameIndex f : model.parts[std::size_t(partIndex)].bodies)
+          bodies.push_back(model.frames[std::size_t(f)].name);
+    } else {
+      const std::string name = subject.substr(slash + 1);
+      const PartAnnotations a = annotationsOf(*part);
+      auto bodyOfLink = [&](const std::string& link) { bodies.push_back(prefix + "/" + link); };
+      auto annotation = [&](const auto& list, Selection::Kind kind) {
+        for (const auto& x : list)
+          if (!s && x.name == name) {
+            s = Selection{kind, prefix, name};
+            bodyOfLink(x.link);
+          }
+      };
+      annotation(a.handles, Selection::Kind::Handle);
+      annotation(a.grippers, Selection::Kind::Gripper);
+      annotation(a.contacts, Selection::Kind::Contact);
+      if (!s && model.findFrame(subject)) {
+        s = Selection{Selection::Kind::Link, prefix, subject};
+        bodies.push_back(subject);
+      }
+      if (!s && model.findJoint(subject)) {
+        // A joint: its part, whose inspector has the joint's slider; the joint's child body.
+        s = Selection{Selection::Kind::Part, prefix, prefix};
+        const JointIndex j = *model.findJoint(subject);
+        for (const Frame& f : model.frames)
+          if (f.type == FrameType::Body && f.parentJoint == j) bodies.push_back(f.name);
+      }
+    }
+    if (s && !chosen) chosen = s;
+  }
+  if (chosen) selectItem(*chosen);
+  viewport_->frameBodies(bodies);
 }
 
 void MainWindow::selectItem(const Selection& s) {

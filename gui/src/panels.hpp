@@ -14,6 +14,7 @@
 
 #include "afford/editor/geometry.hpp"
 #include "afford/gui/studio_document.hpp"
+#include "afford/planning/diagnostics.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/storage/run.hpp"
 
@@ -95,17 +96,35 @@ class Inspector : public QWidget {
   std::vector<editor::HandleProposal> proposals_;
 };
 
-/// The task: initial and goal values of the joints the cell lists.
+/// The task: initial and goal values of the joints the cell lists, and the task diagnostics
+/// (core's diagnoseCell, as `afford check` runs it), recomputed 300 ms after the edits pause.
 class TaskPanel : public QWidget {
   Q_OBJECT
  public:
   explicit TaskPanel(QWidget* parent = nullptr);
   void setDocument(StudioDocument* document);
+  /// Rereads the joint values and schedules the diagnostics.
   void refresh();
+  /// Recomputes the diagnostics now (the timer's work) and shows them.
+  void runDiagnostics();
+  /// The document revision the list shows the diagnostics of (none yet: nullopt). Also the
+  /// list's "diagnosedRevision" property.
+  std::optional<std::uint64_t> diagnosedRevision() const { return diagnosedRevision_; }
+  const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+
+ signals:
+  /// A diagnostic was clicked: its subjects (prefixed names: parts, links, joints, handles,
+  /// grippers, "rule N").
+  void subjectsActivated(const QStringList& subjects);
 
  private:
   StudioDocument* document_ = nullptr;
   QTreeWidget* list_ = nullptr;
+  QTreeWidget* diagnosticsList_ = nullptr;
+  QLabel* summary_ = nullptr;
+  QTimer* timer_ = nullptr;
+  std::vector<Diagnostic> diagnostics_;
+  std::optional<std::uint64_t> diagnosedRevision_;
 };
 
 /// The constraint graph laid out by Graphviz (dot), the states of a run highlighted, and the

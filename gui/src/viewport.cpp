@@ -2,6 +2,7 @@
 
 #include <QMouseEvent>
 #include <QWheelEvent>
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -79,6 +80,39 @@ void Viewport::fit(render::View view) {
 
 void Viewport::fitLastView() {
   fit(lastView_);
+}
+
+bool Viewport::frameBodies(const std::vector<std::string>& frames) {
+  if (!scene_ || frames.empty()) return false;
+  // Body transforms are named after their body frame (render::Scene); their bounds are in
+  // the scene root's frame, the world.
+  osg::BoundingSphere bound;
+  std::vector<osg::Node*> stack{scene_->root().get()};
+  while (!stack.empty()) {
+    osg::Node* node = stack.back();
+    stack.pop_back();
+    if (node->getName() == "ghost") continue;
+    if (node->asTransform() &&
+        std::find(frames.begin(), frames.end(), node->getName()) != frames.end()) {
+      bound.expandBy(node->getBound());
+      continue;
+    }
+    if (osg::Group* group = node->asGroup())
+      for (unsigned k = 0; k < group->getNumChildren(); ++k) stack.push_back(group->getChild(k));
+  }
+  if (!bound.valid()) return false;
+  // The view direction is kept; the bounding sphere fills the height of the picture (5 %
+  // margin).
+  const Vector3 back = (camera_.eye - camera_.target).normalized();
+  const Vector3 centre(bound.center().x(), bound.center().y(), bound.center().z());
+  const double r = std::max(double(bound.radius()), 0.05);
+  render::Camera framed = camera_;
+  framed.target = centre;
+  const double distance = r / std::sin(0.5 * camera_.verticalFovDegrees * M_PI / 180.0) * 1.05;
+  framed.eye = centre + distance * back;
+  framed.orthoHalfHeight = 1.05 * r;
+  setCamera(framed);
+  return true;
 }
 
 namespace {

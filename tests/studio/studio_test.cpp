@@ -516,6 +516,78 @@ TEST_F(StudioTest, AContactSurfaceFromAFacePickOnTheTableTop) {
       << w.statusBar()->currentMessage().toStdString();
 }
 
+// Waits until the Task panel's diagnostics describe the document's current revision.
+bool diagnosticsCurrent(MainWindow& w) {
+  auto* list = w.findChild<QTreeWidget*>("diagnosticsList");
+  return waitFor(
+      [&] {
+        const QVariant shown = list->property("diagnosedRevision");
+        return shown.isValid() && shown.toULongLong() == w.document()->project().revision();
+      },
+      120);
+}
+
+QTreeWidgetItem* diagnosticItem(MainWindow& w, const QString& code) {
+  auto* list = w.findChild<QTreeWidget*>("diagnosticsList");
+  for (int k = 0; k < list->topLevelItemCount(); ++k)
+    if (list->topLevelItem(k)->text(0) == code) return list->topLevelItem(k);
+  return nullptr;
+}
+
+TEST_F(StudioTest, DiagnosticsListTheTaskProblemsAndAClickShowsTheObjectConcerned) {
+  // A crafted cell: the elbow far outside its limits, the box sunk 3 cm into the table top.
+  afford::CellDescription cell = afford::exampleCell("pick-place");
+  cell.initialJointValues["arm/elbow_joint"] = {100.0};
+  cell.initialJointValues["box/root_joint"][2] = 0.42;
+  const std::string file = (dir_ / "broken.afford").string();
+  afford::storage::writeProject(cell, afford::SolveSettings(), file, false);
+  MainWindow w;
+  w.resize(1280, 860);
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(file)));
+  ASSERT_TRUE(diagnosticsCurrent(w));
+  QTreeWidgetItem* limits = diagnosticItem(w, "initial-out-of-limits");
+  QTreeWidgetItem* collision = diagnosticItem(w, "initial-collision");
+  ASSERT_NE(limits, nullptr);
+  ASSERT_NE(collision, nullptr);
+  EXPECT_TRUE(limits->text(1).contains("arm/elbow_joint")) << limits->text(1).toStdString();
+  EXPECT_EQ(limits->data(0, Qt::UserRole + 1).toString(), "error");
+  EXPECT_FALSE(limits->icon(0).isNull());
+  auto* taskDock = w.findChild<QDockWidget*>("TaskDock");
+  taskDock->raise();
+  settle();
+  keepScreenshot(w.grab().toImage(), "07-diagnostics.png");
+
+  // A click on the collision selects the box's link in the tree and frames it.
+  auto* list = w.findChild<QTreeWidget*>("diagnosticsList");
+  auto* tree = w.findChild<QTreeWidget*>("sceneTree");
+  const afford::render::Camera before = w.viewport()->camera();
+  emit list->itemClicked(collision, 0);
+  settle();
+  ASSERT_NE(tree->currentItem(), nullptr);
+  const QStringList subjects = collision->data(0, Qt::UserRole).toStringList();
+  ASSERT_FALSE(subjects.isEmpty());
+  EXPECT_EQ(tree->currentItem()->data(0, Qt::UserRole + 2).toString(), subjects.front());
+  const afford::render::Camera framed = w.viewport()->camera();
+  EXPECT_NE(framed.target, before.target);
+  // The view looks at the two bodies in contact, the box (0.45, 0.2) and the table.
+  EXPECT_LT((framed.eye - framed.target).norm(), (before.eye - before.target).norm());
+  // A click on the joint selects its robot, whose inspector has the joint's slider.
+  emit list->itemClicked(limits, 0);
+  settle();
+  EXPECT_EQ(tree->currentItem()->data(0, Qt::UserRole).toInt(), kPart);
+  EXPECT_EQ(tree->currentItem()->text(0), "arm");
+  auto* elbow = w.findChild<QDoubleSpinBox*>("jointValue:arm/elbow_joint");
+  ASSERT_NE(elbow, nullptr);
+  // Fixed through the inspector, the finding goes away once the list is recomputed.
+  elbow->setValue(0.5);
+  ASSERT_TRUE(diagnosticsCurrent(w));
+  EXPECT_DOUBLE_EQ(w.document()->cell().initialJointValues.at("arm/elbow_joint").front(), 0.5);
+  if (QTreeWidgetItem* left = diagnosticItem(w, "initial-out-of-limits"))
+    ADD_FAILURE() << left->text(1).toStdString();
+  EXPECT_NE(diagnosticItem(w, "initial-collision"), nullptr);
+}
+
 // The executable chooses its back-end at start: on the offscreen platform afford-studio hands
 // over to afford-studio-software; under Xvfb it keeps OpenGL.
 QProcess::ProcessError runStudio(const QStringList& args, const QProcessEnvironment& env,

@@ -66,6 +66,9 @@ class MainWindow : public QMainWindow {
   /// Contact-from-face tool: a contact surface from the picked face (editor::contactFromFace,
   /// addContact), then selected.
   void addContactFromFace(const FacePick& pick);
+  /// A diagnostic's subjects clicked: the first one the tree shows selected, the bodies of all
+  /// framed in the viewport.
+  void focusSubjects(const QStringList& subjects);
   /// Makes the tree item of `selection` current (the inspector follows); none: no change.
   void selectItem(const Selection& selection);
   void showConfiguration(const Vector& q);

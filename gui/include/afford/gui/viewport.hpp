@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "afford/render/camera.hpp"
 #include "afford/render/scene.hpp"
@@ -65,6 +66,9 @@ class Viewport : public QWidget {
   void fit(render::View view);
   /// Fits again from the last named view (after the scene changed size).
   void fitLastView();
+  /// Frames the bodies named (prefixed body frame names) from the current view direction;
+  /// names not drawn are ignored. Returns whether one was found.
+  bool frameBodies(const std::vector<std::string>& frames);
   /// The prefixed name of the body frame under widget pixel `position`, ghost excluded.
   std::optional<std::string> bodyAt(QPoint position) const;
   /// The nearest face of the collision geometry (of the configuration shown) under widget

@@ -8,14 +8,18 @@
 #include <QGraphicsRectItem>
 #include <QGraphicsScene>
 #include <QGraphicsSimpleTextItem>
+#include <QHBoxLayout>
 #include <QHeaderView>
+#include <QPushButton>
 #include <QSplitter>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <map>
 #include <set>
 
+#include "afford/editor/commands.hpp"
 #include "afford/graph/export.hpp"
 #include "afford/graph/graph.hpp"
 #include "panels.hpp"
@@ -67,9 +71,80 @@ GraphPanel::GraphPanel(QWidget* parent) : QWidget(parent) {
       scene_->addSimpleText(tr("The constraint graph cannot be built: %1").arg(e.what()));
     }
   });
+  // Weights: one row per transition or chain a planner selects (inner chain edges carry 1).
+  weights_ = new QTableWidget(0, 3);
+  weights_->setObjectName("graphWeights");
+  weights_->setHorizontalHeaderLabels({tr("transition or chain"), tr("kind"), tr("weight")});
+  weights_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  weights_->setToolTip(
+      tr("How often a planner picks the transition among those leaving its state. Clear a "
+         "weight to go back to the default."));
+  connect(weights_, &QTableWidget::itemChanged, this, [this](QTableWidgetItem* item) {
+    if (filling_ || item->column() != 2 || !document_) return;
+    const std::string name = weights_->item(item->row(), 0)->text().toStdString();
+    const QString text = item->text().trimmed();
+    bool ok = true;
+    const double value = text.toDouble(&ok);
+    try {
+      if (text.isEmpty())
+        document_->execute(editor::setGraphWeight(name, std::nullopt));
+      else if (!ok)
+        throw std::invalid_argument("graph weight '" + text.toStdString() + "' of '" + name +
+                                    "' is not a number");
+      else
+        document_->execute(editor::setGraphWeight(name, value));
+    } catch (const std::exception& e) {
+      // Back to the document's values, after this signal (the item is deleted then).
+      QTimer::singleShot(0, this, [this] { fillTables(); });
+      if (onError) onError(e);
+    }
+  });
+  // Rules: edited in the table, applied as one set-rules command.
+  rules_ = new QTableWidget(0, 3);
+  rules_->setObjectName("graphRules");
+  rules_->setHorizontalHeaderLabels({tr("grippers (regex)"), tr("handles (regex)"), tr("allow")});
+  rules_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  auto* addRule = new QPushButton(tr("Add rule"));
+  addRule->setObjectName("addRuleButton");
+  connect(addRule, &QPushButton::clicked, this, [this] { appendRule(GraphRule()); });
+  auto* removeRule = new QPushButton(tr("Remove rule"));
+  removeRule->setObjectName("removeRuleButton");
+  connect(removeRule, &QPushButton::clicked, this, [this] {
+    if (rules_->currentRow() >= 0) rules_->removeRow(rules_->currentRow());
+  });
+  auto* applyRules = new QPushButton(tr("Apply rules"));
+  applyRules->setObjectName("applyRulesButton");
+  connect(applyRules, &QPushButton::clicked, this, [this] {
+    if (!document_) return;
+    std::vector<GraphRule> rules;
+    for (int r = 0; r < rules_->rowCount(); ++r)
+      rules.push_back({rules_->item(r, 0)->text().toStdString(),
+                       rules_->item(r, 1)->text().toStdString(),
+                       rules_->item(r, 2)->checkState() == Qt::Checked});
+    try {
+      document_->execute(editor::setGraphRules(std::move(rules)));
+    } catch (const std::exception& e) {
+      if (onError) onError(e);
+    }
+  });
+  auto* rulesBox = new QWidget;
+  auto* rulesLayout = new QVBoxLayout(rulesBox);
+  rulesLayout->setContentsMargins(0, 0, 0, 0);
+  rulesLayout->addWidget(rules_, 1);
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(addRule);
+  buttons->addWidget(removeRule);
+  buttons->addStretch(1);
+  buttons->addWidget(applyRules);
+  rulesLayout->addLayout(buttons);
+  auto* tabs = new QTabWidget;
+  tabs->setObjectName("graphTabs");
+  tabs->addTab(statistics_, tr("Run statistics"));
+  tabs->addTab(weights_, tr("Weights"));
+  tabs->addTab(rulesBox, tr("Rules"));
   auto* split = new QSplitter(Qt::Vertical);
   split->addWidget(view_);
-  split->addWidget(statistics_);
+  split->addWidget(tabs);
   split->setStretchFactor(0, 3);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
@@ -77,12 +152,16 @@ GraphPanel::GraphPanel(QWidget* parent) : QWidget(parent) {
 }
 
 void GraphPanel::setDocument(StudioDocument* document) {
+  // Another document: nothing of the last one stays. The same one edited: the old picture
+  // stays until the new layout replaces it.
+  if (document != document_) {
+    scene_->clear();
+    stateItems_.clear();
+    transitionItems_.clear();
+    statistics_->setRowCount(0);
+    highlighted_ = 0;
+  }
   document_ = document;
-  scene_->clear();
-  stateItems_.clear();
-  transitionItems_.clear();
-  statistics_->setRowCount(0);
-  highlighted_ = 0;
   // Laid out when shown, and after edits only once they pause (300 ms): Graphviz takes
   // seconds for the larger graphs, and every model or task edit changes the graph.
   stale_ = document_ != nullptr;
@@ -92,11 +171,56 @@ void GraphPanel::setDocument(StudioDocument* document) {
 void GraphPanel::ensureLayout() {
   if (!stale_ || !document_) return;
   stale_ = false;
+  fillTables();
   layout();
+}
+
+void GraphPanel::appendRule(const GraphRule& rule) {
+  const int row = rules_->rowCount();
+  rules_->insertRow(row);
+  rules_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(rule.grippers)));
+  rules_->setItem(row, 1, new QTableWidgetItem(QString::fromStdString(rule.handles)));
+  auto* allow = new QTableWidgetItem(rule.allow ? tr("allow") : tr("forbid"));
+  allow->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsUserCheckable);
+  allow->setCheckState(rule.allow ? Qt::Checked : Qt::Unchecked);
+  rules_->setItem(row, 2, allow);
+}
+
+void GraphPanel::fillTables() {
+  if (!document_) return;
+  filling_ = true;
+  const CellDescription& cell = document_->cell();
+  rules_->setRowCount(0);
+  for (const GraphRule& rule : cell.graphRules) appendRule(rule);
+  weights_->setRowCount(0);
+  const Graph& graph = *document_->graphProblem()->graph;
+  auto row = [&](const std::string& name, TransitionKind kind, double weight) {
+    const int r = weights_->rowCount();
+    weights_->insertRow(r);
+    auto* n = new QTableWidgetItem(QString::fromStdString(name));
+    n->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+    weights_->setItem(r, 0, n);
+    auto* k = new QTableWidgetItem(toString(kind));
+    k->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+    weights_->setItem(r, 1, k);
+    auto* w = new QTableWidgetItem(QString::number(weight, 'g', 6));
+    if (!cell.graphWeights.count(name))
+      w->setForeground(palette().brush(QPalette::PlaceholderText));
+    weights_->setItem(r, 2, w);
+  };
+  for (const WaypointChain& c : graph.chains()) row(c.name, c.kind, c.weight);
+  for (const Transition& t : graph.transitions())
+    if (t.chain < 0) row(t.name, t.kind, t.weight);
+  weights_->resizeColumnToContents(1);
+  filling_ = false;
 }
 
 void GraphPanel::layout() {
   const Graph& graph = *document_->graphProblem()->graph;
+  scene_->clear();
+  stateItems_.clear();
+  transitionItems_.clear();
+  highlighted_ = 0;
   const std::string dot = toDot(graph);
   Layout gv;
   gv.graph = agmemread(dot.c_str());

@@ -110,6 +110,10 @@ void MainWindow::buildDocks() {
   auto* solveDock = dock(solve_, tr("Solve"), Qt::RightDockWidgetArea);
   graph_ = new GraphPanel;
   graph_->setObjectName("graphPanel");
+  graph_->onError = [this](const std::exception& e) {
+    statusBar()->showMessage(tr("Edit refused: %1").arg(QString::fromStdString(e.what())));
+    showError(tr("Edit refused"), e);
+  };
   auto* graphDock = dock(graph_, tr("Graph"), Qt::RightDockWidgetArea);
   tabifyDockWidget(taskDock, graphDock);
   tabifyDockWidget(graphDock, solveDock);
@@ -267,6 +271,7 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
   if (solve_->solving()) solve_->cancel();
   replaying_ = false;
   timeline_->clear();
+  graph_->setDocument(nullptr);  // forgets the last document's graph and run
   document_ = std::move(document);
   StudioDocument* d = document_.get();
   connect(d, &StudioDocument::initialConfigurationChanged, this, [this] {

@@ -127,8 +127,9 @@ class TaskPanel : public QWidget {
   std::optional<std::uint64_t> diagnosedRevision_;
 };
 
-/// The constraint graph laid out by Graphviz (dot), the states of a run highlighted, and the
-/// per-transition statistics of the run.
+/// The constraint graph laid out by Graphviz (dot), the states of a run highlighted, the
+/// per-transition statistics of the run, and the graph's weights and rules edited
+/// (setGraphWeight, setGraphRules).
 class GraphPanel : public QWidget {
   Q_OBJECT
  public:
@@ -141,6 +142,8 @@ class GraphPanel : public QWidget {
   /// Highlights the states and transitions `run` went through and shows its statistics.
   void showRun(const storage::RunRecord& run);
   int highlightedStates() const { return highlighted_; }
+  /// Reports an edit of a weight or of the rules the document refused.
+  std::function<void(const std::exception&)> onError;
 
  protected:
   /// Keeps the whole graph in view (the first layout happens before the dock has a size).
@@ -149,8 +152,14 @@ class GraphPanel : public QWidget {
 
  private:
   void layout();
+  /// The weights of the graph's transitions and chains, the rules of the cell.
+  void fillTables();
+  void appendRule(const GraphRule& rule);
   StudioDocument* document_ = nullptr;
   QGraphicsScene* scene_ = nullptr;
+  QTableWidget* weights_ = nullptr;
+  QTableWidget* rules_ = nullptr;
+  bool filling_ = false;
   QGraphicsView* view_ = nullptr;
   QTableWidget* statistics_ = nullptr;
   std::vector<QGraphicsItem*> stateItems_;

@@ -20,6 +20,7 @@
 #include <QSlider>
 #include <QStandardPaths>
 #include <QStatusBar>
+#include <QTableWidget>
 #include <QTimer>
 #include <QTreeWidget>
 #include <cstdlib>
@@ -29,6 +30,7 @@
 
 #include "afford/cell/examples.hpp"
 #include "afford/editor/geometry.hpp"
+#include "afford/graph/graph.hpp"
 #include "afford/gui/main_window.hpp"
 #include "afford/gui/viewport.hpp"
 #include "afford/storage/project_writer.hpp"
@@ -586,6 +588,56 @@ TEST_F(StudioTest, DiagnosticsListTheTaskProblemsAndAClickShowsTheObjectConcerne
   if (QTreeWidgetItem* left = diagnosticItem(w, "initial-out-of-limits"))
     ADD_FAILURE() << left->text(1).toStdString();
   EXPECT_NE(diagnosticItem(w, "initial-collision"), nullptr);
+}
+
+TEST_F(StudioTest, GraphWeightsAndRulesAreEditedInTheGraphPanel) {
+  MainWindow w;
+  w.resize(1280, 860);
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  w.findChild<QDockWidget*>("GraphDock")->raise();
+  settle();
+  auto* weights = w.findChild<QTableWidget*>("graphWeights");
+  ASSERT_NE(weights, nullptr);
+  ASSERT_TRUE(waitFor([&] { return weights->rowCount() > 0; }, 60));
+  // The first transition a planner selects, at its default weight.
+  const std::string name = weights->item(0, 0)->text().toStdString();
+  EXPECT_EQ(weights->item(0, 2)->text(), "1");
+  EXPECT_FALSE(w.document()->cell().graphWeights.count(name));
+  weights->item(0, 2)->setText("2.5");
+  ASSERT_TRUE(w.document()->cell().graphWeights.count(name)) << name;
+  EXPECT_DOUBLE_EQ(w.document()->cell().graphWeights.at(name), 2.5);
+  // The graph the planners get carries it.
+  const afford::Graph& graph = *w.document()->graphProblem()->graph;
+  double weight = 0.0;
+  for (const auto& c : graph.chains())
+    if (c.name == name) weight = c.weight;
+  for (const auto& t : graph.transitions())
+    if (t.name == name && t.chain < 0) weight = t.weight;
+  EXPECT_DOUBLE_EQ(weight, 2.5);
+  w.findChild<QAction*>("actionUndo")->trigger();
+  EXPECT_FALSE(w.document()->cell().graphWeights.count(name));
+  // A negative weight is refused, with the message, and the table shows the value again.
+  ASSERT_TRUE(waitFor([&] { return weights->rowCount() > 0; }, 60));
+  const QString shown = messageBoxTextOf([&] { weights->item(0, 2)->setText("-1"); });
+  EXPECT_TRUE(shown.contains("-1")) << shown.toStdString();
+  EXPECT_FALSE(w.document()->cell().graphWeights.count(name));
+
+  // A rule forbidding the crossed top handle, applied as one command.
+  auto* rules = w.findChild<QTableWidget*>("graphRules");
+  w.findChild<QPushButton*>("addRuleButton")->click();
+  ASSERT_EQ(rules->rowCount(), 1);
+  rules->item(0, 1)->setText("box/top_crossed");
+  rules->item(0, 2)->setCheckState(Qt::Unchecked);
+  w.findChild<QPushButton*>("applyRulesButton")->click();
+  const auto& stored = w.document()->cell().graphRules;
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_EQ(stored[0].grippers, ".*");
+  EXPECT_EQ(stored[0].handles, "box/top_crossed");
+  EXPECT_FALSE(stored[0].allow);
+  w.findChild<QAction*>("actionUndo")->trigger();
+  EXPECT_TRUE(w.document()->cell().graphRules.empty());
+  EXPECT_FALSE(w.document()->isModified());
 }
 
 // The executable chooses its back-end at start: on the offscreen platform afford-studio hands

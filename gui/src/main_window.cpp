@@ -119,6 +119,7 @@ void MainWindow::buildDocks() {
   tabifyDockWidget(graphDock, solveDock);
   runs_ = new RunsPanel;
   runs_->setObjectName("runsPanel");
+  runs_->onError = [this](const std::exception& e) { showError(tr("Cannot compare the runs"), e); };
   auto* runsDock = dock(runs_, tr("Runs"), Qt::BottomDockWidgetArea);
   timeline_ = new TimelinePanel;
   timeline_->setObjectName("timelinePanel");

@@ -231,7 +231,7 @@ class SolvePanel : public QWidget {
   bool updating_ = false;
 };
 
-/// The stored runs with their statistics; picking one plays it.
+/// The stored runs with their statistics; picking one plays it, selecting two compares them.
 class RunsPanel : public QWidget {
   Q_OBJECT
  public:
@@ -239,13 +239,21 @@ class RunsPanel : public QWidget {
   void setDocument(StudioDocument* document);
   void refresh();
   void selectRun(storage::RunId id);
+  /// Shows runs `a` and `b` side by side in the comparison table: status, planner, seed,
+  /// statistics, path lengths, duration, and every setting that differs. Throws what loading
+  /// a run throws.
+  void compare(storage::RunId a, storage::RunId b);
+  std::function<void(const std::exception&)> onError;
 
  signals:
+  /// One run selected (several: none picked; Compare takes two).
   void runPicked(qint64 run);
 
  private:
   StudioDocument* document_ = nullptr;
   QTableWidget* table_ = nullptr;
+  QPushButton* compareButton_ = nullptr;
+  QTableWidget* comparison_ = nullptr;
 };
 
 /// Scrub and play a run's trajectory at a chosen speed, with the transition being followed and

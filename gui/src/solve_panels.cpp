@@ -1,5 +1,3 @@
-#include "afford/editor/commands.hpp"
-
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -13,11 +11,14 @@
 #include <QPushButton>
 #include <QSlider>
 #include <QSpinBox>
+#include <QSplitter>
 #include <QTableWidget>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
+#include "afford/editor/commands.hpp"
 #include "afford/planning/parameters.hpp"
 #include "afford/storage/replay.hpp"
 #include "afford/storage/solve_run.hpp"
@@ -314,18 +315,102 @@ RunsPanel::RunsPanel(QWidget* parent) : QWidget(parent) {
   table_->setHorizontalHeaderLabels({tr("run"), tr("status"), tr("planner"), tr("seed"),
                                      tr("started (UTC)"), tr("length"), tr("duration")});
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
-  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->setSelectionMode(QAbstractItemView::ExtendedSelection);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->hide();
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  compareButton_ = new QPushButton(tr("Compare the two selected runs"));
+  compareButton_->setObjectName("compareRunsButton");
+  compareButton_->setEnabled(false);
+  comparison_ = new QTableWidget(0, 3);
+  comparison_->setObjectName("runComparison");
+  comparison_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  comparison_->verticalHeader()->hide();
+  comparison_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  comparison_->hide();
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(table_);
-  connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
-    const auto rows = table_->selectionModel()->selectedRows();
-    if (!rows.isEmpty())
-      emit runPicked(table_->item(rows.front().row(), 0)->data(Qt::UserRole).toLongLong());
+  auto* split = new QSplitter(Qt::Vertical);
+  split->addWidget(table_);
+  split->addWidget(comparison_);
+  layout->addWidget(split, 1);
+  layout->addWidget(compareButton_);
+  auto selectedIds = [this] {
+    std::vector<storage::RunId> ids;
+    for (const QModelIndex& row : table_->selectionModel()->selectedRows())
+      ids.push_back(table_->item(row.row(), 0)->data(Qt::UserRole).toLongLong());
+    std::sort(ids.begin(), ids.end());
+    return ids;
+  };
+  connect(table_, &QTableWidget::itemSelectionChanged, this, [this, selectedIds] {
+    const auto ids = selectedIds();
+    compareButton_->setEnabled(ids.size() == 2);
+    if (ids.size() == 1) emit runPicked(ids.front());
   });
+  connect(compareButton_, &QPushButton::clicked, this, [this, selectedIds] {
+    const auto ids = selectedIds();
+    if (ids.size() != 2) return;
+    try {
+      compare(ids[0], ids[1]);
+    } catch (const std::exception& e) {
+      if (onError) onError(e);
+    }
+  });
+}
+
+void RunsPanel::compare(storage::RunId a, storage::RunId b) {
+  if (!document_) return;
+  const storage::RunRecord ra = document_->loadRun(a), rb = document_->loadRun(b);
+  comparison_->setRowCount(0);
+  comparison_->setHorizontalHeaderLabels(
+      {tr("quantity"), tr("run %1").arg(a), tr("run %1").arg(b)});
+  auto row = [this](const QString& what, const QString& x, const QString& y) {
+    const int r = comparison_->rowCount();
+    comparison_->insertRow(r);
+    comparison_->setItem(r, 0, new QTableWidgetItem(what));
+    comparison_->setItem(r, 1, new QTableWidgetItem(x));
+    comparison_->setItem(r, 2, new QTableWidgetItem(y));
+    if (x != y)
+      for (int c = 0; c < 3; ++c) {
+        QFont f = comparison_->item(r, c)->font();
+        f.setBold(true);
+        comparison_->item(r, c)->setFont(f);
+      }
+  };
+  auto text = [](const std::string& s) { return QString::fromStdString(s); };
+  auto count = [](auto v) { return QString::number(qlonglong(v)); };
+  auto real = [](double v, int decimals) { return QString::number(v, 'f', decimals); };
+  const PlannerStatistics &sa = ra.statistics, &sb = rb.statistics;
+  row(tr("status"), storage::toString(ra.status), storage::toString(rb.status));
+  row(tr("planner"), text(ra.settings.planner), text(rb.settings.planner));
+  row(tr("optimizer"), text(ra.settings.optimizer), text(rb.settings.optimizer));
+  row(tr("seed"), count(ra.settings.seed), count(rb.settings.seed));
+  row(tr("time (s)"), real(sa.time, 3), real(sb.time, 3));
+  row(tr("iterations"), count(sa.iterations), count(sb.iterations));
+  row(tr("nodes"), count(sa.nodes), count(sb.nodes));
+  row(tr("connected components"), count(sa.connectedComponents), count(sb.connectedComponents));
+  row(tr("states reached"), count(sa.statesReached), count(sb.statesReached));
+  row(tr("leaves"), count(sa.leaves), count(sb.leaves));
+  row(tr("path length"), real(sa.pathLength, 4), real(sb.pathLength, 4));
+  row(tr("optimized length"), real(sa.optimizedLength, 4), real(sb.optimizedLength, 4));
+  row(tr("duration (s)"), real(sa.duration, 3), real(sb.duration, 3));
+  // The settings that differ besides the planner, optimizer and seed shown above.
+  const SolveSettings &xa = ra.settings, &xb = rb.settings;
+  auto list = [](const std::vector<std::string>& v) {
+    QStringList out;
+    for (const std::string& s : v) out << QString::fromStdString(s);
+    return out.isEmpty() ? QStringLiteral("(defaults)") : out.join(' ');
+  };
+  if (xa.timeLimit != xb.timeLimit)
+    row(tr("time limit (s)"), real(xa.timeLimit, 1), real(xb.timeLimit, 1));
+  if (xa.maxIterations != xb.maxIterations)
+    row(tr("iteration cap"), count(xa.maxIterations), count(xb.maxIterations));
+  if (xa.threads != xb.threads) row(tr("threads"), count(xa.threads), count(xb.threads));
+  if (xa.plannerParameters != xb.plannerParameters)
+    row(tr("planner parameters"), list(xa.plannerParameters), list(xb.plannerParameters));
+  if (xa.optimizerParameters != xb.optimizerParameters)
+    row(tr("optimizer parameters"), list(xa.optimizerParameters), list(xb.optimizerParameters));
+  comparison_->show();
 }
 
 void RunsPanel::setDocument(StudioDocument* document) {

@@ -18,6 +18,7 @@
 #include <QProcess>
 #include <QPushButton>
 #include <QSlider>
+#include <QSpinBox>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QTableWidget>
@@ -26,6 +27,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "afford/cell/examples.hpp"
@@ -638,6 +640,70 @@ TEST_F(StudioTest, GraphWeightsAndRulesAreEditedInTheGraphPanel) {
   w.findChild<QAction*>("actionUndo")->trigger();
   EXPECT_TRUE(w.document()->cell().graphRules.empty());
   EXPECT_FALSE(w.document()->isModified());
+}
+
+TEST_F(StudioTest, TwoRunsAreComparedSideBySide) {
+  MainWindow w;
+  w.resize(1280, 860);
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  auto* solve = w.findChild<QPushButton*>("solveButton");
+  auto* seed = w.findChild<QSpinBox*>("seed");
+  ASSERT_NE(seed, nullptr);
+  // Two solves with seeds 1 and 2 (the seed change is saved before the second solve).
+  for (int s : {1, 2}) {
+    seed->setValue(s);
+    emit seed->editingFinished();  // a set-planner command when the seed changed
+    if (w.document()->isModified())
+      // "Save before solving": its default button saves.
+      QTimer::singleShot(0, [] {
+        waitFor([] { return qobject_cast<QMessageBox*>(QApplication::activeModalWidget()); }, 30);
+        if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget()))
+          box->defaultButton()->click();
+      });
+    solve->click();
+    ASSERT_TRUE(waitFor([&] { return solve->isEnabled(); }, 300)) << "the solve did not end";
+    settle();
+  }
+  ASSERT_EQ(w.document()->runs().size(), 2u);
+  auto* runs = w.findChild<QTableWidget*>("runsTable");
+  auto* compare = w.findChild<QPushButton*>("compareRunsButton");
+  ASSERT_EQ(runs->rowCount(), 2);
+  runs->clearSelection();
+  runs->selectRow(0);
+  EXPECT_FALSE(compare->isEnabled());  // one run: it plays, nothing to compare
+  runs->selectionModel()->select(runs->model()->index(1, 0),
+                                 QItemSelectionModel::Select | QItemSelectionModel::Rows);
+  ASSERT_TRUE(compare->isEnabled());
+  compare->click();
+  auto* table = w.findChild<QTableWidget*>("runComparison");
+  ASSERT_TRUE(table->isVisible());
+  std::map<QString, std::pair<QString, QString>> rows;
+  for (int r = 0; r < table->rowCount(); ++r)
+    rows[table->item(r, 0)->text()] = {table->item(r, 1)->text(), table->item(r, 2)->text()};
+  const auto first = w.document()->loadRun(w.document()->runs()[0].id);
+  const auto second = w.document()->loadRun(w.document()->runs()[1].id);
+  EXPECT_EQ(rows["seed"], std::make_pair(QString("1"), QString("2")));
+  EXPECT_EQ(rows["iterations"].first, QString::number(first.statistics.iterations));
+  EXPECT_EQ(rows["iterations"].second, QString::number(second.statistics.iterations));
+  EXPECT_EQ(rows["nodes"].second, QString::number(second.statistics.nodes));
+  EXPECT_EQ(rows["leaves"].first, QString::number(first.statistics.leaves));
+  EXPECT_EQ(rows["status"], std::make_pair(QString("solved"), QString("solved")));
+  for (const char* quantity :
+       {"time (s)", "connected components", "path length", "optimized length", "duration (s)"})
+    EXPECT_TRUE(rows.count(quantity)) << quantity;
+  // The seed differs, so it is bold; the equal planner is not.
+  for (int r = 0; r < table->rowCount(); ++r) {
+    if (table->item(r, 0)->text() == "seed") {
+      EXPECT_TRUE(table->item(r, 1)->font().bold());
+    }
+    if (table->item(r, 0)->text() == "planner") {
+      EXPECT_FALSE(table->item(r, 1)->font().bold());
+    }
+  }
+  w.findChild<QDockWidget*>("RunsDock")->raise();
+  settle();
+  keepScreenshot(w.grab().toImage(), "08-runs-compared.png");
 }
 
 // The executable chooses its back-end at start: on the offscreen platform afford-studio hands

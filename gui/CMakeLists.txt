@@ -52,6 +52,7 @@ add_library(afford_gui STATIC
   src/inspector.cpp
   src/graph_panel.cpp
   src/solve_panels.cpp
+  src/import_dialog.cpp
   src/main_window.cpp
 )
 add_library(afford::gui ALIAS afford_gui)

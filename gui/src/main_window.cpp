@@ -173,12 +173,24 @@ void MainWindow::buildMenus() {
   QAction* saveAction = file->addAction(tr("&Save"), this, [this] { save(); });
   saveAction->setShortcut(QKeySequence::Save);
   saveAction->setObjectName("actionSave");
+  QMenu* importMenu = file->addMenu(tr("&Import"));
+  const std::pair<PartKind, QString> imports[] = {
+      {PartKind::Robot, tr("&Robot (URDF + SRDF)...")},
+      {PartKind::Object, tr("&Object (URDF + SRDF, or a mesh)...")},
+      {PartKind::Environment, tr("&Environment (URDF + SRDF)...")}};
+  for (const auto& [kind, text] : imports) {
+    QAction* a = importMenu->addAction(text, this, [this, k = kind] { importDialog(k); });
+    QString name = QString::fromUtf8(toString(kind));
+    name[0] = name[0].toUpper();
+    a->setObjectName("actionImport" + name);
+  }
   QMenu* exportMenu = file->addMenu(tr("&Export"));
   exportMenu->addAction(tr("Trajectory as &JSON..."), this, [this] { exportTrajectory(false); });
   exportMenu->addAction(tr("Trajectory as &CSV..."), this, [this] { exportTrajectory(true); });
   exportMenu->addAction(tr("Annotations as &SRDF..."), this, &MainWindow::exportSrdf);
   exportMenu->addAction(tr("Constraint graph as &DOT..."), this, &MainWindow::exportDot);
-  exportMenu->addAction(tr("Viewport as &PNG..."), this, &MainWindow::exportImage);
+  exportMenu->addAction(tr("&PNG snapshot of the view..."), this, &MainWindow::exportImage)
+      ->setObjectName("actionExportPng");
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -408,6 +420,33 @@ void MainWindow::selectTreeItem(QTreeWidgetItem* item) {
     s.name = item->data(0, kSelectionRole + 2).toString().toStdString();
   }
   inspector_->setSelection(s);
+}
+
+void MainWindow::importDialog(PartKind kind) {
+  if (!document_) {
+    QMessageBox::information(this, tr("Import"),
+                             tr("Open a project or start from an example first: parts are "
+                                "imported into the open project."));
+    return;
+  }
+  ImportDialog dialog(kind, this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  const ImportRequest request = dialog.request();
+  std::string prefix;
+  try {
+    CellPart part = partFor(request);
+    prefix = part.prefix;
+    document_->execute(editor::importPart(std::move(part)));
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(tr("Import refused: %1").arg(QString::fromStdString(e.what())));
+    showError(tr("Cannot import"), e);
+    return;
+  }
+  selectItem({Selection::Kind::Part, prefix, prefix});
+  viewport_->fitLastView();
+  statusBar()->showMessage(tr("Imported %1 '%2' from %3.")
+                               .arg(toString(kind), QString::fromStdString(prefix),
+                                    QString::fromStdString(request.file.string())));
 }
 
 void MainWindow::addContactFromFace(const FacePick& pick) {

@@ -3,10 +3,12 @@
 // StudioDocument::execute.
 #pragma once
 
+#include <QDialog>
 #include <QElapsedTimer>
 #include <QGraphicsView>
 #include <QThread>
 #include <QWidget>
+#include <array>
 #include <atomic>
 #include <functional>
 #include <optional>
@@ -22,6 +24,7 @@ class QComboBox;
 class QDoubleSpinBox;
 class QFormLayout;
 class QLabel;
+class QLineEdit;
 class QListWidget;
 class QPlainTextEdit;
 class QProgressBar;
@@ -288,6 +291,39 @@ class TimelinePanel : public QWidget {
   QElapsedTimer clock_;
   double playStart_ = 0.0;
   double current_ = 0.0;
+};
+
+/// What File > Import asks for.
+struct ImportRequest {
+  PartKind kind = PartKind::Robot;
+  std::string prefix;          ///< empty: the file's stem
+  std::filesystem::path file;  ///< URDF; for an object also a bare mesh (STL, DAE, OBJ, ...)
+  std::filesystem::path srdf;  ///< optional
+  SE3 pose;                    ///< robots and environments: base pose
+  Vector3 lower = Vector3(-2, -2, 0), upper = Vector3(2, 2, 2);  ///< objects: root bounds
+};
+
+/// Whether `file` is read as a bare mesh (by its extension).
+bool isMeshFile(const std::filesystem::path& file);
+/// The part `request` describes, sources read and meshes embedded (editor/import.hpp). Throws
+/// ImportError naming an unreadable or malformed file, std::invalid_argument for no file or a
+/// mesh given for a robot or an environment.
+CellPart partFor(const ImportRequest& request);
+
+/// File > Import's form: name, URDF or mesh, SRDF, base pose or object bounds.
+class ImportDialog : public QDialog {
+  Q_OBJECT
+ public:
+  explicit ImportDialog(PartKind kind, QWidget* parent = nullptr);
+  ImportRequest request() const;
+
+ private:
+  PartKind kind_;
+  QLineEdit* prefix_ = nullptr;
+  QLineEdit* file_ = nullptr;
+  QLineEdit* srdf_ = nullptr;
+  std::array<QDoubleSpinBox*, 4> pose_{};
+  std::array<QDoubleSpinBox*, 3> lower_{}, upper_{};
 };
 
 /// The planner registry of the studio (plugins beside the executable, in the install and in

@@ -6,6 +6,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDialog>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
@@ -24,6 +25,8 @@
 #include <QTableWidget>
 #include <QTimer>
 #include <QTreeWidget>
+#include <array>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +34,7 @@
 #include <nlohmann/json.hpp>
 
 #include "afford/cell/examples.hpp"
+#include "afford/editor/commands.hpp"
 #include "afford/editor/geometry.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/gui/main_window.hpp"
@@ -704,6 +708,189 @@ TEST_F(StudioTest, TwoRunsAreComparedSideBySide) {
   w.findChild<QDockWidget*>("RunsDock")->raise();
   settle();
   keepScreenshot(w.grab().toImage(), "08-runs-compared.png");
+}
+
+// A binary STL of an axis-aligned box of `size` centred on the origin, wound counter-clockwise
+// seen from outside.
+void writeBoxStl(const fs::path& file, const afford::Vector3& size) {
+  using afford::Vector3;
+  const Vector3 h = size / 2;
+  std::vector<std::array<Vector3, 3>> triangles;
+  for (int axis = 0; axis < 3; ++axis)
+    for (const double sign : {1.0, -1.0}) {
+      const Vector3 n = sign * Vector3::Unit(axis);
+      const Vector3 u = Vector3::Unit((axis + 1) % 3), v = n.cross(u);
+      const Vector3 c = n.cwiseProduct(h);
+      const double hu = u.cwiseAbs().dot(h), hv = v.cwiseAbs().dot(h);
+      const Vector3 p[4] = {c + hu * u + hv * v, c - hu * u + hv * v, c - hu * u - hv * v,
+                            c + hu * u - hv * v};
+      triangles.push_back({p[0], p[1], p[2]});
+      triangles.push_back({p[0], p[2], p[3]});
+    }
+  std::ofstream out(file, std::ios::binary);
+  const char header[80] = "afford studio test box";
+  out.write(header, 80);
+  const std::uint32_t count = std::uint32_t(triangles.size());
+  out.write(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& t : triangles) {
+    const Vector3 n = (t[1] - t[0]).cross(t[2] - t[0]).normalized();
+    const float normal[3] = {float(n.x()), float(n.y()), float(n.z())};
+    out.write(reinterpret_cast<const char*>(normal), 12);
+    for (const Vector3& p : t) {
+      const float f[3] = {float(p.x()), float(p.y()), float(p.z())};
+      out.write(reinterpret_cast<const char*>(f), 12);
+    }
+    const std::uint16_t attributes = 0;
+    out.write(reinterpret_cast<const char*>(&attributes), 2);
+  }
+}
+
+// Runs File > Import > `action`, fills the form's fields (line edits by object name) and
+// accepts it.
+void importThroughMenu(MainWindow& w, const QString& action,
+                       const std::map<QString, QString>& fields,
+                       const std::map<QString, double>& numbers = {}) {
+  QTimer::singleShot(0, [&] {
+    waitFor([] { return QApplication::activeModalWidget() != nullptr; }, 30);
+    auto* dialog = qobject_cast<QDialog*>(QApplication::activeModalWidget());
+    if (!dialog || dialog->objectName() != "importDialog") {
+      if (dialog) dialog->reject();
+      return;
+    }
+    for (const auto& [name, text] : fields)
+      if (auto* edit = dialog->findChild<QLineEdit*>(name)) edit->setText(text);
+    for (const auto& [name, value] : numbers)
+      if (auto* box = dialog->findChild<QDoubleSpinBox*>(name)) box->setValue(value);
+    keepScreenshot(dialog->grab().toImage(), "09-import-dialog.png");
+    dialog->accept();
+  });
+  w.findChild<QAction*>(action)->trigger();
+  settle();
+}
+
+TEST_F(StudioTest, ImportingARobotAnEnvironmentAnObjectAndAMeshIntoAnEmptyProject) {
+  const std::string file = (dir_ / "empty.afford").string();
+  afford::CellDescription empty;
+  empty.name = "from files";
+  afford::storage::writeProject(empty, afford::SolveSettings(), file, false);
+  MainWindow w;
+  w.resize(1280, 860);
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(file)));
+  const fs::path common = fs::path(AFFORD_SOURCE_DIR) / "core/examples/common";
+  auto path = [&](const char* name) { return QString::fromStdString((common / name).string()); };
+  importThroughMenu(w, "actionImportRobot",
+                    {{"importPrefix", "arm"},
+                     {"importFile", path("arm.urdf")},
+                     {"importSrdf", path("arm.srdf")}});
+  importThroughMenu(w, "actionImportEnvironment",
+                    {{"importPrefix", "table"},
+                     {"importFile", path("table.urdf")},
+                     {"importSrdf", path("table.srdf")}},
+                    {{"importX", 0.55}});
+  importThroughMenu(w, "actionImportObject",
+                    {{"importFile", path("box.urdf")}, {"importSrdf", path("box.srdf")}});
+  const fs::path stl = dir_ / "crate.stl";
+  writeBoxStl(stl, afford::Vector3(0.2, 0.1, 0.1));
+  importThroughMenu(w, "actionImportObject",
+                    {{"importFile", QString::fromStdString(stl.string())}});
+  const auto& parts = w.document()->cell().parts;
+  ASSERT_EQ(parts.size(), 4u);
+  EXPECT_EQ(parts[0].prefix, "arm");
+  EXPECT_EQ(parts[0].kind, afford::PartKind::Robot);
+  EXPECT_EQ(parts[1].kind, afford::PartKind::Environment);
+  EXPECT_DOUBLE_EQ(parts[1].basePose.t.x(), 0.55);
+  EXPECT_EQ(parts[2].prefix, "box");  // the file's name
+  EXPECT_EQ(parts[2].rootJoint, afford::JointType::Floating);
+  EXPECT_EQ(parts[3].prefix, "crate");
+  EXPECT_EQ(parts[3].source.meshes.size(), 1u);  // the mesh bytes are in the project
+  EXPECT_EQ(afford::annotationsOf(parts[2]).handles.size(), 6u);
+  // The model has them all; the last import is selected.
+  EXPECT_EQ(w.document()->model()->parts.size(), 4u);
+  EXPECT_TRUE(w.findChild<QTreeWidget*>("sceneTree")->currentItem()->text(0) == "crate");
+  EXPECT_TRUE(w.findChild<QAction*>("actionUndo")->text().contains("crate"));
+
+  // The crate above the table, then a contact from its top face: a mesh face pick.
+  w.document()->execute(
+      afford::editor::setObjectPose(afford::editor::JointRole::Initial, "crate",
+                                    afford::SE3::translation(afford::Vector3(0.55, -0.25, 0.45))));
+  w.viewport()->fit(afford::render::View::Top);
+  const auto pixel = w.viewport()->pixelOf(afford::Vector3(0.6, -0.25, 0.5));
+  ASSERT_TRUE(pixel);
+  const auto pick = w.viewport()->facePickAt(pixel->toPoint());
+  ASSERT_TRUE(pick);
+  EXPECT_EQ(pick->part, "crate");
+  EXPECT_NEAR(pick->normal.z(), 1.0, 1e-9);
+  w.findChild<QAction*>("actionContactFromFace")->setChecked(true);
+  click(w.viewport(), *pixel);
+  const auto contacts = afford::annotationsOf(w.document()->cell().parts[3]).contacts;
+  ASSERT_EQ(contacts.size(), 1u);
+  // The two triangles of the top face joined: the 0.2 x 0.1 rectangle.
+  EXPECT_NEAR(afford::editor::polygonArea(contacts[0]), 0.02, 1e-6);
+  keepScreenshot(w.grab().toImage(), "10-imported.png");
+
+  // Saved and reopened, the project needs none of the files.
+  ASSERT_TRUE(w.save());
+  fs::remove(stl);
+  MainWindow again;
+  ASSERT_TRUE(again.openFile(QString::fromStdString(file)));
+  EXPECT_EQ(again.document()->model()->parts.size(), 4u);
+}
+
+TEST_F(StudioTest, ImportingTheUr5FromSharedData) {
+  AFFORD_REQUIRE_SHARED_DATA(data);
+  const auto robots = data / "example-robot-data/robots/ur_description";
+  const fs::path urdf = robots / "urdf/ur5_gripper.urdf", srdf = robots / "srdf/ur5_gripper.srdf";
+  if (!fs::exists(urdf) || !fs::exists(srdf))
+    GTEST_SKIP() << "the UR5 is not in " << robots << ": the import of a third-party robot is "
+                 << "not exercised";
+  // Its meshes are package:// URIs, resolved through ROS_PACKAGE_PATH (as by afford edit).
+  const QByteArray previous = qgetenv("ROS_PACKAGE_PATH");
+  qputenv("ROS_PACKAGE_PATH", QByteArray::fromStdString(data.string()));
+  MainWindow w;
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  importThroughMenu(w, "actionImportRobot",
+                    {{"importPrefix", "ur5"},
+                     {"importFile", QString::fromStdString(urdf.string())},
+                     {"importSrdf", QString::fromStdString(srdf.string())}},
+                    {{"importY", 1.0}});
+  qputenv("ROS_PACKAGE_PATH", previous);
+  ASSERT_EQ(w.document()->cell().parts.size(), 4u);
+  const afford::CellPart& ur5 = w.document()->cell().parts.back();
+  EXPECT_EQ(ur5.prefix, "ur5");
+  EXPECT_FALSE(ur5.source.meshes.empty());
+  EXPECT_EQ(afford::annotationsOf(ur5).grippers.size(), 1u);
+  EXPECT_TRUE(w.document()->model()->findJoint("ur5/shoulder_pan_joint").has_value());
+}
+
+TEST_F(StudioTest, AnImportOfAMissingFileIsRefusedWithItsName) {
+  MainWindow w;
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const std::uint64_t revision = w.document()->project().revision();
+  const QString missing = QString::fromStdString((dir_ / "nothing.urdf").string());
+  QString shown;
+  QTimer::singleShot(0, [&] {
+    waitFor([] { return QApplication::activeModalWidget() != nullptr; }, 30);
+    if (auto* dialog = qobject_cast<QDialog*>(QApplication::activeModalWidget())) {
+      dialog->findChild<QLineEdit*>("importFile")->setText(missing);
+      // The error box opens once the dialog closed: read and close it then.
+      QTimer::singleShot(0, [&] {
+        waitFor([] { return qobject_cast<QMessageBox*>(QApplication::activeModalWidget()); }, 30);
+        if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+          shown = box->text();
+          box->accept();
+        }
+      });
+      dialog->accept();
+    }
+  });
+  w.findChild<QAction*>("actionImportRobot")->trigger();
+  settle();
+  EXPECT_TRUE(shown.contains("nothing.urdf")) << shown.toStdString();
+  EXPECT_EQ(w.document()->project().revision(), revision);
+  EXPECT_EQ(w.document()->cell().parts.size(), 3u);
 }
 
 // The executable chooses its back-end at start: on the offscreen platform afford-studio hands

@@ -83,6 +83,8 @@ class MainWindow : public QMainWindow {
   void exportSrdf();
   void exportDot();
   void exportImage();
+  /// File > Import: the form, then importPart of the part it describes (selected, framed).
+  void importDialog(PartKind kind);
 
   std::unique_ptr<StudioDocument> document_;
   std::shared_ptr<render::Scene> scene_;

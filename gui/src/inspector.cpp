@@ -338,7 +338,7 @@ void Inspector::addLinkFields(const CellPart& part, const std::string& frame) {
   });
   auto* suggestions = new QListWidget;
   suggestions->setObjectName("handleSuggestions");
-  suggestions->setMinimumHeight(60);
+  suggestions->setMinimumHeight(110);
   addButton("suggestHandlesButton", tr("Suggest handles"), [=, this] {
     suggestions->clear();
     proposals_.clear();
@@ -357,6 +357,7 @@ void Inspector::addLinkFields(const CellPart& part, const std::string& frame) {
       suggestions->addItem(tr("No handle fits this link's geometry."));
     else
       suggestions->setCurrentRow(0);
+    scroll_->ensureWidgetVisible(suggestions);
   });
   form_->addRow(suggestions);
   addButton("acceptSuggestionButton", tr("Add the suggested handle"), [=, this] {
@@ -555,7 +556,12 @@ TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent) {
   diagnosticsList_->setHeaderLabels({tr("diagnostic"), tr("message")});
   diagnosticsList_->setRootIsDecorated(false);
   diagnosticsList_->setWordWrap(true);
+  detail_ = new QLabel;
+  detail_->setObjectName("diagnosticDetail");
+  detail_->setWordWrap(true);
+  detail_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   connect(diagnosticsList_, &QTreeWidget::itemClicked, this, [this](QTreeWidgetItem* item) {
+    detail_->setText(item->toolTip(0));
     emit subjectsActivated(item->data(0, Qt::UserRole).toStringList());
   });
   timer_ = new QTimer(this);
@@ -569,6 +575,7 @@ TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent) {
   v->setContentsMargins(0, 0, 0, 0);
   v->addWidget(summary_);
   v->addWidget(diagnosticsList_, 1);
+  v->addWidget(detail_);
   split->addWidget(diagnosticsBox);
   split->setStretchFactor(1, 2);
   auto* layout = new QVBoxLayout(this);
@@ -632,6 +639,7 @@ void TaskPanel::runDiagnostics() {
   // For tests and accessibility tools: which revision the list describes.
   diagnosticsList_->setProperty("diagnosedRevision", qulonglong(*diagnosedRevision_));
   diagnosticsList_->clear();
+  detail_->clear();
   int counts[3] = {0, 0, 0};
   for (const Diagnostic& d : diagnostics_) {
     ++counts[int(d.severity)];

@@ -125,6 +125,7 @@ class TaskPanel : public QWidget {
   QTreeWidget* list_ = nullptr;
   QTreeWidget* diagnosticsList_ = nullptr;
   QLabel* summary_ = nullptr;
+  QLabel* detail_ = nullptr;  ///< the clicked diagnostic's message and fix
   QTimer* timer_ = nullptr;
   std::vector<Diagnostic> diagnostics_;
   std::optional<std::uint64_t> diagnosedRevision_;

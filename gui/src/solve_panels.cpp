@@ -333,6 +333,7 @@ RunsPanel::RunsPanel(QWidget* parent) : QWidget(parent) {
   auto* split = new QSplitter(Qt::Vertical);
   split->addWidget(table_);
   split->addWidget(comparison_);
+  split->setStretchFactor(1, 2);
   layout->addWidget(split, 1);
   layout->addWidget(compareButton_);
   auto selectedIds = [this] {

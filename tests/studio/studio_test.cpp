@@ -382,6 +382,7 @@ TEST_F(StudioTest, ARefusedEditShowsTheErrorAndChangesNothing) {
 
 TEST_F(StudioTest, AddingGrippersAndHandlesAndAcceptingASuggestion) {
   MainWindow w;
+  w.resize(1280, 860);
   w.show();
   ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
   ASSERT_TRUE(select(w, kLink, "box", "box/base_link"));
@@ -390,6 +391,7 @@ TEST_F(StudioTest, AddingGrippersAndHandlesAndAcceptingASuggestion) {
   ASSERT_NE(list, nullptr);
   // The 10 cm box: from each face, across each other axis (every width fits the gripper).
   ASSERT_GE(list->count(), 6);
+  keepScreenshot(w.grab().toImage(), "handle-suggestions.png");
   list->setCurrentRow(1);
   const std::string proposed = list->item(1)->text().section(':', 0, 0).toStdString();
   field<QPushButton>(w, "acceptSuggestionButton")->click();
@@ -415,6 +417,7 @@ TEST_F(StudioTest, AddingGrippersAndHandlesAndAcceptingASuggestion) {
 
 TEST_F(StudioTest, PosesPlaceAndGraspFromTheInspector) {
   MainWindow w;
+  w.resize(1280, 860);
   w.show();
   ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
   // The table's base pose.
@@ -453,6 +456,8 @@ TEST_F(StudioTest, PosesPlaceAndGraspFromTheInspector) {
   ASSERT_TRUE(values.count("arm/elbow_joint"));
   EXPECT_NE(values.at("arm/elbow_joint"), armBefore);
   EXPECT_EQ(values.at("box/root_joint"), placed);
+  settle();
+  keepScreenshot(w.grab().toImage(), "place-and-grasp.png");
   EXPECT_TRUE(w.findChild<QAction*>("actionUndo")->text().contains("grasp"))
       << w.findChild<QAction*>("actionUndo")->text().toStdString();
 }
@@ -503,7 +508,7 @@ TEST_F(StudioTest, AContactSurfaceFromAFacePickOnTheTableTop) {
   // The new contact is selected, with its normal in the inspector.
   EXPECT_TRUE(
       field<QLabel>(w, "inspectorTitle")->text().contains(QString::fromStdString(made.name)));
-  keepScreenshot(w.grab().toImage(), "06-contact-from-face.png");
+  keepScreenshot(w.grab().toImage(), "contact-from-face.png");
 
   // Undone, it is gone; redone and saved, it is in the file.
   w.findChild<QAction*>("actionUndo")->trigger();
@@ -564,12 +569,12 @@ TEST_F(StudioTest, DiagnosticsListTheTaskProblemsAndAClickShowsTheObjectConcerne
   auto* taskDock = w.findChild<QDockWidget*>("TaskDock");
   taskDock->raise();
   settle();
-  keepScreenshot(w.grab().toImage(), "07-diagnostics.png");
 
   // A click on the collision selects the box's link in the tree and frames it.
   auto* list = w.findChild<QTreeWidget*>("diagnosticsList");
   auto* tree = w.findChild<QTreeWidget*>("sceneTree");
   const afford::render::Camera before = w.viewport()->camera();
+  list->setCurrentItem(collision);
   emit list->itemClicked(collision, 0);
   settle();
   ASSERT_NE(tree->currentItem(), nullptr);
@@ -580,6 +585,9 @@ TEST_F(StudioTest, DiagnosticsListTheTaskProblemsAndAClickShowsTheObjectConcerne
   EXPECT_NE(framed.target, before.target);
   // The view looks at the two bodies in contact, the box (0.45, 0.2) and the table.
   EXPECT_LT((framed.eye - framed.target).norm(), (before.eye - before.target).norm());
+  // Its message and fix in full below the list.
+  EXPECT_TRUE(w.findChild<QLabel*>("diagnosticDetail")->text().contains("Fix:"));
+  keepScreenshot(w.grab().toImage(), "diagnostics.png");
   // A click on the joint selects its robot, whose inspector has the joint's slider.
   emit list->itemClicked(limits, 0);
   settle();
@@ -705,9 +713,12 @@ TEST_F(StudioTest, TwoRunsAreComparedSideBySide) {
       EXPECT_FALSE(table->item(r, 1)->font().bold());
     }
   }
-  w.findChild<QDockWidget*>("RunsDock")->raise();
+  // The Runs dock floated (as a user would to read it) for the picture.
+  auto* runsDock = w.findChild<QDockWidget*>("RunsDock");
+  runsDock->setFloating(true);
+  runsDock->resize(720, 560);
   settle();
-  keepScreenshot(w.grab().toImage(), "08-runs-compared.png");
+  keepScreenshot(runsDock->grab().toImage(), "runs-compared.png");
 }
 
 // A binary STL of an axis-aligned box of `size` centred on the origin, wound counter-clockwise
@@ -749,7 +760,8 @@ void writeBoxStl(const fs::path& file, const afford::Vector3& size) {
 // accepts it.
 void importThroughMenu(MainWindow& w, const QString& action,
                        const std::map<QString, QString>& fields,
-                       const std::map<QString, double>& numbers = {}) {
+                       const std::map<QString, double>& numbers = {},
+                       const std::string& screenshot = "") {
   QTimer::singleShot(0, [&] {
     waitFor([] { return QApplication::activeModalWidget() != nullptr; }, 30);
     auto* dialog = qobject_cast<QDialog*>(QApplication::activeModalWidget());
@@ -761,7 +773,7 @@ void importThroughMenu(MainWindow& w, const QString& action,
       if (auto* edit = dialog->findChild<QLineEdit*>(name)) edit->setText(text);
     for (const auto& [name, value] : numbers)
       if (auto* box = dialog->findChild<QDoubleSpinBox*>(name)) box->setValue(value);
-    keepScreenshot(dialog->grab().toImage(), "09-import-dialog.png");
+    if (!screenshot.empty()) keepScreenshot(dialog->grab().toImage(), screenshot);
     dialog->accept();
   });
   w.findChild<QAction*>(action)->trigger();
@@ -779,10 +791,10 @@ TEST_F(StudioTest, ImportingARobotAnEnvironmentAnObjectAndAMeshIntoAnEmptyProjec
   ASSERT_TRUE(w.openFile(QString::fromStdString(file)));
   const fs::path common = fs::path(AFFORD_SOURCE_DIR) / "core/examples/common";
   auto path = [&](const char* name) { return QString::fromStdString((common / name).string()); };
-  importThroughMenu(w, "actionImportRobot",
-                    {{"importPrefix", "arm"},
-                     {"importFile", path("arm.urdf")},
-                     {"importSrdf", path("arm.srdf")}});
+  importThroughMenu(
+      w, "actionImportRobot",
+      {{"importPrefix", "arm"}, {"importFile", path("arm.urdf")}, {"importSrdf", path("arm.srdf")}},
+      {}, "import-dialog.png");
   importThroughMenu(w, "actionImportEnvironment",
                     {{"importPrefix", "table"},
                      {"importFile", path("table.urdf")},
@@ -827,7 +839,9 @@ TEST_F(StudioTest, ImportingARobotAnEnvironmentAnObjectAndAMeshIntoAnEmptyProjec
   ASSERT_EQ(contacts.size(), 1u);
   // The two triangles of the top face joined: the 0.2 x 0.1 rectangle.
   EXPECT_NEAR(afford::editor::polygonArea(contacts[0]), 0.02, 1e-6);
-  keepScreenshot(w.grab().toImage(), "10-imported.png");
+  w.viewport()->fit(afford::render::View::Iso);
+  settle();
+  keepScreenshot(w.grab().toImage(), "imported-parts.png");
 
   // Saved and reopened, the project needs none of the files.
   ASSERT_TRUE(w.save());

@@ -1,16 +1,27 @@
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QPushButton>
 #include <QScrollArea>
 #include <QSlider>
+#include <QSplitter>
+#include <QStyle>
+#include <QTimer>
 #include <QTreeWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
+#include "afford/editor/commands.hpp"
+#include "afford/editor/geometry.hpp"
 #include "afford/model/kinematics.hpp"
+#include "afford/storage/solve_run.hpp"
 #include "panels.hpp"
 
 namespace afford::gui {
@@ -43,14 +54,12 @@ std::pair<double, double> sliderRange(const Model& m, const Joint& j) {
 }  // namespace
 
 Inspector::Inspector(QWidget* parent) : QWidget(parent) {
-  auto* scroll = new QScrollArea(this);
-  scroll->setWidgetResizable(true);
-  body_ = new QWidget;
-  form_ = new QFormLayout(body_);
-  scroll->setWidget(body_);
+  scroll_ = new QScrollArea(this);
+  scroll_->setWidgetResizable(true);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(scroll);
+  layout->addWidget(scroll_);
+  rebuild();
 }
 
 void Inspector::setDocument(StudioDocument* document) {
@@ -65,16 +74,26 @@ void Inspector::setSelection(const Selection& selection) {
 }
 
 void Inspector::refreshValues() {
-  for (const auto& update : updaters_) update();
+  for (const auto& update : updaters_) try {
+      update();
+    } catch (const std::invalid_argument&) {
+      // The annotation is gone (undone); the scene tree clears the selection next.
+    }
 }
 
-void Inspector::applyEdit(std::unique_ptr<DocumentEdit> edit) {
+bool Inspector::applyEdit(editor::CommandPtr command) {
   try {
-    document_->apply(std::move(edit));
+    document_->execute(std::move(command));
+    return true;
   } catch (const std::exception& e) {
     refreshValues();
     if (onError) onError(e);
+    return false;
   }
+}
+
+void Inspector::select(const Selection& selection) {
+  if (onSelect) onSelect(selection);
 }
 
 QDoubleSpinBox* Inspector::addNumber(const QString& key, const QString& label, double minimum,
@@ -88,13 +107,50 @@ QDoubleSpinBox* Inspector::addNumber(const QString& key, const QString& label, d
   box->setSingleStep(decimals >= 3 ? 0.01 : 0.1);
   box->setKeyboardTracking(false);  // one edit per value entered, not per digit typed
   box->setValue(get());
-  connect(box, &QDoubleSpinBox::valueChanged, this, [set](double v) { set(v); });
-  updaters_.push_back([box, get] {
-    const QSignalBlocker block(box);
-    box->setValue(get());
-  });
+  if (set) {
+    connect(box, &QDoubleSpinBox::valueChanged, this, [set](double v) { set(v); });
+    connect(box, &QDoubleSpinBox::editingFinished, this, [this] { closeMerge(); });
+    updaters_.push_back([box, get] {
+      const QSignalBlocker block(box);
+      box->setValue(get());
+    });
+  }
   form_->addRow(label, box);
   return box;
+}
+
+QPushButton* Inspector::addButton(const QString& key, const QString& text,
+                                  const std::function<void()>& onClick) {
+  auto* button = new QPushButton(text);
+  button->setObjectName(key);
+  connect(button, &QPushButton::clicked, this, [onClick] { onClick(); });
+  form_->addRow(button);
+  return button;
+}
+
+QComboBox* Inspector::addChoice(const QString& key, const QString& label,
+                                const std::vector<std::string>& items) {
+  auto* combo = new QComboBox;
+  combo->setObjectName(key);
+  for (const std::string& item : items) combo->addItem(QString::fromStdString(item));
+  form_->addRow(label, combo);
+  return combo;
+}
+
+void Inspector::addNameField(const QString& key, const std::string& name,
+                             const std::function<void(const std::string&)>& rename) {
+  auto* edit = new QLineEdit(QString::fromStdString(name));
+  edit->setObjectName(key);
+  // Once renamed, the field is stale (focus loss while it is being replaced must not rename
+  // again).
+  auto done = std::make_shared<bool>(false);
+  connect(edit, &QLineEdit::editingFinished, this, [edit, name, rename, done] {
+    const std::string text = edit->text().trimmed().toStdString();
+    if (*done || text.empty() || text == name) return;
+    *done = true;
+    rename(text);
+  });
+  form_->addRow("name", edit);
 }
 
 void Inspector::addPoseFields(const QString& key, const std::function<SE3()>& get,
@@ -123,6 +179,17 @@ void Inspector::addPartFields(const CellPart& part) {
   form_->addRow("kind", new QLabel(toString(part.kind)));
   form_->addRow("source", new QLabel(QString::fromStdString(part.source.urdfName)));
   form_->addRow("root joint", new QLabel(toString(part.rootJoint)));
+  const std::string prefix = part.prefix;
+  if (part.rootJoint == JointType::Fixed) {
+    // Robots and environments: where the part stands in the world.
+    addPoseFields(
+        "base",
+        [this, prefix] {
+          const CellPart* p = findPart(document_->cell(), prefix);
+          return p ? p->basePose : SE3();
+        },
+        [this, prefix](const SE3& pose) { applyEdit(editor::setBasePose(prefix, pose)); });
+  }
   for (const Part& p : model.parts) {
     if (p.prefix != part.prefix) continue;
     for (JointIndex ji : p.joints) {
@@ -131,8 +198,8 @@ void Inspector::addPartFields(const CellPart& part) {
       const std::string name = j.name;
       if (j.type == JointType::Floating) {
         // Object poses: the initial pose and the goal pose, as x y z roll pitch yaw.
-        for (const auto target : {SetJointValues::Target::Initial, SetJointValues::Target::Goal}) {
-          const bool initial = target == SetJointValues::Target::Initial;
+        for (const auto role : {editor::JointRole::Initial, editor::JointRole::Goal}) {
+          const bool initial = role == editor::JointRole::Initial;
           const QString key = QString::fromStdString(name) + (initial ? ".initial" : ".goal");
           auto get = [this, ji, initial] {
             const Vector q =
@@ -142,15 +209,12 @@ void Inspector::addPartFields(const CellPart& part) {
                                           q[jj.idxQ + 5]);
             return SE3(quat, Vector3(q[jj.idxQ], q[jj.idxQ + 1], q[jj.idxQ + 2]));
           };
-          auto set = [this, name, target](const SE3& pose) {
-            const Quaternion quat = pose.quaternion();
-            applyEdit(std::make_unique<SetJointValues>(
-                document_->cell(), target, name,
-                std::vector<double>{pose.t.x(), pose.t.y(), pose.t.z(), quat.x(), quat.y(),
-                                    quat.z(), quat.w()}));
+          auto set = [this, prefix, role](const SE3& pose) {
+            applyEdit(editor::setObjectPose(role, prefix, pose));
           };
           addPoseFields(key, get, set);
         }
+        if (part.kind == PartKind::Object) addPlaceFields(part, ji);
         continue;
       }
       if (j.type == JointType::Planar) continue;  // no built-in example has one
@@ -160,8 +224,7 @@ void Inspector::addPartFields(const CellPart& part) {
         return jointValues(*document_->model(), document_->initialConfiguration(), ji).front();
       };
       auto set = [this, name](double v) {
-        applyEdit(std::make_unique<SetJointValues>(
-            document_->cell(), SetJointValues::Target::Initial, name, std::vector<double>{v}));
+        applyEdit(editor::setJointValues(editor::JointRole::Initial, name, {v}));
       };
       auto* row = new QWidget;
       auto* h = new QHBoxLayout(row);
@@ -189,14 +252,139 @@ void Inspector::addPartFields(const CellPart& part) {
       connect(slider, &QSlider::valueChanged, this,
               [set, low, high](int s) { set(low + (high - low) * s / 1000.0); });
       connect(box, &QDoubleSpinBox::valueChanged, this, [set](double v) { set(v); });
+      // A drag or a typed value is one undo step: the merge closes when it ends.
+      connect(slider, &QSlider::sliderReleased, this, [this] { closeMerge(); });
+      connect(box, &QDoubleSpinBox::editingFinished, this, [this] { closeMerge(); });
       form_->addRow(QString::fromStdString(name.substr(part.prefix.size() + 1)), row);
     }
   }
 }
 
+void Inspector::addPlaceFields(const CellPart& object, JointIndex rootJoint) {
+  // Supports: the contact surfaces of every other part, by prefixed name.
+  std::vector<std::string> supports;
+  for (const CellPart& p : document_->cell().parts)
+    if (p.prefix != object.prefix)
+      for (const ContactAnnotation& c : annotationsOf(p).contacts)
+        supports.push_back(p.prefix + "/" + c.name);
+  if (supports.empty() || annotationsOf(object).contacts.empty()) return;
+  auto* title = new QLabel(tr("<b>Place on a support</b>"));
+  form_->addRow(title);
+  QComboBox* support = addChoice("placeSupport", "support", supports);
+  QComboBox* role = addChoice("placeRole", "as", {"initial", "goal"});
+  const Vector& q = document_->initialConfiguration();
+  const Joint& j = document_->model()->joints[rootJoint];
+  const double x0 = q[j.idxQ], y0 = q[j.idxQ + 1];
+  QDoubleSpinBox* x = addNumber(
+      "placeX", "x", -100.0, 100.0, 4, [x0] { return x0; }, nullptr);
+  QDoubleSpinBox* y = addNumber(
+      "placeY", "y", -100.0, 100.0, 4, [y0] { return y0; }, nullptr);
+  QDoubleSpinBox* yaw = addNumber(
+      "placeYaw", "yaw", -M_PI, M_PI, 4, [] { return 0.0; }, nullptr);
+  const std::string prefix = object.prefix;
+  addButton("placeButton", tr("Place on the support"), [=, this] {
+    editor::PlaceRequest request;
+    request.object = prefix;
+    request.support = support->currentText().toStdString();
+    request.x = x->value();
+    request.y = y->value();
+    request.yaw = yaw->value();
+    request.role = editor::jointRoleFromString(role->currentText().toStdString());
+    applyEdit(editor::placeObject(request));
+  });
+}
+
+void Inspector::addLinkFields(const CellPart& part, const std::string& frame) {
+  const Model& m = *document_->model();
+  Data data(m);
+  forwardKinematics(m, data, document_->initialConfiguration());
+  updateFramePlacements(m, data);
+  const SE3 pose = data.oMf[m.frameIndex(frame)];
+  form_->addRow("world x y z", new QLabel(number(pose.t.x()) + "  " + number(pose.t.y()) + "  " +
+                                          number(pose.t.z())));
+  const Vector3 rpy = rpyOf(pose.R);
+  form_->addRow("roll pitch yaw",
+                new QLabel(number(rpy[0]) + "  " + number(rpy[1]) + "  " + number(rpy[2])));
+  const std::string prefix = part.prefix;
+  const std::string link = frame.substr(prefix.size() + 1);
+  const PartAnnotations a = annotationsOf(part);
+  auto fresh = [&a](const std::string& base) {
+    auto used = [&a](const std::string& n) {
+      auto named = [&n](const auto& x) { return x.name == n; };
+      return std::any_of(a.grippers.begin(), a.grippers.end(), named) ||
+             std::any_of(a.handles.begin(), a.handles.end(), named) ||
+             std::any_of(a.contacts.begin(), a.contacts.end(), named);
+    };
+    std::string n = base;
+    for (int k = 2; used(n); ++k) n = base + "_" + std::to_string(k);
+    return n;
+  };
+  const std::string handleName = fresh(link + "_handle"), gripperName = fresh(link + "_gripper");
+  addButton("addHandleButton", tr("Add a handle on this link"), [=, this] {
+    HandleAnnotation h;
+    h.name = handleName;
+    h.link = link;
+    h.clearance = 0.02;
+    if (applyEdit(editor::addHandle(prefix, h)))
+      select({Selection::Kind::Handle, prefix, handleName});
+  });
+  addButton("addGripperButton", tr("Add a gripper on this link"), [=, this] {
+    GripperAnnotation g;
+    g.name = gripperName;
+    g.link = link;
+    g.clearance = 0.01;
+    if (applyEdit(editor::addGripper(prefix, g)))
+      select({Selection::Kind::Gripper, prefix, gripperName});
+  });
+  auto* suggestions = new QListWidget;
+  suggestions->setObjectName("handleSuggestions");
+  suggestions->setMinimumHeight(110);
+  addButton("suggestHandlesButton", tr("Suggest handles"), [=, this] {
+    suggestions->clear();
+    proposals_.clear();
+    try {
+      const CellPart* p = findPart(document_->cell(), prefix);
+      if (!p) return;
+      proposals_ = editor::suggestHandles(*p, link);
+    } catch (const std::exception& e) {
+      if (onError) onError(e);
+      return;
+    }
+    for (const editor::HandleProposal& proposal : proposals_)
+      suggestions->addItem(
+          QString::fromStdString(proposal.handle.name + ": " + proposal.description));
+    if (proposals_.empty())
+      suggestions->addItem(tr("No handle fits this link's geometry."));
+    else
+      suggestions->setCurrentRow(0);
+    scroll_->ensureWidgetVisible(suggestions);
+  });
+  form_->addRow(suggestions);
+  addButton("acceptSuggestionButton", tr("Add the suggested handle"), [=, this] {
+    const int row = suggestions->currentRow();
+    if (row < 0 || row >= int(proposals_.size())) return;
+    const HandleAnnotation h = proposals_[std::size_t(row)].handle;
+    if (applyEdit(editor::addHandle(prefix, h))) select({Selection::Kind::Handle, prefix, h.name});
+  });
+}
+
 void Inspector::rebuild() {
   updaters_.clear();
-  while (form_->rowCount() > 0) form_->removeRow(0);
+  proposals_.clear();
+  // The old fields are deleted later: rebuild() may run inside one of their signals (a Remove
+  // button whose edit rebuilt the scene tree). Detached now, so that no one finds them.
+  if (QWidget* old = scroll_->takeWidget()) {
+    old->hide();
+    old->setParent(nullptr);
+    old->deleteLater();
+  }
+  body_ = new QWidget;
+  form_ = new QFormLayout(body_);
+  populate();
+  scroll_->setWidget(body_);
+}
+
+void Inspector::populate() {
   if (!document_ || selection_.kind == Selection::Kind::None) {
     form_->addRow(
         new QLabel(tr("Select a model, link or annotation in the scene tree or the "
@@ -215,21 +403,13 @@ void Inspector::rebuild() {
     case Selection::Kind::Part:
       title->setText("<b>" + QString::fromStdString(prefix) + "</b>");
       addPartFields(*part);
+      addButton("removePartButton", tr("Remove this model"),
+                [this, prefix] { applyEdit(editor::removePart(prefix)); });
       break;
-    case Selection::Kind::Link: {
-      const Model& m = *document_->model();
-      Data data(m);
-      forwardKinematics(m, data, document_->initialConfiguration());
-      updateFramePlacements(m, data);
-      const SE3 pose = data.oMf[m.frameIndex(name)];
+    case Selection::Kind::Link:
       title->setText("<b>" + QString::fromStdString(name) + "</b>");
-      form_->addRow("world x y z", new QLabel(number(pose.t.x()) + "  " + number(pose.t.y()) +
-                                              "  " + number(pose.t.z())));
-      const Vector3 rpy = rpyOf(pose.R);
-      form_->addRow("roll pitch yaw",
-                    new QLabel(number(rpy[0]) + "  " + number(rpy[1]) + "  " + number(rpy[2])));
+      addLinkFields(*part, name);
       break;
-    }
     case Selection::Kind::Handle:
     case Selection::Kind::Gripper: {
       const bool handle = selection_.kind == Selection::Kind::Handle;
@@ -237,7 +417,9 @@ void Inspector::rebuild() {
       // Each field reads the annotation back from the document, so undo shows in the form.
       auto current = [this, prefix, name,
                       handle]() -> std::variant<HandleAnnotation, GripperAnnotation> {
-        const PartAnnotations a = annotationsOf(*findPart(document_->cell(), prefix));
+        const CellPart* p = findPart(document_->cell(), prefix);
+        if (!p) throw std::invalid_argument("model '" + prefix + "' is gone");
+        const PartAnnotations a = annotationsOf(*p);
         if (handle) {
           for (const auto& h : a.handles)
             if (h.name == name) return h;
@@ -247,16 +429,20 @@ void Inspector::rebuild() {
         }
         throw std::invalid_argument("annotation '" + name + "' is gone");
       };
-      auto put = [this, prefix](std::variant<HandleAnnotation, GripperAnnotation> a) {
+      auto put = [this, prefix, name](std::variant<HandleAnnotation, GripperAnnotation> a) {
         if (auto* h = std::get_if<HandleAnnotation>(&a))
-          applyEdit(std::make_unique<SetAnnotation>(document_->cell(), prefix, *h));
-        else
-          applyEdit(std::make_unique<SetAnnotation>(document_->cell(), prefix,
-                                                    std::get<GripperAnnotation>(a)));
+          return applyEdit(editor::editHandle(prefix, name, *h));
+        return applyEdit(editor::editGripper(prefix, name, std::get<GripperAnnotation>(a)));
       };
       const auto a = current();
       const std::string link =
           handle ? std::get<HandleAnnotation>(a).link : std::get<GripperAnnotation>(a).link;
+      addNameField(key + ".name", name,
+                   [this, current, put, prefix, kind = selection_.kind](const std::string& to) {
+                     auto renamed = current();
+                     std::visit([&](auto& x) { x.name = to; }, renamed);
+                     if (put(renamed)) select({kind, prefix, to});
+                   });
       form_->addRow("link", new QLabel(QString::fromStdString(link)));
       auto pose = [current] {
         const auto a = current();
@@ -300,16 +486,56 @@ void Inspector::rebuild() {
         const Vector3 d = std::get<HandleAnnotation>(a).approachingDirection;
         form_->addRow("approach",
                       new QLabel(number(d.x()) + "  " + number(d.y()) + "  " + number(d.z())));
+        // Grasp: the initial configuration with a robot's gripper on this handle.
+        std::vector<std::string> grippers;
+        for (const CellPart& p : document_->cell().parts)
+          if (p.prefix != prefix)
+            for (const GripperAnnotation& g : annotationsOf(p).grippers)
+              grippers.push_back(p.prefix + "/" + g.name);
+        if (!grippers.empty()) {
+          QComboBox* gripper = addChoice("graspGripper", tr("grasp with"), grippers);
+          addButton("graspButton", tr("Start holding it (grasp)"), [=, this] {
+            editor::GraspRequest request;
+            request.gripper = gripper->currentText().toStdString();
+            request.handle = prefix + "/" + name;
+            applyEdit(editor::graspHandle(request));
+          });
+        }
       }
+      addButton("removeAnnotationButton",
+                handle ? tr("Remove this handle") : tr("Remove this gripper"),
+                [this, prefix, name, handle] {
+                  applyEdit(handle ? editor::removeHandle(prefix, name)
+                                   : editor::removeGripper(prefix, name));
+                });
       break;
     }
     case Selection::Kind::Contact: {
-      for (const auto& c : annotations.contacts)
-        if (c.name == name) {
-          form_->addRow("link", new QLabel(QString::fromStdString(c.link)));
-          form_->addRow("points", new QLabel(QString::number(c.points.size())));
-          form_->addRow("polygons", new QLabel(QString::number(c.polygons.size())));
+      for (const auto& c : annotations.contacts) {
+        if (c.name != name) continue;
+        addNameField("contact.name", name, [this, prefix, name, c](const std::string& to) {
+          ContactAnnotation renamed = c;
+          renamed.name = to;
+          if (applyEdit(editor::editContact(prefix, name, renamed)))
+            select({Selection::Kind::Contact, prefix, to});
+        });
+        form_->addRow("link", new QLabel(QString::fromStdString(c.link)));
+        form_->addRow("points", new QLabel(QString::number(c.points.size())));
+        form_->addRow("polygons", new QLabel(QString::number(c.polygons.size())));
+        if (!c.polygons.empty() && c.polygons.front().size() >= 3) {
+          Vector3 normal;
+          const double area = editor::polygonArea(c, &normal);
+          auto* areaLabel = new QLabel(number(area));
+          areaLabel->setObjectName("contact.area");
+          form_->addRow(tr("area (m²)"), areaLabel);
+          auto* normalLabel = new QLabel(number(normal.x()) + "  " + number(normal.y()) + "  " +
+                                         number(normal.z()));
+          normalLabel->setObjectName("contact.normal");
+          form_->addRow(tr("normal (link)"), normalLabel);
         }
+        addButton("removeAnnotationButton", tr("Remove this contact surface"),
+                  [this, prefix, name] { applyEdit(editor::removeContact(prefix, name)); });
+      }
       break;
     }
     case Selection::Kind::None:
@@ -318,17 +544,52 @@ void Inspector::rebuild() {
 }
 
 TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent) {
-  list_ = new QTreeWidget(this);
+  list_ = new QTreeWidget;
   list_->setObjectName("taskList");
   list_->setHeaderLabels({tr("joint"), tr("initial"), tr("goal")});
   list_->setRootIsDecorated(false);
+  summary_ = new QLabel;
+  summary_->setObjectName("diagnosticsSummary");
+  summary_->setWordWrap(true);
+  diagnosticsList_ = new QTreeWidget;
+  diagnosticsList_->setObjectName("diagnosticsList");
+  diagnosticsList_->setHeaderLabels({tr("diagnostic"), tr("message")});
+  diagnosticsList_->setRootIsDecorated(false);
+  diagnosticsList_->setWordWrap(true);
+  detail_ = new QLabel;
+  detail_->setObjectName("diagnosticDetail");
+  detail_->setWordWrap(true);
+  detail_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  connect(diagnosticsList_, &QTreeWidget::itemClicked, this, [this](QTreeWidgetItem* item) {
+    detail_->setText(item->toolTip(0));
+    emit subjectsActivated(item->data(0, Qt::UserRole).toStringList());
+  });
+  timer_ = new QTimer(this);
+  timer_->setSingleShot(true);
+  timer_->setInterval(300);
+  connect(timer_, &QTimer::timeout, this, &TaskPanel::runDiagnostics);
+  auto* split = new QSplitter(Qt::Vertical);
+  split->addWidget(list_);
+  auto* diagnosticsBox = new QWidget;
+  auto* v = new QVBoxLayout(diagnosticsBox);
+  v->setContentsMargins(0, 0, 0, 0);
+  v->addWidget(summary_);
+  v->addWidget(diagnosticsList_, 1);
+  v->addWidget(detail_);
+  split->addWidget(diagnosticsBox);
+  split->setStretchFactor(1, 2);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(list_);
+  layout->addWidget(split);
 }
 
 void TaskPanel::setDocument(StudioDocument* document) {
   document_ = document;
+  diagnostics_.clear();
+  diagnosedRevision_.reset();
+  diagnosticsList_->setProperty("diagnosedRevision", QVariant());
+  diagnosticsList_->clear();
+  summary_->clear();
   refresh();
 }
 
@@ -348,6 +609,65 @@ void TaskPanel::refresh() {
     new QTreeWidgetItem(list_, {QString::fromStdString(joint), texts.first,
                                 texts.second.isEmpty() ? tr("free") : texts.second});
   list_->header()->resizeSections(QHeaderView::ResizeToContents);
+  if (!diagnosedRevision_ || document_->project().revision() != *diagnosedRevision_) {
+    summary_->setText(tr("Checking the task..."));
+    timer_->start();  // restarted by every edit: one run when they pause
+  }
+}
+
+void TaskPanel::runDiagnostics() {
+  timer_->stop();
+  if (!document_) return;
+  const CellDescription cell = document_->cell();
+  const SolveSettings settings = document_->settings();
+  DiagnosticOptions options;
+  options.seed = settings.seed;
+  diagnostics_.clear();
+  try {
+    // As `afford check` and Solve: the same problem (collision matrix of 2000 samples).
+    diagnostics_ = diagnoseCell(
+                       cell,
+                       [&](const CellDescription& c) {
+                         return storage::buildSolveProblem(c, 2000, settings.seed);
+                       },
+                       options)
+                       .diagnostics;
+  } catch (const std::exception& e) {
+    diagnostics_.push_back({Severity::Error, "diagnostics-failed", e.what(), {}, ""});
+  }
+  diagnosedRevision_ = document_->project().revision();
+  // For tests and accessibility tools: which revision the list describes.
+  diagnosticsList_->setProperty("diagnosedRevision", qulonglong(*diagnosedRevision_));
+  diagnosticsList_->clear();
+  detail_->clear();
+  int counts[3] = {0, 0, 0};
+  for (const Diagnostic& d : diagnostics_) {
+    ++counts[int(d.severity)];
+    auto* item = new QTreeWidgetItem(
+        diagnosticsList_, {QString::fromStdString(d.code), QString::fromStdString(d.message)});
+    const QStyle::StandardPixmap icon =
+        d.severity == Severity::Error     ? QStyle::SP_MessageBoxCritical
+        : d.severity == Severity::Warning ? QStyle::SP_MessageBoxWarning
+                                          : QStyle::SP_MessageBoxInformation;
+    item->setIcon(0, style()->standardIcon(icon));
+    QStringList subjects;
+    for (const std::string& subject : d.subjects) subjects << QString::fromStdString(subject);
+    item->setData(0, Qt::UserRole, subjects);
+    item->setData(0, Qt::UserRole + 1, QString(toString(d.severity)));
+    const QString tip =
+        QString::fromStdString(d.message) +
+        (d.fix.empty() ? QString() : "\n" + tr("Fix: ") + QString::fromStdString(d.fix));
+    item->setToolTip(0, tip);
+    item->setToolTip(1, tip);
+  }
+  diagnosticsList_->resizeColumnToContents(0);
+  summary_->setText(diagnostics_.empty()
+                        ? tr("No finding: the task is ready to solve.")
+                        : tr("%1 error(s), %2 warning(s), %3 info — click one to see the "
+                             "object concerned.")
+                              .arg(counts[0])
+                              .arg(counts[1])
+                              .arg(counts[2]));
 }
 
 }  // namespace afford::gui

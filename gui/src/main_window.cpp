@@ -12,12 +12,16 @@
 #include <QMessageBox>
 #include <QSettings>
 #include <QStatusBar>
+#include <QToolBar>
 #include <QTreeWidget>
 #include <QTreeWidgetItemIterator>
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "afford/cell/examples.hpp"
+#include "afford/editor/commands.hpp"
+#include "afford/editor/geometry.hpp"
 #include "afford/graph/export.hpp"
 #include "afford/gui/viewport.hpp"
 #include "afford/io/srdf_writer.hpp"
@@ -57,6 +61,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   viewport_->setObjectName("viewport");
   setCentralWidget(viewport_);
   connect(viewport_, &Viewport::bodyPicked, this, &MainWindow::selectBody);
+  connect(viewport_, &Viewport::facePicked, this, &MainWindow::addContactFromFace);
+  connect(viewport_, &Viewport::facePickMissed, this,
+          [this] { statusBar()->showMessage(tr("No collision geometry under the mouse.")); });
   buildDocks();
   buildMenus();
   backendLabel_ = new QLabel(tr("viewport: %1").arg(toString(viewport_->backend())));
@@ -87,9 +94,15 @@ void MainWindow::buildDocks() {
   dock(tree_, tr("Scene"), Qt::LeftDockWidgetArea);
   inspector_ = new Inspector;
   inspector_->setObjectName("inspector");
-  inspector_->onError = [this](const std::exception& e) { showError(tr("Edit refused"), e); };
+  inspector_->onError = [this](const std::exception& e) {
+    statusBar()->showMessage(tr("Edit refused: %1").arg(QString::fromStdString(e.what())));
+    showError(tr("Edit refused"), e);
+  };
+  inspector_->onSelect = [this](const Selection& s) { selectItem(s); };
   dock(inspector_, tr("Inspector"), Qt::LeftDockWidgetArea);
   task_ = new TaskPanel;
+  task_->setObjectName("taskPanel");
+  connect(task_, &TaskPanel::subjectsActivated, this, &MainWindow::focusSubjects);
   auto* taskDock = dock(task_, tr("Task"), Qt::RightDockWidgetArea);
   solve_ = new SolvePanel;
   solve_->setObjectName("solvePanel");
@@ -97,11 +110,16 @@ void MainWindow::buildDocks() {
   auto* solveDock = dock(solve_, tr("Solve"), Qt::RightDockWidgetArea);
   graph_ = new GraphPanel;
   graph_->setObjectName("graphPanel");
+  graph_->onError = [this](const std::exception& e) {
+    statusBar()->showMessage(tr("Edit refused: %1").arg(QString::fromStdString(e.what())));
+    showError(tr("Edit refused"), e);
+  };
   auto* graphDock = dock(graph_, tr("Graph"), Qt::RightDockWidgetArea);
   tabifyDockWidget(taskDock, graphDock);
   tabifyDockWidget(graphDock, solveDock);
   runs_ = new RunsPanel;
   runs_->setObjectName("runsPanel");
+  runs_->onError = [this](const std::exception& e) { showError(tr("Cannot compare the runs"), e); };
   auto* runsDock = dock(runs_, tr("Runs"), Qt::BottomDockWidgetArea);
   timeline_ = new TimelinePanel;
   timeline_->setObjectName("timelinePanel");
@@ -155,12 +173,24 @@ void MainWindow::buildMenus() {
   QAction* saveAction = file->addAction(tr("&Save"), this, [this] { save(); });
   saveAction->setShortcut(QKeySequence::Save);
   saveAction->setObjectName("actionSave");
+  QMenu* importMenu = file->addMenu(tr("&Import"));
+  const std::pair<PartKind, QString> imports[] = {
+      {PartKind::Robot, tr("&Robot (URDF + SRDF)...")},
+      {PartKind::Object, tr("&Object (URDF + SRDF, or a mesh)...")},
+      {PartKind::Environment, tr("&Environment (URDF + SRDF)...")}};
+  for (const auto& [kind, text] : imports) {
+    QAction* a = importMenu->addAction(text, this, [this, k = kind] { importDialog(k); });
+    QString name = QString::fromUtf8(toString(kind));
+    name[0] = name[0].toUpper();
+    a->setObjectName("actionImport" + name);
+  }
   QMenu* exportMenu = file->addMenu(tr("&Export"));
   exportMenu->addAction(tr("Trajectory as &JSON..."), this, [this] { exportTrajectory(false); });
   exportMenu->addAction(tr("Trajectory as &CSV..."), this, [this] { exportTrajectory(true); });
   exportMenu->addAction(tr("Annotations as &SRDF..."), this, &MainWindow::exportSrdf);
   exportMenu->addAction(tr("Constraint graph as &DOT..."), this, &MainWindow::exportDot);
-  exportMenu->addAction(tr("Viewport as &PNG..."), this, &MainWindow::exportImage);
+  exportMenu->addAction(tr("&PNG snapshot of the view..."), this, &MainWindow::exportImage)
+      ->setObjectName("actionExportPng");
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -178,6 +208,25 @@ void MainWindow::buildMenus() {
   redoAction_->setObjectName("actionRedo");
   undoAction_->setEnabled(false);
   redoAction_->setEnabled(false);
+
+  edit->addSeparator();
+  contactFromFace_ = edit->addAction(tr("&Contact from face"));
+  contactFromFace_->setObjectName("actionContactFromFace");
+  contactFromFace_->setCheckable(true);
+  contactFromFace_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_K));
+  contactFromFace_->setToolTip(
+      tr("Click a flat face of a collision geometry in the 3D view to make it a contact "
+         "surface"));
+  connect(contactFromFace_, &QAction::toggled, this, [this](bool on) {
+    viewport_->setFacePicking(on);
+    statusBar()->showMessage(on ? tr("Contact from face: click a flat face in the 3D view.")
+                                : tr("Contact from face: off."));
+  });
+  QToolBar* tools = addToolBar(tr("Tools"));
+  tools->setObjectName("toolsToolBar");
+  tools->addAction(undoAction_);
+  tools->addAction(redoAction_);
+  tools->addAction(contactFromFace_);
 
   viewMenu_ = menuBar()->addMenu(tr("&View"));
   QAction* fit = viewMenu_->addAction(tr("&Fit"), viewport_, &Viewport::fitLastView);
@@ -235,6 +284,7 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
   if (solve_->solving()) solve_->cancel();
   replaying_ = false;
   timeline_->clear();
+  graph_->setDocument(nullptr);  // forgets the last document's graph and run
   document_ = std::move(document);
   StudioDocument* d = document_.get();
   connect(d, &StudioDocument::initialConfigurationChanged, this, [this] {
@@ -251,6 +301,7 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
   });
   connect(d, &StudioDocument::modelChanged, this, [this] {
     rebuildScene();
+    rebuildTree();
     inspector_->refreshValues();
     timeline_->clear();
     try {
@@ -259,6 +310,11 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
       showError(tr("Graph"), e);
     }
   });
+  connect(d, &StudioDocument::taskChanged, this, [this] {
+    graph_->setDocument(document_.get());
+    task_->refresh();
+  });
+  connect(d, &StudioDocument::settingsChanged, this, [this] { task_->refresh(); });
   connect(d, &StudioDocument::undoStateChanged, this, [this] {
     undoAction_->setEnabled(document_->canUndo());
     redoAction_->setEnabled(document_->canRedo());
@@ -306,6 +362,10 @@ void MainWindow::showConfiguration(const Vector& q) {
 
 void MainWindow::rebuildTree() {
   const QSignalBlocker block(tree_);
+  // The current item is found again after the rebuild (by kind, part and name).
+  QVariantList current;
+  if (QTreeWidgetItem* item = tree_->currentItem())
+    for (int k = 0; k < 3; ++k) current << item->data(0, kSelectionRole + k);
   tree_->clear();
   if (!document_) return;
   const CellDescription& cell = document_->cell();
@@ -340,6 +400,16 @@ void MainWindow::rebuildTree() {
     }
   }
   tree_->expandToDepth(1);
+  if (current.isEmpty()) return;
+  for (QTreeWidgetItemIterator it(tree_); *it; ++it) {
+    bool same = true;
+    for (int k = 0; k < 3; ++k) same = same && (*it)->data(0, kSelectionRole + k) == current[k];
+    if (same) {
+      tree_->setCurrentItem(*it);
+      return;
+    }
+  }
+  inspector_->setSelection(Selection());  // the selected item is gone (removed, renamed)
 }
 
 void MainWindow::selectTreeItem(QTreeWidgetItem* item) {
@@ -350,6 +420,136 @@ void MainWindow::selectTreeItem(QTreeWidgetItem* item) {
     s.name = item->data(0, kSelectionRole + 2).toString().toStdString();
   }
   inspector_->setSelection(s);
+}
+
+void MainWindow::importDialog(PartKind kind) {
+  if (!document_) {
+    QMessageBox::information(this, tr("Import"),
+                             tr("Open a project or start from an example first: parts are "
+                                "imported into the open project."));
+    return;
+  }
+  ImportDialog dialog(kind, this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  const ImportRequest request = dialog.request();
+  std::string prefix;
+  try {
+    CellPart part = partFor(request);
+    prefix = part.prefix;
+    document_->execute(editor::importPart(std::move(part)));
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(tr("Import refused: %1").arg(QString::fromStdString(e.what())));
+    showError(tr("Cannot import"), e);
+    return;
+  }
+  selectItem({Selection::Kind::Part, prefix, prefix});
+  viewport_->fitLastView();
+  statusBar()->showMessage(tr("Imported %1 '%2' from %3.")
+                               .arg(toString(kind), QString::fromStdString(prefix),
+                                    QString::fromStdString(request.file.string())));
+}
+
+void MainWindow::addContactFromFace(const FacePick& pick) {
+  if (!document_) return;
+  if (pick.face < 0) {
+    statusBar()->showMessage(
+        tr("%1/%2: no flat face there (a sphere or the side of a cylinder).")
+            .arg(QString::fromStdString(pick.part), QString::fromStdString(pick.link)));
+    return;
+  }
+  const CellPart* part = nullptr;
+  for (const CellPart& p : document_->cell().parts)
+    if (p.prefix == pick.part) part = &p;
+  if (!part) return;
+  const PartAnnotations a = annotationsOf(*part);
+  std::string name = pick.link + "_face";
+  auto used = [&a](const std::string& n) {
+    return std::any_of(a.contacts.begin(), a.contacts.end(),
+                       [&n](const ContactAnnotation& c) { return c.name == n; });
+  };
+  for (int k = 2; used(name); ++k) name = pick.link + "_face_" + std::to_string(k);
+  try {
+    document_->execute(editor::addContact(
+        pick.part, editor::contactFromFace(*part, pick.link, pick.geometry, pick.face, name)));
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(tr("Edit refused: %1").arg(QString::fromStdString(e.what())));
+    showError(tr("Cannot make a contact from this face"), e);
+    return;
+  }
+  selectItem({Selection::Kind::Contact, pick.part, name});
+  statusBar()->showMessage(tr("Contact %1/%2 added (face %3 of collision geometry %4 of %5).")
+                               .arg(QString::fromStdString(pick.part), QString::fromStdString(name))
+                               .arg(pick.face)
+                               .arg(pick.geometry)
+                               .arg(QString::fromStdString(pick.link)));
+}
+
+void MainWindow::focusSubjects(const QStringList& subjects) {
+  if (!document_) return;
+  const Model& model = *document_->model();
+  // The first subject the scene tree shows is selected; the bodies of every subject framed.
+  std::vector<std::string> bodies;
+  std::optional<Selection> chosen;
+  for (const QString& text : subjects) {
+    const std::string subject = text.toStdString();
+    std::optional<Selection> s;
+    const auto slash = subject.find('/');
+    const std::string prefix = subject.substr(0, slash);
+    const CellPart* part = nullptr;
+    for (const CellPart& p : document_->cell().parts)
+      if (p.prefix == prefix) part = &p;
+    if (!part) continue;  // "rule N"
+    const int partIndex = [&] {
+      for (std::size_t k = 0; k < model.parts.size(); ++k)
+        if (model.parts[k].prefix == prefix) return int(k);
+      return -1;
+    }();
+    if (slash == std::string::npos) {
+      s = Selection{Selection::Kind::Part, prefix, prefix};
+      if (partIndex >= 0)
+        for (FrameIndex f : model.parts[std::size_t(partIndex)].bodies)
+          bodies.push_back(model.frames[std::size_t(f)].name);
+    } else {
+      const std::string name = subject.substr(slash + 1);
+      const PartAnnotations a = annotationsOf(*part);
+      auto bodyOfLink = [&](const std::string& link) { bodies.push_back(prefix + "/" + link); };
+      auto annotation = [&](const auto& list, Selection::Kind kind) {
+        for (const auto& x : list)
+          if (!s && x.name == name) {
+            s = Selection{kind, prefix, name};
+            bodyOfLink(x.link);
+          }
+      };
+      annotation(a.handles, Selection::Kind::Handle);
+      annotation(a.grippers, Selection::Kind::Gripper);
+      annotation(a.contacts, Selection::Kind::Contact);
+      if (!s && model.findFrame(subject)) {
+        s = Selection{Selection::Kind::Link, prefix, subject};
+        bodies.push_back(subject);
+      }
+      if (!s && model.findJoint(subject)) {
+        // A joint: its part, whose inspector has the joint's slider; the joint's child body.
+        s = Selection{Selection::Kind::Part, prefix, prefix};
+        const JointIndex j = *model.findJoint(subject);
+        for (const Frame& f : model.frames)
+          if (f.type == FrameType::Body && f.parentJoint == j) bodies.push_back(f.name);
+      }
+    }
+    if (s && !chosen) chosen = s;
+  }
+  if (chosen) selectItem(*chosen);
+  viewport_->frameBodies(bodies);
+}
+
+void MainWindow::selectItem(const Selection& s) {
+  for (QTreeWidgetItemIterator it(tree_); *it; ++it)
+    if (Selection::Kind((*it)->data(0, kSelectionRole).toInt()) == s.kind &&
+        (*it)->data(0, kSelectionRole + 1).toString().toStdString() == s.part &&
+        (*it)->data(0, kSelectionRole + 2).toString().toStdString() == s.name) {
+      tree_->setCurrentItem(*it);
+      tree_->scrollToItem(*it);
+      return;
+    }
 }
 
 void MainWindow::selectBody(const QString& frameName) {

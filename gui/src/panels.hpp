@@ -1,17 +1,22 @@
 // The studio's panels (private to afford::gui): each one view of the StudioDocument, updated on
-// its change signals; every change a panel makes goes through StudioDocument::apply.
+// its change signals; every change a panel makes is an editor command given to
+// StudioDocument::execute.
 #pragma once
 
+#include <QDialog>
 #include <QElapsedTimer>
 #include <QGraphicsView>
 #include <QThread>
 #include <QWidget>
+#include <array>
 #include <atomic>
 #include <functional>
 #include <optional>
 #include <vector>
 
+#include "afford/editor/geometry.hpp"
 #include "afford/gui/studio_document.hpp"
+#include "afford/planning/diagnostics.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/storage/run.hpp"
 
@@ -19,10 +24,12 @@ class QComboBox;
 class QDoubleSpinBox;
 class QFormLayout;
 class QLabel;
+class QLineEdit;
 class QListWidget;
 class QPlainTextEdit;
 class QProgressBar;
 class QPushButton;
+class QScrollArea;
 class QSlider;
 class QSpinBox;
 class QTableWidget;
@@ -40,59 +47,107 @@ struct Selection {
   std::string name;  ///< annotation name or prefixed link (frame) name
 };
 
-/// Numeric fields of the selection. Joint sliders and object poses edit the initial
-/// configuration and the goal; handle and gripper fields edit the annotation.
+/// Numeric fields of the selection, each edit an editor command. Joint sliders and object poses
+/// edit the initial configuration and the goal; a robot's or environment's base pose; handle,
+/// gripper and contact fields (name, pose, clearance, mask) edit the annotation; a link adds
+/// handles and grippers and lists handle suggestions; an object is placed on a support; a
+/// handle is grasped by a gripper for the initial configuration; Remove buttons remove.
 class Inspector : public QWidget {
   Q_OBJECT
  public:
   explicit Inspector(QWidget* parent = nullptr);
   void setDocument(StudioDocument* document);
   void setSelection(const Selection& selection);
+  const Selection& selection() const { return selection_; }
   /// Rereads the values of the fields (after an edit, an undo or a redo).
   void refreshValues();
-  /// Reports an edit the document refused.
+  /// Reports an edit the document refused (the document is unchanged).
   std::function<void(const std::exception&)> onError;
+  /// Asks the window to select an item (an annotation just added or renamed).
+  std::function<void(const Selection&)> onSelect;
 
  private:
   void rebuild();
+  void populate();
   void addPartFields(const CellPart& part);
+  void addPlaceFields(const CellPart& object, JointIndex rootJoint);
+  void addLinkFields(const CellPart& part, const std::string& frame);
   void addPoseFields(const QString& key, const std::function<SE3()>& get,
                      const std::function<void(const SE3&)>& set);
+  /// A number field; without `set`, an input read by a button (not refreshed).
   QDoubleSpinBox* addNumber(const QString& key, const QString& label, double minimum,
                             double maximum, int decimals, const std::function<double()>& get,
                             const std::function<void(double)>& set);
-  void applyEdit(std::unique_ptr<DocumentEdit> edit);
+  QPushButton* addButton(const QString& key, const QString& text,
+                         const std::function<void()>& onClick);
+  QComboBox* addChoice(const QString& key, const QString& label,
+                       const std::vector<std::string>& items);
+  void addNameField(const QString& key, const std::string& name,
+                    const std::function<void(const std::string&)>& rename);
+  /// Executes `command`; reports a refusal through onError. Returns whether it applied.
+  bool applyEdit(editor::CommandPtr command);
+  void select(const Selection& selection);
+  void closeMerge() {
+    if (document_) document_->closeMerge();
+  }
   StudioDocument* document_ = nullptr;
   Selection selection_;
+  QScrollArea* scroll_ = nullptr;
   QFormLayout* form_ = nullptr;
   QWidget* body_ = nullptr;
   std::vector<std::function<void()>> updaters_;
+  std::vector<editor::HandleProposal> proposals_;
 };
 
-/// The task: initial and goal values of the joints the cell lists.
+/// The task: initial and goal values of the joints the cell lists, and the task diagnostics
+/// (core's diagnoseCell, as `afford check` runs it), recomputed 300 ms after the edits pause.
 class TaskPanel : public QWidget {
   Q_OBJECT
  public:
   explicit TaskPanel(QWidget* parent = nullptr);
   void setDocument(StudioDocument* document);
+  /// Rereads the joint values and schedules the diagnostics.
   void refresh();
+  /// Recomputes the diagnostics now (the timer's work) and shows them.
+  void runDiagnostics();
+  /// The document revision the list shows the diagnostics of (none yet: nullopt). Also the
+  /// list's "diagnosedRevision" property.
+  std::optional<std::uint64_t> diagnosedRevision() const { return diagnosedRevision_; }
+  const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+
+ signals:
+  /// A diagnostic was clicked: its subjects (prefixed names: parts, links, joints, handles,
+  /// grippers, "rule N").
+  void subjectsActivated(const QStringList& subjects);
 
  private:
   StudioDocument* document_ = nullptr;
   QTreeWidget* list_ = nullptr;
+  QTreeWidget* diagnosticsList_ = nullptr;
+  QLabel* summary_ = nullptr;
+  QLabel* detail_ = nullptr;  ///< the clicked diagnostic's message and fix
+  QTimer* timer_ = nullptr;
+  std::vector<Diagnostic> diagnostics_;
+  std::optional<std::uint64_t> diagnosedRevision_;
 };
 
-/// The constraint graph laid out by Graphviz (dot), the states of a run highlighted, and the
-/// per-transition statistics of the run.
+/// The constraint graph laid out by Graphviz (dot), the states of a run highlighted, the
+/// per-transition statistics of the run, and the graph's weights and rules edited
+/// (setGraphWeight, setGraphRules).
 class GraphPanel : public QWidget {
   Q_OBJECT
  public:
   explicit GraphPanel(QWidget* parent = nullptr);
-  /// Lays out the document's graph (no run highlighted). Throws what buildProblem throws.
+  /// Shows the document's graph (no run highlighted), laid out 300 ms later when the panel is
+  /// visible (edits in a row lay out once), else when it is shown.
   void setDocument(StudioDocument* document);
+  /// Lays out the graph if it changed since the last layout. Throws what buildProblem throws.
+  void ensureLayout();
   /// Highlights the states and transitions `run` went through and shows its statistics.
   void showRun(const storage::RunRecord& run);
   int highlightedStates() const { return highlighted_; }
+  /// Reports an edit of a weight or of the rules the document refused.
+  std::function<void(const std::exception&)> onError;
 
  protected:
   /// Keeps the whole graph in view (the first layout happens before the dock has a size).
@@ -101,13 +156,21 @@ class GraphPanel : public QWidget {
 
  private:
   void layout();
+  /// The weights of the graph's transitions and chains, the rules of the cell.
+  void fillTables();
+  void appendRule(const GraphRule& rule);
   StudioDocument* document_ = nullptr;
   QGraphicsScene* scene_ = nullptr;
+  QTableWidget* weights_ = nullptr;
+  QTableWidget* rules_ = nullptr;
+  bool filling_ = false;
   QGraphicsView* view_ = nullptr;
   QTableWidget* statistics_ = nullptr;
   std::vector<QGraphicsItem*> stateItems_;
   std::vector<std::vector<QGraphicsItem*>> transitionItems_;
   int highlighted_ = 0;
+  bool stale_ = false;
+  QTimer* relayout_ = nullptr;
 };
 
 /// The solve worker: builds the problem, solves and stores the run on its own connection.
@@ -172,7 +235,7 @@ class SolvePanel : public QWidget {
   bool updating_ = false;
 };
 
-/// The stored runs with their statistics; picking one plays it.
+/// The stored runs with their statistics; picking one plays it, selecting two compares them.
 class RunsPanel : public QWidget {
   Q_OBJECT
  public:
@@ -180,13 +243,21 @@ class RunsPanel : public QWidget {
   void setDocument(StudioDocument* document);
   void refresh();
   void selectRun(storage::RunId id);
+  /// Shows runs `a` and `b` side by side in the comparison table: status, planner, seed,
+  /// statistics, path lengths, duration, and every setting that differs. Throws what loading
+  /// a run throws.
+  void compare(storage::RunId a, storage::RunId b);
+  std::function<void(const std::exception&)> onError;
 
  signals:
+  /// One run selected (several: none picked; Compare takes two).
   void runPicked(qint64 run);
 
  private:
   StudioDocument* document_ = nullptr;
   QTableWidget* table_ = nullptr;
+  QPushButton* compareButton_ = nullptr;
+  QTableWidget* comparison_ = nullptr;
 };
 
 /// Scrub and play a run's trajectory at a chosen speed, with the transition being followed and
@@ -221,6 +292,39 @@ class TimelinePanel : public QWidget {
   QElapsedTimer clock_;
   double playStart_ = 0.0;
   double current_ = 0.0;
+};
+
+/// What File > Import asks for.
+struct ImportRequest {
+  PartKind kind = PartKind::Robot;
+  std::string prefix;          ///< empty: the file's stem
+  std::filesystem::path file;  ///< URDF; for an object also a bare mesh (STL, DAE, OBJ, ...)
+  std::filesystem::path srdf;  ///< optional
+  SE3 pose;                    ///< robots and environments: base pose
+  Vector3 lower = Vector3(-2, -2, 0), upper = Vector3(2, 2, 2);  ///< objects: root bounds
+};
+
+/// Whether `file` is read as a bare mesh (by its extension).
+bool isMeshFile(const std::filesystem::path& file);
+/// The part `request` describes, sources read and meshes embedded (editor/import.hpp). Throws
+/// ImportError naming an unreadable or malformed file, std::invalid_argument for no file or a
+/// mesh given for a robot or an environment.
+CellPart partFor(const ImportRequest& request);
+
+/// File > Import's form: name, URDF or mesh, SRDF, base pose or object bounds.
+class ImportDialog : public QDialog {
+  Q_OBJECT
+ public:
+  explicit ImportDialog(PartKind kind, QWidget* parent = nullptr);
+  ImportRequest request() const;
+
+ private:
+  PartKind kind_;
+  QLineEdit* prefix_ = nullptr;
+  QLineEdit* file_ = nullptr;
+  QLineEdit* srdf_ = nullptr;
+  std::array<QDoubleSpinBox*, 4> pose_{};
+  std::array<QDoubleSpinBox*, 3> lower_{}, upper_{};
 };
 
 /// The planner registry of the studio (plugins beside the executable, in the install and in

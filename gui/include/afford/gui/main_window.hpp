@@ -33,6 +33,8 @@ class GraphPanel;
 class SolvePanel;
 class RunsPanel;
 class TimelinePanel;
+struct Selection;
+struct FacePick;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -61,6 +63,14 @@ class MainWindow : public QMainWindow {
   void rebuildTree();
   void selectTreeItem(QTreeWidgetItem* item);
   void selectBody(const QString& frameName);
+  /// Contact-from-face tool: a contact surface from the picked face (editor::contactFromFace,
+  /// addContact), then selected.
+  void addContactFromFace(const FacePick& pick);
+  /// A diagnostic's subjects clicked: the first one the tree shows selected, the bodies of all
+  /// framed in the viewport.
+  void focusSubjects(const QStringList& subjects);
+  /// Makes the tree item of `selection` current (the inspector follows); none: no change.
+  void selectItem(const Selection& selection);
   void showConfiguration(const Vector& q);
   bool maybeSave();
   void addRecentFile(const QString& path);
@@ -73,6 +83,8 @@ class MainWindow : public QMainWindow {
   void exportSrdf();
   void exportDot();
   void exportImage();
+  /// File > Import: the form, then importPart of the part it describes (selected, framed).
+  void importDialog(PartKind kind);
 
   std::unique_ptr<StudioDocument> document_;
   std::shared_ptr<render::Scene> scene_;
@@ -88,6 +100,7 @@ class MainWindow : public QMainWindow {
   QMenu* viewMenu_ = nullptr;
   QAction* undoAction_ = nullptr;
   QAction* redoAction_ = nullptr;
+  QAction* contactFromFace_ = nullptr;
   QAction* showFrames_ = nullptr;
   QAction* showContacts_ = nullptr;
   QAction* showGoal_ = nullptr;

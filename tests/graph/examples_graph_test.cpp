@@ -8,6 +8,7 @@
 #include <set>
 
 #include "afford/cell/examples.hpp"
+#include "afford/constraints/continuity.hpp"
 #include "afford/constraints/functions.hpp"
 #include "afford/graph/export.hpp"
 #include "afford/graph/graph.hpp"
@@ -279,6 +280,31 @@ TEST(RestingObjects, ACubeOnAHeldCubeIsNotLockedButOneOnARestingCubeIs) {
   EXPECT_EQ(three.explicitConstraints.size(), 3u);
   EXPECT_THROW(lockRestingObjects(model, graph.transition(*transit).pathConstraints, Vector(3)),
                std::invalid_argument);
+}
+
+// The lift of a cube on `stack` (grasp-while-placed -> preplace) has a placement complement
+// whose ContactPlacement chooses among seven support polygons; finite differences across a
+// switch of polygon pair made M ≈ 2·10⁵, so the progressive projector's steps were ~10 µm
+// and no lift ever completed. The estimate leaves such directions out.
+TEST(HessianBound, PolygonPairSwitchesDoNotInflateTheEstimate) {
+  const auto problem = exampleProblem("stack");
+  const Graph& graph = *problem->graph;
+  const auto lift = graph.findTransition("arm/gripper > cube_a/top | f #23");
+  ASSERT_TRUE(lift);
+  const Solver solver = graph.pathSolver(*lift);
+  SolverData data(solver);
+  std::mt19937_64 rng(5);
+  HessianBoundOptions o;
+  o.samples = 40;
+  const double m = estimateHessianBound(solver, data, rng, o);
+  EXPECT_LT(m, 100.0);
+  // The same estimate on the transit, which has no switch near its samples, stays of the same
+  // order: the filter only removes quotients that do not converge.
+  const auto transit = graph.findTransition("loop | f");
+  ASSERT_TRUE(transit);
+  const Solver ts = graph.pathSolver(*transit);
+  SolverData td(ts);
+  EXPECT_GT(estimateHessianBound(ts, td, rng, o), 0.1);
 }
 
 }  // namespace afford

@@ -70,16 +70,29 @@ double estimateHessianBound(const Solver& solver, SolverData& data, std::mt19937
       Vector u(nf);
       for (int k = 0; k < nf; ++k) u[k] = normal(rng);
       u.normalize();
-      const Vector v = scatterFree(solver, options.step * u);
-      Vector qp = integrate(m, q, v), qm = integrate(m, q, -v);
-      solver.substituteExplicit(data, qp);
-      solver.reducedJacobian(data, qp, e, Jp);
-      solver.substituteExplicit(data, qm);
-      solver.reducedJacobian(data, qm, e, Jm);
-      const Matrix dJ = (Jp - Jm) / (2.0 * options.step);
-      if (dJ.size() == 0) continue;
-      Eigen::JacobiSVD<Matrix, Eigen::HouseholderQRPreconditioner> svd(dJ);
-      best = std::max(best, svd.singularValues()[0]);
+      // ‖J(q ⊕ h u) − J(q ⊖ h u)‖₂ / 2h at h and h/2.
+      double quotient[2] = {0.0, 0.0};
+      bool empty = false;
+      for (int k = 0; k < 2; ++k) {
+        const double h = options.step / (k + 1);
+        const Vector v = scatterFree(solver, h * u);
+        Vector qp = integrate(m, q, v), qm = integrate(m, q, -v);
+        solver.substituteExplicit(data, qp);
+        solver.reducedJacobian(data, qp, e, Jp);
+        solver.substituteExplicit(data, qm);
+        solver.reducedJacobian(data, qm, e, Jm);
+        const Matrix dJ = (Jp - Jm) / (2.0 * h);
+        if (dJ.size() == 0) {
+          empty = true;
+          break;
+        }
+        Eigen::JacobiSVD<Matrix, Eigen::HouseholderQRPreconditioner> svd(dJ);
+        quotient[k] = svd.singularValues()[0];
+      }
+      if (empty) continue;
+      const double larger = std::max(quotient[0], quotient[1]);
+      if (std::abs(quotient[0] - quotient[1]) > larger / 3.0 + 1e-9) continue;
+      best = std::max(best, larger);
     }
   }
   return std::max(options.safetyFactor * best, 1e-9);

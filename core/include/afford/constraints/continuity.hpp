@@ -28,6 +28,11 @@ struct HessianBoundOptions {
 ///   M ≈ safety · max_{q, u} ‖J_red(q ⊕ h u) − J_red(q ⊖ h u)‖₂ / (2h)
 /// over `samples` random configurations (projected onto the constraints when the solver
 /// converges, since paths live near the manifold) and random unit free directions u.
+/// A direction whose difference quotient does not settle when h is halved (the two values
+/// differ by more than a third of the larger) crosses a discontinuity of J — a piecewise
+/// function switching pieces, such as ContactPlacement selecting another polygon pair — and
+/// is left out: there the quotient grows like 1/h and says nothing of the curvature (it made
+/// M ≈ 2·10⁵ instead of ≈ 3 for lifting a cube among seven support polygons on `stack`).
 /// Never returns less than 1e-9.
 double estimateHessianBound(const Solver& solver, SolverData& data, std::mt19937_64& rng,
                             const HessianBoundOptions& options = HessianBoundOptions());

@@ -119,9 +119,10 @@ class MRRT final : public Planner {
                       0,
                       0,
                       {"locked", "constrained"},
-                      "objects resting on a fixed support during a motion: locked at their pose "
-                      "(explicit, six fewer unknowns each) or kept by their placement and "
-                      "complement constraints (the graph's form; slower, same solutions)"});
+                      "objects resting on a fixed support along motions and connections: locked "
+                      "at their pose (explicit, six fewer unknowns each) or kept by their "
+                      "placement and complement constraints (the graph's form; slower, same "
+                      "solutions). Extension targets always use the graph's form"});
     declareParameter({"projector",
                       ParameterType::Choice,
                       std::string("progressive"),
@@ -643,7 +644,10 @@ class MRRT final : public Planner {
     int current = near;
     for (TransitionIndex t = chosen;;) {
       const Transition& tr = graph_->transition(t);
-      Solver solver = graph_->targetSolver(t, &nodes_[current].q, SolverOptions(), resting_);
+      // Targets keep the graph's constraints: locking resting objects here too made flip
+      // need 4x the iterations (seeds 1, 3, 5: 3000+, 3000+, 1687 against 342, 138, 1464 with
+      // paths and connections locked only); motions (pathSolver) are where the time goes.
+      Solver solver = graph_->targetSolver(t, &nodes_[current].q);
       // Short (approach, lift) edges project from where the robot is; others towards target.
       Vector q = tr.isShort ? nodes_[current].q : target;
       const int next = extend(current, t, solver, q);

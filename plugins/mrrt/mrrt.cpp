@@ -192,6 +192,8 @@ class MRRT final : public Planner {
     validation_ = std::make_unique<ValidationModel>(p.collision);
     vdata_ = std::make_unique<ValidationData>(*validation_);
     filters_ = std::make_unique<CollisionFilters>(*graph_, *p.collision);
+    landingData_ = std::make_unique<CollisionData>(*p.collision);
+    landingKinematics_ = std::make_unique<Data>(*model_);
     // Long motions (not short, not level sets) are also checked with the containing state's
     // mask: the transition mask of an edge leaving a preplace waypoint skips the object against
     // its support along the whole transfer, which would let it pass through the table.
@@ -201,6 +203,7 @@ class MRRT final : public Planner {
     // pass through its support, nor the fingers through the object, on the way.
     masks_.clear();
     strictMasks_.clear();
+    landingOnly_.clear();
     for (int t = 0; t < static_cast<int>(graph_->transitions().size()); ++t) {
       const Transition& tr = graph_->transition(t);
       std::vector<char> mask = filters_->transition(t);
@@ -208,6 +211,10 @@ class MRRT final : public Planner {
       const std::vector<char>& inState = filters_->state(tr.containingState);
       for (std::size_t k = 0; k < strict.size(); ++k) strict[k] = strict[k] && inState[k];
       if (!tr.isShort && !tr.isLevelSet()) mask = strict;
+      // Pairs the motion may bring into contact: skipped by its mask, checked in its state.
+      std::vector<char> landing(mask.size(), 1);
+      for (std::size_t k = 0; k < mask.size(); ++k) landing[k] = !(mask[k] && !strict[k]);
+      landingOnly_.push_back(std::move(landing));
       masks_.push_back(std::move(mask));
       strictMasks_.push_back(std::move(strict));
     }
@@ -789,9 +796,33 @@ class MRRT final : public Planner {
     if (!part) return false;
     request.ignoredPairs = &strictMasks_[t];
     PathValidationResult strict;
-    if (validatePath(*validation_, *vdata_, *part, request, strict)) return true;
-    result = strict;  // its valid part is a prefix of `path` too
-    return false;
+    if (!validatePath(*validation_, *vdata_, *part, request, strict)) {
+      result = strict;  // its valid part is a prefix of `path` too
+      return false;
+    }
+    if (graph_->transition(t).kind != TransitionKind::Release) return true;
+    // The released object lands in the tail, where its pair with the support is not checked
+    // continuously: it must touch, not sink (the joint-space motion can dip a corner into the
+    // table before the end: 6e-5 m on flip-crossed seed 7). Sampled with contact depths.
+    CollisionRequest creq;
+    creq.validateConfiguration = false;
+    creq.stopAtFirstCollision = false;
+    creq.enableContact = true;
+    creq.ignoredPairs = &landingOnly_[t];
+    Vector q;
+    for (int k = 0; k <= kLandingSamples; ++k) {
+      path.eval(head + (length - head) * k / kLandingSamples, q);
+      if (!checkCollision(*problem().collision, *landingData_, *model_, *landingKinematics_, q,
+                          creq, landingResult_))
+        continue;
+      for (const CollisionContact& c : landingResult_.contacts)
+        if (!c.withinMarginOnly && c.penetrationDepth > kRestingDepth) {
+          result.status = Validity::Collision;
+          result.validPart = nullptr;
+          return false;
+        }
+    }
+    return true;
   }
 
   PathPtr relabel(const PathPtr& path, TransitionIndex label) {
@@ -881,7 +912,14 @@ class MRRT final : public Planner {
   std::unique_ptr<ValidationModel> validation_;
   std::unique_ptr<ValidationData> vdata_;
   std::unique_ptr<CollisionFilters> filters_;
-  std::vector<std::vector<char>> masks_, strictMasks_;
+  std::vector<std::vector<char>> masks_, strictMasks_, landingOnly_;
+  /// Samples of a release's landing, and the depth the solution checker accepts for an object
+  /// resting on its support (SolutionCheckOptions::restingDepth).
+  static constexpr int kLandingSamples = 200;
+  static constexpr double kRestingDepth = 1e-5;
+  std::unique_ptr<CollisionData> landingData_;
+  std::unique_ptr<Data> landingKinematics_;
+  CollisionResult landingResult_;
   /// Fraction of a level-set motion, at its end, within which the contact it makes may appear.
   static constexpr double kContactApproach = 0.25;
   std::mt19937_64 rng_;

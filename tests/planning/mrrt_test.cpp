@@ -148,8 +148,9 @@ TEST(Mrrt, PluginIsLoadedWithItsParameters) {
   ASSERT_TRUE(registry().hasPlanner("mrrt"));
   auto planner = makePlanner();
   EXPECT_TRUE(planner->specs().crossedFoliation);
-  for (const char* name : {"range", "goal_bias", "max_nodes", "leaf_tracking", "waypoints",
-                           "projector", "validation", "connect_attempts"})
+  for (const char* name :
+       {"range", "goal_bias", "max_nodes", "leaf_tracking", "leaf_first", "resting_objects",
+        "waypoints", "projector", "validation", "connect_attempts"})
     EXPECT_TRUE(planner->parameters().has(name)) << name;
   for (const auto& spec : planner->parameters().specs()) EXPECT_FALSE(spec.help.empty());
 }
@@ -182,6 +183,32 @@ INSTANTIATE_TEST_SUITE_P(Examples, MrrtExample, ::testing::Values("pick-place", 
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;
                          });
+
+// The search options that change how q_near is chosen and how resting objects are treated
+// along motions: each setting still gives checker-valid solutions of the examples with
+// unheld objects (pick-place, swap's boxes stay on their pads while the other is carried).
+TEST(Mrrt, LeafFirstAndRestingObjectSettingsGiveValidSolutions) {
+  const std::vector<std::pair<std::string, std::map<std::string, ParameterValue>>> settings = {
+      {"pick-place", {{"leaf_first", 1.0}}},
+      {"pick-place", {{"resting_objects", std::string("constrained")}}},
+      {"swap", {{"resting_objects", std::string("locked")}, {"leaf_first", 0.5}}}};
+  for (const auto& [example, params] : settings) {
+    const auto problem = exampleProblem(example);
+    int solved = 0;
+    for (std::uint64_t seed = 1; seed <= 3 && solved == 0; ++seed) {
+      const SolveRun r = solve(example, seed, example == "swap" ? 4000 : 1500, params);
+      print(example, seed, r);
+      if (r.status != PlannerStatus::Solved) continue;
+      ++solved;
+      SCOPED_TRACE(example + " seed " + std::to_string(seed));
+      expectSolutionValid(*problem, *r.path);
+      const SolutionReport report =
+          afford::checkSolution(*problem, *r.path, SolutionCheckOptions());
+      EXPECT_TRUE(report.valid()) << report.toString();
+    }
+    EXPECT_EQ(solved, 1) << example;
+  }
+}
 
 // `flip` needs a regrasp on an end face, but its handles have full masks: each holding state
 // is one leaf, so the two sides meet there without level sets (measured, not a crossed

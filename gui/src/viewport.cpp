@@ -1,17 +1,13 @@
 #include "afford/gui/viewport.hpp"
 
+#include <QContextMenuEvent>
 #include <QMouseEvent>
 #include <QWheelEvent>
 #include <algorithm>
-#include <cassert>
 #include <cmath>
-#include <limits>
 #include <osg/Light>
 #include <osg/LightSource>
-#include <osgUtil/IntersectionVisitor>
-#include <osgUtil/LineSegmentIntersector>
-
-#include "afford/model/kinematics.hpp"
+#include <stdexcept>
 
 namespace afford::gui {
 
@@ -24,7 +20,9 @@ const char* toString(ViewportBackend backend) {
 // viewer's own.
 struct Viewport::Lights {
   osg::ref_ptr<osg::Group> root = new osg::Group;
+  osg::ref_ptr<osg::Group> content = new osg::Group;  ///< the scene and the gizmo
   osg::ref_ptr<osg::Group> sceneSlot = new osg::Group;
+  osg::ref_ptr<osg::Group> gizmoSlot = new osg::Group;
   Lights() {
     osg::ref_ptr<osg::Light> key = new osg::Light(1);
     key->setPosition(osg::Vec4(-0.5f, -0.7f, 1.0f, 0.0f));
@@ -35,7 +33,9 @@ struct Viewport::Lights {
     source->setLight(key.get());
     source->setStateSetModes(*root->getOrCreateStateSet(), osg::StateAttribute::ON);
     root->addChild(source.get());
-    root->addChild(sceneSlot.get());
+    root->addChild(content.get());
+    content->addChild(sceneSlot.get());
+    content->addChild(gizmoSlot.get());
   }
 };
 
@@ -48,7 +48,7 @@ Viewport::~Viewport() = default;
 
 osg::Group* Viewport::drawRoot() const {
   // The software back-end gets the key light from OffscreenRenderer itself.
-  return backend() == ViewportBackend::Software ? lights_->sceneSlot.get() : lights_->root.get();
+  return backend() == ViewportBackend::Software ? lights_->content.get() : lights_->root.get();
 }
 
 void Viewport::setScene(std::shared_ptr<render::Scene> scene) {
@@ -60,6 +60,7 @@ void Viewport::setScene(std::shared_ptr<render::Scene> scene) {
 
 void Viewport::setCamera(const render::Camera& camera) {
   camera_ = camera;
+  updateGizmoSize();
   refresh();
 }
 
@@ -115,225 +116,116 @@ bool Viewport::frameBodies(const std::vector<std::string>& frames) {
   return true;
 }
 
-namespace {
-
-osg::Vec3d toOsg(const Vector3& x) {
-  return osg::Vec3d(x.x(), x.y(), x.z());
+render::Ray Viewport::rayAt(QPointF position) const {
+  return render::rayThroughPixel(camera_, std::max(1, width()), std::max(1, height()),
+                                 position.x() + 0.5, position.y() + 0.5);
 }
 
-// The camera's view times projection, as OpenSceneGraph multiplies (row vectors), for the
-// picture's aspect ratio: the matrices the back-ends draw with.
-osg::Matrixd viewProjection(const render::Camera& camera, double aspect) {
-  const double distance = (camera.target - camera.eye).norm();
-  const osg::Matrixd view =
-      osg::Matrixd::lookAt(toOsg(camera.eye), toOsg(camera.target), toOsg(camera.up));
-  osg::Matrixd projection;
-  if (camera.projection == render::Projection::Perspective)
-    projection = osg::Matrixd::perspective(camera.verticalFovDegrees, aspect, 0.01 * distance,
-                                           100.0 * distance);
-  else
-    projection = osg::Matrixd::ortho(-camera.orthoHalfHeight * aspect,
-                                     camera.orthoHalfHeight * aspect, -camera.orthoHalfHeight,
-                                     camera.orthoHalfHeight, 0.0, 2.0 * distance + 1.0);
-  return view * projection;
-}
-
-struct RayHit {
-  double t = std::numeric_limits<double>::infinity();
-  int face = -1;
-  Vector3 normal = Vector3::Zero();  ///< in the geometry frame
-};
-
-// Ray (o + t d, t > 0) against an axis-aligned box centred on the origin (slabs).
-RayHit hitBox(const Vector3& o, const Vector3& d, const Vector3& size) {
-  double enter = -std::numeric_limits<double>::infinity(),
-         leave = std::numeric_limits<double>::infinity();
-  int axis = -1;
-  for (int k = 0; k < 3; ++k) {
-    const double h = 0.5 * size[k];
-    if (std::abs(d[k]) < 1e-15) {
-      if (std::abs(o[k]) > h) return {};
-      continue;
-    }
-    double t0 = (-h - o[k]) / d[k], t1 = (h - o[k]) / d[k];
-    if (t0 > t1) std::swap(t0, t1);
-    if (t0 > enter) {
-      enter = t0;
-      axis = k;
-    }
-    leave = std::min(leave, t1);
-  }
-  if (axis < 0 || enter > leave || enter <= 0.0) return {};
-  RayHit hit;
-  hit.t = enter;
-  // The ray enters through the side it comes from: +axis when it travels towards -axis.
-  const bool plus = d[axis] < 0.0;
-  hit.face = 2 * axis + (plus ? 0 : 1);
-  hit.normal[axis] = plus ? 1.0 : -1.0;
-  return hit;
-}
-
-// A cylinder along z centred on the origin: the caps are faces 0 (+z) and 1 (-z), the side
-// has no flat face.
-RayHit hitCylinder(const Vector3& o, const Vector3& d, double radius, double length) {
-  RayHit best;
-  const double h = 0.5 * length;
-  for (int cap = 0; cap < 2; ++cap) {
-    const double z = cap == 0 ? h : -h;
-    if (std::abs(d.z()) < 1e-15) continue;
-    const double t = (z - o.z()) / d.z();
-    const Vector3 p = o + t * d;
-    if (t > 0.0 && t < best.t && p.head<2>().squaredNorm() <= radius * radius) {
-      best.t = t;
-      best.face = cap;
-      best.normal = Vector3(0, 0, cap == 0 ? 1.0 : -1.0);
-    }
-  }
-  const double a = d.head<2>().squaredNorm(), b = 2.0 * o.head<2>().dot(d.head<2>()),
-               c = o.head<2>().squaredNorm() - radius * radius;
-  const double disc = b * b - 4.0 * a * c;
-  if (a > 1e-15 && disc >= 0.0) {
-    const double t = (-b - std::sqrt(disc)) / (2.0 * a);
-    const Vector3 p = o + t * d;
-    if (t > 0.0 && t < best.t && std::abs(p.z()) <= h) {
-      best.t = t;
-      best.face = -1;
-      best.normal = Vector3(p.x(), p.y(), 0.0).normalized();
-    }
-  }
-  return best;
-}
-
-RayHit hitSphere(const Vector3& o, const Vector3& d, double radius) {
-  const double b = o.dot(d), c = o.squaredNorm() - radius * radius, disc = b * b - c;
-  if (disc < 0.0) return {};
-  const double t = -b - std::sqrt(disc);
-  if (t <= 0.0) return {};
-  RayHit hit;
-  hit.t = t;
-  hit.normal = (o + t * d).normalized();
-  return hit;
-}
-
-// Möller–Trumbore over the triangles; the face is the triangle's index.
-RayHit hitMesh(const Vector3& o, const Vector3& d, const Mesh& mesh) {
-  RayHit best;
-  for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
-    const Eigen::Vector3i& tri = mesh.triangles[k];
-    const Vector3 &a = mesh.vertices[std::size_t(tri[0])], &b = mesh.vertices[std::size_t(tri[1])],
-                  &c = mesh.vertices[std::size_t(tri[2])];
-    const Vector3 e1 = b - a, e2 = c - a, p = d.cross(e2);
-    const double det = e1.dot(p);
-    if (std::abs(det) < 1e-18) continue;
-    const Vector3 s = o - a;
-    const double u = s.dot(p) / det;
-    if (u < 0.0 || u > 1.0) continue;
-    const Vector3 q = s.cross(e1);
-    const double v = d.dot(q) / det;
-    if (v < 0.0 || u + v > 1.0) continue;
-    const double t = e2.dot(q) / det;
-    if (t > 0.0 && t < best.t) {
-      best.t = t;
-      best.face = int(k);
-      best.normal = e1.cross(e2).normalized();
-    }
-  }
-  return best;
-}
-
-}  // namespace
-
-std::pair<Vector3, Vector3> Viewport::rayAt(QPoint position) const {
-  const osg::Matrixd toWorld = osg::Matrixd::inverse(viewProjection(camera_, aspect()));
-  const double x = 2.0 * (position.x() + 0.5) / width() - 1.0;
-  const double y = 1.0 - 2.0 * (position.y() + 0.5) / height();
-  const osg::Vec3d nearPoint = osg::Vec3d(x, y, -1.0) * toWorld,
-                   farPoint = osg::Vec3d(x, y, 1.0) * toWorld;
-  const Vector3 o(nearPoint.x(), nearPoint.y(), nearPoint.z()),
-      f(farPoint.x(), farPoint.y(), farPoint.z());
-  return {o, (f - o).normalized()};
+double Viewport::worldPerPixel(const Vector3& p) const {
+  return render::worldPerPixel(camera_, std::max(1, height()), p);
 }
 
 std::optional<QPointF> Viewport::pixelOf(const Vector3& p) const {
   if (width() <= 0 || height() <= 0) return std::nullopt;
-  const osg::Matrixd m = viewProjection(camera_, aspect());
-  const osg::Vec4d clip = osg::Vec4d(p.x(), p.y(), p.z(), 1.0) * m;
-  if (clip.w() <= 0.0) return std::nullopt;
-  const double x = clip.x() / clip.w(), y = clip.y() / clip.w();
-  return QPointF(0.5 * (x + 1.0) * width() - 0.5, 0.5 * (1.0 - y) * height() - 0.5);
+  const auto at = render::projectToPixel(camera_, width(), height(), p);
+  if (!at) return std::nullopt;
+  // Continuous image coordinates to the pixel whose centre is nearest (facePickAt adds 0.5).
+  return QPointF(at->x() - 0.5, at->y() - 0.5);
 }
 
 std::optional<std::string> Viewport::bodyAt(QPoint position) const {
   if (!scene_ || width() <= 0 || height() <= 0) return std::nullopt;
-  const osg::Matrixd toWorld = osg::Matrixd::inverse(viewProjection(camera_, aspect()));
-  const double x = 2.0 * (position.x() + 0.5) / width() - 1.0;
-  const double y = 1.0 - 2.0 * (position.y() + 0.5) / height();
-  osg::ref_ptr<osgUtil::LineSegmentIntersector> ray = new osgUtil::LineSegmentIntersector(
-      osg::Vec3d(x, y, -1.0) * toWorld, osg::Vec3d(x, y, 1.0) * toWorld);
-  osgUtil::IntersectionVisitor visitor(ray.get());
-  scene_->root()->accept(visitor);
-  const Model& model = scene_->model();
-  for (const auto& hit : ray->getIntersections()) {
-    bool ghost = false;
-    for (const osg::Node* node : hit.nodePath) ghost = ghost || node->getName() == "ghost";
-    if (ghost) continue;
-    // Body transforms are named after their body frame (render::Scene).
-    for (auto it = hit.nodePath.rbegin(); it != hit.nodePath.rend(); ++it) {
-      const auto frame = model.findFrame((*it)->getName());
-      if (frame && (*it)->asTransform()) return (*it)->getName();
-    }
-  }
-  return std::nullopt;
+  const auto hit = scene_->pick(rayAt(position));
+  if (!hit) return std::nullopt;
+  return scene_->model().frames[std::size_t(hit->frame)].name;
 }
 
-// The seam of the face pick: a ray cast on the collision geometry written here for boxes,
-// cylinders, spheres and meshes; render::pickCollision (afford/render/picking.hpp) replaces
-// the loop below when it lands.
 std::optional<FacePick> Viewport::facePickAt(QPoint position) const {
   if (!scene_ || width() <= 0 || height() <= 0) return std::nullopt;
-  const Model& model = scene_->model();
-  Data data(model);
-  forwardKinematics(model, data, scene_->configuration());
-  const auto [origin, direction] = rayAt(position);
-  std::optional<FacePick> best;
-  for (const GeometryObject& g : model.collisionGeometries) {
-    const SE3 world_M_geometry = data.oMi[std::size_t(g.parentJoint)] * g.placement;
-    const SE3 inverse = world_M_geometry.inverse();
-    const Vector3 o = inverse.act(origin), d = inverse.R * direction;
-    RayHit hit;
-    if (const auto* box = std::get_if<Box>(&g.shape))
-      hit = hitBox(o, d, box->size);
-    else if (const auto* cylinder = std::get_if<Cylinder>(&g.shape))
-      hit = hitCylinder(o, d, cylinder->radius, cylinder->length);
-    else if (const auto* sphere = std::get_if<Sphere>(&g.shape))
-      hit = hitSphere(o, d, sphere->radius);
-    else if (const auto* mesh = std::get_if<MeshShape>(&g.shape); mesh && mesh->mesh)
-      hit = hitMesh(o, d, *mesh->mesh);
-    if (!std::isfinite(hit.t) || (best && hit.t >= best->distance)) continue;
-    // "<prefix>/<link>/collision_<k>"
-    const Frame& body = model.frames[std::size_t(g.body)];
-    const std::string& prefix = model.parts.at(std::size_t(body.part)).prefix;
-    const auto at = g.name.rfind("/collision_");
-    assert(at != std::string::npos && "collision geometries are named <link>/collision_<k>");
-    FacePick pick;
-    pick.part = prefix;
-    pick.link = body.name.substr(prefix.size() + 1);
-    pick.geometry = std::stoi(g.name.substr(at + std::string("/collision_").size()));
-    pick.face = hit.face;
-    pick.distance = hit.t;
-    pick.point = origin + hit.t * direction;
-    pick.normal = world_M_geometry.R * hit.normal;
-    best = pick;
+  const auto hit = scene_->pick(rayAt(position));
+  if (!hit) return std::nullopt;
+  FacePick pick;
+  pick.part = hit->part;
+  pick.link = hit->link;
+  pick.geometry = hit->geometry;
+  pick.face = hit->face;
+  pick.point = hit->point;
+  pick.normal = hit->normal;
+  pick.distance = hit->distance;
+  return pick;
+}
+
+void Viewport::setGizmo(std::optional<SE3> pose, bool localAxes) {
+  if (!pose) {
+    drag_.reset();
+    if (gizmoShown_) {
+      gizmoShown_ = false;
+      lights_->gizmoSlot->removeChildren(0, lights_->gizmoSlot->getNumChildren());
+      refresh();
+    }
+    return;
   }
-  return best;
+  render::GizmoGeometry geometry = gizmo_ ? gizmo_->geometry() : render::GizmoGeometry();
+  geometry.pose = *pose;
+  geometry.localAxes = localAxes;
+  if (height() > 0) geometry.length = render::gizmoLength(camera_, height(), pose->t);
+  if (!gizmo_) {
+    gizmo_ = std::make_unique<render::Gizmo>(geometry);
+  } else {
+    gizmo_->setGeometry(geometry);
+  }
+  if (!gizmoShown_) {
+    gizmoShown_ = true;
+    lights_->gizmoSlot->addChild(gizmo_->node().get());
+  }
+  refresh();
+}
+
+void Viewport::updateGizmoSize() {
+  if (!gizmoShown_ || height() <= 0) return;
+  render::GizmoGeometry geometry = gizmo_->geometry();
+  geometry.length = render::gizmoLength(camera_, height(), geometry.pose.t);
+  gizmo_->setGeometry(geometry);
+}
+
+void Viewport::setSnapping(double translationStep, double angleStep) {
+  if (!std::isfinite(translationStep) || translationStep < 0.0 || !std::isfinite(angleStep) ||
+      angleStep < 0.0)
+    throw std::invalid_argument("snapping steps must be finite and >= 0");
+  translationStep_ = translationStep;
+  angleStep_ = angleStep;
 }
 
 void Viewport::mousePressEvent(QMouseEvent* event) {
   pressPosition_ = lastPosition_ = event->position().toPoint();
   dragged_ = false;
+  drag_.reset();
+  // In face-picking mode a click is for a face, even on the gizmo.
+  if (event->button() != Qt::LeftButton || !gizmoShown_ || facePicking_ || width() <= 0 ||
+      height() <= 0)
+    return;
+  const render::Ray ray = rayAt(event->position());
+  const SE3 pose = gizmo_->geometry().pose;
+  if (const auto handle = gizmo_->handleAt(ray, 6.0 * worldPerPixel(pose.t))) {
+    drag_ = GizmoDrag{*handle, pose, ray, pose};
+    gizmo_->setActive(*handle);
+    refresh();
+  }
 }
 
 void Viewport::mouseMoveEvent(QMouseEvent* event) {
+  if (drag_) {
+    const render::Ray ray = rayAt(event->position());
+    const Vector3 axis = gizmo_->geometry().axis(drag_->handle.axis);
+    const SE3 pose =
+        drag_->handle.kind == render::GizmoKind::Translate
+            ? render::dragTranslate(drag_->start, axis, drag_->pressed, ray, translationStep_)
+            : render::dragRotate(drag_->start, axis, drag_->pressed, ray, angleStep_);
+    if (pose.isApprox(drag_->last, 1e-15)) return;
+    drag_->last = pose;
+    emit gizmoDragged(pose);
+    return;
+  }
   const QPoint p = event->position().toPoint();
   const QPoint d = p - lastPosition_;
   lastPosition_ = p;
@@ -366,6 +258,13 @@ void Viewport::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void Viewport::mouseReleaseEvent(QMouseEvent* event) {
+  if (drag_) {
+    drag_.reset();
+    if (gizmo_) gizmo_->setActive(std::nullopt);
+    refresh();
+    emit gizmoReleased();
+    return;
+  }
   if (dragged_ || event->button() != Qt::LeftButton) return;
   if (facePicking_) {
     if (const auto pick = facePickAt(event->position().toPoint()))
@@ -375,6 +274,10 @@ void Viewport::mouseReleaseEvent(QMouseEvent* event) {
   } else if (const auto body = bodyAt(event->position().toPoint())) {
     emit bodyPicked(QString::fromStdString(*body));
   }
+}
+
+void Viewport::contextMenuEvent(QContextMenuEvent* event) {
+  emit contextMenuAt(event->globalPos());
 }
 
 void Viewport::wheelEvent(QWheelEvent* event) {

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "afford/render/camera.hpp"
+#include "afford/render/gizmo.hpp"
 #include "afford/render/scene.hpp"
 
 namespace osg {
@@ -49,8 +50,10 @@ struct FacePick {
 const char* toString(ViewportBackend backend);
 
 /// Base of both back-ends: camera (orbit with the left button, pan with the middle or
-/// shift+left, zoom with the wheel), fit and standard views, picking, and the lights of
-/// afford::render (headlight plus a key light fixed in the world).
+/// shift+left, zoom with the wheel), fit and standard views, picking (render::Scene::pick on
+/// the collision geometry, so overlays are never hit), a translate/rotate gizmo
+/// (render::Gizmo) dragged with the left button, and the lights of afford::render (headlight
+/// plus a key light fixed in the world).
 class Viewport : public QWidget {
   Q_OBJECT
  public:
@@ -69,15 +72,35 @@ class Viewport : public QWidget {
   /// Frames the bodies named (prefixed body frame names) from the current view direction;
   /// names not drawn are ignored. Returns whether one was found.
   bool frameBodies(const std::vector<std::string>& frames);
-  /// The prefixed name of the body frame under widget pixel `position`, ghost excluded.
+  /// The prefixed name of the body frame whose collision geometry is under widget pixel
+  /// `position` (the configuration shown; ghost, overlays and gizmo excluded).
   std::optional<std::string> bodyAt(QPoint position) const;
   /// The nearest face of the collision geometry (of the configuration shown) under widget
   /// pixel `position`; nullopt when the ray meets none.
   std::optional<FacePick> facePickAt(QPoint position) const;
-  /// Where the world point `p` is drawn, in widget pixels; nullopt behind the camera.
+  /// Where the world point `p` is drawn, in widget pixels (pixel (i, j) spans [i, i + 1) x
+  /// [j, j + 1) around (i, j); toPoint() gives the pixel); nullopt behind the camera.
   std::optional<QPointF> pixelOf(const Vector3& p) const;
+  /// The world ray through the centre of widget pixel `position` (render::rayThroughPixel at
+  /// x + 0.5, y + 0.5). Precondition: the widget has a size.
+  render::Ray rayAt(QPointF position) const;
+  /// The world length one pixel spans at the depth of `p` (render::worldPerPixel).
+  double worldPerPixel(const Vector3& p) const;
+
+  /// Shows the gizmo at `pose` (world axes unless `localAxes`), about 90 pixels long whatever
+  /// the zoom; nullopt hides it (and ends a drag). Moving it during a drag keeps the drag.
+  void setGizmo(std::optional<SE3> pose, bool localAxes = false);
+  /// The gizmo shown, null when hidden.
+  const render::Gizmo* gizmo() const { return gizmoShown_ ? gizmo_.get() : nullptr; }
+  /// Whether a gizmo drag is under way (from the press on a handle to the release).
+  bool draggingGizmo() const { return drag_.has_value(); }
+  /// Snapping of gizmo drags: translation in metres, rotation in radians; 0 is off. Throws
+  /// std::invalid_argument for a negative or non-finite step.
+  void setSnapping(double translationStep, double angleStep);
+  double translationStep() const { return translationStep_; }
+  double angleStep() const { return angleStep_; }
   /// In face-picking mode a click reports facePicked (or facePickMissed) instead of
-  /// bodyPicked.
+  /// bodyPicked, and the gizmo is not dragged.
   void setFacePicking(bool on) { facePicking_ = on; }
   bool facePicking() const { return facePicking_; }
   /// The picture as last drawn, at the widget's size.
@@ -92,6 +115,13 @@ class Viewport : public QWidget {
   /// A click in face-picking mode on collision geometry, and one that met none.
   void facePicked(const afford::gui::FacePick& pick);
   void facePickMissed();
+  /// A gizmo drag moved the pose to `pose` (render::dragTranslate / dragRotate from the pose
+  /// at the press, with the snapping steps); emitted at each move that changes it.
+  void gizmoDragged(const afford::SE3& pose);
+  /// The gizmo drag ended (mouse released): the edits of the drag are one undo step.
+  void gizmoReleased();
+  /// A right click: the window offers its context menu at `globalPosition`.
+  void contextMenuAt(QPoint globalPosition);
 
  protected:
   /// The node the back-end draws: lights and the scene's root.
@@ -100,6 +130,7 @@ class Viewport : public QWidget {
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
+  void contextMenuEvent(QContextMenuEvent* event) override;
   double aspect() const;
 
  private:
@@ -108,8 +139,17 @@ class Viewport : public QWidget {
   render::View lastView_ = render::View::Iso;
   struct Lights;
   std::unique_ptr<Lights> lights_;
-  /// World ray through the centre of widget pixel `position`: origin and unit direction.
-  std::pair<Vector3, Vector3> rayAt(QPoint position) const;
+  void updateGizmoSize();
+  struct GizmoDrag {
+    render::GizmoHandle handle;
+    SE3 start;
+    render::Ray pressed;
+    SE3 last;
+  };
+  std::unique_ptr<render::Gizmo> gizmo_;
+  bool gizmoShown_ = false;
+  std::optional<GizmoDrag> drag_;
+  double translationStep_ = 0.0, angleStep_ = 0.0;
   QPoint pressPosition_, lastPosition_;
   bool dragged_ = false;
   bool facePicking_ = false;

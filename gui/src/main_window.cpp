@@ -2,6 +2,7 @@
 
 #include <QApplication>
 #include <QCloseEvent>
+#include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
@@ -16,6 +17,7 @@
 #include <QTreeWidget>
 #include <QTreeWidgetItemIterator>
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -25,6 +27,8 @@
 #include "afford/graph/export.hpp"
 #include "afford/gui/viewport.hpp"
 #include "afford/io/srdf_writer.hpp"
+#include "afford/model/kinematics.hpp"
+#include "afford/render/collisions.hpp"
 #include "afford/render/scene.hpp"
 #include "afford/storage/project_writer.hpp"
 #include "afford/storage/replay.hpp"
@@ -43,6 +47,21 @@ QTreeWidgetItem* addItem(QTreeWidgetItem* parent, const QString& text, Selection
   item->setData(0, kSelectionRole + 1, QString::fromStdString(part));
   item->setData(0, kSelectionRole + 2, QString::fromStdString(name));
   return item;
+}
+
+const CellPart* partNamed(const CellDescription& cell, const std::string& prefix) {
+  for (const CellPart& p : cell.parts)
+    if (p.prefix == prefix) return &p;
+  return nullptr;
+}
+
+// The floating root joint of an object part of the model, if it has one.
+std::optional<JointIndex> floatingRootOf(const Model& model, const std::string& prefix) {
+  for (const Part& p : model.parts)
+    if (p.prefix == prefix)
+      for (JointIndex j : p.joints)
+        if (model.joints[std::size_t(j)].type == JointType::Floating) return j;
+  return std::nullopt;
 }
 
 void writeText(const QString& path, const std::string& text) {
@@ -64,6 +83,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(viewport_, &Viewport::facePicked, this, &MainWindow::addContactFromFace);
   connect(viewport_, &Viewport::facePickMissed, this,
           [this] { statusBar()->showMessage(tr("No collision geometry under the mouse.")); });
+  connect(viewport_, &Viewport::gizmoDragged, this, &MainWindow::dragSelectionTo);
+  connect(viewport_, &Viewport::gizmoReleased, this, [this] {
+    if (document_) document_->closeMerge();
+    gizmoDragOpen_ = false;
+  });
+  connect(viewport_, &Viewport::contextMenuAt, this, &MainWindow::viewportMenu);
   buildDocks();
   buildMenus();
   backendLabel_ = new QLabel(tr("viewport: %1").arg(toString(viewport_->backend())));
@@ -227,6 +252,30 @@ void MainWindow::buildMenus() {
   tools->addAction(undoAction_);
   tools->addAction(redoAction_);
   tools->addAction(contactFromFace_);
+  // Snapping of gizmo drags.
+  tools->addSeparator();
+  tools->addWidget(new QLabel(tr(" Snap: move ")));
+  snapTranslation_ = new QComboBox;
+  snapTranslation_->setObjectName("snapTranslation");
+  snapTranslation_->setToolTip(tr("Step of the gizmo's translation arrows"));
+  for (const auto& [text, step] : {std::pair(tr("off"), 0.0), std::pair(tr("1 mm"), 0.001),
+                                   std::pair(tr("5 mm"), 0.005), std::pair(tr("1 cm"), 0.01)})
+    snapTranslation_->addItem(text, step);
+  tools->addWidget(snapTranslation_);
+  tools->addWidget(new QLabel(tr(" turn ")));
+  snapRotation_ = new QComboBox;
+  snapRotation_->setObjectName("snapRotation");
+  snapRotation_->setToolTip(tr("Step of the gizmo's rotation rings"));
+  for (const auto& [text, step] : {std::pair(tr("off"), 0.0), std::pair(tr("5°"), M_PI / 36.0),
+                                   std::pair(tr("15°"), M_PI / 12.0)})
+    snapRotation_->addItem(text, step);
+  tools->addWidget(snapRotation_);
+  auto snap = [this] {
+    viewport_->setSnapping(snapTranslation_->currentData().toDouble(),
+                           snapRotation_->currentData().toDouble());
+  };
+  connect(snapTranslation_, &QComboBox::currentIndexChanged, this, snap);
+  connect(snapRotation_, &QComboBox::currentIndexChanged, this, snap);
 
   viewMenu_ = menuBar()->addMenu(tr("&View"));
   QAction* fit = viewMenu_->addAction(tr("&Fit"), viewport_, &Viewport::fitLastView);
@@ -250,6 +299,17 @@ void MainWindow::buildMenus() {
   showFrames_ = toggle(tr("Gripper and handle &frames"), true);
   showContacts_ = toggle(tr("&Contact surfaces"), true);
   showGoal_ = toggle(tr("&Goal ghost"), true);
+  showApproach_ = toggle(tr("&Approach axes and clearances (with the frames)"), true);
+  showApproach_->setObjectName("actionShowApproach");
+  showCollision_ = viewMenu_->addAction(tr("C&ollision geometry"));
+  showCollision_->setObjectName("actionShowCollision");
+  showCollision_->setCheckable(true);
+  showCollision_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_G));
+  connect(showCollision_, &QAction::toggled, this, [this](bool on) {
+    if (!scene_) return;
+    scene_->setCollisionVisible(on);
+    viewport_->refresh();
+  });
   viewMenu_->addSeparator();
   viewMenu_->addAction(tr("Show the &initial configuration"), this, [this] {
     replaying_ = false;
@@ -328,6 +388,7 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
   viewport_->fit(render::View::Iso);
   rebuildTree();
   inspector_->setDocument(d);
+  selectTreeItem(tree_->currentItem());  // the inspector, the glow and the gizmo follow it
   task_->setDocument(d);
   solve_->setDocument(d);
   runs_->setDocument(d);
@@ -344,6 +405,8 @@ void MainWindow::rebuildScene() {
   render::SceneOptions options;
   options.showFrames = showFrames_->isChecked();
   options.showContacts = showContacts_->isChecked();
+  options.showApproach = showApproach_->isChecked();
+  options.showCollision = showCollision_->isChecked();
   if (showGoal_->isChecked() && !document_->cell().goalJointValues.empty())
     options.ghostConfiguration = document_->goalConfiguration();
   const Vector q =
@@ -351,13 +414,205 @@ void MainWindow::rebuildScene() {
   scene_ = std::make_shared<render::Scene>(
       document_->model(),
       q.size() == document_->model()->nq ? q : document_->initialConfiguration(), options);
+  if (collisionModelOf_ != document_->model()) {
+    collisionData_.reset();
+    collisionKinematics_.reset();
+    collision_.reset();
+    collisionModelOf_ = document_->model();
+    // The model's own pair filters (SRDF disabled collisions, adjacent links), no margins:
+    // red means the geometries intersect.
+    collision_ = std::make_unique<CollisionModel>(collisionModelOf_);
+    collisionData_ = std::make_unique<CollisionData>(*collision_);
+    collisionKinematics_ = std::make_unique<Data>(*collisionModelOf_);
+  }
+  updateCollisions();
+  updateSelectionGlow();
   viewport_->setScene(scene_);
+  updateGizmo();
 }
 
 void MainWindow::showConfiguration(const Vector& q) {
   if (!scene_) return;
   scene_->setConfiguration(q);
+  updateCollisions();
+  updateGizmo();
   viewport_->refresh();
+}
+
+void MainWindow::updateCollisions() {
+  if (!scene_ || !collision_ || &collision_->model() != &scene_->model()) return;
+  render::CollidingPairsOptions touching;
+  touching.touchTolerance = 1e-6;  // an object resting on its support is not in red
+  try {
+    scene_->setHighlightedBodies(render::collidingBodies(render::collidingPairs(
+        *collision_, *collisionData_, *collisionKinematics_, scene_->configuration(), touching)));
+  } catch (const std::exception& e) {
+    scene_->setHighlightedBodies({});
+    statusBar()->showMessage(
+        tr("Cannot check the collisions: %1").arg(QString::fromStdString(e.what())));
+  }
+}
+
+void MainWindow::updateSelectionGlow() {
+  if (!scene_ || !document_) return;
+  const Selection s = inspector_->selection();
+  const Model& model = scene_->model();
+  std::vector<FrameIndex> bodies;
+  auto add = [&](const std::string& frame) {
+    if (const auto f = model.findFrame(frame)) bodies.push_back(*f);
+  };
+  switch (s.kind) {
+    case Selection::Kind::Part:
+      for (const Part& p : model.parts)
+        if (p.prefix == s.part) bodies.insert(bodies.end(), p.bodies.begin(), p.bodies.end());
+      break;
+    case Selection::Kind::Link:
+      add(s.name);
+      break;
+    case Selection::Kind::Gripper:
+    case Selection::Kind::Handle:
+    case Selection::Kind::Contact:
+      if (const CellPart* part = partNamed(document_->cell(), s.part)) {
+        const PartAnnotations a = annotationsOf(*part);
+        auto linkOf = [&](const auto& list) {
+          for (const auto& x : list)
+            if (x.name == s.name) add(s.part + "/" + x.link);
+        };
+        if (s.kind == Selection::Kind::Gripper) linkOf(a.grippers);
+        if (s.kind == Selection::Kind::Handle) linkOf(a.handles);
+        if (s.kind == Selection::Kind::Contact) linkOf(a.contacts);
+      }
+      break;
+    case Selection::Kind::None:
+      break;
+  }
+  scene_->setSelectedBodies(bodies);
+}
+
+std::optional<SE3> MainWindow::gizmoPose() const {
+  if (!document_ || replaying_) return std::nullopt;
+  const Selection s = inspector_->selection();
+  const CellPart* part = partNamed(document_->cell(), s.part);
+  if (!part) return std::nullopt;
+  const Model& model = *document_->model();
+  if (s.kind == Selection::Kind::Part) {
+    if (part->rootJoint == JointType::Fixed) return part->basePose;
+    const auto root = floatingRootOf(model, part->prefix);
+    if (!root) return std::nullopt;
+    const Vector& q = document_->initialConfiguration();
+    const int i = model.joints[std::size_t(*root)].idxQ;
+    // Floating joint values: x y z, then the quaternion x y z w.
+    return SE3(Eigen::Quaterniond(q[i + 6], q[i + 3], q[i + 4], q[i + 5]),
+               Vector3(q[i], q[i + 1], q[i + 2]));
+  }
+  if (s.kind != Selection::Kind::Handle && s.kind != Selection::Kind::Gripper) return std::nullopt;
+  const PartAnnotations a = annotationsOf(*part);
+  std::optional<std::pair<std::string, SE3>> local;  // link, position
+  if (s.kind == Selection::Kind::Handle) {
+    for (const HandleAnnotation& h : a.handles)
+      if (h.name == s.name) local.emplace(h.link, h.position);
+  } else {
+    for (const GripperAnnotation& g : a.grippers)
+      if (g.name == s.name) local.emplace(g.link, g.position);
+  }
+  if (!local) return std::nullopt;
+  const auto frame = model.findFrame(part->prefix + "/" + local->first);
+  if (!frame) return std::nullopt;
+  Data data(model);
+  framesForwardKinematics(model, data, document_->initialConfiguration());
+  return data.oMf[std::size_t(*frame)] * local->second;
+}
+
+void MainWindow::updateGizmo() {
+  viewport_->setGizmo(gizmoPose());
+}
+
+void MainWindow::dragSelectionTo(const SE3& pose) {
+  if (!document_) return;
+  const Selection s = inspector_->selection();
+  const CellPart* part = partNamed(document_->cell(), s.part);
+  if (!part) return;
+  // The first move of a drag starts a new undo step; the next ones merge into it.
+  if (!gizmoDragOpen_) document_->closeMerge();
+  gizmoDragOpen_ = true;
+  try {
+    if (s.kind == Selection::Kind::Part) {
+      if (part->rootJoint == JointType::Fixed)
+        document_->execute(editor::setBasePose(part->prefix, pose));
+      else
+        document_->execute(editor::setObjectPose(editor::JointRole::Initial, part->prefix, pose));
+    } else if (s.kind == Selection::Kind::Handle || s.kind == Selection::Kind::Gripper) {
+      const Model& model = *document_->model();
+      Data data(model);
+      framesForwardKinematics(model, data, document_->initialConfiguration());
+      auto local = [&](const std::string& link) {
+        const auto frame = model.findFrame(part->prefix + "/" + link);
+        if (!frame) throw std::invalid_argument("link '" + link + "' is not in the model");
+        return data.oMf[std::size_t(*frame)].inverse() * pose;
+      };
+      const PartAnnotations a = annotationsOf(*part);
+      if (s.kind == Selection::Kind::Handle) {
+        for (HandleAnnotation h : a.handles)
+          if (h.name == s.name) {
+            h.position = local(h.link);
+            document_->execute(editor::editHandle(part->prefix, s.name, h));
+          }
+      } else {
+        for (GripperAnnotation g : a.grippers)
+          if (g.name == s.name) {
+            g.position = local(g.link);
+            document_->execute(editor::editGripper(part->prefix, s.name, g));
+          }
+      }
+    }
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(tr("Move refused: %1").arg(QString::fromStdString(e.what())));
+    return;
+  }
+  updateGizmo();
+}
+
+void MainWindow::viewportMenu(QPoint globalPosition) {
+  QMenu menu(this);
+  menu.setObjectName("viewportMenu");
+  menu.addAction(tr("&Fit"), viewport_, &Viewport::fitLastView);
+  const Selection s = inspector_->selection();
+  const CellPart* object =
+      document_ && s.kind == Selection::Kind::Part ? partNamed(document_->cell(), s.part) : nullptr;
+  if (object && object->kind == PartKind::Object && !annotationsOf(*object).contacts.empty()) {
+    const std::optional<SE3> pose = gizmoPose();
+    QMenu* place = menu.addMenu(tr("&Snap onto support"));
+    place->setObjectName("snapOntoSupportMenu");
+    for (const CellPart& p : document_->cell().parts) {
+      if (p.prefix == object->prefix) continue;
+      for (const ContactAnnotation& c : annotationsOf(p).contacts) {
+        const std::string support = p.prefix + "/" + c.name;
+        QAction* a = place->addAction(QString::fromStdString(support), this, [=, this] {
+          // Where the object is now, in x and y, keeping its turn about the vertical.
+          editor::PlaceRequest request;
+          request.object = object->prefix;
+          request.support = support;
+          if (pose) {
+            request.x = pose->t.x();
+            request.y = pose->t.y();
+            request.yaw = std::atan2(pose->R(1, 0), pose->R(0, 0));
+          }
+          try {
+            document_->execute(editor::placeObject(request));
+            statusBar()->showMessage(
+                tr("%1 placed on %2.")
+                    .arg(QString::fromStdString(request.object), QString::fromStdString(support)));
+          } catch (const std::exception& e) {
+            statusBar()->showMessage(tr("Place refused: %1").arg(QString::fromStdString(e.what())));
+            showError(tr("Cannot place the object"), e);
+          }
+        });
+        a->setObjectName(QString::fromStdString("placeOn:" + support));
+      }
+    }
+    if (place->isEmpty()) place->setEnabled(false);
+  }
+  menu.exec(globalPosition);
 }
 
 void MainWindow::rebuildTree() {
@@ -410,6 +665,8 @@ void MainWindow::rebuildTree() {
     }
   }
   inspector_->setSelection(Selection());  // the selected item is gone (removed, renamed)
+  updateSelectionGlow();
+  updateGizmo();
 }
 
 void MainWindow::selectTreeItem(QTreeWidgetItem* item) {
@@ -420,6 +677,9 @@ void MainWindow::selectTreeItem(QTreeWidgetItem* item) {
     s.name = item->data(0, kSelectionRole + 2).toString().toStdString();
   }
   inspector_->setSelection(s);
+  updateSelectionGlow();
+  updateGizmo();
+  viewport_->refresh();
 }
 
 void MainWindow::importDialog(PartKind kind) {

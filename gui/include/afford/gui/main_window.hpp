@@ -11,14 +11,22 @@
 #include <QMainWindow>
 #include <QString>
 #include <memory>
+#include <optional>
 
 #include "afford/gui/studio_document.hpp"
 
 class QAction;
+class QComboBox;
 class QMenu;
 class QTreeWidget;
 class QTreeWidgetItem;
 class QLabel;
+
+namespace afford {
+class CollisionModel;
+class CollisionData;
+struct Data;
+}  // namespace afford
 
 namespace afford::render {
 class Scene;
@@ -51,6 +59,8 @@ class MainWindow : public QMainWindow {
   Viewport* viewport() const { return viewport_; }
   /// Writes the viewport's picture to a PNG file. Returns whether it was written.
   bool saveViewportImage(const QString& path);
+  /// The scene the viewport shows (null without a document).
+  const std::shared_ptr<render::Scene>& scene() const { return scene_; }
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -72,6 +82,20 @@ class MainWindow : public QMainWindow {
   /// Makes the tree item of `selection` current (the inspector follows); none: no change.
   void selectItem(const Selection& selection);
   void showConfiguration(const Vector& q);
+  /// Colliding pairs in red: the bodies of render::collidingPairs at the scene's configuration
+  /// (touching within 1e-6 m is not colliding) highlighted.
+  void updateCollisions();
+  /// The selection's bodies glow (a part: all its bodies; a link; an annotation: its link).
+  void updateSelectionGlow();
+  /// The gizmo at the selection: an object's initial pose, a robot's or environment's base
+  /// pose, a handle's or gripper's frame; hidden for anything else and while a run plays.
+  void updateGizmo();
+  std::optional<SE3> gizmoPose() const;
+  /// A gizmo drag moved the selection to `pose`: the editor command for it (merged while the
+  /// drag lasts; closeMerge on release).
+  void dragSelectionTo(const SE3& pose);
+  /// The viewport's context menu: fit, and "Place on" each support for a selected object.
+  void viewportMenu(QPoint globalPosition);
   bool maybeSave();
   void addRecentFile(const QString& path);
   void updateRecentMenu();
@@ -104,6 +128,16 @@ class MainWindow : public QMainWindow {
   QAction* showFrames_ = nullptr;
   QAction* showContacts_ = nullptr;
   QAction* showGoal_ = nullptr;
+  QAction* showCollision_ = nullptr;
+  QAction* showApproach_ = nullptr;
+  QComboBox* snapTranslation_ = nullptr;
+  QComboBox* snapRotation_ = nullptr;
+  /// For the colliding pairs: built with the document's model (the same Model pointer).
+  std::shared_ptr<const Model> collisionModelOf_;
+  std::unique_ptr<CollisionModel> collision_;
+  std::unique_ptr<CollisionData> collisionData_;
+  std::unique_ptr<Data> collisionKinematics_;
+  bool gizmoDragOpen_ = false;  ///< a gizmo drag executed a command not yet closed
   QLabel* backendLabel_ = nullptr;
   bool replaying_ = false;  ///< the viewport shows a run's configuration, not the initial one
 };

@@ -191,7 +191,7 @@ gtest_discover_tests(afford_studio_tests DISCOVERY_MODE PRE_TEST)
 add_custom_target(studio-screenshots
   COMMAND ${CMAKE_COMMAND} -E env AFFORD_WRITE_SCREENSHOTS=1
     AFFORD_SCREENSHOT_DIR=${PROJECT_SOURCE_DIR}/docs/images/studio
-    $<TARGET_FILE:afford_studio_tests> --gtest_filter=StudioTest.Opens*:StudioTest.Selecting*:StudioTest.Solve*:StudioTest.Importing*EmptyProject:StudioTest.Adding*:StudioTest.Poses*:StudioTest.AContact*:StudioTest.Diagnostics*:StudioTest.TwoRuns*
+    $<TARGET_FILE:afford_studio_tests> --gtest_filter=StudioTest.Opens*:StudioTest.Selecting*:StudioTest.Solve*:StudioTest.Importing*EmptyProject:StudioTest.Adding*:StudioTest.Poses*:StudioTest.AContact*:StudioTest.Diagnostics*:StudioTest.TwoRuns*:StudioTest.CollidingPairs*:StudioTest.DraggingTheGizmoArrow*
   DEPENDS afford_studio_tests
   COMMENT "Writing docs/images/studio/*.png"
   VERBATIM)

@@ -248,6 +248,17 @@ TEST_F(StudioTest, SolveStoresARunAndEnablesTheTimelineThenScrubbingMovesTheArm)
   graphDock->raise();
   settle();
   keepScreenshot(w.grab().toImage(), "05-graph.png");
+  // While the timeline shows the run, a drag would not edit what is shown: no gizmo; back at
+  // the initial configuration, the gizmo is there.
+  ASSERT_TRUE(select(w, kPart, "box", "box"));
+  EXPECT_EQ(w.viewport()->gizmo(), nullptr);
+  QAction* initial = nullptr;
+  for (QAction* a : w.findChildren<QAction*>())
+    if (a->text() == "Show the &initial configuration") initial = a;
+  ASSERT_NE(initial, nullptr);
+  initial->trigger();
+  settle();
+  EXPECT_NE(w.viewport()->gizmo(), nullptr);
 }
 
 TEST_F(StudioTest, ADamagedFileShowsAnErrorDialogAndKeepsTheWindow) {
@@ -1292,4 +1303,37 @@ TEST_F(StudioTest, SnapOntoSupportFromTheViewportContextMenuPlacesTheSelectedObj
   EXPECT_NEAR(placed.t.x(), lifted.t.x(), 1e-6);
   EXPECT_NEAR(placed.t.y(), lifted.t.y(), 1e-6);
   EXPECT_TRUE(w.scene()->highlightedBodies().empty());
+}
+
+TEST_F(StudioTest, DraggingTheGizmoOfTheEnvironmentMovesItsBasePose) {
+  MainWindow w;
+  w.resize(1280, 860);
+  w.show();
+  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  ASSERT_TRUE(select(w, kPart, "table", "table"));
+  afford::gui::Viewport* view = w.viewport();
+  ASSERT_NE(view->gizmo(), nullptr);
+  const afford::SE3 base = w.document()->cell().parts[1].basePose;
+  EXPECT_TRUE(view->gizmo()->geometry().pose.isApprox(base, 1e-12));
+  lookFromFrontAbove(view, base.t);
+  const double metresPerPixel = view->worldPerPixel(base.t);
+  const double length = view->gizmo()->geometry().length;
+  const auto onArrow = view->pixelOf(base.t + afford::Vector3(0.6 * length, 0.0, 0.0));
+  ASSERT_TRUE(onArrow);
+  const QPointF from(std::round(onArrow->x()), std::round(onArrow->y()));
+  const auto table = w.scene()->model().findFrame("table/table_link");
+  ASSERT_TRUE(table);
+  const double linkX = w.scene()->data().oMf[std::size_t(*table)].t.x();
+  drag(view, from, from + QPointF(20, 0));
+  const afford::SE3 moved = w.document()->cell().parts[1].basePose;
+  EXPECT_NEAR(moved.t.x() - base.t.x(), 20.0 * metresPerPixel, 0.05 * metresPerPixel);
+  EXPECT_NEAR(moved.t.y(), base.t.y(), 1e-9);
+  EXPECT_NEAR(field<QDoubleSpinBox>(w, "base.x")->value(), moved.t.x(), 1e-4);
+  // The scene was rebuilt with the table there, and the gizmo followed.
+  EXPECT_NEAR(w.scene()->data().oMf[std::size_t(*table)].t.x() - linkX, moved.t.x() - base.t.x(),
+              1e-9);
+  EXPECT_TRUE(view->gizmo()->geometry().pose.isApprox(moved, 1e-12));
+  w.findChild<QAction*>("actionUndo")->trigger();
+  EXPECT_TRUE(w.document()->cell().parts[1].basePose.isApprox(base, 1e-12));
+  EXPECT_TRUE(view->gizmo()->geometry().pose.isApprox(base, 1e-12));
 }

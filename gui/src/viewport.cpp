@@ -42,6 +42,7 @@ struct Viewport::Lights {
 Viewport::Viewport(QWidget* parent) : QWidget(parent), lights_(std::make_unique<Lights>()) {
   setMinimumSize(160, 120);
   setFocusPolicy(Qt::StrongFocus);
+  setMouseTracking(true);  // the gizmo handle under the mouse is highlighted
 }
 
 Viewport::~Viewport() = default;
@@ -225,6 +226,16 @@ void Viewport::mouseMoveEvent(QMouseEvent* event) {
     drag_->last = pose;
     emit gizmoDragged(pose);
     return;
+  }
+  if (event->buttons() == Qt::NoButton && gizmoShown_ && !facePicking_ && width() > 0 &&
+      height() > 0) {
+    // Hover: the handle a press would take is drawn in yellow.
+    const auto handle =
+        gizmo_->handleAt(rayAt(event->position()), 6.0 * worldPerPixel(gizmo_->geometry().pose.t));
+    if (handle != gizmo_->active()) {
+      gizmo_->setActive(handle);
+      refresh();
+    }
   }
   const QPoint p = event->position().toPoint();
   const QPoint d = p - lastPosition_;

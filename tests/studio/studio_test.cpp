@@ -1157,6 +1157,12 @@ TEST_F(StudioTest, DraggingTheGizmoArrowMovesTheBoxAndOneUndoRestoresIt) {
   ASSERT_TRUE(origin && onArrow);
   EXPECT_NEAR(onArrow->y(), origin->y(), 1e-6);  // world x is the image's x
   const QPointF from(std::round(onArrow->x()), std::round(onArrow->y()));
+  // Hovering over the arrow marks it; off the gizmo, nothing is marked.
+  mouse(view, QEvent::MouseMove, from, Qt::NoButton);
+  EXPECT_EQ(view->gizmo()->active(),
+            (afford::render::GizmoHandle{afford::render::GizmoKind::Translate, 0}));
+  mouse(view, QEvent::MouseMove, QPointF(5, 5), Qt::NoButton);
+  EXPECT_FALSE(view->gizmo()->active());
   const int undoBefore = int(w.document()->project().revision());
   drag(view, from, from + QPointF(40, 0));
   EXPECT_FALSE(view->draggingGizmo());

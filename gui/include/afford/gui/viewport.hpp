@@ -90,7 +90,8 @@ class Viewport : public QWidget {
   /// Shows the gizmo at `pose` (world axes unless `localAxes`), about 90 pixels long whatever
   /// the zoom; nullopt hides it (and ends a drag). Moving it during a drag keeps the drag.
   void setGizmo(std::optional<SE3> pose, bool localAxes = false);
-  /// The gizmo shown, null when hidden.
+  /// The gizmo shown, null when hidden. Its active handle (yellow) is the one being dragged,
+  /// or else the one under the mouse.
   const render::Gizmo* gizmo() const { return gizmoShown_ ? gizmo_.get() : nullptr; }
   /// Whether a gizmo drag is under way (from the press on a handle to the release).
   bool draggingGizmo() const { return drag_.has_value(); }

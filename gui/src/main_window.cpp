@@ -310,6 +310,12 @@ void MainWindow::buildMenus() {
     scene_->setCollisionVisible(on);
     viewport_->refresh();
   });
+  gizmoLocalAxes_ = viewMenu_->addAction(tr("Gizmo in &local axes"));
+  gizmoLocalAxes_->setObjectName("actionGizmoLocalAxes");
+  gizmoLocalAxes_->setCheckable(true);
+  gizmoLocalAxes_->setToolTip(
+      tr("Arrows and rings along the axes of the selected object or frame, not the world's"));
+  connect(gizmoLocalAxes_, &QAction::toggled, this, [this] { updateGizmo(); });
   viewMenu_->addSeparator();
   viewMenu_->addAction(tr("Show the &initial configuration"), this, [this] {
     replaying_ = false;
@@ -524,7 +530,7 @@ std::optional<SE3> MainWindow::gizmoPose() const {
 }
 
 void MainWindow::updateGizmo() {
-  viewport_->setGizmo(gizmoPose());
+  viewport_->setGizmo(gizmoPose(), gizmoLocalAxes_->isChecked());
 }
 
 void MainWindow::dragSelectionTo(const SE3& pose) {

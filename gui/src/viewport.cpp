@@ -208,7 +208,8 @@ void Viewport::mousePressEvent(QMouseEvent* event) {
   const render::Ray ray = rayAt(event->position());
   const SE3 pose = gizmo_->geometry().pose;
   if (const auto handle = gizmo_->handleAt(ray, 6.0 * worldPerPixel(pose.t))) {
-    drag_ = GizmoDrag{*handle, pose, ray, pose};
+    // The axis is fixed at the press (with local axes a turn would move it otherwise).
+    drag_ = GizmoDrag{*handle, gizmo_->geometry().axis(handle->axis), pose, ray, pose};
     gizmo_->setActive(*handle);
     refresh();
   }
@@ -217,11 +218,11 @@ void Viewport::mousePressEvent(QMouseEvent* event) {
 void Viewport::mouseMoveEvent(QMouseEvent* event) {
   if (drag_) {
     const render::Ray ray = rayAt(event->position());
-    const Vector3 axis = gizmo_->geometry().axis(drag_->handle.axis);
     const SE3 pose =
         drag_->handle.kind == render::GizmoKind::Translate
-            ? render::dragTranslate(drag_->start, axis, drag_->pressed, ray, translationStep_)
-            : render::dragRotate(drag_->start, axis, drag_->pressed, ray, angleStep_);
+            ? render::dragTranslate(drag_->start, drag_->axis, drag_->pressed, ray,
+                                    translationStep_)
+            : render::dragRotate(drag_->start, drag_->axis, drag_->pressed, ray, angleStep_);
     if (pose.isApprox(drag_->last, 1e-15)) return;
     drag_->last = pose;
     emit gizmoDragged(pose);

@@ -1272,6 +1272,28 @@ TEST_F(StudioTest, DraggingAHandleGizmoEditsTheHandlePose) {
   w.findChild<QAction*>("actionUndo")->trigger();
   EXPECT_TRUE(handleNamed(w.document()->cell(), "box", "top", storage)
                   ->position.isApprox(top.position, 1e-12));
+
+  // In local axes the arrows are the handle frame's: a drag of its x arrow (the approach)
+  // moves the handle along its own x.
+  auto* local = w.findChild<QAction*>("actionGizmoLocalAxes");
+  ASSERT_NE(local, nullptr);
+  local->setChecked(true);
+  settle();
+  ASSERT_TRUE(view->gizmo()->geometry().localAxes);
+  const afford::Vector3 approach = view->gizmo()->geometry().axis(0);
+  EXPECT_TRUE(approach.isApprox(world.R.col(0), 1e-9));
+  const auto a = view->pixelOf(world.t + 0.6 * length * approach);
+  const auto b = view->pixelOf(world.t + 0.9 * length * approach);
+  ASSERT_TRUE(a && b);
+  const QPointF along = (*b - *a) / std::hypot((*b - *a).x(), (*b - *a).y());
+  const QPointF start(std::round(a->x()), std::round(a->y()));
+  drag(view, start, start + 25.0 * along);
+  const afford::HandleAnnotation slid = *handleNamed(w.document()->cell(), "box", "top", storage);
+  const afford::Vector3 shift = slid.position.t - top.position.t;
+  EXPECT_GT(shift.norm(), 10.0 * metresPerPixel);
+  EXPECT_LT(shift.cross(top.position.R.col(0)).norm(), 1e-9 + 1e-6 * shift.norm())
+      << shift.transpose();
+  EXPECT_TRUE(slid.position.R.isApprox(top.position.R, 1e-9));
 }
 
 TEST_F(StudioTest, SnapOntoSupportFromTheViewportContextMenuPlacesTheSelectedObject) {

@@ -88,7 +88,8 @@ class MainWindow : public QMainWindow {
   /// The selection's bodies glow (a part: all its bodies; a link; an annotation: its link).
   void updateSelectionGlow();
   /// The gizmo at the selection: an object's initial pose, a robot's or environment's base
-  /// pose, a handle's or gripper's frame; hidden for anything else and while a run plays.
+  /// pose, a handle's or gripper's frame; hidden for anything else and while a run plays. In
+  /// the world's axes, or the selection's own with View > Gizmo in local axes.
   void updateGizmo();
   std::optional<SE3> gizmoPose() const;
   /// A gizmo drag moved the selection to `pose`: the editor command for it (merged while the
@@ -130,6 +131,7 @@ class MainWindow : public QMainWindow {
   QAction* showGoal_ = nullptr;
   QAction* showCollision_ = nullptr;
   QAction* showApproach_ = nullptr;
+  QAction* gizmoLocalAxes_ = nullptr;
   QComboBox* snapTranslation_ = nullptr;
   QComboBox* snapRotation_ = nullptr;
   /// For the colliding pairs: built with the document's model (the same Model pointer).

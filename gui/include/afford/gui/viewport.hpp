@@ -143,6 +143,7 @@ class Viewport : public QWidget {
   void updateGizmoSize();
   struct GizmoDrag {
     render::GizmoHandle handle;
+    Vector3 axis;  ///< world, at the press
     SE3 start;
     render::Ray pressed;
     SE3 last;

@@ -75,7 +75,10 @@ class OpenGlViewport : public Viewport {
   ViewportBackend backend() const override { return ViewportBackend::OpenGL; }
 
  protected:
-  void resizeEvent(QResizeEvent*) override { gl_->setGeometry(rect()); }
+  void resizeEvent(QResizeEvent* event) override {
+    gl_->setGeometry(rect());
+    Viewport::resizeEvent(event);
+  }
 
  private:
   GlWidget* gl_;

@@ -2,6 +2,7 @@
 
 #include <QContextMenuEvent>
 #include <QMouseEvent>
+#include <QResizeEvent>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -286,6 +287,11 @@ void Viewport::mouseReleaseEvent(QMouseEvent* event) {
   } else if (const auto body = bodyAt(event->position().toPoint())) {
     emit bodyPicked(QString::fromStdString(*body));
   }
+}
+
+void Viewport::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  updateGizmoSize();
 }
 
 void Viewport::contextMenuEvent(QContextMenuEvent* event) {

@@ -1149,6 +1149,15 @@ TEST_F(StudioTest, DraggingTheGizmoArrowMovesTheBoxAndOneUndoRestoresIt) {
   const double metresPerPixel = view->worldPerPixel(before.t);
   const double length = view->gizmo()->geometry().length;
   EXPECT_NEAR(length, 90.0 * metresPerPixel, 1e-9);  // 90 pixels whatever the zoom
+  // and whatever the size of the view.
+  const QSize size = view->size();
+  view->resize(size.width(), size.height() / 2);
+  settle();
+  EXPECT_NEAR(view->gizmo()->geometry().length, 90.0 * view->worldPerPixel(before.t), 1e-9);
+  EXPECT_NEAR(view->gizmo()->geometry().length, 2.0 * length, 0.02 * length);
+  view->resize(size);
+  settle();
+  ASSERT_NEAR(view->gizmo()->geometry().length, length, 1e-9);
   keepScreenshot(w.grab().toImage(), "gizmo.png");
 
   // Press on the x arrow's shaft, drag 40 pixels to the right.

@@ -132,6 +132,8 @@ class Viewport : public QWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
   void contextMenuEvent(QContextMenuEvent* event) override;
+  /// Keeps the gizmo's size on screen (back-ends that override it call it).
+  void resizeEvent(QResizeEvent* event) override;
   double aspect() const;
 
  private:

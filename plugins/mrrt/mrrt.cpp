@@ -96,6 +96,15 @@ class MRRT final : public Planner {
                       "when leaf_tracking is on and q_near's state has level-set transitions, "
                       "probability to first try one towards another component's leaf (a "
                       "normal extension follows when it fails)"});
+    declareParameter({"follow_level_sets",
+                      ParameterType::Bool,
+                      true,
+                      0,
+                      1,
+                      {},
+                      "with waypoints = chain, a level-set extension that ends in a waypoint "
+                      "of the chain realizing the same grasp or release goes on along that "
+                      "chain's next edges in the same iteration"});
     declareParameter({"leaf_first",
                       ParameterType::Double,
                       0.0,
@@ -336,6 +345,7 @@ class MRRT final : public Planner {
     leafTracking_ = ps.getBool("leaf_tracking");
     levelSetProbability_ = ps.getDouble("level_set_probability");
     leafFirst_ = ps.getDouble("leaf_first");
+    followLevelSets_ = ps.getBool("follow_level_sets");
     wholeChain_ = ps.getChoice("waypoints") == "chain";
     dichotomy_ = ps.getChoice("projector") == "dichotomy";
     resting_ = ps.getChoice("resting_objects") == "locked" ? RestingObjects::Locked
@@ -648,8 +658,13 @@ class MRRT final : public Planner {
         break;
       }
     }
-    int current = near;
-    for (TransitionIndex t = chosen;;) {
+    followChain(near, chosen, target);
+  }
+
+  /// Extends along t and, with waypoints = chain, along the next edges of t's chain while
+  /// each edge reaches its target state.
+  void followChain(int current, TransitionIndex t, const Vector& target) {
+    for (;;) {
       const Transition& tr = graph_->transition(t);
       // Targets keep the graph's constraints: locking resting objects here too made flip
       // need 4x the iterations (seeds 1, 3, 5: 3000+, 3000+, 1687 against 342, 138, 1464 with
@@ -713,7 +728,18 @@ class MRRT final : public Planner {
     const int l = pick(pick(candidates));
     Solver solver = graph_->levelSetSolver(t, nodes_[near].q, nodes_[leaves_[l].representative].q);
     Vector q = target;
-    return extend(near, t, solver, q);
+    const int id = extend(near, t, solver, q);
+    if (id < 0 || !wholeChain_ || !followLevelSets_ || tr.realizedBy < 0) return id;
+    // The end is in a waypoint of the chain realizing the same grasp or release (see extend):
+    // go on along that chain (open and retreat, or close and lift) in this iteration, as for a
+    // chain selected normally; otherwise that one node must be drawn as q_near again, among
+    // thousands, before the new leaf is left and can be connected in.
+    const WaypointChain& chain = graph_->chain(tr.realizedBy);
+    const auto at = std::find(chain.states.begin(), chain.states.end(), nodes_[id].state);
+    const auto step = static_cast<std::size_t>(at - chain.states.begin());
+    if (at != chain.states.end() && step < chain.edges.size())
+      followChain(id, chain.edges[step], target);
+    return id;
   }
 
   /// Projects q with `targetSolver`, builds the continuous path along t's path constraints from
@@ -950,7 +976,7 @@ class MRRT final : public Planner {
   double range_ = 0.8, goalBias_ = 0.1, levelSetProbability_ = 1.0, hessianBound_ = 10.0,
          leafFirst_ = 0.0;
   std::int64_t maxNodes_ = 20000, goalPeriod_ = 500;
-  bool leafTracking_ = true, wholeChain_ = true, dichotomy_ = false;
+  bool leafTracking_ = true, wholeChain_ = true, dichotomy_ = false, followLevelSets_ = true;
   int connectAttempts_ = 4, goalConfigurations_ = 2, hessianSamples_ = 20;
   RestingObjects resting_ = RestingObjects::Locked;
   PathValidationRequest request_;

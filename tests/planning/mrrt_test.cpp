@@ -150,7 +150,7 @@ TEST(Mrrt, PluginIsLoadedWithItsParameters) {
   EXPECT_TRUE(planner->specs().crossedFoliation);
   for (const char* name :
        {"range", "goal_bias", "max_nodes", "leaf_tracking", "leaf_first", "resting_objects",
-        "waypoints", "projector", "validation", "connect_attempts"})
+        "follow_level_sets", "waypoints", "projector", "validation", "connect_attempts"})
     EXPECT_TRUE(planner->parameters().has(name)) << name;
   for (const auto& spec : planner->parameters().specs()) EXPECT_FALSE(spec.help.empty());
 }
@@ -190,7 +190,8 @@ INSTANTIATE_TEST_SUITE_P(Examples, MrrtExample, ::testing::Values("pick-place", 
 TEST(Mrrt, LeafFirstAndRestingObjectSettingsGiveValidSolutions) {
   const std::vector<std::pair<std::string, std::map<std::string, ParameterValue>>> settings = {
       {"pick-place", {{"leaf_first", 1.0}}},
-      {"pick-place", {{"resting_objects", std::string("constrained")}}},
+      {"pick-place",
+       {{"resting_objects", std::string("constrained")}, {"follow_level_sets", false}}},
       {"swap", {{"resting_objects", std::string("locked")}, {"leaf_first", 0.5}}}};
   for (const auto& [example, params] : settings) {
     const auto problem = exampleProblem(example);

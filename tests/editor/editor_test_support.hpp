@@ -8,6 +8,7 @@
 
 #include "afford/editor/compare.hpp"
 #include "afford/editor/project.hpp"
+#include "test_support.hpp"
 
 namespace afford::editor::test {
 
@@ -21,9 +22,7 @@ class TempFolder {
   std::filesystem::path path_;
 };
 
-/// A binary STL of an axis-aligned box of `size` centred on the origin, triangles wound
-/// counter-clockwise seen from outside.
-void writeBoxStl(const std::filesystem::path& file, const Vector3& size);
+using afford::test::writeBoxStl;  // tests/support
 
 /// The built-in pick-place example as a project state.
 ProjectState pickPlace();

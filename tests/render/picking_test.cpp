@@ -416,43 +416,13 @@ TEST(Picking, TheExampleTableTopFromAboveMakesAContactFacingUp) {
   EXPECT_LT((legNormal + Vector3::UnitY()).norm(), 1e-12);
 }
 
-/// A closed box mesh as binary STL, two triangles per face in the order +x, -x, +y, -y, +z, -z.
-void writeBoxStl(const std::filesystem::path& file, const Vector3& size) {
-  const Vector3 h = size / 2;
-  std::ofstream out(file, std::ios::binary);
-  const char header[80] = "afford render test box";
-  out.write(header, 80);
-  const std::uint32_t count = 12;
-  out.write(reinterpret_cast<const char*>(&count), 4);
-  for (int axis = 0; axis < 3; ++axis)
-    for (const double sign : {1.0, -1.0}) {
-      const Vector3 n = sign * Vector3::Unit(axis);
-      const Vector3 u = Vector3::Unit((axis + 1) % 3), v = n.cross(u);
-      const Vector3 c = n.cwiseProduct(h);
-      const double hu = u.cwiseAbs().dot(h), hv = v.cwiseAbs().dot(h);
-      const Vector3 p[4] = {c + hu * u + hv * v, c - hu * u + hv * v, c - hu * u - hv * v,
-                            c + hu * u - hv * v};
-      for (const auto& t :
-           {std::array<Vector3, 3>{p[0], p[1], p[2]}, std::array<Vector3, 3>{p[0], p[2], p[3]}}) {
-        const float normal[3] = {float(n.x()), float(n.y()), float(n.z())};
-        out.write(reinterpret_cast<const char*>(normal), 12);
-        for (const Vector3& q : t) {
-          const float f[3] = {float(q.x()), float(q.y()), float(q.z())};
-          out.write(reinterpret_cast<const char*>(f), 12);
-        }
-        const std::uint16_t attributes = 0;
-        out.write(reinterpret_cast<const char*>(&attributes), 2);
-      }
-    }
-}
-
 TEST(Picking, AMeshObjectFacePickMakesTheContactOfThatFace) {
   // An imported mesh object (editor::meshObjectPart), turned and moved: each face picked from
   // outside gives the triangle whose contactFromFace polygon is that face.
   const auto file = std::filesystem::temp_directory_path() /
                     ("afford-render-pick-" + std::to_string(::getpid()) + ".stl");
   const Vector3 size(0.04, 0.06, 0.08);
-  writeBoxStl(file, size);
+  test::writeBoxStl(file, size);
   CellDescription description;
   description.name = "mesh pick";
   description.parts.push_back(

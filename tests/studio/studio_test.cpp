@@ -44,6 +44,7 @@
 #include "afford/graph/graph.hpp"
 #include "afford/gui/main_window.hpp"
 #include "afford/gui/viewport.hpp"
+#include "afford/render/picking.hpp"
 #include "afford/storage/project_writer.hpp"
 #include "afford/storage/solve_run.hpp"
 #include "test_support.hpp"
@@ -737,41 +738,6 @@ TEST_F(StudioTest, TwoRunsAreComparedSideBySide) {
   keepScreenshot(runsDock->grab().toImage(), "runs-compared.png");
 }
 
-// A binary STL of an axis-aligned box of `size` centred on the origin, wound counter-clockwise
-// seen from outside.
-void writeBoxStl(const fs::path& file, const afford::Vector3& size) {
-  using afford::Vector3;
-  const Vector3 h = size / 2;
-  std::vector<std::array<Vector3, 3>> triangles;
-  for (int axis = 0; axis < 3; ++axis)
-    for (const double sign : {1.0, -1.0}) {
-      const Vector3 n = sign * Vector3::Unit(axis);
-      const Vector3 u = Vector3::Unit((axis + 1) % 3), v = n.cross(u);
-      const Vector3 c = n.cwiseProduct(h);
-      const double hu = u.cwiseAbs().dot(h), hv = v.cwiseAbs().dot(h);
-      const Vector3 p[4] = {c + hu * u + hv * v, c - hu * u + hv * v, c - hu * u - hv * v,
-                            c + hu * u - hv * v};
-      triangles.push_back({p[0], p[1], p[2]});
-      triangles.push_back({p[0], p[2], p[3]});
-    }
-  std::ofstream out(file, std::ios::binary);
-  const char header[80] = "afford studio test box";
-  out.write(header, 80);
-  const std::uint32_t count = std::uint32_t(triangles.size());
-  out.write(reinterpret_cast<const char*>(&count), 4);
-  for (const auto& t : triangles) {
-    const Vector3 n = (t[1] - t[0]).cross(t[2] - t[0]).normalized();
-    const float normal[3] = {float(n.x()), float(n.y()), float(n.z())};
-    out.write(reinterpret_cast<const char*>(normal), 12);
-    for (const Vector3& p : t) {
-      const float f[3] = {float(p.x()), float(p.y()), float(p.z())};
-      out.write(reinterpret_cast<const char*>(f), 12);
-    }
-    const std::uint16_t attributes = 0;
-    out.write(reinterpret_cast<const char*>(&attributes), 2);
-  }
-}
-
 // Runs File > Import > `action`, fills the form's fields (line edits by object name) and
 // accepts it.
 void importThroughMenu(MainWindow& w, const QString& action,
@@ -819,7 +785,7 @@ TEST_F(StudioTest, ImportingARobotAnEnvironmentAnObjectAndAMeshIntoAnEmptyProjec
   importThroughMenu(w, "actionImportObject",
                     {{"importFile", path("box.urdf")}, {"importSrdf", path("box.srdf")}});
   const fs::path stl = dir_ / "crate.stl";
-  writeBoxStl(stl, afford::Vector3(0.2, 0.1, 0.1));
+  afford::test::writeBoxStl(stl, afford::Vector3(0.2, 0.1, 0.1));
   importThroughMenu(w, "actionImportObject",
                     {{"importFile", QString::fromStdString(stl.string())}});
   const auto& parts = w.document()->cell().parts;
@@ -1295,7 +1261,23 @@ TEST_F(StudioTest, DraggingAHandleGizmoEditsTheHandlePose) {
   const auto b = view->pixelOf(world.t + 0.9 * length * approach);
   ASSERT_TRUE(a && b);
   const QPointF along = (*b - *a) / std::hypot((*b - *a).x(), (*b - *a).y());
-  const QPointF start(std::round(a->x()), std::round(a->y()));
+  // Press where the gizmo's own hit test finds the x arrow: seen from the front and above,
+  // the approach arrow is foreshortened and a ring may be nearer at some points along it
+  // (which one depends on the viewport's size, i.e. on the window layout).
+  std::optional<QPointF> pressAt;
+  for (double f = 0.95; f > 0.3 && !pressAt; f -= 0.05) {
+    const auto p = view->pixelOf(world.t + f * length * approach);
+    if (!p) continue;
+    const QPointF pixel(std::round(p->x()), std::round(p->y()));
+    const auto hit = view->gizmo()->handleAt(
+        afford::render::rayThroughPixel(view->camera(), view->width(), view->height(),
+                                        pixel.x() + 0.5, pixel.y() + 0.5),
+        6.0 * metresPerPixel);
+    if (hit && *hit == afford::render::GizmoHandle{afford::render::GizmoKind::Translate, 0})
+      pressAt = pixel;
+  }
+  ASSERT_TRUE(pressAt) << "no pixel along the approach arrow hits it";
+  const QPointF start = *pressAt;
   drag(view, start, start + 25.0 * along);
   const afford::HandleAnnotation slid = *handleNamed(w.document()->cell(), "box", "top", storage);
   const afford::Vector3 shift = slid.position.t - top.position.t;

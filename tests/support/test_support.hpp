@@ -52,4 +52,8 @@ std::shared_ptr<const Model> allJointTypesModel();
 Matrix6X finiteDifferenceLocalJacobian(const Model& model, FrameIndex frame, const Vector& q,
                                        double h = 1e-6);
 
+/// Writes a binary STL of an axis-aligned box of `size` centred on the origin, 12 triangles
+/// wound counter-clockwise seen from outside (faces +x, -x, +y, -y, +z, -z, two each).
+void writeBoxStl(const std::filesystem::path& file, const Vector3& size);
+
 }  // namespace afford::test

@@ -4,6 +4,7 @@
 /// plugins/mrrt/README.md for the algorithm as implemented and its parameters.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <random>
@@ -229,7 +230,7 @@ class MRRT final : public Planner {
     }
     rng_.seed(seed());
     const int nt = static_cast<int>(graph_->transitions().size());
-    hessian_.assign(nt, -1.0);
+    hessian_.clear();
     stats_.assign(nt, TransitionStatistics{});
     for (int t = 0; t < nt; ++t) stats_[t].name = graph_->transition(t).name;
     computeReverses();
@@ -391,15 +392,25 @@ class MRRT final : public Planner {
     }
   }
 
-  double hessianBound(TransitionIndex t) {
-    if (hessian_[t] > 0.0) return hessian_[t];
-    if (hessianSamples_ <= 0) return hessian_[t] = hessianBound_;
-    const Solver solver = graph_->pathSolver(t);
+  /// M for motions along t with `solver` (the motion's solver): estimated once per transition
+  /// and set of locked resting objects, on that solver, which has no placement function for
+  /// them — cheaper than on the graph's constraints (a quarter of a swap solve went there)
+  /// and a bound of the constraints the motion is actually projected on.
+  double hessianBound(TransitionIndex t, const Solver& solver) {
+    std::vector<int> locked;
+    for (const auto& x : solver.explicitConstraints())
+      if (dynamic_cast<const ExplicitLockedJoint*>(x.get())) locked.push_back(x->outputJoint());
+    std::sort(locked.begin(), locked.end());
+    const auto key = std::make_pair(static_cast<int>(t), locked);
+    if (const auto it = hessian_.find(key); it != hessian_.end()) return it->second;
+    if (hessianSamples_ <= 0) return hessian_[key] = hessianBound_;
     SolverData data(solver);
-    std::mt19937_64 rng(seed() * 1000003ull + static_cast<std::uint64_t>(t));
+    std::uint64_t salt = static_cast<std::uint64_t>(t);
+    for (int j : locked) salt = salt * 1000003ull + static_cast<std::uint64_t>(j);
+    std::mt19937_64 rng(seed() * 1000003ull + salt);
     HessianBoundOptions o;
     o.samples = hessianSamples_;
-    return hessian_[t] = estimateHessianBound(solver, data, rng, o);
+    return hessian_[key] = estimateHessianBound(solver, data, rng, o);
   }
 
   // --- roadmap ----------------------------------------------------------------------------
@@ -862,7 +873,7 @@ class MRRT final : public Planner {
                                    const Vector& q1, bool& complete) {
     SolverData data(solver);
     ProjectorOptions o;
-    o.hessianBound = hessianBound(t);
+    o.hessianBound = hessianBound(t, solver);
     o.maxSamples = 2000;
     const ProjectedPath pp = dichotomy_ ? projectDichotomy(solver, data, q0, q1, o)
                                         : projectProgressive(solver, data, q0, q1, o);
@@ -949,7 +960,7 @@ class MRRT final : public Planner {
   /// Fraction of a level-set motion, at its end, within which the contact it makes may appear.
   static constexpr double kContactApproach = 0.25;
   std::mt19937_64 rng_;
-  std::vector<double> hessian_;
+  std::map<std::pair<int, std::vector<int>>, double> hessian_;
   std::vector<TransitionStatistics> stats_;
   std::vector<TransitionIndex> reverse_, prefix_;
   std::vector<Node> nodes_;

@@ -25,15 +25,7 @@ struct Viewport::Lights {
   osg::ref_ptr<osg::Group> sceneSlot = new osg::Group;
   osg::ref_ptr<osg::Group> gizmoSlot = new osg::Group;
   Lights() {
-    osg::ref_ptr<osg::Light> key = new osg::Light(1);
-    key->setPosition(osg::Vec4(-0.5f, -0.7f, 1.0f, 0.0f));
-    key->setAmbient(osg::Vec4(0, 0, 0, 1));
-    key->setDiffuse(osg::Vec4(0.45f, 0.45f, 0.43f, 1));
-    key->setSpecular(osg::Vec4(0.25f, 0.25f, 0.25f, 1));
-    osg::ref_ptr<osg::LightSource> source = new osg::LightSource;
-    source->setLight(key.get());
-    source->setStateSetModes(*root->getOrCreateStateSet(), osg::StateAttribute::ON);
-    root->addChild(source.get());
+    render::addKeyLight(*root);
     root->addChild(content.get());
     content->addChild(sceneSlot.get());
     content->addChild(gizmoSlot.get());

@@ -154,18 +154,7 @@ OffscreenRenderer::OffscreenRenderer(const RenderOptions& options) : impl_(new I
     d.sceneSlot = new osg::Group;
     d.root->addChild(d.sceneSlot.get());
     if (options.keyLight) {
-      osg::ref_ptr<osg::Light> key = new osg::Light(1);
-      // Directional (w = 0), from above, front (-y) and left (-x), in world coordinates.
-      key->setPosition(osg::Vec4(-0.5f, -0.7f, 1.0f, 0.0f));
-      key->setAmbient(osg::Vec4(0, 0, 0, 1));
-      key->setDiffuse(osg::Vec4(0.45f, 0.45f, 0.43f, 1));
-      key->setSpecular(osg::Vec4(0.25f, 0.25f, 0.25f, 1));
-      osg::ref_ptr<osg::LightSource> source = new osg::LightSource;
-      source->setLight(key.get());
-      source->setStateSetModes(*d.root->getOrCreateStateSet(), osg::StateAttribute::ON);
-      // Relative reference frame under the root: placed by the view matrix, i.e. fixed in
-      // the world (ABSOLUTE_RF would fix it to the camera, a second headlight).
-      d.root->addChild(source.get());
+      addKeyLight(*d.root);
     }
 
     // The caption: a pixel-aligned overlay drawn after the scene.

@@ -5,6 +5,8 @@
 #include <osg/Depth>
 #include <osg/Geode>
 #include <osg/Geometry>
+#include <osg/Light>
+#include <osg/LightSource>
 #include <osg/LineWidth>
 #include <osg/Material>
 #include <osg/PolygonOffset>
@@ -521,6 +523,21 @@ AxisAlignedBox Scene::bounds(const Matrix3& axes) const {
   out.min = Vector3(b.xMin(), b.yMin(), b.zMin());
   out.max = Vector3(b.xMax(), b.yMax(), b.zMax());
   return out;
+}
+
+void addKeyLight(osg::Group& root) {
+  osg::ref_ptr<osg::Light> key = new osg::Light(1);
+  // Directional (w = 0), from above, front (-y) and left (-x), in world coordinates.
+  key->setPosition(osg::Vec4(-0.5f, -0.7f, 1.0f, 0.0f));
+  key->setAmbient(osg::Vec4(0, 0, 0, 1));
+  key->setDiffuse(osg::Vec4(0.45f, 0.45f, 0.43f, 1));
+  key->setSpecular(osg::Vec4(0.25f, 0.25f, 0.25f, 1));
+  osg::ref_ptr<osg::LightSource> source = new osg::LightSource;
+  source->setLight(key.get());
+  source->setStateSetModes(*root.getOrCreateStateSet(), osg::StateAttribute::ON);
+  // Relative reference frame (the default): fixed in the world; ABSOLUTE_RF would fix it to
+  // the camera, a second headlight.
+  root.addChild(source.get());
 }
 
 }  // namespace afford::render

@@ -79,6 +79,11 @@ inline const Colour kCollidingColour{0.9, 0.08, 0.08, 1.0};
 /// have model.nq values or holds a NaN or infinity.
 void checkConfiguration(const Model& model, const Vector& q, const char* what = "configuration");
 
+/// Adds the key light shared by the offscreen renderer and the studio viewport (GL light 1,
+/// directional from above, front and left, fixed in the world: a relative-frame light source
+/// under `root`, placed by the view matrix) and switches it on for `root`'s subgraph.
+void addKeyLight(osg::Group& root);
+
 class Scene {
  public:
   /// Builds the scene at configuration q. Throws std::invalid_argument for a null model, a

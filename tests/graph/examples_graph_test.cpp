@@ -307,4 +307,82 @@ TEST(HessianBound, PolygonPairSwitchesDoNotInflateTheEstimate) {
   EXPECT_GT(estimateHessianBound(ts, td, rng, o), 0.1);
 }
 
+// The leaf of a placement names the support surface. The same (x, y, θ) exist on the table and
+// on cube_a's top face; without the surface row, a level-set release "cube_b on cube_a at the
+// tower's values" converged onto the table's centre about as often as onto cube_a.
+TEST(PlacementLeaves, TheSupportSurfaceIsPartOfTheLeaf) {
+  const auto problem = exampleProblem("stack");
+  const Graph& graph = *problem->graph;
+  const Model& model = graph.model();
+  Vector tower = problem->initial;
+  for (const auto& [joint, values] : exampleCell("stack").goalJointValues)
+    setJointConfiguration(model, model.jointIndex(joint), values, tower);
+  const auto free = graph.findState("free");
+  ASSERT_TRUE(free);
+  // cube_b's placement and complement, as the free state states them.
+  ConstraintSet cubeB;
+  for (const auto& c : graph.state(*free).constraints.implicitConstraints)
+    if (c->name().find("cube_b") != std::string::npos &&
+        dynamic_cast<const ContactPlacement*>(c->function().get()))
+      cubeB.add(c);
+  ASSERT_EQ(cubeB.implicitConstraints.size(), 1u);  // the placement; its leaf:
+  const ConstraintSet& leafSet = graph.state(*free).parametrization;
+  ImplicitPtr complement;
+  for (const auto& c : leafSet.implicitConstraints)
+    if (c->name().find("cube_b") != std::string::npos) complement = c;
+  ASSERT_TRUE(complement);
+  const ImplicitPtr placement = cubeB.implicitConstraints[0];
+  cubeB.add(complement);
+  ASSERT_EQ(complement->dimension(), 4);  // x, y, θ, surface
+  Data data(model);
+  const Vector onCube = complement->rightHandSideFromConfiguration(model, data, tower);
+  const Vector onTable = complement->rightHandSideFromConfiguration(model, data, problem->initial);
+  const auto& f = dynamic_cast<const ContactPlacement&>(*complement->function());
+  // The tower's surface value is a pair (bottom face, a support surface other than the table's).
+  const double surfaceOnCube = onCube[onCube.size() - 1],
+               surfaceOnTable = onTable[onTable.size() - 1];
+  EXPECT_EQ(surfaceOnCube, std::round(surfaceOnCube));
+  EXPECT_NE(surfaceOnCube, surfaceOnTable);
+  forwardKinematics(model, data, tower);
+  const auto [o, s] = f.selectPair(data);
+  EXPECT_EQ(surfaceOnCube, f.surfacePair(o, s));
+  EXPECT_THROW(f.surfacePair(o, 1000), std::out_of_range);
+
+  Solver solver(problem->model,
+                ConstraintSet::merged(cubeB, lockedJoint(model, "cube_a/root_joint")));
+  solver.setRightHandSideFromConfiguration(tower);
+  SolverData sd(solver);
+  // From cube_b on the table (its start), "on cube_a at the tower's values" is out of reach: the
+  // solve fails and names the surface row.
+  Vector q = problem->initial;
+  const SolverResult far = solver.solve(sd, q);
+  EXPECT_FALSE(far.converged());
+  bool namesSurface = false;
+  for (const ViolatedRow& v : far.violated) namesSurface = namesSurface || v.row == "surface";
+  EXPECT_TRUE(namesSurface);
+  // From above cube_a (locked in the tower), a centimetre off, it converges onto the tower's
+  // pose.
+  const Joint& jb = model.joints[model.jointIndex("cube_b/root_joint")];
+  q = tower;
+  q[jb.idxQ] += 0.01;
+  q[jb.idxQ + 2] += 0.005;
+  ASSERT_TRUE(solver.solve(sd, q).converged());
+  EXPECT_LE((q.segment(jb.idxQ, 3) - tower.segment(jb.idxQ, 3)).norm(), 1e-6);
+  // The discrete row at its value is inactive: the smallest singular value is that of the
+  // placement and (x, y, θ) alone.
+  ConstraintSet threeRows;
+  threeRows.add(placement);
+  threeRows.add(std::make_shared<ImplicitConstraint>(
+      complement->function(),
+      std::vector<int>{ContactPlacement::kTx, ContactPlacement::kTy, ContactPlacement::kRz},
+      std::vector<Comparison>{Comparison::Equality}));
+  Solver legacy(problem->model,
+                ConstraintSet::merged(threeRows, lockedJoint(model, "cube_a/root_joint")));
+  legacy.setRightHandSideFromConfiguration(tower);
+  SolverData ld(legacy);
+  EXPECT_NEAR(solver.smallestSingularValue(sd, tower), legacy.smallestSingularValue(ld, tower),
+              1e-12);
+  EXPECT_GT(solver.smallestSingularValue(sd, tower), 1e-3);
+}
+
 }  // namespace afford

@@ -351,7 +351,9 @@ ConstraintSet placementComplement(const Model& model,
                                               findContacts(model, supportContacts));
   ConstraintSet set;
   set.add(std::make_shared<ImplicitConstraint>(
-      f, std::vector<int>{ContactPlacement::kTx, ContactPlacement::kTy, ContactPlacement::kRz},
+      f,
+      std::vector<int>{ContactPlacement::kTx, ContactPlacement::kTy, ContactPlacement::kRz,
+                       ContactPlacement::kSurface},
       std::vector<Comparison>{Comparison::Equality}));
   return set;
 }
@@ -385,14 +387,16 @@ void ExplicitLockedJoint::doOutputJacobian(const Model& model, Data&, const Vect
 
 namespace {
 
-/// A placement-like constraint (rows z, rx, ry [, inside]) or a complement (rows x, y, θ).
+/// A placement-like constraint (rows z, rx, ry [, inside]) or a complement (rows x, y, θ
+/// [, surface]).
 enum class PlacementRole { None, Placement, Complement };
 
 PlacementRole placementRole(const ImplicitConstraint& c) {
   using CP = ContactPlacement;
   const std::vector<int>& r = c.rows();
   const std::vector<Comparison>& cmp = c.comparison();
-  if (r == std::vector<int>{CP::kTx, CP::kTy, CP::kRz}) {
+  if (r == std::vector<int>{CP::kTx, CP::kTy, CP::kRz, CP::kSurface} ||
+      r == std::vector<int>{CP::kTx, CP::kTy, CP::kRz}) {
     for (Comparison x : cmp)
       if (x != Comparison::Equality) return PlacementRole::None;
     return PlacementRole::Complement;

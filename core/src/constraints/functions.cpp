@@ -75,7 +75,7 @@ OutputSpace jointSpace(const Model& model, JointIndex j) {
 
 OutputSpace placementSpace() {
   OutputSpace s;
-  s.append(OutputFactor::Rn, 3).append(OutputFactor::SO3).append(OutputFactor::Rn, 1);
+  s.append(OutputFactor::Rn, 3).append(OutputFactor::SO3).append(OutputFactor::Rn, 2);
   return s;
 }
 
@@ -226,6 +226,31 @@ ContactPlacement::ContactPlacement(std::string name, const Model& model,
   if (object_.empty()) throw std::invalid_argument("contact '" + names + "' has no polygon");
   if (supports_.empty())
     throw std::invalid_argument("placement of '" + names + "': no support polygon");
+  // Surfaces: object polygons of one link with the same normal are one face; support polygons
+  // sharing a parameter frame (one link, one normal) are one support surface.
+  auto group = [](std::vector<Polygon>& polygons, auto same) {
+    int groups = 0;
+    for (std::size_t i = 0; i < polygons.size(); ++i) {
+      polygons[i].surface = -1;
+      for (std::size_t j = 0; j < i && polygons[i].surface < 0; ++j)
+        if (same(polygons[i], polygons[j])) polygons[i].surface = polygons[j].surface;
+      if (polygons[i].surface < 0) polygons[i].surface = groups++;
+    }
+    return groups;
+  };
+  group(object_, [](const Polygon& a, const Polygon& b) {
+    return a.frame.joint == b.frame.joint &&
+           a.frame.placement.R.col(2).isApprox(b.frame.placement.R.col(2), 1e-9);
+  });
+  supportSurfaces_ = group(supports_, [](const Polygon& a, const Polygon& b) {
+    return a.parameterFrame.joint == b.parameterFrame.joint &&
+           a.parameterFrame.placement.isApprox(b.parameterFrame.placement, 1e-9);
+  });
+}
+
+int ContactPlacement::surfacePair(int objectPolygon, int supportPolygon) const {
+  return object_.at(objectPolygon).surface * supportSurfaces_ +
+         supports_.at(supportPolygon).surface;
 }
 
 double ContactPlacement::insideValue(const Polygon& s, const Eigen::Vector2d& p, int* edge) const {
@@ -268,16 +293,17 @@ void ContactPlacement::doValue(const Model&, Data& data, const Vector&, Vector& 
   const SE3 oMobject = placementOf(data, object_[o].frame);
   const SE3 Mp = placementOf(data, supports_[s].parameterFrame).inverse() * oMobject;
   const SE3 M = placementOf(data, supports_[s].frame).inverse() * oMobject;
-  out.resize(8);
+  out.resize(9);
   out.head<3>() = Mp.t;  // Mp.t.z() == M.t.z(): both frames lie in the support's plane
   out[2] -= lift_;
   setQuaternion(out, 3, Mp.R);
   out[7] = insideValue(supports_[s], M.t.head<2>(), nullptr) + margin_;
+  out[8] = surfacePair(o, s);
 }
 
 void ContactPlacement::doJacobian(const Model& model, Data& data, const Vector&, Matrix& J) const {
   const auto [o, s] = selectPair(data);
-  J.resize(7, model.nv);
+  J.setZero(8, model.nv);  // row kSurface is piecewise constant: zero
   relativeJacobian(model, data, supports_[s].parameterFrame, object_[o].frame, J.topRows<6>());
   Matrix6X Jpoly(6, model.nv);
   relativeJacobian(model, data, supports_[s].frame, object_[o].frame, Jpoly);

@@ -138,12 +138,15 @@ bool Solver::substituteExplicit(SolverData& data, Vector& q) const {
 }
 
 namespace {
-// Inequality rows that hold are inactive: error and Jacobian row set to zero.
+// Inequality rows that hold, and discrete rows at their value, are inactive: error and
+// Jacobian row set to zero.
 void filterInequalities(const ImplicitConstraint& c, Vector& e, Matrix* J, char* active = nullptr) {
+  const DifferentiableFunction& f = *c.function();
   for (int k = 0; k < c.dimension(); ++k) {
     const Comparison cmp = c.comparison()[k];
     const bool inactive = (cmp == Comparison::LessOrEqual && e[k] <= 0.0) ||
-                          (cmp == Comparison::GreaterOrEqual && e[k] >= 0.0);
+                          (cmp == Comparison::GreaterOrEqual && e[k] >= 0.0) ||
+                          (f.isDiscreteRow(c.rows()[k]) && std::abs(e[k]) < 0.5);
     if (active) active[k] = !inactive;
     if (inactive) {
       e[k] = 0.0;
@@ -309,6 +312,9 @@ void Solver::rowNames(std::vector<ViolatedRow>& out, const Vector& e, const Vect
       if (dynamic_cast<const ContactPlacement*>(c.function().get()) &&
           c.rows()[k] == ContactPlacement::kInside)
         row = "inside";
+      if (dynamic_cast<const ContactPlacement*>(c.function().get()) &&
+          c.rows()[k] == ContactPlacement::kSurface)
+        row = "surface";
       out.push_back({c.name(), row, v});
     }
   }

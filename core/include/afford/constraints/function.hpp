@@ -85,6 +85,14 @@ class DifferentiableFunction {
   /// An analytic bound on the norm of the second derivative (see docs/constraints.md), when the
   /// function knows one; otherwise continuity code estimates it (`estimateHessianBound`).
   virtual std::optional<double> hessianBound() const { return std::nullopt; }
+  /// Whether a tangent row is piecewise constant with integer values (which surface a contact
+  /// uses): solvers check such a row but do not solve for it. While it equals its rhs it is
+  /// inactive (no error, no Jacobian row, left out of the smallest singular value); when it
+  /// differs the constraint cannot be met near q and the solve fails naming the row.
+  virtual bool isDiscreteRow(int row) const {
+    (void)row;
+    return false;
+  }
 
  protected:
   DifferentiableFunction(std::string name, OutputSpace output)

@@ -80,8 +80,13 @@ class JointValue : public DifferentiableFunction {
 ///  2 tz (height above the plane minus `lift`),
 ///  3 rx, 4 ry (tilt: normals opposed when 0), 5 rz (θ: placement parameter),
 ///  6 inside: max over the support polygon's edges of the outward signed distance of the
-///    centroid, plus `margin` (≤ 0 when the centroid is inside with the margin).
-/// Placement = rows {2, 3, 4} equal to zero and row 6 ≤ 0; complement = rows {0, 1, 5}.
+///    centroid, plus `margin` (≤ 0 when the centroid is inside with the margin),
+///  7 surface: which object face rests on which support surface (surfacePair), piecewise
+///    constant, zero Jacobian. Without it, (x, y, θ) on the table and the same numbers on a
+///    cube's top face would be one leaf: a level-set target "on cube_a at (0, 0, 0)" was
+///    projected onto the table's centre as often as onto cube_a.
+/// Placement = rows {2, 3, 4} equal to zero and row 6 ≤ 0; complement = rows {0, 1, 5, 7}: the
+/// leaf of a placement names its support surface and the object's face too.
 class ContactPlacement : public DifferentiableFunction {
  public:
   /// Throws std::invalid_argument when a polygon has fewer than three points or is degenerate,
@@ -104,13 +109,21 @@ class ContactPlacement : public DifferentiableFunction {
     /// on the plane; x: the link's x-axis projected), so that one place on a table with
     /// several pads has one parameter value, whichever pad is selected. Same z as `frame`.
     AttachedFrame parameterFrame;
+    /// Object polygons: the face (same link and normal); support polygons: the support
+    /// surface (same parameter frame). Numbered from 0 in each list.
+    int surface = 0;
   };
   const std::vector<Polygon>& objectPolygons() const { return object_; }
   const std::vector<Polygon>& supportPolygons() const { return supports_; }
   /// The (object, support) pair the function uses at the current data.
   std::pair<int, int> selectPair(const Data& data) const;
+  /// The value of row kSurface for a pair: object face × number of support surfaces + support
+  /// surface. Throws std::out_of_range for a bad polygon index.
+  int surfacePair(int objectPolygon, int supportPolygon) const;
+  bool isDiscreteRow(int row) const override { return row == kSurface; }
 
-  static constexpr int kTx = 0, kTy = 1, kTz = 2, kRx = 3, kRy = 4, kRz = 5, kInside = 6;
+  static constexpr int kTx = 0, kTy = 1, kTz = 2, kRx = 3, kRy = 4, kRz = 5, kInside = 6,
+                       kSurface = 7;
 
  protected:
   void doValue(const Model& model, Data& data, const Vector& q, Vector& out) const override;
@@ -119,6 +132,7 @@ class ContactPlacement : public DifferentiableFunction {
  private:
   double insideValue(const Polygon& s, const Eigen::Vector2d& p, int* edge) const;
   std::vector<Polygon> object_, supports_;
+  int supportSurfaces_ = 1;
   double margin_, lift_;
 };
 

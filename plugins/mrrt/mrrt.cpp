@@ -13,6 +13,7 @@
 
 #include "afford/cell/cell.hpp"
 #include "afford/constraints/continuity.hpp"
+#include "afford/constraints/functions.hpp"
 #include "afford/constraints/solver.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/model/configuration.hpp"
@@ -115,6 +116,16 @@ class MRRT final : public Planner {
                       "probability that q_near is the nearest node of a leaf drawn uniformly "
                       "among the component's leaves, instead of the component's nearest node: "
                       "spreads extensions over the leaves (e_distri) rather than over space"});
+    declareParameter({"goal_leaf_bias",
+                      ParameterType::Double,
+                      0.5,
+                      0.0,
+                      1.0,
+                      {},
+                      "probability that the start component extends from the leaves that "
+                      "agree with a goal configuration on the most level-set target leaves "
+                      "(objects placed as in the goal), and that its level-set targets are "
+                      "those goal values: builds sequences of exact placements (stack)"});
     declareParameter({"waypoints",
                       ParameterType::Choice,
                       std::string("chain"),
@@ -204,6 +215,7 @@ class MRRT final : public Planner {
     filters_ = std::make_unique<CollisionFilters>(*graph_, *p.collision);
     landingData_ = std::make_unique<CollisionData>(*p.collision);
     landingKinematics_ = std::make_unique<Data>(*model_);
+    seedKinematics_ = std::make_unique<Data>(*model_);
     // Long motions (not short, not level sets) are also checked with the containing state's
     // mask: the transition mask of an edge leaving a preplace waypoint skips the object against
     // its support along the whole transfer, which would let it pass through the table.
@@ -241,6 +253,7 @@ class MRRT final : public Planner {
     members_.clear();
     adjacency_.clear();
     levelSetTargets_.assign(nt, {});
+    setupTargetParts();
     goalsGenerated_ = 0;
     goalCount_ = 0;
     initialConnectionsPending_ = false;
@@ -346,6 +359,7 @@ class MRRT final : public Planner {
     leafTracking_ = ps.getBool("leaf_tracking");
     levelSetProbability_ = ps.getDouble("level_set_probability");
     leafFirst_ = ps.getDouble("leaf_first");
+    goalLeafBias_ = ps.getDouble("goal_leaf_bias");
     followLevelSets_ = ps.getBool("follow_level_sets");
     wholeChain_ = ps.getChoice("waypoints") == "chain";
     dichotomy_ = ps.getChoice("projector") == "dichotomy";
@@ -626,10 +640,42 @@ class MRRT final : public Planner {
         leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
         leaf = pick(leaves);
       }
+      // Towards the goal: nodes of the start component that agree with a goal configuration
+      // on k objects placed where the goal has them (exact placements the goal side cannot
+      // make: its components have no level-set transitions), k drawn among the levels reached
+      // with weight 2^k. Not only the best level: a state can be a dead end (the next cube of
+      // the tower covered by one that has to come off first).
+      int level = 0;
+      if (leaf < 0 && r == root(0) && !targetParts_.empty() && goalLeafBias_ > 0.0 &&
+          uniform() < goalLeafBias_) {
+        updateLeafScores();
+        std::vector<char> present(targetParts_.size() + 1, 0);
+        for (int n : members_[r]) present[nodeScore_[n]] = 1;
+        double total = 0.0;
+        for (std::size_t k = 1; k < present.size(); ++k)
+          if (present[k]) total += std::ldexp(1.0, static_cast<int>(k));
+        double u = uniform() * total;
+        for (std::size_t k = 1; k < present.size() && level == 0; ++k) {
+          if (!present[k]) continue;
+          u -= std::ldexp(1.0, static_cast<int>(k));
+          if (u <= 0.0) level = static_cast<int>(k);
+        }
+        if (total > 0.0 && level == 0) level = static_cast<int>(present.size()) - 1;
+        while (level > 0 && !present[level]) --level;
+        // Every part as in the goal: head for a goal configuration (same leaf when it agrees
+        // on every part), which the connection step can then reach.
+        if (level == static_cast<int>(targetParts_.size())) {
+          std::vector<int> goals;
+          for (int n = 0; n < static_cast<int>(nodes_.size()); ++n)
+            if (nodes_[n].goal >= 0 && root(n) != r) goals.push_back(n);
+          if (!goals.empty()) target = nodes_[pick(goals)].q;
+        }
+      }
       int near = -1;
       double best = std::numeric_limits<double>::infinity();
       for (int n : members_[r]) {
         if (leaf >= 0 && nodes_[n].leaf != leaf) continue;
+        if (level > 0 && nodeScore_[n] != level) continue;
         const double d = distance(m, nodes_[n].q, target, weights_);
         if (d < best) {
           best = d, near = n;
@@ -637,8 +683,118 @@ class MRRT final : public Planner {
       }
       if (near < 0) continue;
       if (best > range_) target = interpolate(m, nodes_[near].q, target, range_ / best);
+      towardsGoal_ = level > 0;
       extendFrom(near, target, r != root(0));
+      towardsGoal_ = false;
     }
+  }
+
+  // --- target leaves and goal agreement -----------------------------------------------------
+  /// The distinct target leaves of the level-set transitions (one per object's placement, shared
+  /// by the releases of every handle of the object).
+  void setupTargetParts() {
+    targetParts_.clear();
+    partOf_.assign(graph_->transitions().size(), -1);
+    leafParts_.clear();
+    nodeScore_.clear();
+    goals_.clear();
+    scoredGoals_ = -1;
+    for (int t = 0; t < static_cast<int>(graph_->transitions().size()); ++t) {
+      const Transition& tr = graph_->transition(t);
+      if (!tr.isLevelSet()) continue;
+      std::string key;
+      for (const auto& c : tr.levelSet->targetLeaf.implicitConstraints) key += c->name() + ";";
+      for (const auto& c : tr.levelSet->condition.implicitConstraints) key += c->name() + ";";
+      int p = 0;
+      while (p < static_cast<int>(targetParts_.size()) && targetParts_[p].key != key) ++p;
+      if (p == static_cast<int>(targetParts_.size())) {
+        TargetPart part;
+        part.key = key;
+        part.targetLeaf = &tr.levelSet->targetLeaf;
+        part.condition = std::make_shared<Solver>(model_, tr.levelSet->condition);
+        for (const auto& c : tr.levelSet->targetLeaf.implicitConstraints)
+          if (const auto* f = dynamic_cast<const ContactPlacement*>(c->function().get())) {
+            part.placement = true;
+            part.objectFrame = f->objectPolygons().front().frame;
+            part.function = f;
+          }
+        targetParts_.push_back(std::move(part));
+      }
+      partOf_[t] = p;
+    }
+  }
+
+  /// Per target part: its value at q (flattened leafOf), or empty when the condition fails.
+  std::vector<Vector> partValues(const Vector& q) const {
+    std::vector<Vector> values;
+    for (const TargetPart& part : targetParts_) {
+      SolverData data(*part.condition);
+      values.push_back(part.condition->isSatisfied(data, q, kStateTolerance)
+                           ? flatten(graph_->leafOf(*part.targetLeaf, q))
+                           : Vector());
+    }
+    return values;
+  }
+
+  static bool sameValue(const Vector& a, const Vector& b) {
+    return a.size() > 0 && a.size() == b.size() && (a - b).norm() <= 1e-6;
+  }
+
+  /// Per target part: the world pose of the placed object's contact frame at q (kinematics
+  /// already computed), or the identity for parts that are not placements.
+  std::vector<SE3> partPoses(const Data& data) const {
+    std::vector<SE3> poses;
+    for (const TargetPart& part : targetParts_)
+      poses.push_back(part.placement ? data.oMi[part.objectFrame.joint] * part.objectFrame.placement
+                                     : SE3());
+    return poses;
+  }
+
+  /// nodeScore_[n]: the largest number of target parts on which node n agrees with one goal
+  /// configuration: a placed object where the goal has it in the world (its relative
+  /// placement alone could be on a support that is not yet in place), other parts by value.
+  /// Recomputed when goals are added.
+  void updateLeafScores() {
+    if (scoredGoals_ != goalCount_) {
+      goals_.clear();
+      for (const Node& n : nodes_)
+        if (n.goal >= 0) {
+          forwardKinematics(*model_, *landingKinematics_, n.q);
+          goals_.push_back({partValues(n.q), partPoses(*landingKinematics_)});
+        }
+      nodeScore_.clear();
+      scoredGoals_ = goalCount_;
+    }
+    while (leafParts_.size() < leaves_.size())
+      leafParts_.push_back(partValues(nodes_[leaves_[leafParts_.size()].representative].q));
+    while (nodeScore_.size() < nodes_.size()) {
+      const Node& node = nodes_[nodeScore_.size()];
+      const std::vector<Vector>& v = leafParts_[node.leaf];
+      forwardKinematics(*model_, *landingKinematics_, node.q);
+      const std::vector<SE3> poses = partPoses(*landingKinematics_);
+      int score = 0;
+      for (const GoalParts& g : goals_) {
+        int agree = 0;
+        for (std::size_t p = 0; p < v.size(); ++p) {
+          if (v[p].size() == 0 || g.values[p].size() == 0) continue;
+          if (targetParts_[p].placement)
+            agree += (poses[p].t - g.poses[p].t).norm() <= 1e-5 &&
+                     log3(g.poses[p].R.transpose() * poses[p].R).norm() <= 1e-5;
+          else
+            agree += sameValue(v[p], g.values[p]);
+        }
+        score = std::max(score, agree);
+      }
+      nodeScore_.push_back(score);
+    }
+  }
+
+  /// Whether a target-leaf value of level-set transition t is the value of a goal configuration.
+  bool isGoalValue(TransitionIndex t, const Vector& rhs) const {
+    const int p = partOf_[t];
+    for (const GoalParts& g : goals_)
+      if (sameValue(rhs, g.values[p])) return true;
+    return false;
   }
 
   /// Chooses a transition out of the node's state by weight (goal-side components only use
@@ -736,9 +892,18 @@ class MRRT final : public Planner {
       if (!usable.empty()) candidates.push_back(std::move(usable));
     }
     if (candidates.empty()) return -1;
+    if (towardsGoal_) {
+      // Extending from the leaves closest to the goal: target the goal's own value.
+      std::vector<std::vector<int>> goalValued;
+      for (const auto& c : candidates)
+        if (isGoalValue(t, targets.groups[targets.groupOfLeaf[c.front()]].rhs))
+          goalValued.push_back(c);
+      if (!goalValued.empty()) candidates = std::move(goalValued);
+    }
     const int l = pick(pick(candidates));
     Solver solver = graph_->levelSetSolver(t, nodes_[near].q, nodes_[leaves_[l].representative].q);
     Vector q = target;
+    seedLevelSetTarget(t, nodes_[near].q, nodes_[leaves_[l].representative].q, q);
     const int id = extend(near, t, solver, q);
     if (id < 0 || !wholeChain_ || !followLevelSets_ || tr.realizedBy < 0) return id;
     // The end is in a waypoint of the chain realizing the same grasp or release (see extend):
@@ -751,6 +916,47 @@ class MRRT final : public Planner {
     if (at != chain.states.end() && step < chain.edges.size())
       followChain(id, chain.edges[step], target);
     return id;
+  }
+
+  /// The start of a level-set target's projection, for a placement: the robot holding the
+  /// object where the target leaf puts it, on its support as the support stands in q_near
+  /// (the pose relative to the support taken from q_leaf). From q_rand the object is rarely
+  /// above the support of the target leaf, so the placement's polygon pair, chosen by
+  /// proximity, names another surface than the target's and the projection fails on the
+  /// surface row. First an inverse-kinematics solve: t's target constraints without the
+  /// object's placement, and its joint locked at that pose (the grasp makes it an output of
+  /// the robot's joints); q is left alone when that fails or the object is not on a floating
+  /// joint at the root.
+  void seedLevelSetTarget(TransitionIndex t, const Vector& qNear, const Vector& qLeaf, Vector& q) {
+    const int p = partOf_[t];
+    if (p < 0 || !targetParts_[p].function) return;
+    const ContactPlacement& f = *targetParts_[p].function;
+    Data& leaf = *landingKinematics_;
+    forwardKinematics(*model_, leaf, qLeaf);
+    const auto [o, s] = f.selectPair(leaf);
+    const JointIndex jo = f.objectPolygons()[o].frame.joint;
+    const JointIndex js = f.supportPolygons()[s].frame.joint;
+    const Joint& joint = model_->joints[jo];
+    if (joint.type != JointType::Floating || joint.parent != 0) return;
+    const SE3 supportToObject = leaf.oMi[js].inverse() * leaf.oMi[jo];
+    forwardKinematics(*model_, *seedKinematics_, qNear);
+    const SE3 world = seedKinematics_->oMi[js] * supportToObject;
+    Vector pose(7);
+    setFloatingPose(pose, 0, joint.placement.inverse() * world);
+    ConstraintSet ik;
+    for (const auto& c : graph_->transition(t).targetConstraints.implicitConstraints) {
+      const auto* cp = dynamic_cast<const ContactPlacement*>(c->function().get());
+      if (!cp || cp->objectPolygons().front().frame.joint != jo) ik.add(c);
+    }
+    for (const auto& c : graph_->transition(t).targetConstraints.explicitConstraints) ik.add(c);
+    ik.merge(lockedJoint(*model_, joint.name));
+    Solver solver(model_, ik);
+    solver.setRightHandSideFromConfiguration(qNear);
+    solver.setRightHandSide(joint.name, pose);
+    SolverData data(solver);
+    Vector seeded = q;
+    setFloatingPose(seeded, joint.idxQ, joint.placement.inverse() * world);
+    if (solver.solve(data, seeded).converged()) q = seeded;
   }
 
   /// Projects q with `targetSolver`, builds the continuous path along t's path constraints from
@@ -955,7 +1161,7 @@ class MRRT final : public Planner {
   static constexpr int kLandingSamples = 200;
   static constexpr double kRestingDepth = 1e-5;
   std::unique_ptr<CollisionData> landingData_;
-  std::unique_ptr<Data> landingKinematics_;
+  std::unique_ptr<Data> landingKinematics_, seedKinematics_;
   CollisionResult landingResult_;
   /// Fraction of a level-set motion, at its end, within which the contact it makes may appear.
   static constexpr double kContactApproach = 0.25;
@@ -980,12 +1186,33 @@ class MRRT final : public Planner {
     std::vector<int> groupOfLeaf;  ///< per leaf: its group, -1 when the condition fails
   };
   std::vector<LevelSetTargets> levelSetTargets_;
+  /// A level-set target leaf shared by transitions (one object's placement): its constraints
+  /// and the condition under which a configuration has a value for it.
+  struct TargetPart {
+    std::string key;
+    const ConstraintSet* targetLeaf = nullptr;  ///< owned by the graph
+    std::shared_ptr<Solver> condition;
+    bool placement = false;     ///< an object's placement: agreement is in world poses
+    AttachedFrame objectFrame;  ///< its (first) contact polygon
+    const ContactPlacement* function = nullptr;  ///< the placement's, owned by the graph
+  };
+  struct GoalParts {
+    std::vector<Vector> values;
+    std::vector<SE3> poses;
+  };
+  std::vector<TargetPart> targetParts_;
+  std::vector<int> partOf_;                     ///< per transition: its part, or -1
+  std::vector<std::vector<Vector>> leafParts_;  ///< per leaf: partValues of its representative
+  std::vector<int> nodeScore_;                  ///< per node (updateLeafScores)
+  std::vector<GoalParts> goals_;                ///< per goal node
+  int scoredGoals_ = -1;
+  bool towardsGoal_ = false;
   int goalCount_ = 0;
   bool initialConnectionsPending_ = false;
   std::int64_t goalsGenerated_ = 0;
   // parameters
   double range_ = 0.8, goalBias_ = 0.1, levelSetProbability_ = 1.0, hessianBound_ = 10.0,
-         leafFirst_ = 0.0;
+         leafFirst_ = 0.0, goalLeafBias_ = 0.5;
   std::int64_t maxNodes_ = 20000, goalPeriod_ = 500;
   bool leafTracking_ = true, wholeChain_ = true, dichotomy_ = false, followLevelSets_ = true;
   int connectAttempts_ = 4, goalConfigurations_ = 2, hessianSamples_ = 20;

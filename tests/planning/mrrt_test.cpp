@@ -369,10 +369,9 @@ namespace afford {
 namespace {
 // Measurement only (too slow for the suite): run with --gtest_also_run_disabled_tests. The
 // planner benchmark (tests/bench/planner_bench.cpp) reports these examples over 20 seeds.
-// Measured seed 1 (2026-12-13, loaded machine): swap not solved in 40 s (7075 iterations, 2
-// components, 3382 leaves: the start side must release box_a on pad C in a leaf the goal side
-// reached, and both sides then need further steps in that leaf); handover solved; stack not
-// solved in 40 s (664 iterations: each one is slow with 4 free cubes and 17 states reached).
+// First measured (seed 1, 2026-12-13, loaded machine): swap not solved in 40 s, handover
+// solved, stack not solved in 40 s. Since: all three solved (docs/benchmarks.md); stack has its
+// own test, StackIsBuiltThroughGoalAgreement.
 TEST(Mrrt, DISABLED_OtherExamples) {
   for (const char* example : {"swap", "handover", "stack"}) {
     const SolveRun r = solve(example, 1, 3000);

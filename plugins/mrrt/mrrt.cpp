@@ -644,7 +644,8 @@ class MRRT final : public Planner {
       // on k objects placed where the goal has them (exact placements the goal side cannot
       // make: its components have no level-set transitions), k drawn among the levels reached
       // with weight 2^k. Not only the best level: a state can be a dead end (the next cube of
-      // the tower covered by one that has to come off first).
+      // the tower covered by one that has to come off first). Stack, 20 seeds: nearest node of
+      // the level 18/20 in 60 s, median 4.0 s; a leaf of the level first: see README.
       int level = 0;
       if (leaf < 0 && r == root(0) && !targetParts_.empty() && goalLeafBias_ > 0.0 &&
           uniform() < goalLeafBias_) {
@@ -669,6 +670,16 @@ class MRRT final : public Planner {
           for (int n = 0; n < static_cast<int>(nodes_.size()); ++n)
             if (nodes_[n].goal >= 0 && root(n) != r) goals.push_back(n);
           if (!goals.empty()) target = nodes_[pick(goals)].q;
+        }
+        // A leaf of that level drawn uniformly, then its node nearest the sample: a dead-end
+        // leaf explored at length (hundreds of nodes) no longer takes most of the draws.
+        if (level > 0) {
+          std::vector<int> leaves;
+          for (int n : members_[r])
+            if (nodeScore_[n] == level) leaves.push_back(nodes_[n].leaf);
+          std::sort(leaves.begin(), leaves.end());
+          leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
+          leaf = pick(leaves);
         }
       }
       int near = -1;

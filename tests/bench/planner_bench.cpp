@@ -2,9 +2,10 @@
 // for seeds 1..20 (single thread, 60 s per seed), the number of seeds run, the number solved,
 // the success fraction, and over solved seeds the mean and median wall time (setup + solve),
 // the mean node count and the median iteration count. A waypoints ablation on pick-place
-// (GraphOptions::waypoints = false) gives the ratio of medians.
+// (GraphOptions::waypoints = false, both sides with discretized validation) gives the ratio of
+// medians.
 //
-// The whole executable is kept to about 7 minutes: each benchmark gets an equal share of what
+// The whole executable is kept to 30 minutes: each benchmark gets an equal share of what
 // remains of the global budget (time a benchmark leaves unused goes to the next ones). A seed
 // whose time limit was shortened by the budget and that did not solve is not counted; the
 // seeds counter says how many seeds were actually run.
@@ -34,9 +35,11 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kSeeds = 20;
 constexpr double kSeedTimeLimit = 60.0;  // seconds
-constexpr double kTotalBudget = 420.0;   // seconds, whole executable (problem building included)
+// Seconds, whole executable (problem building included): 20 seeds of every example fit in
+// about 6 minutes, and the waypoints ablation, last, gets what is left (up to 60 s per seed).
+constexpr double kTotalBudget = 1800.0;
 constexpr int kBenchmarks =
-    8;  // registered below: shares of the budget (a filter leaves some unused)
+    9;  // registered below: shares of the budget (a filter leaves some unused)
 
 const Clock::time_point kStart = Clock::now();
 
@@ -63,8 +66,6 @@ std::shared_ptr<const Problem> exampleProblem(const std::string& name, bool wayp
   return p;
 }
 
-// Median solve time of pick-place with waypoints, for the ablation's ratio (0: not run).
-double pickPlaceMedian = 0.0;
 int benchmarksStarted = 0;
 
 struct Summary {
@@ -73,7 +74,8 @@ struct Summary {
   double medianSeconds = 0.0;
 };
 
-Summary runSeeds(benchmark::State& state, const std::string& example, bool waypoints) {
+Summary runSeeds(benchmark::State& state, const std::string& example, bool waypoints,
+                 const std::map<std::string, std::string>& params = {}) {
   declareCounters(state);
   if (!registry().hasPlanner("mrrt")) {
     state.SkipWithError("the mrrt plugin is not loaded");
@@ -92,6 +94,7 @@ Summary runSeeds(benchmark::State& state, const std::string& example, bool waypo
       const double remaining = budget - secondsSince(t0);
       if (remaining <= 0.5) break;
       auto planner = registry().createPlanner("mrrt");
+      for (const auto& [k, v] : params) planner->editParameters().set(k, v);
       StopCondition stop;
       stop.timeLimit = std::min(kSeedTimeLimit, remaining);
       const Clock::time_point ts = Clock::now();
@@ -120,7 +123,7 @@ Summary runSeeds(benchmark::State& state, const std::string& example, bool waypo
 }
 
 void BM_MrrtPickPlace(benchmark::State& state) {
-  pickPlaceMedian = runSeeds(state, "pick-place", true).medianSeconds;
+  runSeeds(state, "pick-place", true);
 }
 void BM_MrrtDrawer(benchmark::State& state) {
   runSeeds(state, "drawer", true);
@@ -140,10 +143,20 @@ void BM_MrrtStack(benchmark::State& state) {
 void BM_MrrtHandover(benchmark::State& state) {
   runSeeds(state, "handover", true);
 }
+// The waypoints ablation validates paths by sampling (`validation = discretized`) on both
+// sides: without waypoints a carried object starts its transfer touching its support, and the
+// progressive validation, which certifies clearance, can never leave that contact (0 seeds
+// solved in 60 s); with waypoints the lift edge's collision mask lets it go. HPP's published
+// figures (0.12 s vs 26.2 s) were measured with discretized collision checking too.
+double pickPlaceDiscretizedMedian = 0.0;  // 0: not run
+const std::map<std::string, std::string> kDiscretized = {{"validation", "discretized"}};
+void BM_MrrtPickPlaceDiscretized(benchmark::State& state) {
+  pickPlaceDiscretizedMedian = runSeeds(state, "pick-place", true, kDiscretized).medianSeconds;
+}
 void BM_MrrtPickPlaceNoWaypoints(benchmark::State& state) {
-  const Summary s = runSeeds(state, "pick-place", false);
-  if (pickPlaceMedian > 0.0 && s.medianSeconds > 0.0)
-    state.counters["median_ratio_no_waypoints"] = s.medianSeconds / pickPlaceMedian;
+  const Summary s = runSeeds(state, "pick-place", false, kDiscretized);
+  if (pickPlaceDiscretizedMedian > 0.0 && s.medianSeconds > 0.0)
+    state.counters["median_ratio_no_waypoints"] = s.medianSeconds / pickPlaceDiscretizedMedian;
 }
 
 // kBenchmarks above counts these.
@@ -154,6 +167,7 @@ BENCHMARK(BM_MrrtFlipCrossed)->Iterations(1)->UseRealTime()->Unit(benchmark::kSe
 BENCHMARK(BM_MrrtSwap)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtStack)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtHandover)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_MrrtPickPlaceDiscretized)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtPickPlaceNoWaypoints)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 }  // namespace

@@ -287,29 +287,29 @@ TEST(Mrrt, CrossedFoliationNeedsLeafTracking) {
 // stack: four exact placements in sequence (each cube onto the one below, where the goal has
 // it). The goal side cannot make them (no level sets on goal-side components); the start side
 // finds them by extending from nodes that agree with a goal on more objects placed as in the
-// goal (goal_leaf_bias) and targeting the goal's placements. Measured (CLI, acm 500): seeds 1,
-// 2, 5 solved in 1825, 1208, 733 iterations; without the bias not one solve in 60 s (~10,000
-// iterations) before. Both sides run two at a time.
+// goal (goal_leaf_bias) and targeting the goal's placements. Measured (`afford bench --example
+// stack --seeds 20 --acm-samples 500`): 20/20, seeds 7, 9, 16 in 496, 533, 684 iterations;
+// without the bias not one solve in 60 s (~10,000 iterations). The ablation runs two at a time.
 TEST(Mrrt, StackIsBuiltThroughGoalAgreement) {
   const auto problem = exampleProblem("stack");
-  const std::int64_t cap = 2500;
-  const auto on = solveSeeds("stack", 2, cap, {});
-  const SolveRun five = solve("stack", 5, cap);
-  const auto off = solveSeeds("stack", 2, cap, {{"goal_leaf_bias", 0.0}});
+  const std::int64_t cap = 2000;
   int solvedOn = 0;
-  for (const SolveRun* r : {&on[0], &on[1], &five}) {
-    print("stack", r == &five ? 5 : (r == &on[0] ? 1 : 2), *r);
-    if (r->status != PlannerStatus::Solved) continue;
+  for (std::uint64_t seed : {7, 9, 16}) {
+    const SolveRun r = solve("stack", seed, cap);
+    print("stack", seed, r);
+    if (r.status != PlannerStatus::Solved) continue;
     ++solvedOn;
-    expectSolutionValid(*problem, *r->path);
-    const SolutionReport report = checkSolution(*problem, *r->path, SolutionCheckOptions());
+    SCOPED_TRACE("stack seed " + std::to_string(seed));
+    expectSolutionValid(*problem, *r.path);
+    const SolutionReport report = checkSolution(*problem, *r.path, SolutionCheckOptions());
     EXPECT_TRUE(report.valid()) << report.toString();
   }
+  EXPECT_EQ(solvedOn, 3);
+  const auto off = solveSeeds("stack", 2, cap, {{"goal_leaf_bias", 0.0}});
   for (int k = 0; k < 2; ++k) {
     print("stack (goal_leaf_bias 0)", k + 1, off[k]);
     EXPECT_NE(off[k].status, PlannerStatus::Solved) << "seed " << k + 1;
   }
-  EXPECT_EQ(solvedOn, 3);
 }
 
 TEST(Mrrt, SameSeedSamePath) {

@@ -33,11 +33,13 @@ if(OMPL_FOUND AND AFFORD_OMPL_LIBRARY)
 else()
   message(STATUS "OMPL not found: constraints_bench runs without the OMPL comparison")
 endif()
-# planning: the mrrt plugin on the built-in examples (seeds 1..20, about 3 minutes in all),
-# loaded from the build tree's plugin folder.
+# planning: the mrrt plugin on the built-in examples and on docs/examples/ur5-box.yaml (third-
+# party models, skipped without ../shared/data): seeds 1..20, at most 30 minutes in all, the
+# plugin loaded from the build tree's plugin folder.
 afford_add_benchmark(planner_bench planner_bench.cpp)
 target_compile_definitions(planner_bench PRIVATE
-  AFFORD_BENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>")
+  AFFORD_BENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>"
+  AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(planner_bench afford-mrrt)
 # planning: the transition-probability sweep of seed 001 §7.3 (P(NH→H) × P(H→NH) grid on drawer
 # and pick-place, about 3 minutes); writes build/bench/sweep_<example>.csv and

@@ -3,7 +3,8 @@
 // the success fraction, and over solved seeds the mean and median wall time (setup + solve),
 // the mean node count and the median iteration count. A waypoints ablation on pick-place
 // (GraphOptions::waypoints = false, both sides with discretized validation) gives the ratio of
-// medians.
+// medians, and docs/examples/ur5-box.yaml runs the same planner on third-party models
+// (../shared/data; skipped when absent).
 //
 // The whole executable is kept to 30 minutes: each benchmark gets an equal share of what
 // remains of the global budget (time a benchmark leaves unused goes to the next ones). A seed
@@ -11,9 +12,11 @@
 // seeds counter says how many seeds were actually run.
 #include <benchmark/benchmark.h>
 #include "bench_support.hpp"
+#include "test_support.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "afford/cell/examples.hpp"
+#include "afford/io/scene.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/problem_builder.hpp"
 
@@ -39,7 +43,7 @@ constexpr double kSeedTimeLimit = 60.0;  // seconds
 // about 6 minutes, and the waypoints ablation, last, gets what is left (up to 60 s per seed).
 constexpr double kTotalBudget = 1800.0;
 constexpr int kBenchmarks =
-    9;  // registered below: shares of the budget (a filter leaves some unused)
+    10;  // registered below: shares of the budget (a filter leaves some unused)
 
 const Clock::time_point kStart = Clock::now();
 
@@ -49,8 +53,8 @@ double secondsSince(Clock::time_point t) {
 
 // Google Benchmark's CSV reporter needs the same counters in every run: all start at 0.
 void declareCounters(benchmark::State& state) {
-  for (const char* c : {"seeds", "solved", "success", "mean_s", "median_s", "mean_nodes",
-                        "median_iterations", "median_ratio_no_waypoints"})
+  for (const char* c : {"seeds", "solved", "success", "mean_s", "median_s", "median_s_all_seeds",
+                        "mean_nodes", "median_iterations", "median_ratio_no_waypoints"})
     state.counters[c] = 0.0;
 }
 
@@ -72,29 +76,29 @@ struct Summary {
   int seeds = 0;
   int solved = 0;
   double medianSeconds = 0.0;
+  double medianAllSeconds = 0.0;  ///< unsolved seeds counted at the time limit
 };
 
-Summary runSeeds(benchmark::State& state, const std::string& example, bool waypoints,
-                 const std::map<std::string, std::string>& params = {}) {
-  declareCounters(state);
-  if (!registry().hasPlanner("mrrt")) {
-    state.SkipWithError("the mrrt plugin is not loaded");
-    return {};
-  }
-  const auto problem = exampleProblem(example, waypoints);  // outside the timed region
+/// Parameters as "KEY=VALUE" (ParameterSet::setFromAssignment).
+using Assignments = std::vector<std::string>;
+
+Summary runProblem(benchmark::State& state, const std::shared_ptr<const Problem>& problem,
+                   const Assignments& params) {
   // This benchmark's share of what remains of the global budget.
   const int left = std::max(1, kBenchmarks - benchmarksStarted++);
   const double budget = std::max(0.0, (kTotalBudget - secondsSince(kStart)) / left);
 
   Summary s;
-  std::vector<double> seconds, nodes, iterations;
+  // allSeconds: every seed run, an unsolved one at its time limit (a censored median: for the
+  // ablation, where most seeds do not solve, the median over solved seeds alone says little).
+  std::vector<double> seconds, allSeconds, nodes, iterations;
   for (auto _ : state) {
     const Clock::time_point t0 = Clock::now();
     for (int seed = 1; seed <= kSeeds; ++seed) {
       const double remaining = budget - secondsSince(t0);
       if (remaining <= 0.5) break;
       auto planner = registry().createPlanner("mrrt");
-      for (const auto& [k, v] : params) planner->editParameters().set(k, v);
+      for (const std::string& a : params) planner->editParameters().setFromAssignment(a);
       StopCondition stop;
       stop.timeLimit = std::min(kSeedTimeLimit, remaining);
       const Clock::time_point ts = Clock::now();
@@ -104,6 +108,7 @@ Summary runSeeds(benchmark::State& state, const std::string& example, bool waypo
       // A seed stopped by the budget rather than by its own 60 s is not counted.
       if (status == PlannerStatus::TimeLimit && stop.timeLimit < kSeedTimeLimit) break;
       ++s.seeds;
+      allSeconds.push_back(status == PlannerStatus::Solved ? dt : kSeedTimeLimit);
       if (status != PlannerStatus::Solved) continue;
       ++s.solved;
       seconds.push_back(dt);
@@ -112,14 +117,26 @@ Summary runSeeds(benchmark::State& state, const std::string& example, bool waypo
     }
   }
   s.medianSeconds = median(seconds);
+  s.medianAllSeconds = median(allSeconds);
   state.counters["seeds"] = s.seeds;
   state.counters["solved"] = s.solved;
   state.counters["success"] = s.seeds > 0 ? static_cast<double>(s.solved) / s.seeds : 0.0;
   state.counters["mean_s"] = mean(seconds);
   state.counters["median_s"] = s.medianSeconds;
+  state.counters["median_s_all_seeds"] = s.medianAllSeconds;
   state.counters["mean_nodes"] = mean(nodes);
   state.counters["median_iterations"] = median(iterations);
   return s;
+}
+
+Summary runSeeds(benchmark::State& state, const std::string& example, bool waypoints,
+                 const Assignments& params = {}) {
+  declareCounters(state);
+  if (!registry().hasPlanner("mrrt")) {
+    state.SkipWithError("the mrrt plugin is not loaded");
+    return {};
+  }
+  return runProblem(state, exampleProblem(example, waypoints), params);  // built untimed
 }
 
 void BM_MrrtPickPlace(benchmark::State& state) {
@@ -148,15 +165,45 @@ void BM_MrrtHandover(benchmark::State& state) {
 // progressive validation, which certifies clearance, can never leave that contact (0 seeds
 // solved in 60 s); with waypoints the lift edge's collision mask lets it go. HPP's published
 // figures (0.12 s vs 26.2 s) were measured with discretized collision checking too.
-double pickPlaceDiscretizedMedian = 0.0;  // 0: not run
-const std::map<std::string, std::string> kDiscretized = {{"validation", "discretized"}};
+double pickPlaceDiscretizedMedian = 0.0;  // over all seeds; 0: not run
+const Assignments kDiscretized = {"validation=discretized"};
 void BM_MrrtPickPlaceDiscretized(benchmark::State& state) {
-  pickPlaceDiscretizedMedian = runSeeds(state, "pick-place", true, kDiscretized).medianSeconds;
+  pickPlaceDiscretizedMedian = runSeeds(state, "pick-place", true, kDiscretized).medianAllSeconds;
 }
 void BM_MrrtPickPlaceNoWaypoints(benchmark::State& state) {
   const Summary s = runSeeds(state, "pick-place", false, kDiscretized);
-  if (pickPlaceDiscretizedMedian > 0.0 && s.medianSeconds > 0.0)
-    state.counters["median_ratio_no_waypoints"] = s.medianSeconds / pickPlaceDiscretizedMedian;
+  // Medians over all seeds, unsolved ones at 60 s: a lower bound when half or more do not solve.
+  if (pickPlaceDiscretizedMedian > 0.0 && s.medianAllSeconds > 0.0)
+    state.counters["median_ratio_no_waypoints"] = s.medianAllSeconds / pickPlaceDiscretizedMedian;
+}
+
+// The same planner on a cell of third-party models: docs/examples/ur5-box.yaml (the UR5 of
+// example-robot-data moves the hpp_tutorial box 0.5 m along the hpp_tutorial table), with the
+// scene's planner parameters. Skipped when ../shared/data is absent.
+void BM_MrrtUr5BoxSharedData(benchmark::State& state) {
+  declareCounters(state);
+  const auto data = test::sharedDataDir();
+  if (!data) {
+    state.SkipWithError(
+        "../shared/data is absent (beside the project root): the third-party "
+        "models of docs/examples/ur5-box.yaml are not available");
+    return;
+  }
+  if (!registry().hasPlanner("mrrt")) {
+    state.SkipWithError("the mrrt plugin is not loaded");
+    return;
+  }
+  SceneOptions so;
+  so.packageRoots = {*data};
+  so.useRosPackagePath = false;
+  const SceneFile scene =
+      loadSceneFile(std::filesystem::path(AFFORD_SOURCE_DIR) / "docs/examples/ur5-box.yaml", so);
+  ImportOptions io;
+  io.packageRoots = scene.packageRoots;
+  io.useRosPackagePath = false;
+  ProblemOptions o;
+  o.acm.samples = 500;
+  runProblem(state, buildProblem(scene.cell, io, o), scene.settings.plannerParameters);
 }
 
 // kBenchmarks above counts these.
@@ -167,6 +214,7 @@ BENCHMARK(BM_MrrtFlipCrossed)->Iterations(1)->UseRealTime()->Unit(benchmark::kSe
 BENCHMARK(BM_MrrtSwap)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtStack)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtHandover)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_MrrtUr5BoxSharedData)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtPickPlaceDiscretized)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtPickPlaceNoWaypoints)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 

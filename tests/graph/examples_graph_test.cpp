@@ -221,6 +221,15 @@ std::shared_ptr<const Problem> exampleProblem(const std::string& name) {
   return buildProblem(exampleCell(name), ImportOptions(), o);
 }
 
+/// stack's start with the cubes in the goal's tower: a on the table, b on a, c on b, d on c.
+Vector stackTower(const Problem& problem) {
+  const Model& model = *problem.model;
+  Vector q = problem.initial;
+  for (const auto& [joint, values] : exampleCell("stack").goalJointValues)
+    setJointConfiguration(model, model.jointIndex(joint), values, q);
+  return q;
+}
+
 }  // namespace
 
 TEST(RestingObjects, TransitLocksEveryCubeOfTheStackAndKeepsTheSolutions) {
@@ -255,10 +264,7 @@ TEST(RestingObjects, ACubeOnAHeldCubeIsNotLockedButOneOnARestingCubeIs) {
   const auto problem = exampleProblem("stack");
   const Graph& graph = *problem->graph;
   const Model& model = graph.model();
-  // The tower of the goal: a on the table, b on a, c on b, d on c.
-  Vector q = problem->initial;
-  for (const auto& [joint, values] : exampleCell("stack").goalJointValues)
-    setJointConfiguration(model, model.jointIndex(joint), values, q);
+  const Vector q = stackTower(*problem);
   const auto transit = graph.findTransition("loop | f");
   ASSERT_TRUE(transit);
   const ConstraintSet all =
@@ -314,9 +320,7 @@ TEST(PlacementLeaves, TheSupportSurfaceIsPartOfTheLeaf) {
   const auto problem = exampleProblem("stack");
   const Graph& graph = *problem->graph;
   const Model& model = graph.model();
-  Vector tower = problem->initial;
-  for (const auto& [joint, values] : exampleCell("stack").goalJointValues)
-    setJointConfiguration(model, model.jointIndex(joint), values, tower);
+  const Vector tower = stackTower(*problem);
   const auto free = graph.findState("free");
   ASSERT_TRUE(free);
   // cube_b's placement and complement, as the free state states them.

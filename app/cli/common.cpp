@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include "afford/planning/problem_builder.hpp"
 #include "afford/storage/solve_run.hpp"
 
 #include <unistd.h>
@@ -58,7 +59,7 @@ LoadedCell loadCellInput(const CellInput& input) {
 
 std::shared_ptr<const Problem> problemOf(const CellDescription& cell, int acmSamples,
                                          std::uint64_t seed) {
-  return storage::buildSolveProblem(cell, acmSamples, seed);
+  return buildSolveProblem(cell, acmSamples, seed);
 }
 
 ProgressLine::ProgressLine() : terminal_(::isatty(::fileno(stderr)) == 1) {}

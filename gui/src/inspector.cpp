@@ -21,6 +21,7 @@
 #include "afford/editor/commands.hpp"
 #include "afford/editor/geometry.hpp"
 #include "afford/model/kinematics.hpp"
+#include "afford/planning/problem_builder.hpp"
 #include "afford/storage/solve_run.hpp"
 #include "panels.hpp"
 
@@ -625,13 +626,12 @@ void TaskPanel::runDiagnostics() {
   diagnostics_.clear();
   try {
     // As `afford check` and Solve: the same problem (collision matrix of 2000 samples).
-    diagnostics_ = diagnoseCell(
-                       cell,
-                       [&](const CellDescription& c) {
-                         return storage::buildSolveProblem(c, 2000, settings.seed);
-                       },
-                       options)
-                       .diagnostics;
+    diagnostics_ =
+        diagnoseCell(
+            cell,
+            [&](const CellDescription& c) { return buildSolveProblem(c, 2000, settings.seed); },
+            options)
+            .diagnostics;
   } catch (const std::exception& e) {
     diagnostics_.push_back({Severity::Error, "diagnostics-failed", e.what(), {}, ""});
   }

@@ -20,6 +20,7 @@
 
 #include "afford/editor/commands.hpp"
 #include "afford/planning/parameters.hpp"
+#include "afford/planning/problem_builder.hpp"
 #include "afford/storage/replay.hpp"
 #include "afford/storage/solve_run.hpp"
 #include "panels.hpp"
@@ -48,7 +49,7 @@ void SolveWorker::run() {
   try {
     // Exactly what `afford solve FILE` does, on a connection of this thread.
     constexpr int kAcmSamples = 2000;  // the CLI's default
-    const auto problem = storage::buildSolveProblem(cell_, kAcmSamples, settings_.seed);
+    const auto problem = buildSolveProblem(cell_, kAcmSamples, settings_.seed);
     auto db = storage::ProjectDatabase::open(path_);
     lastReport_.start();
     const storage::StoredSolve stored = storage::solveAndStore(

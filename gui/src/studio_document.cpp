@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "afford/io/urdf.hpp"
+#include "afford/planning/problem_builder.hpp"
 #include "afford/storage/solve_run.hpp"
 
 namespace afford::gui {
@@ -56,7 +57,7 @@ Vector StudioDocument::goalConfiguration() const {
 
 std::shared_ptr<const Problem> StudioDocument::graphProblem() const {
   if (!graphProblem_)
-    graphProblem_ = storage::buildSolveProblem(project_.cell(), 0, project_.settings().seed);
+    graphProblem_ = buildSolveProblem(project_.cell(), 0, project_.settings().seed);
   return graphProblem_;
 }
 

@@ -8,15 +8,6 @@
 
 namespace afford::storage {
 
-std::shared_ptr<const Problem> buildSolveProblem(const CellDescription& cell, int acmSamples,
-                                                 std::uint64_t seed) {
-  ProblemOptions po;
-  po.computeAcm = acmSamples > 0;
-  po.acm.samples = std::max(acmSamples, 1);
-  po.acm.seed = seed;
-  return buildProblem(cell, ImportOptions(), po);
-}
-
 StoredSolve solveAndStore(ProjectDatabase& db, const PluginRegistry& registry,
                           const std::shared_ptr<const Problem>& problem,
                           const SolveSettings& settings, const std::atomic<bool>* cancel,

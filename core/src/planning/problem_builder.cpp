@@ -1,5 +1,7 @@
 #include "afford/planning/problem_builder.hpp"
 
+#include <algorithm>
+
 #include "afford/graph/graph.hpp"
 
 namespace afford {
@@ -46,6 +48,15 @@ std::shared_ptr<const Problem> buildProblem(const CellDescription& description,
                                             const ImportOptions& importOptions,
                                             const ProblemOptions& options) {
   return buildProblem(buildCell(description, importOptions), description, options);
+}
+
+std::shared_ptr<const Problem> buildSolveProblem(const CellDescription& cell, int acmSamples,
+                                                 std::uint64_t seed) {
+  ProblemOptions po;
+  po.computeAcm = acmSamples > 0;
+  po.acm.samples = std::max(acmSamples, 1);
+  po.acm.seed = seed;
+  return buildProblem(cell, ImportOptions(), po);
 }
 
 }  // namespace afford

@@ -6,6 +6,7 @@
 /// Thread safety: reentrant; the Problem it returns is immutable.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "afford/cell/cell.hpp"
@@ -36,5 +37,12 @@ std::shared_ptr<const Problem> buildProblem(const CellDescription& cell,
 /// The same from an already built cell.
 std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescription& description,
                                             const ProblemOptions& options = ProblemOptions());
+
+/// The Problem of a cell as `afford solve` and the studio build it: default import options,
+/// the collision matrix sampled with `acmSamples` samples and `seed` (0 samples: no matrix,
+/// enough for commands and panels that only need the graph). Throws what buildProblem throws
+/// for bad input.
+std::shared_ptr<const Problem> buildSolveProblem(const CellDescription& cell, int acmSamples,
+                                                 std::uint64_t seed);
 
 }  // namespace afford

@@ -26,12 +26,6 @@ struct StoredSolve {
   SolveOutcome outcome;
 };
 
-/// The Problem of a cell as `afford solve` and the studio build it: the collision matrix
-/// sampled with `acmSamples` samples and `seed` (0 samples: no matrix, enough for commands and
-/// panels that only need the graph). Throws what buildProblem throws for bad input.
-std::shared_ptr<const Problem> buildSolveProblem(const CellDescription& cell, int acmSamples,
-                                                 std::uint64_t seed);
-
 /// Begins a run with `settings`, solves with solveWithSettings and completes the run. Throws
 /// what solveWithSettings throws (after storing the run as failed) and what the database
 /// throws.

@@ -122,10 +122,11 @@ class MRRT final : public Planner {
                       0.0,
                       1.0,
                       {},
-                      "probability that the start component extends from the leaves that "
-                      "agree with a goal configuration on the most level-set target leaves "
-                      "(objects placed as in the goal), and that its level-set targets are "
-                      "those goal values: builds sequences of exact placements (stack)"});
+                      "probability that the start component extends from a leaf whose nodes "
+                      "agree with a goal configuration on k objects placed where the goal has "
+                      "them (k drawn among the levels reached, weight 2^k), its level-set "
+                      "targets being the goal's placements: builds sequences of exact "
+                      "placements (stack)"});
     declareParameter({"waypoints",
                       ParameterType::Choice,
                       std::string("chain"),
@@ -633,23 +634,16 @@ class MRRT final : public Planner {
       Vector target = qRand;
       if (biased && root(biasNode) != r) target = nodes_[biasNode].q;
       int leaf = -1;
-      if (leafFirst_ > 0.0 && uniform() < leafFirst_) {
-        std::vector<int> leaves;
-        for (int n : members_[r]) leaves.push_back(nodes_[n].leaf);
-        std::sort(leaves.begin(), leaves.end());
-        leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
-        leaf = pick(leaves);
-      }
+      if (leafFirst_ > 0.0 && uniform() < leafFirst_) leaf = pickLeaf(r, [](int) { return true; });
       // Towards the goal: nodes of the start component that agree with a goal configuration
       // on k objects placed where the goal has them (exact placements the goal side cannot
       // make: its components have no level-set transitions), k drawn among the levels reached
       // with weight 2^k. Not only the best level: a state can be a dead end (the next cube of
-      // the tower covered by one that has to come off first). Stack, 20 seeds: nearest node of
-      // the level 18/20 in 60 s, median 4.0 s; a leaf of the level first: see README.
+      // the tower covered by one that has to come off first).
       int level = 0;
       if (leaf < 0 && r == root(0) && !targetParts_.empty() && goalLeafBias_ > 0.0 &&
           uniform() < goalLeafBias_) {
-        updateLeafScores();
+        updateNodeScores();
         std::vector<char> present(targetParts_.size() + 1, 0);
         for (int n : members_[r]) present[nodeScore_[n]] = 1;
         double total = 0.0;
@@ -673,14 +667,8 @@ class MRRT final : public Planner {
         }
         // A leaf of that level drawn uniformly, then its node nearest the sample: a dead-end
         // leaf explored at length (hundreds of nodes) no longer takes most of the draws.
-        if (level > 0) {
-          std::vector<int> leaves;
-          for (int n : members_[r])
-            if (nodeScore_[n] == level) leaves.push_back(nodes_[n].leaf);
-          std::sort(leaves.begin(), leaves.end());
-          leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
-          leaf = pick(leaves);
-        }
+        // (stack, 20 seeds: 18/20 in 60 s with the level's nearest node, 20/20 so).
+        if (level > 0) leaf = pickLeaf(r, [&](int n) { return nodeScore_[n] == level; });
       }
       int near = -1;
       double best = std::numeric_limits<double>::infinity();
@@ -698,6 +686,18 @@ class MRRT final : public Planner {
       extendFrom(near, target, r != root(0));
       towardsGoal_ = false;
     }
+  }
+
+  /// A leaf drawn uniformly among the distinct leaves of component r's nodes that satisfy
+  /// `keep`. Precondition: at least one does.
+  template <class Keep>
+  int pickLeaf(int r, Keep keep) {
+    std::vector<int> leaves;
+    for (int n : members_[r])
+      if (keep(n)) leaves.push_back(nodes_[n].leaf);
+    std::sort(leaves.begin(), leaves.end());
+    leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
+    return pick(leaves);
   }
 
   // --- target leaves and goal agreement -----------------------------------------------------
@@ -724,11 +724,8 @@ class MRRT final : public Planner {
         part.targetLeaf = &tr.levelSet->targetLeaf;
         part.condition = std::make_shared<Solver>(model_, tr.levelSet->condition);
         for (const auto& c : tr.levelSet->targetLeaf.implicitConstraints)
-          if (const auto* f = dynamic_cast<const ContactPlacement*>(c->function().get())) {
-            part.placement = true;
-            part.objectFrame = f->objectPolygons().front().frame;
-            part.function = f;
-          }
+          if (const auto* f = dynamic_cast<const ContactPlacement*>(c->function().get()))
+            part.placement = f;
         targetParts_.push_back(std::move(part));
       }
       partOf_[t] = p;
@@ -755,9 +752,14 @@ class MRRT final : public Planner {
   /// already computed), or the identity for parts that are not placements.
   std::vector<SE3> partPoses(const Data& data) const {
     std::vector<SE3> poses;
-    for (const TargetPart& part : targetParts_)
-      poses.push_back(part.placement ? data.oMi[part.objectFrame.joint] * part.objectFrame.placement
-                                     : SE3());
+    for (const TargetPart& part : targetParts_) {
+      if (!part.placement) {
+        poses.emplace_back();
+        continue;
+      }
+      const AttachedFrame& f = part.placement->objectPolygons().front().frame;
+      poses.push_back(data.oMi[f.joint] * f.placement);
+    }
     return poses;
   }
 
@@ -765,7 +767,7 @@ class MRRT final : public Planner {
   /// configuration: a placed object where the goal has it in the world (its relative
   /// placement alone could be on a support that is not yet in place), other parts by value.
   /// Recomputed when goals are added.
-  void updateLeafScores() {
+  void updateNodeScores() {
     if (scoredGoals_ != goalCount_) {
       goals_.clear();
       for (const Node& n : nodes_)
@@ -940,8 +942,8 @@ class MRRT final : public Planner {
   /// joint at the root.
   void seedLevelSetTarget(TransitionIndex t, const Vector& qNear, const Vector& qLeaf, Vector& q) {
     const int p = partOf_[t];
-    if (p < 0 || !targetParts_[p].function) return;
-    const ContactPlacement& f = *targetParts_[p].function;
+    if (p < 0 || !targetParts_[p].placement) return;
+    const ContactPlacement& f = *targetParts_[p].placement;
     Data& leaf = *landingKinematics_;
     forwardKinematics(*model_, leaf, qLeaf);
     const auto [o, s] = f.selectPair(leaf);
@@ -1203,9 +1205,9 @@ class MRRT final : public Planner {
     std::string key;
     const ConstraintSet* targetLeaf = nullptr;  ///< owned by the graph
     std::shared_ptr<Solver> condition;
-    bool placement = false;     ///< an object's placement: agreement is in world poses
-    AttachedFrame objectFrame;  ///< its (first) contact polygon
-    const ContactPlacement* function = nullptr;  ///< the placement's, owned by the graph
+    /// An object's placement: its function (owned by the graph), or null. Agreement with a
+    /// goal is then in world poses of its first contact polygon.
+    const ContactPlacement* placement = nullptr;
   };
   struct GoalParts {
     std::vector<Vector> values;
@@ -1214,7 +1216,7 @@ class MRRT final : public Planner {
   std::vector<TargetPart> targetParts_;
   std::vector<int> partOf_;                     ///< per transition: its part, or -1
   std::vector<std::vector<Vector>> leafParts_;  ///< per leaf: partValues of its representative
-  std::vector<int> nodeScore_;                  ///< per node (updateLeafScores)
+  std::vector<int> nodeScore_;                  ///< per node (updateNodeScores)
   std::vector<GoalParts> goals_;                ///< per goal node
   int scoredGoals_ = -1;
   bool towardsGoal_ = false;

@@ -140,7 +140,7 @@ bool Solver::substituteExplicit(SolverData& data, Vector& q) const {
 namespace {
 // Inequality rows that hold, and discrete rows at their value, are inactive: error and
 // Jacobian row set to zero.
-void filterInequalities(const ImplicitConstraint& c, Vector& e, Matrix* J, char* active = nullptr) {
+void filterInactiveRows(const ImplicitConstraint& c, Vector& e, Matrix* J, char* active = nullptr) {
   const DifferentiableFunction& f = *c.function();
   for (int k = 0; k < c.dimension(); ++k) {
     const Comparison cmp = c.comparison()[k];
@@ -160,7 +160,7 @@ void Solver::implicitError(SolverData& data, const Vector& q, Vector& e) const {
   e.resize(rows_);
   for (std::size_t i = 0; i < implicit_.size(); ++i) {
     implicit_[i]->error(*model_, data.kinematics, q, rhsImplicit_[i], data.ec);
-    filterInequalities(*implicit_[i], data.ec, nullptr);
+    filterInactiveRows(*implicit_[i], data.ec, nullptr);
     e.segment(rowOffset_[i], implicit_[i]->dimension()) = data.ec;
   }
 }
@@ -173,7 +173,7 @@ void Solver::reducedJacobian(SolverData& data, const Vector& q, Vector& e, Matri
   for (std::size_t i = 0; i < implicit_.size(); ++i) {
     const int d = implicit_[i]->dimension();
     implicit_[i]->errorAndJacobian(m, data.kinematics, q, rhsImplicit_[i], data.ec, data.Jc);
-    filterInequalities(*implicit_[i], data.ec, &data.Jc, data.active.data() + rowOffset_[i]);
+    filterInactiveRows(*implicit_[i], data.ec, &data.Jc, data.active.data() + rowOffset_[i]);
     e.segment(rowOffset_[i], d) = data.ec;
     data.J.middleRows(rowOffset_[i], d) = data.Jc;
   }

@@ -37,57 +37,47 @@ struct Run {
   }
 };
 
+/// The optimizer's parameters; each default is written once, here.
+struct ShortcutSettings {
+  std::int64_t iterations = 100;
+  double minImprovement = 1e-4;
+  double leafTolerance = 1e-6;
+  double validationTolerance = 1e-4;
+  double chordStep = 0.05;
+  int hessianSamples = 50;
+  double radiusFactor = 0.9;
+};
+
+const ParameterBindings<ShortcutSettings>& shortcutBindings() {
+  static const ParameterBindings<ShortcutSettings> b = [] {
+    using S = ShortcutSettings;
+    ParameterBindings<S> p;
+    p.integer(&S::iterations, "iterations", {1, 1e7}, "shortcut attempts")
+        .real(&S::minImprovement, "min_improvement", {0.0, 1e3},
+              "smallest length gain (path parameter) for a shortcut to be accepted")
+        .real(&S::leafTolerance, "leaf_tolerance", {1e-12, 1.0},
+              "error norm of the run's path constraints (rhs from the run start) allowed at "
+              "both shortcut ends")
+        .real(&S::validationTolerance, "validation_tolerance", {1e-9, 1.0},
+              "continuous validation tolerance (metres)")
+        .real(&S::chordStep, "chord_step", {1e-4, 10.0},
+              "breakpoint spacing when validating constrained pieces")
+        .integer(&S::hessianSamples, "hessian_samples", {1, 1e5},
+                 "samples of the Hessian-bound estimate per transition")
+        .real(&S::radiusFactor, "radius_factor", {1e-3, 1.0},
+              "continuity radius factor lambda of the progressive projector");
+    return p;
+  }();
+  return b;
+}
+
 class ShortcutOptimizer : public Optimizer {
  public:
   ShortcutOptimizer()
       : Optimizer({"shortcut",
                    "random shortcuts inside runs of one transition and one leaf, projected "
                    "continuously and validated"}) {
-    declareParameter(
-        {"iterations", ParameterType::Int, std::int64_t{100}, 1, 1e7, {}, "shortcut attempts"});
-    declareParameter({"min_improvement",
-                      ParameterType::Double,
-                      1e-4,
-                      0.0,
-                      1e3,
-                      {},
-                      "smallest length gain (path parameter) for a shortcut to be accepted"});
-    declareParameter({"leaf_tolerance",
-                      ParameterType::Double,
-                      1e-6,
-                      1e-12,
-                      1.0,
-                      {},
-                      "error norm of the run's path constraints (rhs from the run start) "
-                      "allowed at both shortcut ends"});
-    declareParameter({"validation_tolerance",
-                      ParameterType::Double,
-                      1e-4,
-                      1e-9,
-                      1.0,
-                      {},
-                      "continuous validation tolerance (metres)"});
-    declareParameter({"chord_step",
-                      ParameterType::Double,
-                      0.05,
-                      1e-4,
-                      10.0,
-                      {},
-                      "breakpoint spacing when validating constrained pieces"});
-    declareParameter({"hessian_samples",
-                      ParameterType::Int,
-                      std::int64_t{50},
-                      1,
-                      1e5,
-                      {},
-                      "samples of the Hessian-bound estimate per transition"});
-    declareParameter({"radius_factor",
-                      ParameterType::Double,
-                      0.9,
-                      1e-3,
-                      1.0,
-                      {},
-                      "continuity radius factor lambda of the progressive projector"});
+    for (const ParameterSpec& spec : shortcutBindings().specs()) declareParameter(spec);
   }
 
  protected:
@@ -98,15 +88,16 @@ class ShortcutOptimizer : public Optimizer {
     if (!problem.graph || !problem.collision) return path;
     const Graph& graph = *problem.graph;
     const PathVector::Ptr flat = path->flatten();
-    const double leafTol = parameters().getDouble("leaf_tolerance");
-    const double minGain = parameters().getDouble("min_improvement");
-    const std::int64_t iterations = parameters().getInt("iterations");
+    const ShortcutSettings settings = shortcutBindings().read(parameters());
+    const double leafTol = settings.leafTolerance;
+    const double minGain = settings.minImprovement;
+    const std::int64_t iterations = settings.iterations;
 
     ValidationModel vmodel(problem.collision);
     ValidationData vdata(vmodel);
     PathValidationRequest request;
-    request.tolerance = parameters().getDouble("validation_tolerance");
-    request.chordStep = parameters().getDouble("chord_step");
+    request.tolerance = settings.validationTolerance;
+    request.chordStep = settings.chordStep;
     // Pairs the transition keeps fixed (objects resting on their support, a held object in
     // its gripper) are not checked.
     const CollisionFilters filters(graph, *problem.collision);
@@ -143,13 +134,13 @@ class ShortcutOptimizer : public Optimizer {
       if (h == hessian.end()) {
         std::mt19937_64 hrng(seed ^ (0x9e3779b97f4a7c15ull * (run.transition + 1)));
         HessianBoundOptions ho;
-        ho.samples = static_cast<int>(parameters().getInt("hessian_samples"));
+        ho.samples = settings.hessianSamples;
         h = hessian.emplace(run.transition, estimateHessianBound(*run.solver, sdata, hrng, ho))
                 .first;
       }
       ProjectorOptions po;
       po.hessianBound = h->second;
-      po.radiusFactor = parameters().getDouble("radius_factor");
+      po.radiusFactor = settings.radiusFactor;
       const CertifyResult cert = certify(*direct, sdata, po);
       if (cert.status != ProjectionStatus::Complete || !cert.path) continue;
       const ConstrainedPath::Ptr piece = cert.path;

@@ -164,5 +164,97 @@ TEST(SolveSettings, DefaultsAreValidAndEveryBadFieldIsNamed) {
   expectNamed(s, "'=3'");
 }
 
+// The named builders give the same declarations as the positional aggregate.
+TEST(Parameters, NamedBuildersMatchTheAggregate) {
+  ParameterSet built;
+  built.declare(ParameterSpec::real("range", 0.5, {0.0, 10.0}, "extension step"));
+  built.declare(ParameterSpec::integer("max_nodes", 1000, {1, 1e6}, "roadmap size"));
+  built.declare(ParameterSpec::boolean("leaf_tracking", true, "crossed foliation"));
+  built.declare(ParameterSpec::choice("projector", "progressive",
+                                      {"progressive", "dichotomy", "pointwise"}, "path projector"));
+  const ParameterSet reference = sample();
+  ASSERT_EQ(built.specs().size(), reference.specs().size());
+  for (std::size_t k = 0; k < built.specs().size(); ++k) {
+    const ParameterSpec &a = built.specs()[k], &b = reference.specs()[k];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.type, b.type) << a.name;
+    EXPECT_EQ(a.defaultValue, b.defaultValue) << a.name;
+    EXPECT_EQ(a.choices, b.choices) << a.name;
+    EXPECT_EQ(a.help, b.help) << a.name;
+    if (a.type == ParameterType::Int || a.type == ParameterType::Double) {
+      EXPECT_EQ(a.minimum, b.minimum) << a.name;
+      EXPECT_EQ(a.maximum, b.maximum) << a.name;
+    }
+  }
+  // declare still checks what a builder made.
+  ParameterSet bad;
+  EXPECT_NE(messageOf([&] {
+              bad.declare(ParameterSpec::real("step", 20.0, {0.0, 10.0}, "h"));
+            }).find("'step'"),
+            std::string::npos);
+}
+
+enum class Mode { Fast, Careful };
+
+struct BoundSettings {
+  double step = 0.25;
+  int attempts = 4;
+  std::int64_t budget = 5000;
+  bool track = true;
+  Mode mode = Mode::Careful;
+};
+
+ParameterBindings<BoundSettings> boundSettings() {
+  ParameterBindings<BoundSettings> b;
+  b.real(&BoundSettings::step, "step", {1e-3, 1.0}, "extension step")
+      .integer(&BoundSettings::attempts, "attempts", {0, 100}, "tries")
+      .integer(&BoundSettings::budget, "budget", {1, 1e9}, "nodes")
+      .boolean(&BoundSettings::track, "track", "leaf tracking")
+      .choice(&BoundSettings::mode, "mode", {{"fast", Mode::Fast}, {"careful", Mode::Careful}},
+              "how");
+  return b;
+}
+
+// Defaults come from the struct's initializers; read() gives back what was set, by name.
+TEST(Parameters, BindingsDeclareTheStructDefaultsAndReadValuesBack) {
+  const auto bindings = boundSettings();
+  ParameterSet ps;
+  for (const ParameterSpec& s : bindings.specs()) ps.declare(s);
+  EXPECT_EQ(ps.getDouble("step"), 0.25);
+  EXPECT_EQ(ps.getInt("attempts"), 4);
+  EXPECT_EQ(ps.getInt("budget"), 5000);
+  EXPECT_TRUE(ps.getBool("track"));
+  EXPECT_EQ(ps.getChoice("mode"), "careful");
+  EXPECT_EQ(ps.spec("mode").choices, (std::vector<std::string>{"fast", "careful"}));
+
+  const BoundSettings defaults = bindings.read(ps);
+  EXPECT_EQ(defaults.step, 0.25);
+  EXPECT_EQ(defaults.attempts, 4);
+  EXPECT_EQ(defaults.mode, Mode::Careful);
+
+  ps.setFromAssignment("step=0.5");
+  ps.setFromAssignment("attempts=7");
+  ps.setFromAssignment("budget=12");
+  ps.setFromAssignment("track=false");
+  ps.setFromAssignment("mode=fast");
+  const BoundSettings s = bindings.read(ps);
+  EXPECT_EQ(s.step, 0.5);
+  EXPECT_EQ(s.attempts, 7);
+  EXPECT_EQ(s.budget, 12);
+  EXPECT_FALSE(s.track);
+  EXPECT_EQ(s.mode, Mode::Fast);
+
+  // A set without the declarations: the missing name is reported.
+  EXPECT_NE(messageOf([&] { bindings.read(ParameterSet()); }).find("'step'"), std::string::npos);
+}
+
+TEST(Parameters, ChoiceBindingWhoseDefaultIsNoChoiceIsRefused) {
+  struct S {
+    Mode mode = Mode::Careful;
+  };
+  ParameterBindings<S> b;
+  EXPECT_THROW(b.choice(&S::mode, "mode", {{"fast", Mode::Fast}}, "how"), std::logic_error);
+}
+
 }  // namespace
 }  // namespace afford

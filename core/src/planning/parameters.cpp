@@ -94,6 +94,38 @@ ParameterValue checked(const ParameterSpec& s, const ParameterValue& v) {
 
 }  // namespace
 
+ParameterSpec ParameterSpec::real(std::string name, double defaultValue, ParameterRange range,
+                                  std::string help) {
+  return {std::move(name), ParameterType::Double, defaultValue, range.minimum, range.maximum, {},
+          std::move(help)};
+}
+
+ParameterSpec ParameterSpec::integer(std::string name, std::int64_t defaultValue,
+                                     ParameterRange range, std::string help) {
+  return {std::move(name), ParameterType::Int, defaultValue, range.minimum, range.maximum, {},
+          std::move(help)};
+}
+
+ParameterSpec ParameterSpec::boolean(std::string name, bool defaultValue, std::string help) {
+  ParameterSpec s;
+  s.name = std::move(name);
+  s.type = ParameterType::Bool;
+  s.defaultValue = defaultValue;
+  s.help = std::move(help);
+  return s;
+}
+
+ParameterSpec ParameterSpec::choice(std::string name, std::string defaultValue,
+                                    std::vector<std::string> choices, std::string help) {
+  ParameterSpec s;
+  s.name = std::move(name);
+  s.type = ParameterType::Choice;
+  s.defaultValue = std::move(defaultValue);
+  s.choices = std::move(choices);
+  s.help = std::move(help);
+  return s;
+}
+
 void ParameterSet::declare(ParameterSpec spec) {
   if (spec.name.empty()) throw std::invalid_argument("a parameter needs a name");
   if (values_.count(spec.name))

@@ -71,6 +71,7 @@ add_library(afford_core SHARED
   src/planning/velocity_bound.cpp
   src/planning/validation.cpp
   src/planning/parameters.cpp
+  src/planning/nearest_neighbors.cpp
   src/planning/planner.cpp
   src/planning/plugin.cpp
   src/planning/problem_builder.cpp

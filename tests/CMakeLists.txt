@@ -81,6 +81,7 @@ add_executable(afford_planning_tests
   planning/path_test.cpp
   planning/validation_test.cpp
   planning/parameters_test.cpp
+  planning/nearest_neighbors_test.cpp
   planning/problem_test.cpp
   planning/collision_filter_test.cpp
   planning/solution_checker_test.cpp

@@ -63,3 +63,6 @@ if(OMPL_FOUND AND AFFORD_OMPL_LIBRARY)
 else()
   message(STATUS "OMPL not found: transit_bench runs without the OMPL comparison")
 endif()
+# planning: the nearest-neighbour index (GNAT) against the linear scan at 10^3, 10^4 and 10^5
+# configurations of the stack cell.
+afford_add_benchmark(nearest_neighbors_bench nearest_neighbors_bench.cpp)

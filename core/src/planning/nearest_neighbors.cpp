@@ -402,27 +402,35 @@ void GnatNearestNeighbors::doRebuild() {
 void GnatNearestNeighbors::doVisit(const Vector& q, const NeighborVisitor& visit,
                                    const NeighborFilter& keep) const {
   if (nodes_.empty()) return;
-  // Best-first: nodes keyed by a lower bound of their points' distances, points by their
-  // distance; at equal keys nodes come first, points by id, so the order is (distance, id).
+  // Best-first: nodes keyed by a lower bound of their points' distances; points first by
+  // their lowerBound (cheaper than the distance), then, once that is the smallest key, by
+  // their distance. At equal keys nodes come first, then bounded points, then points by id,
+  // so points come out in (distance, id) order and only those that could be next are
+  // measured.
+  enum class Kind { Node, Bounded, Point };
   struct Entry {
     double key;
-    bool point;
+    Kind kind;
     int index;  ///< node or point index
     int id;     ///< point id (0 for nodes)
   };
   auto later = [](const Entry& a, const Entry& b) {
     if (a.key != b.key) return a.key > b.key;
-    if (a.point != b.point) return a.point;
+    if (a.kind != b.kind) return a.kind > b.kind;
     return a.id > b.id;
   };
   std::priority_queue<Entry, std::vector<Entry>, decltype(later)> queue(later);
-  queue.push({0.0, false, 0, 0});
+  queue.push({0.0, Kind::Node, 0, 0});
   std::vector<double> d;
   while (!queue.empty()) {
     const Entry e = queue.top();
     queue.pop();
-    if (e.point) {
+    if (e.kind == Kind::Point) {
       if (!visit({e.id, e.key})) return;
+      continue;
+    }
+    if (e.kind == Kind::Bounded) {
+      queue.push({metric().distance(points_[e.index].q, q), Kind::Point, e.index, e.id});
       continue;
     }
     const Node& node = nodes_[e.index];
@@ -430,7 +438,9 @@ void GnatNearestNeighbors::doVisit(const Vector& q, const NeighborVisitor& visit
       for (int p : node.bucket) {
         const Point& point = points_[p];
         if (point.removed || (keep && !keep(point.id))) continue;
-        queue.push({metric().distance(point.q, q), true, p, point.id});
+        const double bound = metric().lowerBound(point.q, q);
+        queue.push({std::max(e.key, bound - kRelativeSlack * bound - kAbsoluteSlack), Kind::Bounded,
+                    p, point.id});
       }
       continue;
     }
@@ -445,7 +455,7 @@ void GnatNearestNeighbors::doVisit(const Vector& q, const NeighborVisitor& visit
         const double slack = kRelativeSlack * (d[i] + hi) + kAbsoluteSlack;
         bound = std::max(bound, std::max(d[i] - hi, lo - d[i]) - slack);
       }
-      queue.push({bound, false, node.children[j], 0});
+      queue.push({bound, Kind::Node, node.children[j], 0});
     }
   }
 }

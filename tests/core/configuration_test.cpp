@@ -136,5 +136,35 @@ TEST(Configuration, ContinuousJointWrapsAround) {
   EXPECT_NEAR(jointValue(*model, 1, q1), -3.0, 1e-12);
 }
 
+// Values in the cell file's layout round-trip through jointValue and floatingPose.
+TEST(Configuration, SetJointConfigurationWritesTheCellLayout) {
+  const auto model = allJointTypesModel();
+  Vector q = model->neutralConfiguration();
+  for (const Joint& j : model->joints) {
+    if (j.nq == 0 || j.mimicMaster >= 0) continue;
+    if (j.type == JointType::Floating) {
+      setJointConfiguration(*model, model->jointIndex(j.name), {0.1, -0.2, 0.3, 0, 0, 2, 0}, q);
+      const SE3 M = floatingPose(q, j.idxQ);
+      EXPECT_LT((M.t - Vector3(0.1, -0.2, 0.3)).norm(), 1e-15);
+      EXPECT_NEAR(Quaternion(M.R).z(), 1.0, 1e-12);  // normalized
+      EXPECT_THROW(setJointConfiguration(*model, model->jointIndex(j.name), {0, 0, 0}, q),
+                   std::invalid_argument);
+    } else if (j.type == JointType::Planar) {
+      setJointConfiguration(*model, model->jointIndex(j.name), {0.5, 0.25, 1.0}, q);
+      EXPECT_NEAR(q[j.idxQ + 2], std::cos(1.0), 1e-15);
+    } else {
+      setJointConfiguration(*model, model->jointIndex(j.name), {0.3}, q);
+      EXPECT_NEAR(jointValue(*model, model->jointIndex(j.name), q), 0.3, 1e-12) << j.name;
+      try {
+        setJointConfiguration(*model, model->jointIndex(j.name), {std::nan("")}, q);
+        ADD_FAILURE() << j.name;
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(j.name), std::string::npos) << e.what();
+      }
+    }
+  }
+  EXPECT_TRUE(isNormalized(*model, q));
+}
+
 }  // namespace
 }  // namespace afford

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "afford/model/configuration.hpp"  // setJointConfiguration, formerly declared here
 #include "afford/model/description.hpp"
 #include "afford/model/model.hpp"
 
@@ -101,10 +102,5 @@ void embedMeshes(ModelSource& source, const ImportOptions& options,
 /// The part's annotations: `annotations` when set, else those of its SRDF (empty without one).
 /// Throws ImportError for a malformed SRDF.
 PartAnnotations annotationsOf(const CellPart& part);
-
-/// Writes `values` (layout as in CellDescription::initialJointValues) for one joint into q.
-/// Throws std::invalid_argument naming the joint when the count is wrong or a value is NaN.
-void setJointConfiguration(const Model& model, JointIndex joint, const std::vector<double>& values,
-                           Vector& q);
 
 }  // namespace afford

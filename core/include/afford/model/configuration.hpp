@@ -5,6 +5,7 @@
 #pragma once
 
 #include <random>
+#include <vector>
 
 #include "afford/model/model.hpp"
 
@@ -40,6 +41,13 @@ SE3 floatingPose(const Vector& q, int i);
 /// Writes a pose into the 7 coordinates at q[i], with qw >= 0 so a rotation has one
 /// representation.
 void setFloatingPose(Vector& q, int i, const SE3& M);
+
+/// Writes `values` for one joint into q, in the layout of CellDescription::initialJointValues:
+/// a position or angle for 1-DoF joints, x y theta for planar joints, x y z qx qy qz qw for
+/// floating joints. Throws std::invalid_argument naming the joint when the count is wrong, a
+/// value is not finite, or the joint mimics another.
+void setJointConfiguration(const Model& model, JointIndex joint, const std::vector<double>& values,
+                           Vector& q);
 
 /// The value of a 1-DoF joint (revolute, prismatic, continuous angle; mimic joints resolved).
 double jointValue(const Model& model, JointIndex joint, const Vector& q);

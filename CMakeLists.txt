@@ -21,6 +21,43 @@ set(AFFORD_PLUGIN_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/afford/plugins)
 option(AFFORD_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(AFFORD_BUILD_BENCHMARKS "Build the benchmarks in tests/bench" ON)
 
+# Sanitizers for every target (docs/sanitizers.md): "address,undefined" or "thread".
+set(AFFORD_SANITIZE "" CACHE STRING
+    "Build with sanitizers: empty, address,undefined (or either alone), or thread")
+# libFuzzer targets in tests/fuzz (clang only; docs/fuzzing.md). Instruments every target
+# with ASan + UBSan and coverage; the targets run from the `fuzz` build target.
+option(AFFORD_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+set(AFFORD_FUZZ_SECONDS 600 CACHE STRING "Seconds each fuzz target runs in the fuzz target")
+if(AFFORD_SANITIZE)
+  string(REPLACE "," ";" _afford_sanitizers "${AFFORD_SANITIZE}")
+  foreach(s IN LISTS _afford_sanitizers)
+    if(NOT s MATCHES "^(address|undefined|thread)$")
+      message(FATAL_ERROR "AFFORD_SANITIZE: unknown sanitizer '${s}' "
+                          "(use address,undefined or thread)")
+    endif()
+  endforeach()
+  if("thread" IN_LIST _afford_sanitizers AND "address" IN_LIST _afford_sanitizers)
+    message(FATAL_ERROR "AFFORD_SANITIZE: thread and address cannot be combined; "
+                        "build them in two build folders")
+  endif()
+  # Every finding stops the test that met it, so a sanitized suite passes only when clean.
+  add_compile_options(-fsanitize=${AFFORD_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${AFFORD_SANITIZE})
+endif()
+if(AFFORD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AFFORD_FUZZ needs clang: configure with "
+                        "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(AFFORD_SANITIZE)
+    message(FATAL_ERROR "AFFORD_FUZZ already builds with address,undefined; leave AFFORD_SANITIZE empty")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Warnings for every target of ours.
 add_library(afford_warnings INTERFACE)
 target_compile_options(afford_warnings INTERFACE -Wall -Wextra)
@@ -34,6 +71,9 @@ find_package(tinyxml2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# RE2: the rule patterns' regular expressions (core/src/graph/rule_pattern.cpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RE2 REQUIRED re2)
 
 add_subdirectory(core)
 add_subdirectory(storage)

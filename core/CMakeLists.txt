@@ -41,6 +41,9 @@ add_library(afford_core SHARED
   # io
   src/io/import_error.cpp
   src/io/xml_util.cpp
+  src/io/value_check.cpp
+  src/io/input_limits.cpp
+  src/io/mesh_input.cpp
   src/io/package_resolver.cpp
   src/io/mesh_loader.cpp
   src/io/urdf.cpp
@@ -65,6 +68,7 @@ add_library(afford_core SHARED
   # graph
   src/graph/graph.cpp
   src/graph/factory.cpp
+  src/graph/rule_pattern.cpp
   src/graph/export.cpp
   # planning
   src/planning/path.cpp
@@ -94,6 +98,9 @@ target_include_directories(afford_core PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(afford_core PRIVATE ${urdfdom_TARGETS} tinyxml2::tinyxml2 assimp::assimp)
 # scene files (io/scene.cpp) and trajectory JSON (planning/trajectory_export.cpp)
 target_link_libraries(afford_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+# graph rule patterns (graph/rule_pattern.cpp)
+target_include_directories(afford_core SYSTEM PRIVATE ${RE2_INCLUDE_DIRS})
+target_link_libraries(afford_core PRIVATE ${RE2_LINK_LIBRARIES})
 
 # Plugins check the Afford version they were built against (plugin.hpp).
 target_compile_definitions(afford_core PUBLIC AFFORD_VERSION_STRING="${PROJECT_VERSION}")

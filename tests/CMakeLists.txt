@@ -46,6 +46,7 @@ add_executable(afford_io_tests
   io/ur5_dh_test.cpp
   io/scene_test.cpp
   io/srdf_writer_test.cpp
+  io/input_limits_test.cpp
 )
 target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
@@ -72,7 +73,8 @@ gtest_discover_tests(afford_cell_tests DISCOVERY_MODE PRE_TEST)
 # graph: the constraint graph (cgraph parses the DOT export back; linked to this test only)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CGRAPH REQUIRED IMPORTED_TARGET libcgraph)
-add_executable(afford_graph_tests graph/graph_test.cpp graph/examples_graph_test.cpp)
+add_executable(afford_graph_tests graph/graph_test.cpp graph/examples_graph_test.cpp
+  graph/rule_pattern_test.cpp)
 target_link_libraries(afford_graph_tests PRIVATE afford_test_support PkgConfig::CGRAPH
   GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_graph_tests DISCOVERY_MODE PRE_TEST)
@@ -195,3 +197,17 @@ add_custom_target(studio-screenshots
   DEPENDS afford_studio_tests
   COMMENT "Writing docs/images/studio/*.png"
   VERBATIM)
+
+# Hostile inputs (issue 17): generated inputs and committed regression inputs run through the
+# real `afford` executable under memory, CPU and wall-clock limits.
+add_executable(afford_hostile_tests hostile/hostile_cli_test.cpp hostile/hostile_inputs.cpp
+  hostile/child_process.cpp)
+target_compile_definitions(afford_hostile_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:afford>"
+  AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(afford_hostile_tests PRIVATE GTest::gtest_main afford::warnings)
+add_dependencies(afford_hostile_tests afford)
+gtest_discover_tests(afford_hostile_tests DISCOVERY_MODE PRE_TEST)
+
+if(AFFORD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,7 +1,6 @@
 #include "afford/editor/commands.hpp"
 
 #include <cmath>
-#include <regex>
 #include <stdexcept>
 
 #include "afford/editor/serialization.hpp"
@@ -556,12 +555,7 @@ class SetGraphRules : public SliceCommand {
   Slice compute(const ProjectState& state) const override {
     for (const GraphRule& r : rules_)
       for (const std::string* pattern : {&r.grippers, &r.handles}) {
-        try {
-          std::regex check(*pattern, std::regex::ECMAScript);
-        } catch (const std::regex_error& e) {
-          throw std::invalid_argument("graph rule pattern '" + *pattern +
-                                      "' is not a regular expression: " + e.what());
-        }
+        checkRulePattern(*pattern);
       }
     Slice s = capture(state);
     s.graphRules = rules_;

@@ -5,18 +5,15 @@
 #include <stdexcept>
 
 #include "afford/io/import_error.hpp"
+#include "afford/io/input_limits.hpp"
 #include "afford/io/mesh_loader.hpp"
 #include "afford/io/urdf.hpp"
 
 namespace afford::editor {
 namespace {
 
-std::string readText(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ImportError(file.string(), 0, "", "cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+std::string readText(const std::filesystem::path& file, const std::string& kind) {
+  return readInputFile(file, kind);
 }
 
 CellPart fromUrdf(const std::string& prefix, PartKind kind, JointType root,
@@ -27,10 +24,10 @@ CellPart fromUrdf(const std::string& prefix, PartKind kind, JointType root,
   part.kind = kind;
   part.rootJoint = root;
   part.source.urdfName = urdf.string();
-  part.source.urdf = readText(urdf);
+  part.source.urdf = readText(urdf, "URDF");
   if (!srdf.empty()) {
     part.source.srdfName = srdf.string();
-    part.source.srdf = readText(srdf);
+    part.source.srdf = readText(srdf, "SRDF");
   }
   part.source.baseDirectory = std::filesystem::absolute(urdf).parent_path().string();
   embedMeshes(part.source, ImportOptions());
@@ -87,7 +84,7 @@ std::string meshObjectUrdf(const std::string& robotName, const std::string& mesh
 CellPart meshObjectPart(const std::string& prefix, const std::filesystem::path& mesh,
                         const Vector3& lower, const Vector3& upper) {
   if (prefix.empty()) throw std::invalid_argument("part prefix '' (empty)");
-  const std::string bytes = readText(mesh);
+  const std::string bytes = readText(mesh, "mesh");
   const std::string uri = mesh.filename().string();
   loadMeshFromMemory(bytes, uri);  // refuses what assimp cannot read, naming the file
   CellPart part;

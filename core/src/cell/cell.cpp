@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "afford/io/input_limits.hpp"
 #include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
 #include "afford/model/builder.hpp"
@@ -73,17 +74,14 @@ void embedMeshes(ModelSource& source, const ImportOptions& options,
     for (const GeometryDescription& g : geometries) {
       const auto* m = std::get_if<MeshShape>(&g.shape);
       if (!m || meshes.count(m->uri)) continue;
-      std::ifstream in(m->resolvedPath, std::ios::binary);
-      if (!in) {
-        const std::string message = "mesh '" + m->uri + "' of " + source.urdfName + " (" +
-                                    m->resolvedPath + ") cannot be read";
+      try {
+        meshes[m->uri] = readInputFile(m->resolvedPath, "mesh");
+      } catch (const ImportError& e) {
+        const std::string message =
+            "mesh '" + m->uri + "' of " + source.urdfName + ": " + e.message();
         if (collision) throw ImportError(SourceLocation{source.urdfName, 0, ""}, message);
         if (warnings) warnings->push_back(message + "; the visual is dropped");
-        continue;
       }
-      std::ostringstream bytes;
-      bytes << in.rdbuf();
-      meshes[m->uri] = bytes.str();
     }
   };
   for (const LinkDescription& link : robot.links) {

@@ -2,7 +2,6 @@
 
 #include <functional>
 #include <map>
-#include <regex>
 #include <set>
 #include <stdexcept>
 
@@ -11,22 +10,20 @@ namespace afford {
 RuleMatcher::RuleMatcher(const std::vector<GraphRule>& rules) {
   for (std::size_t i = 0; i < rules.size(); ++i) {
     try {
-      rules_.push_back({std::regex(rules[i].grippers, std::regex::ECMAScript),
-                        std::regex(rules[i].handles, std::regex::ECMAScript), rules[i].allow});
-    } catch (const std::regex_error& e) {
-      throw std::invalid_argument("graph rule " + std::to_string(i) + " ('" + rules[i].grippers +
-                                  "', '" + rules[i].handles +
-                                  "'): invalid regular expression: " + e.what());
+      rules_.push_back(
+          {RulePattern(rules[i].grippers), RulePattern(rules[i].handles), rules[i].allow});
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("graph rule " + std::to_string(i) + ": " + e.what());
     }
   }
 }
 
 bool RuleMatcher::matchesGripper(std::size_t rule, const std::string& name) const {
-  return std::regex_match(name, rules_.at(rule).grippers);
+  return rules_.at(rule).grippers.fullMatch(name);
 }
 
 bool RuleMatcher::matchesHandle(std::size_t rule, const std::string& name) const {
-  return std::regex_match(name, rules_.at(rule).handles);
+  return rules_.at(rule).handles.fullMatch(name);
 }
 
 int RuleMatcher::decidingRule(const std::string& gripper, const std::string& handle) const {

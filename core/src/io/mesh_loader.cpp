@@ -6,8 +6,12 @@
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
-#include <cctype>
+#include <cstdint>
+#include <functional>
 #include <system_error>
+
+#include "afford/io/input_limits.hpp"
+#include "mesh_input.hpp"
 
 namespace afford {
 namespace fs = std::filesystem;
@@ -21,64 +25,97 @@ Eigen::Matrix4d toEigen(const aiMatrix4x4& m) {
   return M;
 }
 
-void flatten(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& parent,
-             const Eigen::Matrix4d& post, const Vector3& scale, bool flip, Mesh& out) {
-  const Eigen::Matrix4d M = parent * toEigen(node->mTransformation);
-  const Eigen::Matrix4d T = post * M;
-  for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-    const aiMesh* mesh = scene->mMeshes[node->mMeshes[k]];
-    if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) &&
-        !(mesh->mPrimitiveTypes & aiPrimitiveType_POLYGON))
-      continue;
-    const int base = static_cast<int>(out.vertices.size());
-    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-      const aiVector3D& p = mesh->mVertices[v];
-      const Eigen::Vector4d h = T * Eigen::Vector4d(p.x, p.y, p.z, 1.0);
-      out.vertices.push_back(scale.cwiseProduct(h.head<3>()));
-    }
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines left by the importer
-      Eigen::Vector3i t(base + static_cast<int>(face.mIndices[0]),
-                        base + static_cast<int>(face.mIndices[1]),
-                        base + static_cast<int>(face.mIndices[2]));
-      if (flip) std::swap(t[1], t[2]);
-      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
-      const Vector3& a = out.vertices[t[0]];
-      const Vector3 n = (out.vertices[t[1]] - a).cross(out.vertices[t[2]] - a);
-      if (!(n.norm() > 0.0)) continue;  // zero area (or NaN)
-      out.triangles.push_back(t);
-    }
+// Adds one aiMesh placed by T. Indices are checked: assimp is not asked to validate its scene
+// (aiProcess_ValidateDataStructure is slow on large meshes), so nothing it returns is trusted.
+void addMesh(const aiMesh& mesh, const Eigen::Matrix4d& T, const Vector3& scale, bool flip,
+             Mesh& out, const std::function<void(const std::string&)>& refuse) {
+  if (!(mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) &&
+      !(mesh.mPrimitiveTypes & aiPrimitiveType_POLYGON))
+    return;
+  // Bounded by an int too: triangles index the vertices with ints.
+  const std::uint64_t maxVertices =
+      std::min<std::uint64_t>(inputLimits().maxMeshVertices, std::numeric_limits<int>::max() - 1);
+  if (out.vertices.size() + std::uint64_t{mesh.mNumVertices} > maxVertices)
+    refuse("holds more than " + std::to_string(maxVertices) + " vertices (once its nodes are " +
+           "placed), above the limit of " + limitText(maxVertices, "AFFORD_MAX_MESH_VERTICES"));
+  if (mesh.mNumVertices > 0 && !mesh.mVertices) refuse("has a mesh without vertex data");
+  const std::size_t base = out.vertices.size();
+  for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+    const aiVector3D& p = mesh.mVertices[v];
+    const Eigen::Vector4d h = T * Eigen::Vector4d(p.x, p.y, p.z, 1.0);
+    const Vector3 x = scale.cwiseProduct(h.head<3>());
+    if (!x.allFinite())
+      refuse("has a vertex that is not finite (vertex " + std::to_string(v) + ")");
+    out.vertices.push_back(x);
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c)
-    flatten(scene, node->mChildren[c], M, post, scale, flip, out);
+  for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+    const aiFace& face = mesh.mFaces[f];
+    if (face.mNumIndices != 3 || !face.mIndices) continue;  // points and lines left by assimp
+    Eigen::Vector3i t;
+    for (int k = 0; k < 3; ++k) {
+      if (face.mIndices[k] >= mesh.mNumVertices)
+        refuse("has a face naming vertex " + std::to_string(face.mIndices[k]) + " of a mesh of " +
+               std::to_string(mesh.mNumVertices) + " vertices");
+      t[k] = static_cast<int>(base + face.mIndices[k]);  // < maxVertices, which fits an int
+    }
+    if (flip) std::swap(t[1], t[2]);
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    const Vector3& a = out.vertices[t[0]];
+    const Vector3 n = (out.vertices[t[1]] - a).cross(out.vertices[t[2]] - a);
+    if (!(n.norm() > 0.0)) continue;  // zero area (or NaN)
+    out.triangles.push_back(t);
+  }
 }
 
-std::string lowerExtension(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
+// The node tree, walked with an explicit stack (its depth comes from the file).
+void flatten(const aiScene& scene, const Eigen::Matrix4d& post, const Vector3& scale, bool flip,
+             Mesh& out, const std::function<void(const std::string&)>& refuse) {
+  struct Visit {
+    const aiNode* node;
+    Eigen::Matrix4d parent;
+    std::size_t depth;
+  };
+  const std::size_t maxDepth = inputLimits().maxMeshDepth;
+  std::vector<Visit> stack{{scene.mRootNode, Eigen::Matrix4d::Identity(), 1}};
+  while (!stack.empty()) {
+    const Visit visit = stack.back();
+    stack.pop_back();
+    const aiNode& node = *visit.node;
+    if (visit.depth > maxDepth)
+      refuse("has nodes nested deeper than the limit of " +
+             limitText(maxDepth, "AFFORD_MAX_MESH_DEPTH"));
+    const Eigen::Matrix4d M = visit.parent * toEigen(node.mTransformation);
+    for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+      if (node.mMeshes[k] >= scene.mNumMeshes || !scene.mMeshes[node.mMeshes[k]])
+        refuse("has a node naming mesh " + std::to_string(node.mMeshes[k]) + " of " +
+               std::to_string(scene.mNumMeshes));
+      addMesh(*scene.mMeshes[node.mMeshes[k]], post * M, scale, flip, out, refuse);
+    }
+    // Reversed so that children are visited in file order.
+    for (unsigned c = node.mNumChildren; c-- > 0;)
+      if (node.mChildren[c]) stack.push_back({node.mChildren[c], M, visit.depth + 1});
+  }
 }
 
-}  // namespace
-
-namespace {
-
-// Reads one mesh through `read` (a file or a memory buffer) and converts it; `name` names it in
-// messages, `identity` becomes Mesh::source.
-template <class Read>
-std::shared_ptr<const Mesh> importMesh(const std::string& name, const std::string& identity,
-                                       bool collada, const Vector3& scale,
-                                       const MeshLoadOptions& options, const SourceLocation& where,
-                                       Read&& read) {
-  auto fail = [&](const std::string& message) -> ImportError {
-    SourceLocation at = where;
-    if (at.file.empty()) at.file = name;
-    return ImportError(at, message);
+// Checks and imports the bytes of one mesh; `name` names it in messages, `identity` becomes
+// Mesh::source; `allowFiles` lets assimp read the files the mesh names (next to `name`).
+std::shared_ptr<const Mesh> importMesh(const std::string& bytes, const std::string& name,
+                                       const std::string& identity, bool allowFiles,
+                                       const Vector3& scale, const MeshLoadOptions& options,
+                                       const SourceLocation& where) {
+  SourceLocation at = where;
+  if (at.file.empty()) at.file = name;
+  const auto refuse = [&](const std::string& message) {
+    throw ImportError(at, "mesh file '" + name + "' " + message);
   };
   if (!scale.allFinite() || scale.cwiseAbs().minCoeff() == 0.0)
-    throw fail("mesh scale of '" + name + "' must be finite and non-zero on every axis");
+    throw ImportError(at, "mesh scale of '" + name + "' must be finite and non-zero on every axis");
+  if (bytes.empty()) throw ImportError(at, "mesh '" + name + "' is empty (0 bytes)");
+  const std::string extension = io::meshExtension(name);
+  io::checkMeshBytes(bytes, name, extension, where);
+
   Assimp::Importer importer;
+  importer.SetIOHandler(new io::CheckedIOSystem(name, bytes, allowFiles));  // owned by importer
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION,
                            !options.honourColladaUpAxis);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
@@ -86,22 +123,20 @@ std::shared_ptr<const Mesh> importMesh(const std::string& name, const std::strin
   importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                          aiProcess_SortByPType | aiProcess_FindDegenerates;
-  const aiScene* scene = read(importer, flags);
+  const aiScene* scene = importer.ReadFile(name, flags);
   if (!scene || !scene->mRootNode)
-    throw fail("cannot read mesh file '" + name + "': " + importer.GetErrorString());
+    refuse(std::string("cannot be read: ") + importer.GetErrorString());
 
   // assimp made the COLLADA scene Y-up when asked to honour its up axis: map Y-up onto Z-up.
   Eigen::Matrix4d post = Eigen::Matrix4d::Identity();
-  if (collada && options.honourColladaUpAxis) {
+  if (extension == "dae" && options.honourColladaUpAxis) {
     post.topLeftCorner<3, 3>() << 1, 0, 0, 0, 0, -1, 0, 1, 0;
   }
   auto mesh = std::make_shared<Mesh>();
   mesh->source = identity;
   const bool flip = scale.prod() < 0.0;
-  flatten(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), post, scale, flip, *mesh);
-  if (mesh->triangles.empty())
-    throw fail("mesh file '" + name +
-               "' holds no triangle (only points, lines or degenerate faces)");
+  flatten(*scene, post, scale, flip, *mesh, refuse);
+  if (mesh->triangles.empty()) refuse("holds no triangle (only points, lines or degenerate faces)");
   return mesh;
 }
 
@@ -110,35 +145,16 @@ std::shared_ptr<const Mesh> importMesh(const std::string& name, const std::strin
 std::shared_ptr<const Mesh> loadMesh(const fs::path& file, const Vector3& scale,
                                      const MeshLoadOptions& options, const SourceLocation& where) {
   const std::string name = file.string();
+  const std::string bytes = readInputFile(file, "mesh", where);
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) {
-    SourceLocation at = where;
-    if (at.file.empty()) at.file = name;
-    throw ImportError(at, "mesh file '" + name + "' " +
-                              (fs::exists(file, ec) ? "is not a regular file" : "does not exist") +
-                              "; check the path or the package roots");
-  }
-  return importMesh(
-      name, fs::absolute(file, ec).lexically_normal().string(), lowerExtension(file) == ".dae",
-      scale, options, where,
-      [&](Assimp::Importer& importer, unsigned flags) { return importer.ReadFile(name, flags); });
+  return importMesh(bytes, name, fs::absolute(file, ec).lexically_normal().string(), true, scale,
+                    options, where);
 }
 
 std::shared_ptr<const Mesh> loadMeshFromMemory(const std::string& bytes, const std::string& name,
                                                const Vector3& scale, const MeshLoadOptions& options,
                                                const SourceLocation& where) {
-  std::string hint = lowerExtension(fs::path(name));
-  if (!hint.empty()) hint.erase(0, 1);
-  if (bytes.empty()) {
-    SourceLocation at = where;
-    if (at.file.empty()) at.file = name;
-    throw ImportError(at, "mesh '" + name + "' is empty (0 bytes)");
-  }
-  return importMesh(name, name, hint == "dae", scale, options, where,
-                    [&](Assimp::Importer& importer, unsigned flags) {
-                      return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags,
-                                                         hint.c_str());
-                    });
+  return importMesh(bytes, name, name, false, scale, options, where);
 }
 
 std::shared_ptr<const Mesh> MeshCache::load(const fs::path& file, const Vector3& scale,

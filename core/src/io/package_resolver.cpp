@@ -1,6 +1,8 @@
 #include "afford/io/package_resolver.hpp"
 
+#include <algorithm>
 #include <cstdlib>
+#include <iterator>
 #include <optional>
 #include <system_error>
 
@@ -57,6 +59,9 @@ fs::path PackageResolver::resolve(const std::string& uri, const fs::path& baseDi
     const std::string inside = slash == std::string::npos ? std::string() : rest.substr(slash + 1);
     if (name.empty())
       throw ImportError(where, "'" + uri + "' names no package; write package://NAME/path");
+    if (name == "." || name == "..")
+      throw ImportError(where, "'" + uri + "' names the package '" + name +
+                                   "', which is a folder step, not a package name");
     std::optional<fs::path> firstCandidate;
     for (const fs::path& root : roots_) {
       std::optional<fs::path> packageDir;
@@ -66,6 +71,15 @@ fs::path PackageResolver::resolve(const std::string& uri, const fs::path& baseDi
         packageDir = root;
       if (!packageDir) continue;
       const fs::path candidate = (*packageDir / inside).lexically_normal();
+      // lexically_normal folds "..": what is left must still start with the package folder.
+      const fs::path package = packageDir->lexically_normal();
+      const auto mismatch =
+          std::mismatch(package.begin(), package.end(), candidate.begin(), candidate.end()).first;
+      if (mismatch != package.end() &&
+          !(std::next(mismatch) == package.end() && mismatch->empty()))
+        throw ImportError(where, "'" + uri + "' leaves its package folder " + package.string() +
+                                     " (it resolves to " + candidate.string() +
+                                     "); a package:// path must stay inside its package");
       if (pathExists(candidate)) return candidate;
       if (!firstCandidate) firstCandidate = candidate;
     }

@@ -1,5 +1,6 @@
 #include "afford/io/scene.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -8,13 +9,15 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
+#include "afford/graph/rule_pattern.hpp"
+#include "afford/io/input_limits.hpp"
 #include "afford/io/package_resolver.hpp"
 #include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
+#include "value_check.hpp"
 
 namespace afford {
 namespace fs = std::filesystem;
@@ -197,7 +200,12 @@ class SceneReader {
     const std::string s = text(n, path);
     if (s.empty() ||
         std::any_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); }))
-      fail(n, path, "name '" + s + "' is empty or contains blanks; use a plain name");
+      fail(n, path,
+           "name '" + io::printableName(s) + "' is empty or contains blanks; use a plain name");
+    if (const auto problem = io::nameProblem(s))
+      fail(n, path,
+           "name '" + io::printableName(s) + "' has " + *problem +
+               "; names must be UTF-8 text without control characters");
     return s;
   }
 
@@ -289,17 +297,15 @@ class SceneReader {
 
   std::string readFile(const Node& n, const std::string& path, const fs::path& file,
                        const std::string& written, const char* kind) const {
-    std::ifstream in(file, std::ios::binary);
-    std::error_code ec;
-    if (!in || fs::is_directory(file, ec))
+    try {
+      return readInputFile(file, kind);
+    } catch (const ImportError& e) {
       fail(n, path,
-           std::string("cannot read the ") + kind + " file '" + written + "' (resolved to " +
-               file.string() +
-               "); check the path: relative paths are taken from the scene file's folder, "
-               "package:// URIs from the package paths");
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    return bytes.str();
+           "cannot read the " + std::string(kind) + " file '" + written + "' (resolved to " +
+               file.string() + "): " + e.message() +
+               "; relative paths are taken from the scene file's folder, package:// URIs from "
+               "the package paths");
+    }
   }
 
   // --- parts ---------------------------------------------------------------------------------
@@ -314,11 +320,11 @@ class SceneReader {
     if (rpy) return SE3::fromRpy(t, vector3(rpy, path + ".rpy", "roll pitch yaw, radians"));
     if (quaternion) {
       const auto q = numbers(quaternion, path + ".quaternion", 4, "x y z w");
-      const Eigen::Vector4d v(q[0], q[1], q[2], q[3]);
-      if (!(v.norm() > 1e-9))
+      if (const auto problem = io::quaternionProblem(q[3], q[0], q[1], q[2]))
         fail(quaternion, path + ".quaternion",
-             "the quaternion is zero; give a unit quaternion [x, y, z, w] ([0, 0, 0, 1] for no "
-             "rotation)");
+             "the quaternion " + *problem +
+                 "; give a unit quaternion [x, y, z, w] ([0, 0, 0, 1] "
+                 "for no rotation)");
       return SE3(Quaternion(q[3], q[0], q[1], q[2]), t);
     }
     return SE3::translation(t);
@@ -682,10 +688,9 @@ class SceneReader {
         if (const Node v = r[key]) {
           *field = text(v, p + "." + key);
           try {
-            std::regex check(*field, std::regex::ECMAScript);
-          } catch (const std::regex_error& e) {
-            fail(v, p + "." + key,
-                 "'" + *field + "' is not a valid regular expression (" + e.what() + ")");
+            checkRulePattern(*field);
+          } catch (const std::invalid_argument& e) {
+            fail(v, p + "." + key, e.what());
           }
         }
       if (!r["allow"]) fail(r, p, "missing 'allow' (true or false)");
@@ -766,9 +771,9 @@ class SceneReader {
     for (std::size_t i = 0; i < scene.cell.graphRules.size(); ++i) {
       const GraphRule& rule = scene.cell.graphRules[i];
       const auto matchesAny = [](const std::string& pattern, const auto& annotations) {
-        const std::regex re(pattern, std::regex::ECMAScript);
+        const RulePattern re(pattern);
         return std::any_of(annotations.begin(), annotations.end(),
-                           [&](const auto& a) { return std::regex_match(a.name, re); });
+                           [&](const auto& a) { return re.fullMatch(a.name); });
       };
       if (!matchesAny(rule.grippers, model.grippers) || !matchesAny(rule.handles, model.handles))
         scene.warnings.push_back(ImportError::format(
@@ -811,6 +816,10 @@ SceneFile parseSceneString(const std::string& text, const std::string& sourceNam
   Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ImportError(SourceLocation{sourceName, e.mark.is_null() ? 0 : e.mark.line + 1, ""},
+                      "YAML nested " + std::to_string(e.depth()) +
+                          " levels deep, the parser's limit; a scene file needs a few levels");
   } catch (const YAML::ParserException& e) {
     throw ImportError(SourceLocation{sourceName, e.mark.is_null() ? 0 : e.mark.line + 1, ""},
                       "YAML syntax error: " + e.msg);
@@ -819,13 +828,9 @@ SceneFile parseSceneString(const std::string& text, const std::string& sourceNam
 }
 
 SceneFile loadSceneFile(const fs::path& file, const SceneOptions& options) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw ImportError(SourceLocation{file.string(), 0, ""},
-                      "cannot open the scene file; check that it exists and is readable");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseSceneString(text.str(), file.string(), fs::absolute(file).parent_path(), options);
+  const std::string text = readInputFile(file, "scene");
+  std::error_code ec;
+  return parseSceneString(text, file.string(), fs::absolute(file, ec).parent_path(), options);
 }
 
 }  // namespace afford

@@ -5,10 +5,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
+#include <string_view>
 
+#include "afford/io/input_limits.hpp"
+#include "value_check.hpp"
 #include "xml_util.hpp"
 
 namespace afford {
@@ -27,6 +30,13 @@ class SrdfReader {
       fail(robot, std::string("the root element is <") + robot->Name() +
                       ">, expected <robot>; is this an SRDF file?");
     if (const char* n = robot->Attribute("name")) s.robotName = n;
+    std::size_t elements = 0;
+    for (const XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement())
+      ++elements;
+    if (elements > inputLimits().maxSrdfElements)
+      fail(robot, "the SRDF has " + std::to_string(elements) +
+                      " elements below <robot>, above the limit of " +
+                      limitText(inputLimits().maxSrdfElements, "AFFORD_MAX_SRDF_ELEMENTS"));
     static const std::set<std::string> ignored = {"virtual_joint",     "end_effector",
                                                   "passive_joint",     "disable_default_collisions",
                                                   "enable_collisions", "link_sphere_approximation"};
@@ -61,8 +71,10 @@ class SrdfReader {
     throw ImportError(xml::at(file_, e), message);
   }
 
+  /// Every required attribute of an SRDF but a joint value is a name.
   std::string required(const XMLElement* e, const char* attr) const {
-    return xml::requiredAttribute(file_, e, attr);
+    return std::string_view(attr) == "value" ? xml::requiredAttribute(file_, e, attr)
+                                             : xml::requiredName(file_, e, attr);
   }
 
   const XMLElement* onlyChild(const XMLElement* e, const char* tag, bool isRequired) const {
@@ -99,9 +111,11 @@ class SrdfReader {
 
   Quaternion quaternion(const XMLElement* e, double w, double x, double y, double z,
                         const std::string& what) const {
-    const double n = std::sqrt(w * w + x * x + y * y + z * z);
-    if (!(n > 1e-9)) fail(e, what + " is a zero quaternion; give a unit quaternion");
-    return Quaternion(w / n, x / n, y / n, z / n);
+    if (const auto problem = io::quaternionProblem(w, x, y, z))
+      fail(e, what + ": the quaternion (w x y z) " + xml::formatNumber(w) + " " +
+                  xml::formatNumber(x) + " " + xml::formatNumber(y) + " " + xml::formatNumber(z) +
+                  " " + *problem);
+    return Quaternion(w, x, y, z).normalized();
   }
 
   SE3 position(const XMLElement* owner) const {
@@ -250,17 +264,22 @@ class SrdfReader {
       c.points.emplace_back(flat[k], flat[k + 1], flat[k + 2]);
     const XMLElement* s = onlyChild(e, "shape", true);
     const auto idx = xml::parseNumbers(text(s), xml::at(file_, s), "shape");
+    if (c.points.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      fail(p, "point list has " + std::to_string(c.points.size()) + " points, too many to index");
     const int nPoints = static_cast<int>(c.points.size());
     std::size_t k = 0;
     while (k < idx.size()) {
       const double nd = idx[k];
+      const std::size_t follow = idx.size() - k - 1;
       if (nd != std::floor(nd) || nd < 3)
         fail(s, "shape: polygon size " + xml::formatNumber(nd) +
                     " is not an integer of at least 3; write 'N i1 .. iN' per polygon");
+      // Compared as doubles before any cast: a size of 1e300 (or 2^64 - 1) must neither wrap
+      // the index sum nor overflow the conversion.
+      if (nd > static_cast<double>(follow))
+        fail(s, "shape: polygon announces " + xml::formatNumber(nd) + " indices but only " +
+                    std::to_string(follow) + " follow");
       const std::size_t n = static_cast<std::size_t>(nd);
-      if (k + 1 + n > idx.size())
-        fail(s, "shape: polygon announces " + std::to_string(n) + " indices but only " +
-                    std::to_string(idx.size() - k - 1) + " follow");
       std::vector<int> poly;
       for (std::size_t i = 0; i < n; ++i) {
         const double v = idx[k + 1 + i];
@@ -292,13 +311,7 @@ SemanticDescription parseSrdfString(const std::string& text, const std::string& 
 }
 
 SemanticDescription loadSrdfFile(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw ImportError(SourceLocation{file.string(), 0, ""},
-                      "cannot open the SRDF file; check that it exists and is readable");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parseSrdfString(ss.str(), file.string());
+  return parseSrdfString(readInputFile(file, "SRDF"), file.string());
 }
 
 }  // namespace afford

@@ -5,14 +5,15 @@
 
 #include <console_bridge/console.h>
 
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <set>
-#include <sstream>
+#include <string_view>
 #include <tuple>
 
+#include "afford/io/input_limits.hpp"
 #include "afford/io/package_resolver.hpp"
+#include "value_check.hpp"
 #include "xml_util.hpp"
 
 namespace afford {
@@ -39,11 +40,18 @@ struct JointScan {
   std::string name;
   SourceLocation where;
   SE3 origin;
+  std::string mimicked;  ///< the joint named by <mimic joint=...>, empty when none
 };
 struct Scan {
   std::vector<LinkScan> links;
   std::vector<JointScan> joints;
+  /// Joints whose <limit velocity="0">: read as "no velocity limit", as ROS tools do.
+  std::vector<std::string> unlimitedVelocity;
 };
+
+// Velocities below this (rad/s or m/s) are typing errors, not limits: a trajectory at 1e-300
+// would take longer than the age of the universe.
+constexpr double kMinVelocityLimit = 1e-6;
 
 const std::map<std::string, JointType> kJointTypes = {
     {"revolute", JointType::Revolute},   {"continuous", JointType::Continuous},
@@ -58,7 +66,17 @@ class Scanner {
     if (std::string(robot->Name()) != "robot")
       fail(robot, std::string("the root element is <") + robot->Name() +
                       ">, expected <robot>; is this a URDF file?");
-    required(robot, "name");
+    requiredName(robot, "name");
+    std::size_t links = 0, joints = 0;
+    for (const XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      links += std::string_view(e->Name()) == "link";
+      joints += std::string_view(e->Name()) == "joint";
+    }
+    const std::size_t maxLinks = inputLimits().maxLinks;
+    if (links > maxLinks || joints > maxLinks)
+      fail(robot, "the robot has " + std::to_string(links) + " links and " +
+                      std::to_string(joints) + " joints; each count is limited to " +
+                      limitText(maxLinks, "AFFORD_MAX_LINKS"));
     // Materials first: visuals may name a material defined anywhere in the file.
     for (const XMLElement* m = robot->FirstChildElement("material"); m;
          m = m->NextSiblingElement("material"))
@@ -74,20 +92,21 @@ class Scanner {
     for (const XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string tag = e->Name();
       if (tag == "link") {
-        const std::string name = required(e, "name");
+        const std::string name = requiredName(e, "name");
         if (auto [it, fresh] = linkLines.emplace(name, e->GetLineNum()); !fresh)
           fail(e, "duplicate link name '" + name + "' (first defined at line " +
                       std::to_string(it->second) + "); give every link a unique name");
         scan.links.push_back(link(e, name));
       } else if (tag == "joint") {
-        const std::string name = required(e, "name");
+        const std::string name = requiredName(e, "name");
         if (auto [it, fresh] = jointLines.emplace(name, e->GetLineNum()); !fresh)
           fail(e, "duplicate joint name '" + name + "' (first defined at line " +
                       std::to_string(it->second) + "); give every joint a unique name");
-        scan.joints.push_back(joint(e, name));
+        scan.joints.push_back(joint(e, name, scan));
       }
     }
     if (scan.links.empty()) fail(robot, "no <link> element; a URDF needs at least one link");
+    checkMimics(scan);
     return scan;
   }
 
@@ -98,6 +117,57 @@ class Scanner {
 
   std::string required(const XMLElement* e, const char* attr) const {
     return xml::requiredAttribute(file_, e, attr);
+  }
+  std::string requiredName(const XMLElement* e, const char* attr) const {
+    return xml::requiredName(file_, e, attr);
+  }
+
+  /// Refuses any of `values` (read from `attr`) outside (lo, hi]; `expected` says what is valid.
+  void inRange(const XMLElement* e, const char* attr, const std::vector<double>& values, double lo,
+               double hi, const std::string& expected) const {
+    for (double v : values)
+      if (!(v > lo && v <= hi))
+        fail(e, std::string("attribute ") + attr + " '" + e->Attribute(attr) +
+                    "': " + xml::formatNumber(v) + " is not " + expected);
+  }
+  void positiveLengths(const XMLElement* e, const char* attr, std::size_t count) const {
+    inRange(e, attr, *numbers(e, attr, count, true), 0.0, io::kMaxLength,
+            "a positive length of at most " + xml::formatNumber(io::kMaxLength) + " m");
+  }
+
+  /// A mimic joint must end at a joint that does not mimic: a joint mimicking itself or a
+  /// cycle of mimics has no value to copy. The walk is iterative; each joint is visited once.
+  void checkMimics(const Scan& scan) const {
+    std::map<std::string, const JointScan*> byName;
+    for (const JointScan& j : scan.joints) byName.emplace(j.name, &j);
+    std::map<std::string, int> state;  // 1: on the current walk, 2: known to end well
+    for (const JointScan& start : scan.joints) {
+      std::vector<const JointScan*> walk;
+      const JointScan* j = &start;
+      while (j && !j->mimicked.empty() && state[j->name] != 2) {
+        if (state[j->name] == 1) {
+          std::string cycle;
+          bool inCycle = false;
+          for (const JointScan* w : walk) {
+            inCycle = inCycle || w == j;
+            if (inCycle) cycle += "'" + w->name + "' -> ";
+          }
+          throw ImportError(
+              j->where, walk.size() == 1 || cycle == "'" + j->name + "' -> "
+                            ? "joint '" + j->name + "' mimics itself; name another joint in <mimic>"
+                            : "the mimic joints form a cycle (" + cycle + "'" + j->name +
+                                  "'); one joint of the chain must not mimic");
+        }
+        state[j->name] = 1;
+        walk.push_back(j);
+        const auto next = byName.find(j->mimicked);
+        if (next == byName.end())
+          throw ImportError(j->where, "joint '" + j->name + "' mimics unknown joint '" +
+                                          j->mimicked + "'; name a joint of this file");
+        j = next->second;
+      }
+      for (const JointScan* w : walk) state[w->name] = 2;
+    }
   }
 
   std::optional<std::vector<double>> numbers(const XMLElement* e, const char* attr,
@@ -117,6 +187,10 @@ class Scanner {
     if (!o) return SE3();
     const auto xyz = numbers(o, "xyz", 3);
     const auto rpy = numbers(o, "rpy", 3);
+    if (xyz)
+      inRange(o, "xyz", *xyz, -io::kMaxLength, io::kMaxLength,
+              "a position within " + xml::formatNumber(io::kMaxLength) + " m");
+    if (rpy) inRange(o, "rpy", *rpy, -1e6, 1e6, "an angle within 1e6 rad");
     const Vector3 t = xyz ? Vector3((*xyz)[0], (*xyz)[1], (*xyz)[2]) : Vector3::Zero();
     const Vector3 r = rpy ? Vector3((*rpy)[0], (*rpy)[1], (*rpy)[2]) : Vector3::Zero();
     return SE3::fromRpy(t, r);
@@ -146,15 +220,23 @@ class Scanner {
     if (!shape) fail(geom, "empty <geometry>; add one of <box>, <cylinder>, <sphere>, <mesh>");
     const std::string tag = shape->Name();
     if (tag == "box") {
-      numbers(shape, "size", 3, true);
+      positiveLengths(shape, "size", 3);
     } else if (tag == "cylinder") {
-      numbers(shape, "radius", 1, true);
-      numbers(shape, "length", 1, true);
+      positiveLengths(shape, "radius", 1);
+      positiveLengths(shape, "length", 1);
     } else if (tag == "sphere") {
-      numbers(shape, "radius", 1, true);
+      positiveLengths(shape, "radius", 1);
     } else if (tag == "mesh") {
       required(shape, "filename");
-      numbers(shape, "scale", 3);
+      // A negative scale mirrors the mesh (left/right parts share one file), so only zero
+      // and absurd magnitudes are refused.
+      if (const auto scale = numbers(shape, "scale", 3))
+        for (double v : *scale)
+          if (!(std::abs(v) >= 1e-9 && std::abs(v) <= 1e9))
+            fail(shape, "attribute scale '" + std::string(shape->Attribute("scale")) +
+                            "': " + xml::formatNumber(v) +
+                            " is not a usable scale (its magnitude must be within 1e-9..1e9; "
+                            "a negative scale mirrors the mesh)");
       s.meshWhere = xml::at(file_, shape);
     } else {
       fail(shape, "unknown geometry <" + tag + "> (expected box, cylinder, sphere, mesh)");
@@ -190,7 +272,7 @@ class Scanner {
     return s;
   }
 
-  JointScan joint(const XMLElement* e, const std::string& name) const {
+  JointScan joint(const XMLElement* e, const std::string& name, Scan& scan) const {
     JointScan s;
     s.name = name;
     s.where = xml::at(file_, e);
@@ -207,7 +289,7 @@ class Scanner {
     for (const char* rel : {"parent", "child"}) {
       const XMLElement* r = e->FirstChildElement(rel);
       if (!r) fail(e, std::string("missing <") + rel + " link=\"...\"/>");
-      required(r, "link");
+      requiredName(r, "link");
     }
     s.origin = origin(e);
     if (const XMLElement* a = e->FirstChildElement("axis")) {
@@ -218,7 +300,10 @@ class Scanner {
     }
     const XMLElement* limit = e->FirstChildElement("limit");
     if (limit) {
-      for (const char* a : {"lower", "upper"}) numbers(limit, a, 1);
+      const auto lower = numbers(limit, "lower", 1), upper = numbers(limit, "upper", 1);
+      if (lower && upper && (*lower)[0] > (*upper)[0])
+        fail(limit, "lower limit " + xml::formatNumber((*lower)[0]) + " is above upper limit " +
+                        xml::formatNumber((*upper)[0]) + "; swap them");
     }
     if (t->second == JointType::Revolute || t->second == JointType::Prismatic) {
       if (!limit)
@@ -226,12 +311,24 @@ class Scanner {
                     (t->second == JointType::Revolute ? " (or use type 'continuous')" : ""));
     }
     if (limit) {
-      // urdfdom requires effort and velocity whenever <limit> is present.
-      numbers(limit, "effort", 1, true);
-      numbers(limit, "velocity", 1, true);
+      // urdfdom requires effort and velocity whenever <limit> is present. Zero is how many
+      // real files say "not given" (ROS tools read it so); a negative or vanishing limit is
+      // an error.
+      const double effort = (*numbers(limit, "effort", 1, true))[0];
+      const double velocity = (*numbers(limit, "velocity", 1, true))[0];
+      if (effort < 0)
+        fail(limit, "effort limit " + xml::formatNumber(effort) +
+                        " is negative; give a positive limit (or 0 for none)");
+      if (velocity < 0 || (velocity > 0 && velocity < kMinVelocityLimit))
+        fail(limit,
+             "velocity limit " + xml::formatNumber(velocity) + " is " +
+                 (velocity < 0 ? "negative" : "below " + xml::formatNumber(kMinVelocityLimit)) +
+                 "; give a positive limit in rad/s or m/s (or 0 for none)");
+      if (velocity == 0 && t->second != JointType::Fixed) scan.unlimitedVelocity.push_back(name);
     }
     if (const XMLElement* m = e->FirstChildElement("mimic")) {
-      required(m, "joint");
+      const std::string mimicked = requiredName(m, "joint");
+      if (t->second != JointType::Fixed) s.mimicked = mimicked;  // a fixed joint ignores it
       numbers(m, "multiplier", 1);
       numbers(m, "offset", 1);
     }
@@ -258,6 +355,20 @@ class CaptureHandler : public console_bridge::OutputHandler {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) lines.push_back(text);
   }
   std::vector<std::string> lines;
+};
+
+// urdfdom links hold their children by shared_ptr: destroying a long chain whose names sort
+// against the tree order would recurse once per link. Unlinking every link first makes the
+// destruction flat.
+struct FlatDestruction {
+  urdf::ModelInterfaceSharedPtr model;
+  ~FlatDestruction() {
+    if (!model) return;
+    for (auto& [name, link] : model->links_) {
+      link->child_links.clear();
+      link->child_joints.clear();
+    }
+  }
 };
 
 urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& text, std::string& log) {
@@ -294,7 +405,8 @@ RobotDescription parseUrdfString(const std::string& text, const std::string& sou
   const Scan scan = Scanner(sourceName).run(root);
 
   std::string log;
-  const urdf::ModelInterfaceSharedPtr model = parseWithUrdfdom(text, log);
+  const FlatDestruction parsed{parseWithUrdfdom(text, log)};
+  const urdf::ModelInterfaceSharedPtr& model = parsed.model;
   if (!model)
     throw ImportError(xml::at(sourceName, root),
                       "urdfdom rejected the robot: " + (log.empty() ? "no detail given" : log) +
@@ -305,6 +417,15 @@ RobotDescription parseUrdfString(const std::string& text, const std::string& sou
   robot.name = model->getName();
   robot.sourcePath = sourceName;
   robot.rootLink = model->getRoot() ? model->getRoot()->name : std::string();
+  if (!scan.unlimitedVelocity.empty()) {
+    std::string names;
+    for (std::size_t k = 0; k < scan.unlimitedVelocity.size() && k < 5; ++k)
+      names += (k ? ", " : "") + scan.unlimitedVelocity[k];
+    if (scan.unlimitedVelocity.size() > 5) names += ", ...";
+    robot.warnings.push_back(sourceName + ": " + std::to_string(scan.unlimitedVelocity.size()) +
+                             " joint(s) give velocity=\"0\" (" + names +
+                             "), read as no velocity limit");
+  }
 
   const PackageResolver resolver(options.packageRoots, options.useRosPackagePath);
   MeshCache localCache;
@@ -467,15 +588,10 @@ RobotDescription parseUrdfString(const std::string& text, const std::string& sou
 }
 
 RobotDescription loadUrdfFile(const fs::path& file, const ImportOptions& options) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw ImportError(SourceLocation{file.string(), 0, ""},
-                      "cannot open the URDF file; check that it exists and is readable");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  const std::string text = readInputFile(file, "URDF");
   std::error_code ec;
   const fs::path dir = fs::absolute(file, ec).parent_path();
-  return parseUrdfString(ss.str(), file.string(), dir, options);
+  return parseUrdfString(text, file.string(), dir, options);
 }
 
 }  // namespace afford

@@ -5,12 +5,15 @@
 #include <charconv>
 #include <cmath>
 
+#include "value_check.hpp"
+
 namespace afford::xml {
 
 namespace {
 std::string one(const tinyxml2::XMLElement* e) {
   std::string s = std::string("<") + e->Name();
-  if (const char* n = e->Attribute("name")) s += std::string(" name=\"") + n + "\"";
+  if (const char* n = e->Attribute("name"))
+    s += std::string(" name=\"") + (io::nameProblem(n) ? io::printableName(n) : n) + "\"";
   return s + ">";
 }
 }  // namespace
@@ -88,6 +91,19 @@ std::string requiredAttribute(const std::string& file, const tinyxml2::XMLElemen
   if (!v || !*v)
     throw ImportError(at(file, e), std::string("missing required attribute '") + attr + "'; add " +
                                        attr + "=\"...\"");
+  return v;
+}
+
+}  // namespace afford::xml
+
+namespace afford::xml {
+
+std::string requiredName(const std::string& file, const tinyxml2::XMLElement* e, const char* attr) {
+  std::string v = requiredAttribute(file, e, attr);
+  if (const auto problem = io::nameProblem(v))
+    throw ImportError(at(file, e), std::string("attribute ") + attr + " '" + io::printableName(v) +
+                                       "' has " + *problem +
+                                       "; names must be UTF-8 text without control characters");
   return v;
 }
 

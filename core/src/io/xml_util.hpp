@@ -35,6 +35,10 @@ std::string formatNumber(double v);
 std::string requiredAttribute(const std::string& file, const tinyxml2::XMLElement* e,
                               const char* attr);
 
+/// requiredAttribute for a name: also refuses a value that is not valid UTF-8 or holds a
+/// control character (names end up in JSON output and messages).
+std::string requiredName(const std::string& file, const tinyxml2::XMLElement* e, const char* attr);
+
 /// Parses the document, throwing ImportError with tinyxml2's line for malformed XML.
 void parseDocument(tinyxml2::XMLDocument& doc, const std::string& text, const std::string& file);
 

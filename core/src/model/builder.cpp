@@ -51,25 +51,33 @@ void ModelBuilder::ensureStarted() {
 }
 
 namespace {
-// Limits are accumulated in the model's vectors directly as joints are appended.
-void appendLimits(Model& m, const std::vector<double>& lo, const std::vector<double>& hi, int nv,
-                  double vel, double acc, double eff) {
-  const Eigen::Index q0 = m.lowerPositionLimit.size(), v0 = m.velocityLimit.size();
-  m.lowerPositionLimit.conservativeResize(q0 + lo.size());
-  m.upperPositionLimit.conservativeResize(q0 + hi.size());
-  for (std::size_t k = 0; k < lo.size(); ++k) {
-    m.lowerPositionLimit[q0 + k] = lo[k];
-    m.upperPositionLimit[q0 + k] = hi[k];
+// Limits of the joints added by one add(), appended to the model's vectors once at the end:
+// growing Eigen vectors joint by joint would copy them for every joint (quadratic).
+struct LimitBuffer {
+  std::vector<double> lower, upper, velocity, acceleration, effort;
+
+  void append(const std::vector<double>& lo, const std::vector<double>& hi, int nv, double vel,
+              double acc, double eff) {
+    lower.insert(lower.end(), lo.begin(), lo.end());
+    upper.insert(upper.end(), hi.begin(), hi.end());
+    velocity.insert(velocity.end(), static_cast<std::size_t>(nv), vel);
+    acceleration.insert(acceleration.end(), static_cast<std::size_t>(nv), acc);
+    effort.insert(effort.end(), static_cast<std::size_t>(nv), eff);
   }
-  m.velocityLimit.conservativeResize(v0 + nv);
-  m.accelerationLimit.conservativeResize(v0 + nv);
-  m.effortLimit.conservativeResize(v0 + nv);
-  for (int k = 0; k < nv; ++k) {
-    m.velocityLimit[v0 + k] = vel;
-    m.accelerationLimit[v0 + k] = acc;
-    m.effortLimit[v0 + k] = eff;
+
+  void flushInto(Model& m) const {
+    const auto grow = [](Vector& v, const std::vector<double>& more) {
+      const Eigen::Index n = v.size();
+      v.conservativeResize(n + static_cast<Eigen::Index>(more.size()));
+      for (std::size_t k = 0; k < more.size(); ++k) v[n + static_cast<Eigen::Index>(k)] = more[k];
+    };
+    grow(m.lowerPositionLimit, lower);
+    grow(m.upperPositionLimit, upper);
+    grow(m.velocityLimit, velocity);
+    grow(m.accelerationLimit, acceleration);
+    grow(m.effortLimit, effort);
   }
-}
+};
 
 void checkFinite(const RobotDescription& robot, const std::string& what, double x) {
   if (std::isnan(x)) fail(robot, what + " is NaN");
@@ -99,11 +107,12 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
   for (const auto& l : robot.links) {
     if (!links.emplace(l.name, &l).second) fail(robot, "link '" + l.name + "' is defined twice");
   }
-  std::set<std::string> jointNames;
+  std::map<std::string, const JointDescription*> jointsByName;
   std::map<std::string, std::vector<const JointDescription*>> children;
   std::map<std::string, const JointDescription*> parentJointOf;
   for (const auto& j : robot.joints) {
-    if (!jointNames.insert(j.name).second) fail(robot, "joint '" + j.name + "' is defined twice");
+    if (!jointsByName.emplace(j.name, &j).second)
+      fail(robot, "joint '" + j.name + "' is defined twice");
     if (!links.count(j.parentLink))
       fail(robot, "joint '" + j.name + "' names unknown parent link '" + j.parentLink + "'");
     if (!links.count(j.childLink))
@@ -140,7 +149,8 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
   auto frozenMotion = [&](const JointDescription& jd) {
     double x = neutralValue(jd);
     if (jd.mimic) {
-      const JointDescription* master = robot.findJoint(jd.mimic->joint);
+      const auto found = jointsByName.find(jd.mimic->joint);
+      const JointDescription* master = found == jointsByName.end() ? nullptr : found->second;
       x = jd.mimic->multiplier * (master ? neutralValue(*master) : 0.0) + jd.mimic->offset;
     }
     const Vector3 axis = jd.axis.norm() > 1e-12 ? Vector3(jd.axis.normalized()) : Vector3::UnitZ();
@@ -173,6 +183,7 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
     return idx;
   };
 
+  LimitBuffer limits;
   auto addJoint = [&](Joint j, const std::vector<double>& lo, const std::vector<double>& hi,
                       double vel, double acc, double eff) {
     if (m.jointByName.count(j.name)) fail(robot, "joint name '" + j.name + "' is already used");
@@ -181,7 +192,7 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
     j.idxV = m.nv;
     m.nq += j.nq;
     m.nv += j.nv;
-    appendLimits(m, lo, hi, j.nv, vel, acc, eff);
+    limits.append(lo, hi, j.nv, vel, acc, eff);
     for (int k = 0; k < j.nq; ++k) m.jointOfQ.push_back(static_cast<JointIndex>(m.joints.size()));
     for (int k = 0; k < j.nv; ++k) m.jointOfV.push_back(static_cast<JointIndex>(m.joints.size()));
     m.joints.push_back(j);
@@ -305,6 +316,7 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
     }
     stack.insert(stack.end(), childLinks.rbegin(), childLinks.rend());
   }
+  limits.flushInto(m);
   if (visited.size() != robot.links.size()) {
     for (const auto& l : robot.links)
       if (!visited.count(l.name))
@@ -316,6 +328,17 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
     const auto master = m.jointByName.find(prefix + "/" + pm.mimic.joint);
     if (master == m.jointByName.end())
       fail(robot, "joint '" + j.name + "' mimics unknown joint '" + pm.mimic.joint + "'");
+    // Judged on the description, not on the joints built so far: the order of the file must
+    // not decide whether a mimic of a mimic (or a joint mimicking itself) slips through.
+    const auto described = jointsByName.find(pm.mimic.joint);
+    const JointDescription* masterDescription =
+        described == jointsByName.end() ? nullptr : described->second;
+    if (masterDescription && masterDescription->mimic)
+      fail(robot, "joint '" + j.name + "' mimics '" + pm.mimic.joint + "', which " +
+                      (masterDescription->mimic->joint == pm.mimic.joint
+                           ? std::string("mimics itself")
+                           : "itself mimics '" + masterDescription->mimic->joint + "'") +
+                      "; a mimic joint must follow a joint with its own configuration");
     const Joint& mj = m.joints[master->second];
     const bool oneDof = mj.type == JointType::Revolute || mj.type == JointType::Prismatic ||
                         mj.type == JointType::Continuous;

@@ -7,11 +7,11 @@
 
 #include <map>
 #include <optional>
-#include <regex>
 #include <utility>
 
 #include "afford/cell/cell.hpp"
 #include "afford/graph/graph.hpp"
+#include "afford/graph/rule_pattern.hpp"
 
 namespace afford {
 
@@ -43,21 +43,21 @@ struct GraphOptions {
 /// Thread safety: immutable after construction; const calls from many threads are safe.
 class RuleMatcher {
  public:
-  /// Throws std::invalid_argument naming the rule for an invalid regular expression.
+  /// Throws std::invalid_argument naming the rule for a pattern RulePattern refuses.
   explicit RuleMatcher(const std::vector<GraphRule>& rules);
   std::size_t size() const { return rules_.size(); }
   /// Whether rule `rule`'s gripper (handle) pattern fully matches `name`.
   bool matchesGripper(std::size_t rule, const std::string& name) const;
   bool matchesHandle(std::size_t rule, const std::string& name) const;
   /// The index of the first rule whose two patterns match, or -1 (no rule: allowed).
-  /// O(rules) regex matches.
+  /// O(rules) pattern matches, each linear in the name's length.
   int decidingRule(const std::string& gripper, const std::string& handle) const;
   /// Whether the rules allow `gripper` to hold `handle`.
   bool allows(const std::string& gripper, const std::string& handle) const;
 
  private:
   struct Compiled {
-    std::regex grippers, handles;
+    RulePattern grippers, handles;
     bool allow = true;
   };
   std::vector<Compiled> rules_;

@@ -1,0 +1,74 @@
+#include "value_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "xml_util.hpp"
+
+namespace afford::io {
+
+std::optional<std::string> nameProblem(std::string_view name) {
+  const auto at = [](std::size_t i) { return " at byte " + std::to_string(i); };
+  std::size_t i = 0;
+  while (i < name.size()) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    if (c < 0x80) {
+      if (c < 0x20 || c == 0x7f) return "a control character" + at(i);
+      ++i;
+      continue;
+    }
+    std::size_t length = 0;
+    std::uint32_t code = 0, least = 0;
+    if (c >= 0xc2 && c <= 0xdf) {
+      length = 2, code = c & 0x1f, least = 0x80;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      length = 3, code = c & 0x0f, least = 0x800;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      length = 4, code = c & 0x07, least = 0x10000;
+    } else {
+      return "a byte that is not UTF-8" + at(i);
+    }
+    if (name.size() - i < length) return "a truncated UTF-8 sequence" + at(i);
+    for (std::size_t k = 1; k < length; ++k) {
+      const auto d = static_cast<unsigned char>(name[i + k]);
+      if ((d & 0xc0) != 0x80) return "an invalid UTF-8 sequence" + at(i);
+      code = (code << 6) | (d & 0x3f);
+    }
+    if (code < least || code > 0x10ffff || (code >= 0xd800 && code <= 0xdfff))
+      return "an invalid UTF-8 sequence" + at(i);
+    i += length;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> quaternionProblem(double w, double x, double y, double z) {
+  if (!std::isfinite(w) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+    return std::string("has a non-finite component; give a unit quaternion");
+  // Scaled first: the squares of components near 1e308 would overflow to infinity.
+  const double m = std::max({std::abs(w), std::abs(x), std::abs(y), std::abs(z)});
+  const double n = m == 0.0 ? 0.0
+                            : m * std::sqrt((w / m) * (w / m) + (x / m) * (x / m) +
+                                            (y / m) * (y / m) + (z / m) * (z / m));
+  if (std::abs(n - 1.0) <= kQuaternionNormTolerance) return std::nullopt;
+  return "has norm " + xml::formatNumber(n) + "; a rotation quaternion must have norm 1 (within " +
+         xml::formatNumber(kQuaternionNormTolerance) + ")";
+}
+
+std::string printableName(std::string_view name) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out.push_back(ch);
+    } else {
+      out += "\\x";
+      out.push_back(hex[c >> 4]);
+      out.push_back(hex[c & 15]);
+    }
+  }
+  return out;
+}
+
+}  // namespace afford::io

@@ -1,0 +1,4 @@
+robots:
+  - name: arm
+    urdf: regression_arm.urdf
+    pose: {quaternion: [1e308, 0, 0, 0]}

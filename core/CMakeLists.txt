@@ -65,6 +65,7 @@ add_library(afford_core SHARED
   # graph
   src/graph/graph.cpp
   src/graph/factory.cpp
+  src/graph/grasp_state.cpp
   src/graph/export.cpp
   # planning
   src/planning/path.cpp

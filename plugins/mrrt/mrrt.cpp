@@ -335,7 +335,7 @@ class MRRT final : public Planner {
         break;
       }
       ++iteration;
-      if (!p.goalJointValues.empty() && iteration % goalPeriod_ == 0) generateGoal();
+      if (generatesGoals(p) && iteration % goalPeriod_ == 0) generateGoal();
       if (initialConnectionsPending_) {
         // Iteration 1 first tries to connect the start and the goals directly.
         initialConnectionsPending_ = false;
@@ -576,18 +576,14 @@ class MRRT final : public Planner {
   }
 
   // --- goals ------------------------------------------------------------------------------
-  /// A goal configuration by projection: random q, goal joints set, projected onto a grasp-free
+  /// A goal configuration by projection: random q, goal joints set, projected onto a goal
   /// state's constraints with the goal joints locked, collision-checked. Tries 20 samples.
   void generateGoal() {
     const Problem& p = problem();
-    if (p.goalJointValues.empty()) return;
+    if (!generatesGoals(p)) return;
     const Model& m = *model_;
-    ConstraintSet locks;
-    for (const auto& [joint, values] : p.goalJointValues) locks.merge(lockedJoint(m, joint));
-    std::vector<StateIndex> freeStates;
-    for (int s = 0; s < static_cast<int>(graph_->states().size()); ++s)
-      if (!graph_->state(s).isWaypoint() && graph_->state(s).numberOfGrasps() == 0)
-        freeStates.push_back(s);
+    const ConstraintSet locks = goalJointLocks(p);
+    const std::vector<StateIndex> freeStates = goalGenerationStates(p);
     if (freeStates.empty()) return;
     ConfigurationValidationResult cres;
     for (int attempt = 0; attempt < 20; ++attempt) {
@@ -595,8 +591,7 @@ class MRRT final : public Planner {
       const StateIndex s =
           freeStates[std::uniform_int_distribution<std::size_t>(0, freeStates.size() - 1)(rng_)];
       Vector q = randomConfiguration(m, rng_);
-      for (const auto& [joint, values] : p.goalJointValues)
-        setJointConfiguration(m, m.jointIndex(joint), values, q);
+      applyGoalJointValues(p, q);
       Solver solver(model_, ConstraintSet::merged(graph_->state(s).constraints, locks));
       solver.setRightHandSideFromConfiguration(q);
       SolverData data(solver);

@@ -1,5 +1,6 @@
 #include "afford/graph/factory.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <regex>
@@ -79,6 +80,9 @@ class Factory {
   const ConstraintSet& cached(std::map<std::pair<int, int>, ConstraintSet>& cache, int g, int h,
                               int which);
   ConstraintSet stateConstraints(const std::vector<int>& a);
+  /// The locked joints (GraphOptions::lockedJoints) of the grasp state named `state`.
+  ConstraintSet jointLocks(const std::string& state) const;
+  void checkJointLocks() const;
   ConstraintSet stateParametrization(const std::vector<int>& a);
   /// The Object part whose handle h is, or nullptr.
   const ObjectInfo* objectOfHandle(int h) const {
@@ -277,6 +281,30 @@ ConstraintSet Factory::stateParametrization(const std::vector<int>& a) {
   return set;
 }
 
+ConstraintSet Factory::jointLocks(const std::string& state) const {
+  ConstraintSet set;
+  for (const GraphOptions::JointLock& lock : options_.lockedJoints)
+    if (lock.states.empty() ||
+        std::find(lock.states.begin(), lock.states.end(), state) != lock.states.end())
+      set.merge(lockedJoint(model_, lock.joint));
+  return set;
+}
+
+void Factory::checkJointLocks() const {
+  for (const GraphOptions::JointLock& lock : options_.lockedJoints) {
+    if (!model_.findJoint(lock.joint))
+      throw std::invalid_argument("locked joint '" + lock.joint + "': no such joint in the model");
+    for (const std::string& name : lock.states)
+      if (std::none_of(states_.begin(), states_.end(),
+                       [&](const State& s) { return s.name == name; })) {
+        std::string names;
+        for (const State& s : states_) names += (names.empty() ? "'" : ", '") + s.name + "'";
+        throw std::invalid_argument("locked joint '" + lock.joint + "': no grasp state named '" +
+                                    name + "' (the rules leave " + names + ")");
+      }
+  }
+}
+
 TransitionIndex Factory::addTransition(std::string name, TransitionKind kind, StateIndex from,
                                        StateIndex to, StateIndex containing, ConstraintSet param,
                                        double weight, bool isShort) {
@@ -442,12 +470,14 @@ std::shared_ptr<const Graph> Factory::build() {
     }
     s.name = name.empty() ? "free" : name;
     s.assignment = a;
-    s.constraints = stateConstraints(a);
-    s.parametrization = stateParametrization(a);
+    const ConstraintSet locks = jointLocks(s.name);
+    s.constraints = ConstraintSet::merged(stateConstraints(a), locks);
+    s.parametrization = ConstraintSet::merged(stateParametrization(a), locks);
     stateOfAssignment_[a] = static_cast<StateIndex>(states_.size());
     states_.push_back(std::move(s));
   }
   const int nGraspStates = static_cast<int>(states_.size());
+  checkJointLocks();
   // Loops.
   for (StateIndex s = 0; s < nGraspStates; ++s) {
     const bool transfer = states_[s].numberOfGrasps() > 0;

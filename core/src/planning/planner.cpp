@@ -3,12 +3,39 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "afford/cell/cell.hpp"
 #include "afford/collision/collision.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/model/configuration.hpp"
 #include "afford/planning/path.hpp"
 
 namespace afford {
+
+bool generatesGoals(const Problem& problem) {
+  return !problem.goalJointValues.empty() || !problem.goalStates.empty();
+}
+
+std::vector<int> goalGenerationStates(const Problem& problem) {
+  if (!problem.goalStates.empty()) return problem.goalStates;
+  std::vector<int> states;
+  for (int s = 0; s < static_cast<int>(problem.graph->states().size()); ++s)
+    if (!problem.graph->state(s).isWaypoint() && problem.graph->state(s).numberOfGrasps() == 0)
+      states.push_back(s);
+  return states;
+}
+
+void applyGoalJointValues(const Problem& problem, Vector& q) {
+  const Model& m = *problem.model;
+  for (const auto* values : {&problem.lockedJointValues, &problem.goalJointValues})
+    for (const auto& [joint, v] : *values) setJointConfiguration(m, m.jointIndex(joint), v, q);
+}
+
+ConstraintSet goalJointLocks(const Problem& problem) {
+  ConstraintSet locks;
+  for (const auto* values : {&problem.lockedJointValues, &problem.goalJointValues})
+    for (const auto& [joint, v] : *values) locks.merge(lockedJoint(*problem.model, joint));
+  return locks;
+}
 
 const char* toString(PlannerStatus status) {
   switch (status) {

@@ -1,10 +1,82 @@
 #include "afford/planning/problem_builder.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
 
 #include "afford/graph/graph.hpp"
+#include "afford/graph/grasp_state.hpp"
+#include "afford/model/configuration.hpp"
 
 namespace afford {
+
+namespace {
+
+std::string number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+/// Throws std::invalid_argument naming `what` when values of `joint` lie outside its limits.
+void checkWithinLimits(const Model& model, JointIndex joint, const std::vector<double>& values,
+                       const std::string& what) {
+  Vector q = model.neutralConfiguration();
+  setJointConfiguration(model, joint, values, q);
+  const Joint& j = model.joints[joint];
+  for (int k = j.idxQ; k < j.idxQ + j.nq; ++k)
+    if (q[k] < model.lowerPositionLimit[k] - 1e-12 || q[k] > model.upperPositionLimit[k] + 1e-12)
+      throw std::invalid_argument(
+          what + ": coordinate " + std::to_string(k - j.idxQ) + " = " + number(q[k]) +
+          " of joint '" + j.name + "' is outside its limits [" +
+          number(model.lowerPositionLimit[k]) + ", " + number(model.upperPositionLimit[k]) + "]");
+}
+
+/// Projects q onto the state's constraints (Equality rhs from q itself) and returns how far
+/// the coordinates of `given` joints moved (2-norm of the Lie-group difference on their
+/// velocity slices). Throws std::invalid_argument naming `what` when the projection fails or
+/// moves them more than `tolerance`.
+double projectOntoState(const Problem& problem, StateIndex state,
+                        const std::set<std::string>& given, double tolerance,
+                        const std::string& what, Vector& q) {
+  const Graph& graph = *problem.graph;
+  const Model& model = *problem.model;
+  Solver solver(problem.model, graph.state(state).constraints, problem.projection);
+  solver.setRightHandSideFromConfiguration(q);
+  SolverData data(solver);
+  const Vector before = q;
+  const SolverResult result = solver.solve(data, q);
+  if (!result.converged())
+    throw std::invalid_argument(what + " cannot be projected onto state '" +
+                                graph.state(state).name + "' (" + toString(result.status) +
+                                ", error " + number(result.error) +
+                                "); give values closer to the state's constraints");
+  const Vector d = difference(model, before, q);
+  double squared = 0.0, worst = -1.0;
+  std::string worstJoint;
+  for (const std::string& name : given) {
+    const Joint& j = model.joints[model.jointIndex(name)];
+    const double n = d.segment(j.idxV, j.nv).norm();
+    squared += n * n;
+    if (n > worst) worst = n, worstJoint = name;
+  }
+  const double moved = std::sqrt(squared);
+  if (moved > tolerance)
+    throw std::invalid_argument(what + ": projecting it onto state '" + graph.state(state).name +
+                                "' moves the given values by " + number(moved) +
+                                " (above the projection tolerance " + number(tolerance) +
+                                "; joint '" + worstJoint + "' moves most, by " + number(worst) +
+                                "); give values that satisfy the state or raise the tolerance");
+  return moved;
+}
+
+bool lockedIn(const LockedJoint& lock, const State& state) {
+  return lock.states.empty() ||
+         std::find(lock.states.begin(), lock.states.end(), state.name) != lock.states.end();
+}
+
+}  // namespace
 
 std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescription& description,
                                             const ProblemOptions& options) {
@@ -12,6 +84,7 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
   problem->model = cell.model;
   problem->initial = cell.initialConfiguration;
   const Model& model = *cell.model;
+  const TaskModel& task = description.task;
 
   CollisionOptions co;
   co.margins = options.margins;
@@ -27,7 +100,60 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
   go.rules.insert(go.rules.end(), description.graphRules.begin(), description.graphRules.end());
   // The cell's weights override options of the same name: they are what the user set.
   for (const auto& [name, weight] : description.graphWeights) go.weights[name] = weight;
+  for (const LockedJoint& lock : task.lockedJoints) {
+    if (!model.findJoint(lock.joint))
+      throw std::invalid_argument("cell '" + description.name + "': locked joint '" + lock.joint +
+                                  "' is not a joint of the model");
+    checkWithinLimits(model, model.jointIndex(lock.joint), lock.values,
+                      "locked joint '" + lock.joint + "'");
+    go.lockedJoints.push_back({lock.joint, lock.states});
+  }
   problem->graph = buildGraph(cell.model, go);
+  const Graph& graph = *problem->graph;
+
+  if (task.errorThreshold) {
+    if (!(*task.errorThreshold > 0.0))
+      throw std::invalid_argument("error threshold " + number(*task.errorThreshold) +
+                                  " (must be > 0)");
+    problem->projection.errorThreshold = *task.errorThreshold;
+  }
+  if (task.maxProjectionIterations) {
+    if (*task.maxProjectionIterations < 1)
+      throw std::invalid_argument("projection iteration cap " +
+                                  std::to_string(*task.maxProjectionIterations) +
+                                  " (must be >= 1)");
+    problem->projection.maxIterations = *task.maxProjectionIterations;
+  }
+  if (!(task.projectionTolerance >= 0.0))
+    throw std::invalid_argument("projection tolerance " + number(task.projectionTolerance) +
+                                " (must be >= 0)");
+
+  StateIndex initialState = -1, goalState = -1;
+  try {
+    initialState = graspStateOf(graph, task.initialGrasps);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("initial state: " + std::string(e.what()));
+  }
+  try {
+    goalState = graspStateOf(graph, task.goalGrasps);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("goal state: " + std::string(e.what()));
+  }
+
+  std::set<std::string> givenInitial;
+  for (const auto& [joint, values] : description.initialJointValues) givenInitial.insert(joint);
+  for (const LockedJoint& lock : task.lockedJoints) {
+    if (lockedIn(lock, graph.state(initialState))) {
+      setJointConfiguration(model, model.jointIndex(lock.joint), lock.values, problem->initial);
+      givenInitial.insert(lock.joint);
+    }
+    if (lockedIn(lock, graph.state(goalState)))
+      problem->lockedJointValues[lock.joint] = lock.values;
+  }
+  if (!task.initialGrasps.empty())
+    problem->initialProjectionDistance =
+        projectOntoState(*problem, initialState, givenInitial, task.projectionTolerance,
+                         "the initial configuration", problem->initial);
 
   for (const auto& [joint, values] : description.goalJointValues) {
     if (!model.findJoint(joint))
@@ -35,8 +161,27 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
                                   joint + "'");
     problem->goalJointValues[joint] = values;
   }
+  if (!task.goalGrasps.empty() && task.goalConfiguration.empty()) problem->goalStates = {goalState};
+  if (!task.goalConfiguration.empty()) {
+    Vector q = problem->initial;
+    std::set<std::string> given;
+    for (const auto& [joint, values] : task.goalConfiguration) {
+      if (!model.findJoint(joint))
+        throw std::invalid_argument("cell '" + description.name +
+                                    "': goal configuration names unknown joint '" + joint + "'");
+      setJointConfiguration(model, model.jointIndex(joint), values, q);
+      given.insert(joint);
+    }
+    for (const auto& [joint, values] : problem->lockedJointValues)
+      setJointConfiguration(model, model.jointIndex(joint), values, q);
+    problem->goalProjectionDistance = projectOntoState(
+        *problem, goalState, given, task.projectionTolerance, "the goal configuration", q);
+    problem->goalConfigurations.push_back(q);
+    // Goal joint values given as well still generate goals, in the goal state.
+    if (!problem->goalJointValues.empty()) problem->goalStates = {goalState};
+  }
   if (options.goalConfigurationFromInitial && !description.goalJointValues.empty()) {
-    Vector q = cell.initialConfiguration;
+    Vector q = problem->initial;
     for (const auto& [joint, values] : description.goalJointValues)
       setJointConfiguration(model, model.jointIndex(joint), values, q);
     problem->goalConfigurations.push_back(q);

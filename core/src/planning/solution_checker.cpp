@@ -225,15 +225,16 @@ class Checker {
     if (d0 > o_.configurationTolerance)
       out_.add(ViolationKind::WrongStart, -1, 0.0,
                "starts " + shortNumber(d0) + " away from the problem's initial configuration");
-    if (!o_.checkGoal || (problem_.goalConfigurations.empty() && problem_.goalJointValues.empty()))
-      return;
+    if (!o_.checkGoal || (problem_.goalConfigurations.empty() && !generatesGoals(problem_))) return;
     const Vector& end = path.end();
     for (const Vector& g : problem_.goalConfigurations)
       if (g.size() == model_.nq && dist(end, g) <= o_.configurationTolerance) return;
     std::string why;
-    if (!problem_.goalJointValues.empty()) {
+    if (generatesGoals(problem_)) {
       bool all = true;
-      for (const auto& [name, values] : problem_.goalJointValues) {
+      std::map<std::string, std::vector<double>> required = problem_.lockedJointValues;
+      for (const auto& [name, values] : problem_.goalJointValues) required[name] = values;
+      for (const auto& [name, values] : required) {
         const auto j = model_.findJoint(name);
         if (!j) {
           all = false;
@@ -246,6 +247,15 @@ class Checker {
         if (d > o_.configurationTolerance) {
           all = false;
           why += " '" + name + "' is " + shortNumber(d) + " from its goal;";
+        }
+      }
+      if (!problem_.goalStates.empty()) {
+        const auto s = graph_.stateOf(end, o_.stateTolerance, false);
+        if (!s || std::find(problem_.goalStates.begin(), problem_.goalStates.end(), *s) ==
+                      problem_.goalStates.end()) {
+          all = false;
+          why += " the end is in " + (s ? stateName(*s) : std::string("no state")) +
+                 ", not in the goal state " + stateName(problem_.goalStates.front()) + ";";
         }
       }
       if (all) return;

@@ -63,6 +63,50 @@ struct GraphRule {
   bool allow = true;
 };
 
+/// A gripper holding a handle, by the Model's prefixed names ("pr2/l_gripper", "box/handle").
+struct HeldHandle {
+  std::string gripper;
+  std::string handle;
+  friend bool operator==(const HeldHandle&, const HeldHandle&) = default;
+};
+
+/// A joint held at a value (HPP's locked joint): fingers, a head, a torso, a mobile base.
+struct LockedJoint {
+  std::string joint;  ///< prefixed name
+  /// The value, in the joint's layout (CellDescription::initialJointValues); it must lie
+  /// within the joint's limits.
+  std::vector<double> values;
+  /// Names of the graph states in which it is locked (and so along every transition inside
+  /// them); empty: every state and transition.
+  std::vector<std::string> states;
+  friend bool operator==(const LockedJoint&, const LockedJoint&) = default;
+};
+
+/// What the task states beyond joint values: the graph states of the initial and goal
+/// configurations, a complete goal configuration, locked joints and the projection settings.
+/// Defaults state today's task (start and goal in the grasp-free state, nothing locked).
+struct TaskModel {
+  /// The grasps holding in the initial configuration; empty: the grasp-free state. When not
+  /// empty, the initial configuration is projected onto that state's constraints (a held
+  /// object whose pose is not given is put in its gripper).
+  std::vector<HeldHandle> initialGrasps;
+  /// The grasps holding at the goal; empty: the grasp-free state.
+  std::vector<HeldHandle> goalGrasps;
+  /// A complete goal configuration (layout as initialJointValues; joints not listed keep
+  /// their initial values), used as given: projected onto the goal state's constraints, and
+  /// refused when the projection moves it more than projectionTolerance.
+  std::map<std::string, std::vector<double>> goalConfiguration;
+  std::vector<LockedJoint> lockedJoints;
+  /// Largest distance (Lie-group, over the joints the user gave) by which projecting the
+  /// initial or the complete goal configuration onto its state may move it.
+  double projectionTolerance = 1e-3;
+  /// Newton projection settings of the problem (HPP's setErrorThreshold and
+  /// setMaxIterProjection); nullopt: the solver's defaults.
+  std::optional<double> errorThreshold;
+  std::optional<int> maxProjectionIterations;
+  friend bool operator==(const TaskModel&, const TaskModel&) = default;
+};
+
 struct CellDescription {
   std::string name;
   std::string summary;
@@ -80,6 +124,7 @@ struct CellDescription {
   /// Weights of graph transitions or chains by name (GraphOptions::weights): how often a
   /// planner picks them. Names the graph does not have are refused by buildGraph.
   std::map<std::string, double> graphWeights;
+  TaskModel task;
 };
 
 struct Cell {

@@ -34,6 +34,15 @@ struct GraphOptions {
   double preplacementDistance = 0.05;
   /// Margin of the placement 'inside' row (the contact centroid this far inside the support).
   double placementMargin = 0.0;
+  /// Joints locked in states (HPP's locked joints added to the graph): each is a constraint of
+  /// the listed grasp states (and of their waypoint states) and a leaf parameter of every
+  /// transition inside them, so it keeps the value it has where the motion starts. An empty
+  /// state list means every state. Unknown joint or state names throw std::invalid_argument.
+  struct JointLock {
+    std::string joint;
+    std::vector<std::string> states;
+  };
+  std::vector<JointLock> lockedJoints;
   /// Level-set transitions for the crossed foliation (grasps with a free grasp parameter, and
   /// releases onto a support).
   bool levelSets = true;

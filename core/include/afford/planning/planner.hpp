@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "afford/constraints/solver.hpp"
 #include "afford/model/model.hpp"
 #include "afford/planning/parameters.hpp"
 
@@ -42,9 +43,34 @@ struct Problem {
   /// object joints; layout as CellDescription::initialJointValues); every other joint is
   /// free. Planners generate goal configurations from these by projection.
   std::map<std::string, std::vector<double>> goalJointValues;
+  /// The grasp states goal configurations are generated in from goalJointValues; empty: the
+  /// grasp-free states. A goal state given here makes planners generate goals even without
+  /// goal joint values (any configuration of the state is a goal).
+  std::vector<int> goalStates;
+  /// Joints locked at these values in the goal states (layout as goalJointValues): every
+  /// generated goal configuration has them.
+  std::map<std::string, std::vector<double>> lockedJointValues;
+  /// Newton settings for projections onto states and transitions (the task's error
+  /// threshold and iteration cap).
+  SolverOptions projection;
+  /// How far projecting the initial configuration and the complete goal configuration onto
+  /// their states moved the joint values the task gives (TaskModel::projectionTolerance); 0
+  /// when nothing was projected.
+  double initialProjectionDistance = 0.0, goalProjectionDistance = 0.0;
   /// Weights of the Lie-group distance (size nv, or empty for ones).
   Vector distanceWeights;
 };
+
+/// Whether planners generate goal configurations (goal joint values or goal states given).
+bool generatesGoals(const Problem& problem);
+/// The grasp states goal configurations are generated in: Problem::goalStates, else every
+/// grasp-free grasp state of the graph.
+std::vector<int> goalGenerationStates(const Problem& problem);
+/// Writes the goal joint values and the locked joint values into q.
+void applyGoalJointValues(const Problem& problem, Vector& q);
+/// Locked-joint constraints holding the joints applyGoalJointValues writes, for projecting a
+/// sample onto a goal state without moving them.
+ConstraintSet goalJointLocks(const Problem& problem);
 
 /// When a solve must stop: the first of a wall-clock time limit, an iteration cap and a
 /// cancel flag another thread may set.

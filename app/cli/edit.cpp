@@ -41,7 +41,24 @@ struct EditOptions {
   std::optional<std::int64_t> maxIterations;
   std::optional<int> threads;
   double maxOpening = 0.1, depth = 0.035;
+  // task model
+  std::vector<std::string> grasps, states;
+  std::optional<double> tolerance, errorThreshold;
+  std::optional<int> projectionIterations;
 } o;
+
+/// "gripper=handle" pairs of set-grasps.
+std::vector<HeldHandle> graspPairs(const std::vector<std::string>& pairs) {
+  std::vector<HeldHandle> out;
+  for (const std::string& p : pairs) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+      throw std::invalid_argument("grasp '" + p +
+                                  "': write GRIPPER=HANDLE, e.g. arm/gripper=box/top");
+    out.push_back({p.substr(0, eq), p.substr(eq + 1)});
+  }
+  return out;
+}
 
 SE3 poseOf(const std::vector<double>& xyz, const std::vector<double>& rpy) {
   const Vector3 t = xyz.empty() ? Vector3::Zero() : Vector3(xyz[0], xyz[1], xyz[2]);
@@ -438,6 +455,63 @@ void addEditCommand(CLI::App& app) {
   spl->add_option("--time-limit", o.timeLimit);
   spl->add_option("--max-iterations", o.maxIterations);
   spl->add_option("--threads", o.threads);
+
+  auto* sg =
+      sub(edit, "set-grasps", "Set the grasps holding at the start (or --goal); none: free", [] {
+        return applyOne(
+            [](const ed::Project&) { return ed::setTaskGrasps(role(), graspPairs(o.grasps)); });
+      });
+  sg->add_option("grasps", o.grasps, "GRIPPER=HANDLE pairs, prefixed (e.g. arm/gripper=box/top)");
+  sg->add_flag("--goal", o.goal, "Set the goal state's grasps");
+
+  auto* gc = sub(edit, "set-goal-configuration",
+                 "Set the complete goal configuration from a JSON file {joint: [values]} "
+                 "(or --clear)",
+                 [] {
+                   return applyOne([](const ed::Project&) {
+                     std::map<std::string, std::vector<double>> values;
+                     if (!o.clear) {
+                       std::ifstream in(o.path);
+                       if (!in) throw std::invalid_argument("cannot read '" + o.path + "'");
+                       const auto j = nlohmann::json::parse(in, nullptr, false);
+                       if (j.is_discarded() || !j.is_object())
+                         throw std::invalid_argument("'" + o.path +
+                                                     "' is not a JSON object {joint: [values]}");
+                       for (const auto& [joint, v] : j.items())
+                         values[joint] = v.is_number() ? std::vector<double>{v.get<double>()}
+                                                       : v.get<std::vector<double>>();
+                     }
+                     return ed::setGoalConfiguration(std::move(values));
+                   });
+                 });
+  gc->add_option("file", o.path, "JSON file of joint values");
+  gc->add_flag("--clear", o.clear, "Remove the goal configuration");
+
+  auto* lj = sub(edit, "lock-joint", "Lock a joint at a value (in every state, or --state S)", [] {
+    return applyOne([](const ed::Project&) { return ed::lockJoint({o.name, o.values, o.states}); });
+  });
+  lj->add_option("joint", o.name, "Prefixed joint name")->required();
+  lj->add_option("values", o.values, "Value(s) in the joint's layout")->required();
+  lj->add_option("--state", o.states, "Lock only in this graph state (repeatable)");
+  sub(edit, "unlock-joint", "Remove a joint's lock",
+      [] { return applyOne([](const ed::Project&) { return ed::unlockJoint(o.name); }); })
+      ->add_option("joint", o.name)
+      ->required();
+
+  auto* sp =
+      sub(edit, "set-projection", "Set projection tolerance and solver settings (given only)", [] {
+        return applyOne([](const ed::Project& project) {
+          const TaskModel& t = project.cell().task;
+          return ed::setProjectionSettings(
+              o.tolerance.value_or(t.projectionTolerance),
+              o.errorThreshold ? o.errorThreshold : t.errorThreshold,
+              o.projectionIterations ? o.projectionIterations : t.maxProjectionIterations);
+        });
+      });
+  sp->add_option("--tolerance", o.tolerance,
+                 "Largest move of the given values when projecting initial/goal");
+  sp->add_option("--error-threshold", o.errorThreshold, "Newton error threshold");
+  sp->add_option("--max-iterations", o.projectionIterations, "Newton iteration cap");
 
   sub(edit, "undo", "Undo the last command of the log", [] {
     return withProject([](ed::Project& project) {

@@ -7,6 +7,7 @@
 
 #include "afford/cell/examples.hpp"
 #include "afford/graph/graph.hpp"
+#include "afford/graph/grasp_state.hpp"
 #include "afford/io/urdf.hpp"
 #include "afford/planning/diagnostics.hpp"
 #include "afford/storage/project_database.hpp"
@@ -103,6 +104,67 @@ storage::ProjectDatabase openReadOnly(const std::string& file) {
   return storage::ProjectDatabase::open(file, o);
 }
 
+/// The task model (CellDescription::task) with the states it names in the graph.
+nlohmann::json taskJson(const TaskModel& task, const Problem& problem) {
+  const Graph& graph = *problem.graph;
+  nlohmann::json j;
+  for (const auto& [key, grasps] : {std::pair{"initial_grasps", &task.initialGrasps},
+                                    std::pair{"goal_grasps", &task.goalGrasps}}) {
+    j[key] = nlohmann::json::array();
+    for (const HeldHandle& g : *grasps)
+      j[key].push_back({{"gripper", g.gripper}, {"handle", g.handle}});
+  }
+  j["initial_state"] = graph.state(graspStateOf(graph, task.initialGrasps)).name;
+  j["goal_state"] = graph.state(graspStateOf(graph, task.goalGrasps)).name;
+  j["goal_configuration"] = nlohmann::json::object();
+  for (const auto& [joint, values] : task.goalConfiguration)
+    j["goal_configuration"][joint] = values;
+  j["locked_joints"] = nlohmann::json::array();
+  for (const LockedJoint& l : task.lockedJoints)
+    j["locked_joints"].push_back({{"joint", l.joint}, {"value", l.values}, {"states", l.states}});
+  j["projection"] = {{"tolerance", task.projectionTolerance},
+                     {"error_threshold", task.errorThreshold ? nlohmann::json(*task.errorThreshold)
+                                                             : nlohmann::json()},
+                     {"max_iterations", task.maxProjectionIterations
+                                            ? nlohmann::json(*task.maxProjectionIterations)
+                                            : nlohmann::json()},
+                     {"initial_moved", problem.initialProjectionDistance},
+                     {"goal_moved", problem.goalProjectionDistance}};
+  return j;
+}
+
+void printTask(const nlohmann::json& t) {
+  std::cout << "  initial state: " << t["initial_state"].get<std::string>()
+            << "
+      goal state : " << t[" goal_state
+                   "].get<std::string>() << "
+                   ";
+                   for (const auto& [joint, values] : t["goal_configuration"].items()) {
+    std::cout << "  goal configuration " << joint << ":";
+    for (const auto& v : values) std::cout << " " << v.get<double>();
+    std::cout << "
+                 ";
+  }
+  for (const auto& l : t["locked_joints"]) {
+    std::cout << "  locked " << l["joint"].get<std::string>() << " at";
+    for (const auto& v : l["value"]) std::cout << " " << v.get<double>();
+    std::cout << (l["states"].empty() ? " in every state" : " in");
+    for (const auto& s : l["states"]) std::cout << " '" << s.get<std::string>() << "'";
+    std::cout << "
+                 ";
+  }
+  const auto& p = t["projection"];
+  std::cout << "  projection: tolerance " << p["tolerance"].get<double>() << ", error threshold "
+            << (p["error_threshold"].is_null() ? std::string("default")
+                                               : p["error_threshold"].dump())
+            << ", iteration cap "
+            << (p["max_iterations"].is_null() ? std::string("default") : p["max_iterations"].dump())
+            << "; initial moved " << p["initial_moved"].get<double>() << ", goal moved "
+            << p["goal_moved"].get<double>()
+            << "
+               ";
+}
+
 int runInfo(const FileOptions& o) {
   const auto db = openReadOnly(o.file);
   const CellDescription cell = db.loadCell();
@@ -130,6 +192,7 @@ int runInfo(const FileOptions& o) {
                 {"transitions", problem->graph->transitions().size()}};
   for (const auto& [joint, values] : cell.initialJointValues) j["initial"][joint] = values;
   for (const auto& [joint, values] : cell.goalJointValues) j["goal"][joint] = values;
+  j["task"] = taskJson(cell.task, *problem);
   j["settings"] = {{"planner", settings.planner},      {"parameters", settings.plannerParameters},
                    {"optimizer", settings.optimizer},  {"seed", settings.seed},
                    {"time_limit", settings.timeLimit}, {"threads", settings.threads}};
@@ -164,6 +227,7 @@ int runInfo(const FileOptions& o) {
     for (double v : values) std::cout << " " << v;
     std::cout << "\n";
   }
+  printTask(j["task"]);
   std::cout << "solve settings: planner " << settings.planner << ", optimizer "
             << settings.optimizer << ", seed " << settings.seed << ", time limit "
             << settings.timeLimit << " s, threads " << settings.threads << "\nruns:\n";

@@ -25,6 +25,7 @@ Slice capture(const ProjectState& state) {
   s.goalJointValues = state.cell.goalJointValues;
   s.graphRules = state.cell.graphRules;
   s.graphWeights = state.cell.graphWeights;
+  s.task = state.cell.task;
   s.settings = state.settings;
   return s;
 }
@@ -51,6 +52,7 @@ void restore(ProjectState& state, const Slice& s) {
   c.goalJointValues = s.goalJointValues;
   c.graphRules = s.graphRules;
   c.graphWeights = s.graphWeights;
+  c.task = s.task;
   state.settings = s.settings;
 }
 
@@ -110,6 +112,32 @@ std::string renamePrefixIn(const std::string& text, const std::string& from,
 
 bool mentionsPrefix(const std::string& text, const std::string& prefix) {
   return renamePrefixIn(text, prefix, prefix + "\x01") != text;
+}
+
+void renamePrefixInTask(TaskModel& task, const std::string& from, const std::string& to) {
+  for (auto* grasps : {&task.initialGrasps, &task.goalGrasps})
+    for (HeldHandle& g : *grasps) {
+      g.gripper = renamePrefixIn(g.gripper, from, to);
+      g.handle = renamePrefixIn(g.handle, from, to);
+    }
+  std::map<std::string, std::vector<double>> goal;
+  for (auto& [joint, v] : task.goalConfiguration) goal[renamePrefixIn(joint, from, to)] = v;
+  task.goalConfiguration = std::move(goal);
+  for (LockedJoint& l : task.lockedJoints) {
+    l.joint = renamePrefixIn(l.joint, from, to);
+    for (std::string& state : l.states) state = renamePrefixIn(state, from, to);
+  }
+}
+
+void removePrefixFromTask(TaskModel& task, const std::string& prefix) {
+  for (auto* grasps : {&task.initialGrasps, &task.goalGrasps})
+    std::erase_if(*grasps, [&](const HeldHandle& g) {
+      return mentionsPrefix(g.gripper, prefix) || mentionsPrefix(g.handle, prefix);
+    });
+  std::erase_if(task.goalConfiguration,
+                [&](const auto& e) { return mentionsPrefix(e.first, prefix); });
+  std::erase_if(task.lockedJoints,
+                [&](const LockedJoint& l) { return mentionsPrefix(l.joint, prefix); });
 }
 
 std::vector<double> rootJointValues(const CellPart& part, const SE3& worldPose) {

@@ -19,12 +19,45 @@ struct Slice {
   std::map<std::string, std::vector<double>> initialJointValues, goalJointValues;
   std::vector<GraphRule> graphRules;
   std::map<std::string, double> graphWeights;
+  TaskModel task;
   SolveSettings settings;
 };
 
 Slice capture(const ProjectState& state);
 /// Writes the slice back; the sources of the parts stay. Precondition: as many parts.
 void restore(ProjectState& state, const Slice& slice);
+
+// Commands that leave the list of parts as it is: they compute the Slice after them from the
+// state (throwing on bad input before anything is touched), then commit by restoring it.
+// Undo restores the Slice captured before. A Slice holds no model source, so it is cheap.
+
+class SliceCommand : public Command {
+ protected:
+  /// The state after the command, from the state before; throws on bad input.
+  virtual Slice compute(const ProjectState& state) const = 0;
+  virtual std::vector<Change> changes() const = 0;
+
+  std::vector<Change> doApply(ProjectState& state) override {
+    Slice before = capture(state);
+    Slice after = compute(state);
+    before_ = std::move(before);
+    after_ = std::move(after);
+    restore(state, after_);
+    return changes();
+  }
+  std::vector<Change> doRedo(ProjectState& state) override {
+    restore(state, after_);
+    return changes();
+  }
+  std::vector<Change> doUndo(ProjectState& state) override {
+    restore(state, before_);
+    return changes();
+  }
+  /// For drags: keep the start of this one and the end of `next`.
+  void takeEndOf(const SliceCommand& next) { after_ = next.after_; }
+
+  Slice before_, after_;
+};
 
 /// Import options for buildCell from embedded sources: no ROS package path lookups.
 const ImportOptions& importOptions();
@@ -43,6 +76,17 @@ void checkLink(const RobotDescription& robot, const std::string& link, const std
 std::string renamePrefixIn(const std::string& text, const std::string& from, const std::string& to);
 /// Whether `text` names something of part `prefix` ("prefix/..." starting a name).
 bool mentionsPrefix(const std::string& text, const std::string& prefix);
+
+/// The task with every name of part `from` renamed to `to` / every entry naming part
+/// `prefix` removed (grasps, goal configuration values, locked joints).
+void renamePrefixInTask(TaskModel& task, const std::string& from, const std::string& to);
+void removePrefixFromTask(TaskModel& task, const std::string& prefix);
+
+/// The parameter `name` of a command's log form; throws std::invalid_argument when missing.
+const nlohmann::json& parameter(const nlohmann::json& p, const char* name);
+/// The task-model commands (task_commands.cpp) from their log form, or nullptr for another
+/// type.
+CommandPtr taskCommandFromJson(const std::string& type, const nlohmann::json& p);
 
 /// Values of the part's floating or planar root joint for world_M_root = worldPose. Throws
 /// std::invalid_argument when the part's root is fixed or of another type.

@@ -26,39 +26,6 @@ JointRole jointRoleFromString(const std::string& text) {
 
 namespace {
 
-// ---------------------------------------------------------------------------------------------
-// Commands that leave the list of parts as it is: they compute the Slice after them from the
-// state (throwing on bad input before anything is touched), then commit by restoring it.
-// Undo restores the Slice captured before. A Slice holds no model source, so it is cheap.
-
-class SliceCommand : public Command {
- protected:
-  /// The state after the command, from the state before; throws on bad input.
-  virtual Slice compute(const ProjectState& state) const = 0;
-  virtual std::vector<Change> changes() const = 0;
-
-  std::vector<Change> doApply(ProjectState& state) override {
-    Slice before = capture(state);
-    Slice after = compute(state);
-    before_ = std::move(before);
-    after_ = std::move(after);
-    restore(state, after_);
-    return changes();
-  }
-  std::vector<Change> doRedo(ProjectState& state) override {
-    restore(state, after_);
-    return changes();
-  }
-  std::vector<Change> doUndo(ProjectState& state) override {
-    restore(state, before_);
-    return changes();
-  }
-  /// For drags: keep the start of this one and the end of `next`.
-  void takeEndOf(const SliceCommand& next) { after_ = next.after_; }
-
-  Slice before_, after_;
-};
-
 void checkFinite(const SE3& pose, const std::string& what) {
   if (!pose.R.allFinite() || !pose.t.allFinite())
     throw std::invalid_argument(what + " is not finite");
@@ -140,6 +107,7 @@ class RemovePart : public Command {
       std::erase_if(*values, [&](const auto& e) { return e.first.starts_with(p); });
     std::erase_if(after_.graphWeights,
                   [&](const auto& e) { return mentionsPrefix(e.first, prefix_); });
+    removePrefixFromTask(after_.task, prefix_);
     return doRedo(state);
   }
   std::vector<Change> doRedo(ProjectState& state) override {
@@ -188,6 +156,7 @@ class RenamePart : public SliceCommand {
     std::map<std::string, double> weights;
     for (auto& [name, w] : s.graphWeights) weights[renamePrefixIn(name, from_, to_)] = w;
     s.graphWeights = std::move(weights);
+    renamePrefixInTask(s.task, from_, to_);
     return s;
   }
   std::vector<Change> changes() const override {
@@ -629,13 +598,13 @@ class SetSolveSettings : public SliceCommand {
   SolveSettings settings_;
 };
 
+}  // namespace
+
 const json& parameter(const json& p, const char* name) {
   if (!p.is_object() || !p.contains(name))
     throw std::invalid_argument(std::string("command log: missing parameter '") + name + "'");
   return p.at(name);
 }
-
-}  // namespace
 
 CommandPtr importPart(CellPart part) {
   return std::make_unique<ImportPart>(std::move(part));
@@ -787,6 +756,7 @@ CommandPtr commandFromJson(const json& entry) {
                           w.is_null() ? std::nullopt : std::optional(w.get<double>()));
   }
   if (type == "set-planner") return setSolveSettings(settingsFromJson(parameter(p, "settings")));
+  if (CommandPtr task = taskCommandFromJson(type, p)) return task;
   throw std::invalid_argument("command log: unknown command '" + type + "'");
 }
 

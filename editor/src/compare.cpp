@@ -141,6 +141,15 @@ std::vector<std::string> differences(const CellDescription& a, const CellDescrip
   }
   for (const auto& [name, w] : b.graphWeights)
     if (!a.graphWeights.count(name)) r.expect(false, "graphWeights['" + name + "']");
+  const TaskModel &x = a.task, &y = b.task;
+  r.expect(x.initialGrasps == y.initialGrasps, "task.initialGrasps");
+  r.expect(x.goalGrasps == y.goalGrasps, "task.goalGrasps");
+  compareValues(r, x.goalConfiguration, y.goalConfiguration, "task.goalConfiguration");
+  r.expect(x.lockedJoints == y.lockedJoints, "task.lockedJoints");
+  r.expect(same(x.projectionTolerance, y.projectionTolerance) &&
+               x.errorThreshold == y.errorThreshold &&
+               x.maxProjectionIterations == y.maxProjectionIterations,
+           "task projection settings");
   return r.lines;
 }
 

@@ -279,6 +279,47 @@ SolveSettings settingsFromJson(const json& j) {
   return s;
 }
 
+namespace {
+
+json taskToJson(const TaskModel& t) {
+  json grasps[2];
+  for (int k = 0; k < 2; ++k) {
+    grasps[k] = json::array();
+    for (const HeldHandle& g : k == 0 ? t.initialGrasps : t.goalGrasps)
+      grasps[k].push_back({{"gripper", g.gripper}, {"handle", g.handle}});
+  }
+  json locks = json::array();
+  for (const LockedJoint& l : t.lockedJoints)
+    locks.push_back({{"joint", l.joint}, {"values", l.values}, {"states", l.states}});
+  return {{"initialGrasps", grasps[0]},
+          {"goalGrasps", grasps[1]},
+          {"goalConfiguration", valueMap(t.goalConfiguration)},
+          {"lockedJoints", locks},
+          {"projectionTolerance", number(t.projectionTolerance)},
+          {"errorThreshold", t.errorThreshold ? json(*t.errorThreshold) : json()},
+          {"maxProjectionIterations",
+           t.maxProjectionIterations ? json(*t.maxProjectionIterations) : json()}};
+}
+
+TaskModel taskFromJson(const json& j) {
+  TaskModel t;
+  for (int k = 0; k < 2; ++k)
+    for (const json& g : field(j, k == 0 ? "initialGrasps" : "goalGrasps"))
+      (k == 0 ? t.initialGrasps : t.goalGrasps)
+          .push_back({textField(g, "gripper"), textField(g, "handle")});
+  t.goalConfiguration = valueMapFrom(field(j, "goalConfiguration"), "goalConfiguration");
+  for (const json& l : field(j, "lockedJoints"))
+    t.lockedJoints.push_back({textField(l, "joint"), field(l, "values").get<std::vector<double>>(),
+                              field(l, "states").get<std::vector<std::string>>()});
+  t.projectionTolerance = numberField(j, "projectionTolerance");
+  if (const json& v = field(j, "errorThreshold"); !v.is_null()) t.errorThreshold = v.get<double>();
+  if (const json& v = field(j, "maxProjectionIterations"); !v.is_null())
+    t.maxProjectionIterations = v.get<int>();
+  return t;
+}
+
+}  // namespace
+
 json toJson(const ProjectState& state) {
   const CellDescription& c = state.cell;
   json parts = json::array(), rules = json::array(), weights = json::object();
@@ -292,7 +333,8 @@ json toJson(const ProjectState& state) {
             {"initialJointValues", valueMap(c.initialJointValues)},
             {"goalJointValues", valueMap(c.goalJointValues)},
             {"graphRules", rules},
-            {"graphWeights", weights}}},
+            {"graphWeights", weights},
+            {"task", taskToJson(c.task)}}},
           {"settings", toJson(state.settings)}};
 }
 
@@ -308,6 +350,8 @@ ProjectState stateFromJson(const json& j) {
   for (const json& r : field(c, "graphRules")) state.cell.graphRules.push_back(ruleFromJson(r));
   for (const auto& [name, w] : field(c, "graphWeights").items())
     state.cell.graphWeights[name] = numberFrom(w, "graphWeights");
+  // States written before the task model have no "task": the default task.
+  if (c.contains("task")) state.cell.task = taskFromJson(c.at("task"));
   state.settings = settingsFromJson(field(j, "settings"));
   return state;
 }

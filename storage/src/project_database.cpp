@@ -206,6 +206,8 @@ struct ProjectDatabase::Impl {
   void migrate();
   void markInterruptedRuns();
   void writeCell(const CellDescription& cell);
+  void writeTask(const TaskModel& task);
+  TaskModel readTask();
   void writePart(const CellPart& part, int position);
   void writeSettings(const SolveSettings& settings);
 };
@@ -455,6 +457,103 @@ void ProjectDatabase::Impl::writePart(const CellPart& part, int position) {
   }
 }
 
+void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
+  const char* context = "saving the task";
+  connection.execute(
+      "DELETE FROM task_grasps; DELETE FROM goal_configuration; "
+      "DELETE FROM locked_joint_states; DELETE FROM locked_joints;",
+      context);
+  {
+    Statement s(connection,
+                "INSERT INTO task_grasps (role, position, gripper, handle) VALUES (?, ?, ?, ?)",
+                context);
+    for (const auto& [role, grasps] :
+         {std::pair{"initial", &task.initialGrasps}, std::pair{"goal", &task.goalGrasps}})
+      for (std::size_t k = 0; k < grasps->size(); ++k) {
+        s.bindAll(role, int(k), (*grasps)[k].gripper, (*grasps)[k].handle);
+        s.run();
+      }
+  }
+  {
+    Statement s(connection, "INSERT INTO goal_configuration (joint, vals) VALUES (?, ?)", context);
+    for (const auto& [joint, v] : task.goalConfiguration) {
+      const std::string bytes = detail::encodeDoubles(v);
+      s.bindAll(joint, BlobView{bytes});
+      s.run();
+    }
+  }
+  {
+    Statement lock(connection, "INSERT INTO locked_joints (position, joint, vals) VALUES (?, ?, ?)",
+                   context);
+    Statement state(connection,
+                    "INSERT INTO locked_joint_states (lock_position, position, state) "
+                    "VALUES (?, ?, ?)",
+                    context);
+    for (std::size_t k = 0; k < task.lockedJoints.size(); ++k) {
+      const LockedJoint& l = task.lockedJoints[k];
+      const std::string bytes = detail::encodeDoubles(l.values);
+      lock.bindAll(int(k), l.joint, BlobView{bytes});
+      lock.run();
+      for (std::size_t i = 0; i < l.states.size(); ++i) {
+        state.bindAll(int(k), int(i), l.states[i]);
+        state.run();
+      }
+    }
+  }
+  Statement s(connection,
+              "INSERT OR REPLACE INTO task_settings (id, projection_tolerance, error_threshold, "
+              "max_projection_iterations) VALUES (1, ?, ?, ?)",
+              context);
+  s.bind(1, task.projectionTolerance);
+  s.bind(2, task.errorThreshold);
+  s.bind(3, task.maxProjectionIterations);
+  s.run();
+}
+
+TaskModel ProjectDatabase::Impl::readTask() {
+  const char* context = "reading the task";
+  Connection& c = connection;
+  TaskModel task;
+  {
+    Statement s(c, "SELECT role, gripper, handle FROM task_grasps ORDER BY role, position",
+                context);
+    while (s.step())
+      (s.text(0) == "goal" ? task.goalGrasps : task.initialGrasps)
+          .push_back({s.text(1), s.text(2)});
+  }
+  {
+    Statement s(c, "SELECT joint, vals FROM goal_configuration ORDER BY joint", context);
+    while (s.step()) task.goalConfiguration[s.text(0)] = detail::decodeDoubles(s.blob(1));
+  }
+  {
+    Statement locks(c, "SELECT position, joint, vals FROM locked_joints ORDER BY position",
+                    context);
+    Statement states(c,
+                     "SELECT state FROM locked_joint_states WHERE lock_position = ? "
+                     "ORDER BY position",
+                     context);
+    while (locks.step()) {
+      LockedJoint l;
+      l.joint = locks.text(1);
+      l.values = detail::decodeDoubles(locks.blob(2));
+      states.bind(1, locks.integer(0));
+      while (states.step()) l.states.push_back(states.text(0));
+      states.reset();
+      task.lockedJoints.push_back(std::move(l));
+    }
+  }
+  Statement s(c,
+              "SELECT projection_tolerance, error_threshold, max_projection_iterations "
+              "FROM task_settings WHERE id = 1",
+              context);
+  if (s.step()) {
+    task.projectionTolerance = s.real(0);
+    if (!s.isNull(1)) task.errorThreshold = s.real(1);
+    if (!s.isNull(2)) task.maxProjectionIterations = static_cast<int>(s.integer(2));
+  }
+  return task;
+}
+
 void ProjectDatabase::Impl::writeCell(const CellDescription& cell) {
   const char* context = "saving the cell";
   connection.execute("DELETE FROM parts; DELETE FROM joint_values; DELETE FROM graph_rules;",
@@ -495,6 +594,7 @@ void ProjectDatabase::Impl::writeCell(const CellDescription& cell) {
       s.run();
     }
   }
+  writeTask(cell.task);
   // Mesh bytes are shared by content: drop those no part refers to any more.
   connection.execute("DELETE FROM meshes WHERE hash NOT IN (SELECT hash FROM part_meshes)",
                      context);
@@ -634,6 +734,7 @@ CellDescription ProjectDatabase::loadCell() const {
       Statement s(c, "SELECT name, weight FROM graph_weights ORDER BY name", context);
       while (s.step()) cell.graphWeights[s.text(0)] = s.real(1);
     }
+    cell.task = impl_->readTask();
   } catch (const std::invalid_argument& e) {
     throw impl_->damaged(e.what());
   }

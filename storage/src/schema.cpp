@@ -227,10 +227,46 @@ CREATE TABLE command_log (
 );
 )sql";
 
+// Version 5: the task model beyond joint values (CellDescription::task): the grasps holding
+// in the initial and goal states, a complete goal configuration, locked joints (in every
+// state, or in the states listed) and the projection settings. Version-4 files had none of
+// these: their task is today's default (both ends grasp-free, nothing locked).
+const char* const kVersion5 = R"sql(
+CREATE TABLE task_grasps (
+  role TEXT NOT NULL CHECK (role IN ('initial', 'goal')),
+  position INTEGER NOT NULL,
+  gripper TEXT NOT NULL,
+  handle TEXT NOT NULL,
+  PRIMARY KEY (role, position)
+);
+CREATE TABLE goal_configuration (
+  joint TEXT PRIMARY KEY,
+  vals BLOB NOT NULL
+);
+CREATE TABLE locked_joints (
+  position INTEGER PRIMARY KEY,
+  joint TEXT NOT NULL,
+  vals BLOB NOT NULL
+);
+CREATE TABLE locked_joint_states (
+  lock_position INTEGER NOT NULL REFERENCES locked_joints(position) ON DELETE CASCADE,
+  position INTEGER NOT NULL,
+  state TEXT NOT NULL,
+  PRIMARY KEY (lock_position, position)
+);
+CREATE TABLE task_settings (
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  projection_tolerance REAL NOT NULL CHECK (projection_tolerance >= 0),
+  error_threshold REAL CHECK (error_threshold > 0),
+  max_projection_iterations INTEGER CHECK (max_projection_iterations >= 1)
+);
+INSERT INTO task_settings (id, projection_tolerance) VALUES (1, 1e-3);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4};
+  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5};
   return steps;
 }
 
@@ -248,6 +284,10 @@ std::vector<std::string> requiredTables(int version) {
       tables.push_back(t);
   if (version >= 4)
     for (const char* t : {"graph_weights", "command_log"}) tables.push_back(t);
+  if (version >= 5)
+    for (const char* t : {"task_grasps", "goal_configuration", "locked_joints",
+                          "locked_joint_states", "task_settings"})
+      tables.push_back(t);
   return tables;
 }
 

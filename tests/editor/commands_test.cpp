@@ -115,6 +115,19 @@ std::vector<Case> everyCommand() {
        }},
       {"set-weight", [] { return setGraphWeight("loop | f", 3.0); }},
       {"set-planner", [settings] { return setSolveSettings(settings); }},
+      {"set-grasps",
+       [] {
+         return setTaskGrasps(JointRole::Goal, {{"arm/gripper", "box/top"}});
+       }},
+      {"set-goal-configuration",
+       [] {
+         return setGoalConfiguration({{"arm/elbow_joint", {0.7}}});
+       }},
+      {"lock-joint",
+       [] {
+         return lockJoint({"arm/wrist_1_joint", {0.1}, {"free"}});
+       }},
+      {"set-projection", [] { return setProjectionSettings(0.02, 1e-6, 30); }},
   };
 }
 
@@ -180,6 +193,24 @@ TEST(EditorCommands, RefusedCommandsChangeNothing) {
       [] { return setGraphWeight("no such transition", 1.0); },
       [] { return setGraphWeight("loop | f", -1.0); },
       [&] { return setSolveSettings(badSettings); },
+      [] {
+        return setTaskGrasps(JointRole::Goal, {{"arm/gripper", "box/no_such_handle"}});
+      },
+      [] {
+        return setTaskGrasps(JointRole::Initial,
+                             {{"arm/gripper", "box/top"}, {"arm/gripper", "box/top_crossed"}});
+      },
+      [] {
+        return setGoalConfiguration({{"arm/no_joint", {0.1}}});
+      },
+      [] {
+        return lockJoint({"arm/wrist_1_joint", {100.0}, {}});
+      },  // outside the limits
+      [] {
+        return lockJoint({"arm/wrist_1_joint", {0.1}, {"no such state"}});
+      },
+      [] { return unlockJoint("arm/wrist_1_joint"); },  // not locked
+      [] { return setProjectionSettings(-1.0, std::nullopt, std::nullopt); },
   };
   Project project(pickPlace());
   const ProjectState before = project.state();

@@ -139,7 +139,7 @@ TEST(StorageFiles, Version3FilesAreUpgradedWithoutWeightsOrCommandLog) {
   test::rawSql(file, std::string(detail::migrations()[0]) + detail::migrations()[1] +
                          "PRAGMA user_version = 3;");
   auto db = ProjectDatabase::open(file);
-  EXPECT_EQ(db.schemaVersion(), 4);
+  EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
   expectVersion1Data(db);
   EXPECT_TRUE(db.loadCell().graphWeights.empty());
   EXPECT_TRUE(db.loadCommandLog().empty());
@@ -337,6 +337,37 @@ TEST(StorageFiles, ReadersDoNotWaitForAWriterAndWritersTimeOut) {
   auto db = ProjectDatabase::open(file, impatient);
   EXPECT_EQ(db.loadCell().name, "being edited");
   EXPECT_NO_THROW(db.saveSettings(SolveSettings()));
+}
+
+TEST(StorageFiles, Version4FilesAreUpgradedWithTheDefaultTaskAndStoreTheTaskModel) {
+  TempFolder dir;
+  const auto file = dir / "v4.afford";
+  writeVersion1(file);
+  test::rawSql(file, std::string(detail::migrations()[0]) + detail::migrations()[1] +
+                         detail::migrations()[2] + "PRAGMA user_version = 4;");
+  auto db = ProjectDatabase::open(file);
+  EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
+  expectVersion1Data(db);
+  EXPECT_TRUE(db.check().empty());
+  CellDescription cell = db.loadCell();
+  EXPECT_EQ(cell.task, TaskModel());  // a version-4 task: both ends grasp-free, nothing locked
+  // Every field of the task model survives a save and a reopen.
+  cell.task.initialGrasps = {{"pr2/l_gripper", "box/handle"}};
+  cell.task.goalGrasps = {{"pr2/l_gripper", "box/handle"}, {"pr2/r_gripper", "box/handle2"}};
+  cell.task.goalConfiguration["box/root_joint"] = {1, 2, 3, 0, 0, 0, 1};
+  cell.task.lockedJoints = {
+      {"pr2/torso_lift_joint", {0.2}, {}},
+      {"pr2/head_pan_joint", {0.1}, {"free", "pr2/l_gripper grasps box/handle"}}};
+  cell.task.projectionTolerance = 0.25;
+  cell.task.errorThreshold = 1e-4;
+  cell.task.maxProjectionIterations = 40;
+  db.saveCell(cell);
+  EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
+  // Unset settings read back unset.
+  cell.task.errorThreshold.reset();
+  cell.task.maxProjectionIterations.reset();
+  db.saveCell(cell);
+  EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
 }
 
 }  // namespace

@@ -61,6 +61,21 @@ void setJointConfiguration(const Model& model, JointIndex joint, const std::vect
   }
 }
 
+void checkWithinLimits(const Model& model, JointIndex joint, const std::vector<double>& values,
+                       const std::string& what) {
+  Vector q = model.neutralConfiguration();
+  setJointConfiguration(model, joint, values, q);
+  const Joint& j = model.joints[joint];
+  for (int k = j.idxQ; k < j.idxQ + j.nq; ++k)
+    if (q[k] < model.lowerPositionLimit[k] - 1e-12 || q[k] > model.upperPositionLimit[k] + 1e-12) {
+      std::ostringstream m;
+      m << what << ": coordinate " << k - j.idxQ << " = " << q[k] << " of joint '" << j.name
+        << "' is outside its limits [" << model.lowerPositionLimit[k] << ", "
+        << model.upperPositionLimit[k] << "]; give a value within them";
+      throw std::invalid_argument(m.str());
+    }
+}
+
 void embedMeshes(ModelSource& source, const ImportOptions& options,
                  std::vector<std::string>* warnings) {
   ImportOptions scan = options;

@@ -67,6 +67,15 @@ std::string lowercase(std::string s) {
   return s;
 }
 
+/// A gripper, handle or joint name of the task, kept with its place in the file until the
+/// cell is built and the name can be checked.
+struct NamedEntry {
+  std::string name;
+  enum class Kind { Gripper, Handle, Joint } kind = Kind::Joint;
+  SourceLocation where;
+  std::vector<double> values;  ///< a locked joint's value
+};
+
 /// A joint or object value of `initial`/`goal`, kept with its place in the file until the cell
 /// is built and the joint can be checked.
 struct ValueEntry {
@@ -120,6 +129,16 @@ class SceneReader {
     if (const Node n = root["initial"]) initial = readValues(n, "initial", scene.cell);
     if (const Node n = root["goal"]) goal = readValues(n, "goal", scene.cell);
     if (const Node n = root["rules"]) scene.cell.graphRules = readRules(n);
+    std::vector<ValueEntry> goalConfiguration;
+    std::vector<NamedEntry> grasps, locks;
+    TaskModel& task = scene.cell.task;
+    if (const Node n = root["initial_grasps"])
+      task.initialGrasps = readGrasps(n, "initial_grasps", grasps);
+    if (const Node n = root["goal_grasps"]) task.goalGrasps = readGrasps(n, "goal_grasps", grasps);
+    if (const Node n = root["goal_configuration"])
+      goalConfiguration = readValues(n, "goal_configuration", scene.cell);
+    if (const Node n = root["locked_joints"]) task.lockedJoints = readLocks(n, locks);
+    if (const Node n = root["projection"]) readProjection(n, task);
     if (const Node n = root["planner"]) scene.settings = readPlanner(n);
 
     // Embedded first, so that the check below builds the cell from the embedded bytes as a
@@ -127,16 +146,29 @@ class SceneReader {
     if (options_.embedMeshes)
       for (CellPart& part : scene.cell.parts)
         embedMeshes(part.source, importOptions_, &scene.warnings);
-    checkAgainstModel(scene, initial, goal);
+    checkAgainstModel(scene, initial, goal, goalConfiguration, grasps, locks);
     for (const ValueEntry& e : initial) scene.cell.initialJointValues[e.joint] = e.values;
     for (const ValueEntry& e : goal) scene.cell.goalJointValues[e.joint] = e.values;
+    for (const ValueEntry& e : goalConfiguration) task.goalConfiguration[e.joint] = e.values;
     return scene;
   }
 
  private:
-  inline static const std::vector<std::string> kTopKeys = {
-      "name",        "summary", "package_paths", "robots", "objects",
-      "environment", "initial", "goal",          "rules",  "planner"};
+  inline static const std::vector<std::string> kTopKeys = {"name",
+                                                           "summary",
+                                                           "package_paths",
+                                                           "robots",
+                                                           "objects",
+                                                           "environment",
+                                                           "initial",
+                                                           "goal",
+                                                           "rules",
+                                                           "planner",
+                                                           "initial_grasps",
+                                                           "goal_grasps",
+                                                           "goal_configuration",
+                                                           "locked_joints",
+                                                           "projection"};
 
   // --- errors and basic values ---------------------------------------------------------------
 
@@ -695,6 +727,82 @@ class SceneReader {
     return rules;
   }
 
+  std::vector<HeldHandle> readGrasps(const Node& n, const std::string& path,
+                                     std::vector<NamedEntry>& names) const {
+    requireList(n, path, "a list of grasps {gripper: prefix/gripper, handle: prefix/handle}");
+    std::vector<HeldHandle> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string p = path + "[" + std::to_string(i) + "]";
+      const Node g = n[i];
+      requireMap(g, p, "a grasp {gripper: prefix/gripper, handle: prefix/handle}");
+      checkKeys(g, p, {"gripper", "handle"});
+      HeldHandle h;
+      for (const char* key : {"gripper", "handle"}) {
+        if (!g[key]) fail(g, p, std::string("missing '") + key + "'");
+        const std::string value = name(g[key], p + "." + key);
+        (std::string(key) == "gripper" ? h.gripper : h.handle) = value;
+        names.push_back(
+            {value,
+             std::string(key) == "gripper" ? NamedEntry::Kind::Gripper : NamedEntry::Kind::Handle,
+             at(g[key], p + "." + key),
+             {}});
+      }
+      out.push_back(std::move(h));
+    }
+    return out;
+  }
+
+  std::vector<LockedJoint> readLocks(const Node& n, std::vector<NamedEntry>& names) const {
+    const char* what = "a list of locked joints {joint: prefix/joint, value: v, states: [...]}";
+    requireList(n, "locked_joints", what);
+    std::vector<LockedJoint> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string p = "locked_joints[" + std::to_string(i) + "]";
+      const Node l = n[i];
+      requireMap(l, p, what);
+      checkKeys(l, p, {"joint", "value", "states"});
+      LockedJoint lock;
+      if (!l["joint"]) fail(l, p, "missing 'joint' (a prefixed joint name)");
+      lock.joint = name(l["joint"], p + ".joint");
+      if (!l["value"])
+        fail(l, p,
+             "missing 'value' (the joint's value, or a list for a "
+             "multi-coordinate joint)");
+      const Node v = l["value"];
+      lock.values = v.IsSequence() ? numbers(v, p + ".value", 0, "the joint's configuration")
+                                   : std::vector<double>{number(v, p + ".value")};
+      if (const Node st = l["states"]) {
+        requireList(st, p + ".states", "a list of graph state names");
+        for (std::size_t k = 0; k < st.size(); ++k)
+          lock.states.push_back(text(st[k], p + ".states[" + std::to_string(k) + "]"));
+      }
+      names.push_back(
+          {lock.joint, NamedEntry::Kind::Joint, at(l["joint"], p + ".joint"), lock.values});
+      out.push_back(std::move(lock));
+    }
+    return out;
+  }
+
+  void readProjection(const Node& n, TaskModel& task) const {
+    requireMap(n, "projection", "a map {tolerance, error_threshold, max_iterations}");
+    checkKeys(n, "projection", {"tolerance", "error_threshold", "max_iterations"});
+    if (const Node v = n["tolerance"]) {
+      task.projectionTolerance = number(v, "projection.tolerance");
+      if (task.projectionTolerance < 0)
+        fail(v, "projection.tolerance", "the tolerance is negative; give a distance >= 0");
+    }
+    if (const Node v = n["error_threshold"]) {
+      task.errorThreshold = number(v, "projection.error_threshold");
+      if (!(*task.errorThreshold > 0))
+        fail(v, "projection.error_threshold", "the error threshold must be > 0");
+    }
+    if (const Node v = n["max_iterations"]) {
+      task.maxProjectionIterations = integer<int>(v, "projection.max_iterations");
+      if (*task.maxProjectionIterations < 1)
+        fail(v, "projection.max_iterations", "the iteration cap must be >= 1");
+    }
+  }
+
   std::vector<std::string> assignments(const Node& n, const std::string& path) const {
     requireMap(n, path, "a map of parameter: value");
     std::vector<std::string> out;
@@ -740,7 +848,10 @@ class SceneReader {
   // --- checks on the built model -------------------------------------------------------------
 
   void checkAgainstModel(SceneFile& scene, const std::vector<ValueEntry>& initial,
-                         const std::vector<ValueEntry>& goal) const {
+                         const std::vector<ValueEntry>& goal,
+                         const std::vector<ValueEntry>& goalConfiguration,
+                         const std::vector<NamedEntry>& grasps,
+                         const std::vector<NamedEntry>& locks) const {
     CellDescription bare = scene.cell;  // without values: they are checked here, with lines
     bare.initialJointValues.clear();
     bare.goalJointValues.clear();
@@ -753,7 +864,7 @@ class SceneReader {
     }
     const Model& model = *cell.model;
     Vector q = cell.initialConfiguration;
-    for (const auto* list : {&initial, &goal})
+    for (const auto* list : {&initial, &goal, &goalConfiguration})
       for (const ValueEntry& e : *list) {
         const auto joint = model.findJoint(e.joint);
         if (!joint) throw ImportError(e.where, unknownJoint(e.joint, scene.cell, model));
@@ -763,6 +874,7 @@ class SceneReader {
           throw ImportError(e.where, error.what());
         }
       }
+    checkTaskNames(model, scene.cell, grasps, locks);
     for (std::size_t i = 0; i < scene.cell.graphRules.size(); ++i) {
       const GraphRule& rule = scene.cell.graphRules[i];
       const auto matchesAny = [](const std::string& pattern, const auto& annotations) {
@@ -778,6 +890,44 @@ class SceneReader {
                 " of the cell (names are prefixed, e.g. 'arm/gripper'), so it has no effect"));
     }
     scene.warnings.insert(scene.warnings.end(), model.warnings.begin(), model.warnings.end());
+  }
+
+  /// Grippers and handles of the grasps, and locked joints with their values (within
+  /// limits), checked with the lines they are written at.
+  static void checkTaskNames(const Model& model, const CellDescription& cell,
+                             const std::vector<NamedEntry>& grasps,
+                             const std::vector<NamedEntry>& locks) {
+    const auto closest = [](const std::string& name, const auto& list) {
+      std::string best;
+      std::size_t distance = 4;
+      std::string all;
+      for (const auto& a : list) {
+        all += (all.empty() ? "" : ", ") + a.name;
+        if (const std::size_t d = editDistance(name, a.name); d < distance)
+          distance = d, best = a.name;
+      }
+      return (best.empty() ? std::string() : " (did you mean '" + best + "'?)") +
+             "; the cell has " + (all.empty() ? std::string("none") : all);
+    };
+    for (const NamedEntry& e : grasps) {
+      if (e.kind == NamedEntry::Kind::Gripper &&
+          std::none_of(model.grippers.begin(), model.grippers.end(),
+                       [&](const auto& g) { return g.name == e.name; }))
+        throw ImportError(e.where, "no gripper '" + e.name + "'" + closest(e.name, model.grippers));
+      if (e.kind == NamedEntry::Kind::Handle &&
+          std::none_of(model.handles.begin(), model.handles.end(),
+                       [&](const auto& h) { return h.name == e.name; }))
+        throw ImportError(e.where, "no handle '" + e.name + "'" + closest(e.name, model.handles));
+    }
+    for (const NamedEntry& e : locks) {
+      const auto joint = model.findJoint(e.name);
+      if (!joint) throw ImportError(e.where, unknownJoint(e.name, cell, model));
+      try {
+        checkWithinLimits(model, *joint, e.values, "locked joint '" + e.name + "'");
+      } catch (const std::invalid_argument& error) {
+        throw ImportError(e.where, error.what());
+      }
+    }
   }
 
   static std::string unknownJoint(const std::string& joint, const CellDescription& cell,

@@ -19,20 +19,6 @@ std::string number(double v) {
   return out.str();
 }
 
-/// Throws std::invalid_argument naming `what` when values of `joint` lie outside its limits.
-void checkWithinLimits(const Model& model, JointIndex joint, const std::vector<double>& values,
-                       const std::string& what) {
-  Vector q = model.neutralConfiguration();
-  setJointConfiguration(model, joint, values, q);
-  const Joint& j = model.joints[joint];
-  for (int k = j.idxQ; k < j.idxQ + j.nq; ++k)
-    if (q[k] < model.lowerPositionLimit[k] - 1e-12 || q[k] > model.upperPositionLimit[k] + 1e-12)
-      throw std::invalid_argument(
-          what + ": coordinate " + std::to_string(k - j.idxQ) + " = " + number(q[k]) +
-          " of joint '" + j.name + "' is outside its limits [" +
-          number(model.lowerPositionLimit[k]) + ", " + number(model.upperPositionLimit[k]) + "]");
-}
-
 /// Projects q onto the state's constraints (Equality rhs from q itself) and returns how far
 /// the coordinates of `given` joints moved (2-norm of the Lie-group difference on their
 /// velocity slices). Throws std::invalid_argument naming `what` when the projection fails or

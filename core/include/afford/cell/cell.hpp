@@ -152,4 +152,9 @@ PartAnnotations annotationsOf(const CellPart& part);
 void setJointConfiguration(const Model& model, JointIndex joint, const std::vector<double>& values,
                            Vector& q);
 
+/// Throws std::invalid_argument starting with `what` when `values` (layout as above) put a
+/// coordinate of the joint outside its position limits, or as setJointConfiguration throws.
+void checkWithinLimits(const Model& model, JointIndex joint, const std::vector<double>& values,
+                       const std::string& what);
+
 }  // namespace afford

@@ -101,6 +101,26 @@ CommandPtr setGraphWeight(std::string name, std::optional<double> weight);
 /// refuses settings validate() refuses.
 CommandPtr setSolveSettings(SolveSettings settings);
 
+// --- task model (CellDescription::task) -------------------------------------------------------
+
+/// Sets the grasps holding in the initial or the goal state ("set-grasps"); empty: the
+/// grasp-free state. Applying refuses an unknown gripper or handle, a gripper or handle given
+/// twice, and a state the graph's rules exclude (the message lists the states they leave).
+CommandPtr setTaskGrasps(JointRole role, std::vector<HeldHandle> grasps);
+/// Replaces the complete goal configuration ("set-goal-configuration"; empty removes it).
+/// Applying refuses an unknown joint or a wrong count of values.
+CommandPtr setGoalConfiguration(std::map<std::string, std::vector<double>> values);
+/// Locks a joint at a value in every state or in the listed states, replacing an existing
+/// lock of that joint ("lock-joint"). Applying refuses an unknown joint, a value outside the
+/// joint's limits and a state name the graph does not have.
+CommandPtr lockJoint(LockedJoint lock);
+/// Removes the lock of a joint ("unlock-joint"); refused when the joint is not locked.
+CommandPtr unlockJoint(std::string joint);
+/// Sets the projection tolerance, error threshold and iteration cap ("set-projection").
+/// Applying refuses a negative tolerance, a threshold <= 0 and a cap < 1.
+CommandPtr setProjectionSettings(double tolerance, std::optional<double> errorThreshold,
+                                 std::optional<int> maxIterations);
+
 // --- log --------------------------------------------------------------------------------------
 
 /// Recreates a command from its log form {"command": type, "parameters": {...}}. Throws

@@ -1,0 +1,230 @@
+// The task-model commands: grasps of the initial and goal states, the complete goal
+// configuration, locked joints and projection settings (CellDescription::task).
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "afford/editor/commands.hpp"
+#include "afford/graph/factory.hpp"
+#include "afford/graph/grasp_state.hpp"
+#include "cell_access.hpp"
+
+namespace afford::editor {
+
+using nlohmann::json;
+
+namespace {
+
+/// The graph of `cell` with its rules and locks: what checks of state names go against.
+std::shared_ptr<const Graph> graphOf(const CellDescription& cell) {
+  GraphOptions go;
+  go.rules = cell.graphRules;
+  for (const LockedJoint& l : cell.task.lockedJoints)
+    go.lockedJoints.push_back({l.joint, l.states});
+  return buildGraph(buildCell(cell, importOptions()).model, go);
+}
+
+json toJson(const std::vector<HeldHandle>& grasps) {
+  json list = json::array();
+  for (const HeldHandle& g : grasps) list.push_back({{"gripper", g.gripper}, {"handle", g.handle}});
+  return list;
+}
+
+std::string text(const json& v, const char* what) {
+  if (!v.is_string())
+    throw std::invalid_argument(std::string("command log: '") + what + "' is not a string");
+  return v.get<std::string>();
+}
+
+class SetTaskGrasps : public SliceCommand {
+ public:
+  SetTaskGrasps(JointRole role, std::vector<HeldHandle> grasps)
+      : role_(role), grasps_(std::move(grasps)) {}
+  std::string type() const override { return "set-grasps"; }
+  json parameters() const override {
+    return {{"role", toString(role_)}, {"grasps", toJson(grasps_)}};
+  }
+  std::string description() const override {
+    return std::string("set the ") + toString(role_) + " grasps";
+  }
+
+ protected:
+  Slice compute(const ProjectState& state) const override {
+    graspStateOf(*graphOf(state.cell), grasps_);
+    Slice s = capture(state);
+    (role_ == JointRole::Goal ? s.task.goalGrasps : s.task.initialGrasps) = grasps_;
+    return s;
+  }
+  std::vector<Change> changes() const override { return {{ChangeKind::Task, ""}}; }
+
+ private:
+  JointRole role_;
+  std::vector<HeldHandle> grasps_;
+};
+
+class SetGoalConfiguration : public SliceCommand {
+ public:
+  explicit SetGoalConfiguration(std::map<std::string, std::vector<double>> values)
+      : values_(std::move(values)) {}
+  std::string type() const override { return "set-goal-configuration"; }
+  json parameters() const override { return {{"values", values_}}; }
+  std::string description() const override { return "set the goal configuration"; }
+
+ protected:
+  Slice compute(const ProjectState& state) const override {
+    const Cell cell = buildCell(state.cell, importOptions());
+    Vector q = cell.initialConfiguration;
+    for (const auto& [joint, values] : values_) {
+      const auto j = cell.model->findJoint(joint);
+      if (!j) throw std::invalid_argument("goal configuration: no joint '" + joint + "'");
+      setJointConfiguration(*cell.model, *j, values, q);
+    }
+    Slice s = capture(state);
+    s.task.goalConfiguration = values_;
+    return s;
+  }
+  std::vector<Change> changes() const override { return {{ChangeKind::Task, ""}}; }
+
+ private:
+  std::map<std::string, std::vector<double>> values_;
+};
+
+class LockJoint : public SliceCommand {
+ public:
+  explicit LockJoint(LockedJoint lock) : lock_(std::move(lock)) {}
+  std::string type() const override { return "lock-joint"; }
+  json parameters() const override {
+    return {{"joint", lock_.joint}, {"values", lock_.values}, {"states", lock_.states}};
+  }
+  std::string description() const override { return "lock joint '" + lock_.joint + "'"; }
+
+ protected:
+  Slice compute(const ProjectState& state) const override {
+    const Cell cell = buildCell(state.cell, importOptions());
+    const auto j = cell.model->findJoint(lock_.joint);
+    if (!j) throw std::invalid_argument("lock-joint: no joint '" + lock_.joint + "' in the cell");
+    checkWithinLimits(*cell.model, *j, lock_.values, "lock-joint '" + lock_.joint + "'");
+    Slice s = capture(state);
+    auto& locks = s.task.lockedJoints;
+    const auto same = [&](const LockedJoint& l) { return l.joint == lock_.joint; };
+    if (auto it = std::find_if(locks.begin(), locks.end(), same); it != locks.end())
+      *it = lock_;
+    else
+      locks.push_back(lock_);
+    CellDescription after = state.cell;
+    after.task = s.task;
+    graphOf(after);  // refuses state names the graph does not have
+    return s;
+  }
+  std::vector<Change> changes() const override { return {{ChangeKind::Task, ""}}; }
+
+ private:
+  LockedJoint lock_;
+};
+
+class UnlockJoint : public SliceCommand {
+ public:
+  explicit UnlockJoint(std::string joint) : joint_(std::move(joint)) {}
+  std::string type() const override { return "unlock-joint"; }
+  json parameters() const override { return {{"joint", joint_}}; }
+  std::string description() const override { return "unlock joint '" + joint_ + "'"; }
+
+ protected:
+  Slice compute(const ProjectState& state) const override {
+    Slice s = capture(state);
+    if (!std::erase_if(s.task.lockedJoints,
+                       [&](const LockedJoint& l) { return l.joint == joint_; }))
+      throw std::invalid_argument("unlock-joint: joint '" + joint_ + "' is not locked");
+    return s;
+  }
+  std::vector<Change> changes() const override { return {{ChangeKind::Task, ""}}; }
+
+ private:
+  std::string joint_;
+};
+
+class SetProjectionSettings : public SliceCommand {
+ public:
+  SetProjectionSettings(double tolerance, std::optional<double> threshold,
+                        std::optional<int> iterations)
+      : tolerance_(tolerance), threshold_(threshold), iterations_(iterations) {}
+  std::string type() const override { return "set-projection"; }
+  json parameters() const override {
+    return {{"tolerance", tolerance_},
+            {"errorThreshold", threshold_ ? json(*threshold_) : json()},
+            {"maxIterations", iterations_ ? json(*iterations_) : json()}};
+  }
+  std::string description() const override { return "set the projection settings"; }
+
+ protected:
+  Slice compute(const ProjectState& state) const override {
+    if (!(tolerance_ >= 0.0) || !std::isfinite(tolerance_))
+      throw std::invalid_argument("projection tolerance " + std::to_string(tolerance_) +
+                                  " (must be finite and >= 0)");
+    if (threshold_ && !(*threshold_ > 0.0))
+      throw std::invalid_argument("projection error threshold " + std::to_string(*threshold_) +
+                                  " (must be > 0)");
+    if (iterations_ && *iterations_ < 1)
+      throw std::invalid_argument("projection iteration cap " + std::to_string(*iterations_) +
+                                  " (must be >= 1)");
+    Slice s = capture(state);
+    s.task.projectionTolerance = tolerance_;
+    s.task.errorThreshold = threshold_;
+    s.task.maxProjectionIterations = iterations_;
+    return s;
+  }
+  std::vector<Change> changes() const override { return {{ChangeKind::Task, ""}}; }
+
+ private:
+  double tolerance_;
+  std::optional<double> threshold_;
+  std::optional<int> iterations_;
+};
+
+}  // namespace
+
+CommandPtr setTaskGrasps(JointRole role, std::vector<HeldHandle> grasps) {
+  return std::make_unique<SetTaskGrasps>(role, std::move(grasps));
+}
+CommandPtr setGoalConfiguration(std::map<std::string, std::vector<double>> values) {
+  return std::make_unique<SetGoalConfiguration>(std::move(values));
+}
+CommandPtr lockJoint(LockedJoint lock) {
+  return std::make_unique<LockJoint>(std::move(lock));
+}
+CommandPtr unlockJoint(std::string joint) {
+  return std::make_unique<UnlockJoint>(std::move(joint));
+}
+CommandPtr setProjectionSettings(double tolerance, std::optional<double> errorThreshold,
+                                 std::optional<int> maxIterations) {
+  return std::make_unique<SetProjectionSettings>(tolerance, errorThreshold, maxIterations);
+}
+
+CommandPtr taskCommandFromJson(const std::string& type, const json& p) {
+  if (type == "set-grasps") {
+    std::vector<HeldHandle> grasps;
+    for (const json& g : parameter(p, "grasps"))
+      grasps.push_back(
+          {text(parameter(g, "gripper"), "gripper"), text(parameter(g, "handle"), "handle")});
+    return setTaskGrasps(jointRoleFromString(text(parameter(p, "role"), "role")),
+                         std::move(grasps));
+  }
+  if (type == "set-goal-configuration")
+    return setGoalConfiguration(
+        parameter(p, "values").get<std::map<std::string, std::vector<double>>>());
+  if (type == "lock-joint")
+    return lockJoint({text(parameter(p, "joint"), "joint"),
+                      parameter(p, "values").get<std::vector<double>>(),
+                      parameter(p, "states").get<std::vector<std::string>>()});
+  if (type == "unlock-joint") return unlockJoint(text(parameter(p, "joint"), "joint"));
+  if (type == "set-projection") {
+    const json& t = parameter(p, "errorThreshold");
+    const json& i = parameter(p, "maxIterations");
+    return setProjectionSettings(parameter(p, "tolerance").get<double>(),
+                                 t.is_null() ? std::nullopt : std::optional(t.get<double>()),
+                                 i.is_null() ? std::nullopt : std::optional(i.get<int>()));
+  }
+  return nullptr;
+}
+
+}  // namespace afford::editor

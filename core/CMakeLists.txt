@@ -66,6 +66,7 @@ add_library(afford_core SHARED
   src/graph/graph.cpp
   src/graph/factory.cpp
   src/graph/grasp_state.cpp
+  src/graph/state_rules.cpp
   src/graph/export.cpp
   # planning
   src/planning/path.cpp

@@ -46,6 +46,7 @@ add_executable(afford_io_tests
   io/ur5_dh_test.cpp
   io/scene_test.cpp
   io/srdf_writer_test.cpp
+  io/hpp_examples_test.cpp
 )
 target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
@@ -72,7 +73,8 @@ gtest_discover_tests(afford_cell_tests DISCOVERY_MODE PRE_TEST)
 # graph: the constraint graph (cgraph parses the DOT export back; linked to this test only)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CGRAPH REQUIRED IMPORTED_TARGET libcgraph)
-add_executable(afford_graph_tests graph/graph_test.cpp graph/examples_graph_test.cpp)
+add_executable(afford_graph_tests graph/graph_test.cpp graph/examples_graph_test.cpp
+  graph/state_rules_test.cpp)
 target_link_libraries(afford_graph_tests PRIVATE afford_test_support PkgConfig::CGRAPH
   GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_graph_tests DISCOVERY_MODE PRE_TEST)

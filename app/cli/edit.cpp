@@ -47,12 +47,13 @@ struct EditOptions {
   std::optional<int> projectionIterations;
 } o;
 
-/// "gripper=handle" pairs of set-grasps.
-std::vector<HeldHandle> graspPairs(const std::vector<std::string>& pairs) {
+/// "gripper=handle" pairs of set-grasps and set-state-rule (where the handle may be empty:
+/// "holds nothing").
+std::vector<HeldHandle> graspPairs(const std::vector<std::string>& pairs, bool emptyHandles) {
   std::vector<HeldHandle> out;
   for (const std::string& p : pairs) {
     const auto eq = p.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+    if (eq == std::string::npos || (!emptyHandles && (eq == 0 || eq + 1 == p.size())))
       throw std::invalid_argument("grasp '" + p +
                                   "': write GRIPPER=HANDLE, e.g. arm/gripper=box/top");
     out.push_back({p.substr(0, eq), p.substr(eq + 1)});
@@ -458,8 +459,9 @@ void addEditCommand(CLI::App& app) {
 
   auto* sg =
       sub(edit, "set-grasps", "Set the grasps holding at the start (or --goal); none: free", [] {
-        return applyOne(
-            [](const ed::Project&) { return ed::setTaskGrasps(role(), graspPairs(o.grasps)); });
+        return applyOne([](const ed::Project&) {
+          return ed::setTaskGrasps(role(), graspPairs(o.grasps, false));
+        });
       });
   sg->add_option("grasps", o.grasps, "GRIPPER=HANDLE pairs, prefixed (e.g. arm/gripper=box/top)");
   sg->add_flag("--goal", o.goal, "Set the goal state's grasps");
@@ -496,6 +498,47 @@ void addEditCommand(CLI::App& app) {
   sub(edit, "unlock-joint", "Remove a joint's lock",
       [] { return applyOne([](const ed::Project&) { return ed::unlockJoint(o.name); }); })
       ->add_option("joint", o.name)
+      ->required();
+
+  auto* ssr =
+      sub(edit, "set-state-rule",
+          "Add a rule over whole states (or replace rule --at N), HPP's semantics", [] {
+            return applyOne([](const ed::Project& project) {
+              if (o.text != "allow" && o.text != "forbid")
+                throw std::invalid_argument("rule decision '" + o.text + "' (allow or forbid)");
+              StateRule rule;
+              rule.allow = o.text == "allow";
+              for (const HeldHandle& p : graspPairs(o.grasps, true)) {
+                rule.grippers.push_back(p.gripper);
+                rule.handles.push_back(p.handle);
+              }
+              std::vector<StateRule> rules = project.cell().task.stateRules;
+              if (o.at < 0)
+                rules.push_back(rule);
+              else if (std::size_t(o.at) < rules.size())
+                rules[std::size_t(o.at)] = rule;
+              else
+                throw std::invalid_argument("state rule index " + std::to_string(o.at) +
+                                            " (there are " + std::to_string(rules.size()) + ")");
+              return ed::setStateRules(rules);
+            });
+          });
+  ssr->add_option("decision", o.text, "allow or forbid")->required();
+  ssr->add_option("patterns", o.grasps,
+                  "GRIPPERS=HANDLES pattern pairs (empty handle: holds nothing)");
+  ssr->add_option("--at", o.at, "Replace state rule N instead of appending");
+  sub(edit, "remove-state-rule", "Remove state rule N",
+      [] {
+        return applyOne([](const ed::Project& project) {
+          std::vector<StateRule> rules = project.cell().task.stateRules;
+          if (o.at < 0 || std::size_t(o.at) >= rules.size())
+            throw std::invalid_argument("state rule index " + std::to_string(o.at) +
+                                        " (there are " + std::to_string(rules.size()) + ")");
+          rules.erase(rules.begin() + o.at);
+          return ed::setStateRules(rules);
+        });
+      })
+      ->add_option("index", o.at)
       ->required();
 
   auto* sp =

@@ -22,9 +22,16 @@ GraphCommandOptions graphOptions;
 
 int runGraph(const GraphCommandOptions& o) {
   // The problem's graph (the cell's rules applied); no collision matrix is needed for it.
-  const auto problem = problemOf(loadCellInput(o.input).cell, 0, 1);
+  const CellDescription cell = loadCellInput(o.input).cell;
+  const auto problem = problemOf(cell, 0, 1);
   const Graph& graph = *problem->graph;
   if (o.dot.empty()) {
+    if (!cell.task.stateRules.empty()) {
+      std::cout << "the " << cell.task.stateRules.size() << " state rule(s) leave "
+                << graph.numberOfGraspStates() << " grasp state(s):\n";
+      for (const State& s : graph.states())
+        if (!s.isWaypoint()) std::cout << "  " << s.name << "\n";
+    }
     std::cout << summary(graph);
     return 0;
   }

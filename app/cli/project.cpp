@@ -122,6 +122,10 @@ nlohmann::json taskJson(const TaskModel& task, const Problem& problem) {
   j["locked_joints"] = nlohmann::json::array();
   for (const LockedJoint& l : task.lockedJoints)
     j["locked_joints"].push_back({{"joint", l.joint}, {"value", l.values}, {"states", l.states}});
+  j["state_rules"] = nlohmann::json::array();
+  for (const StateRule& r : task.stateRules)
+    j["state_rules"].push_back(
+        {{"grippers", r.grippers}, {"handles", r.handles}, {"allow", r.allow}});
   j["projection"] = {{"tolerance", task.projectionTolerance},
                      {"error_threshold", task.errorThreshold ? nlohmann::json(*task.errorThreshold)
                                                              : nlohmann::json()},
@@ -152,6 +156,13 @@ void printTask(const nlohmann::json& t) {
     for (const auto& s : l["states"]) std::cout << " '" << s.get<std::string>() << "'";
     std::cout << "
                  ";
+  }
+  for (const auto& r : t["state_rules"]) {
+    std::cout << "  state rule " << (r["allow"].get<bool>() ? "allow" : "forbid") << ":";
+    for (std::size_t k = 0; k < r["grippers"].size(); ++k)
+      std::cout << " " << r["grippers"][k].get<std::string>() << "="
+                << r["handles"][k].get<std::string>();
+    std::cout << "\n";
   }
   const auto& p = t["projection"];
   std::cout << "  projection: tolerance " << p["tolerance"].get<double>() << ", error threshold "

@@ -123,6 +123,9 @@ void renamePrefixInTask(TaskModel& task, const std::string& from, const std::str
   std::map<std::string, std::vector<double>> goal;
   for (auto& [joint, v] : task.goalConfiguration) goal[renamePrefixIn(joint, from, to)] = v;
   task.goalConfiguration = std::move(goal);
+  for (StateRule& r : task.stateRules)
+    for (auto* patterns : {&r.grippers, &r.handles})
+      for (std::string& p : *patterns) p = renamePrefixIn(p, from, to);
   for (LockedJoint& l : task.lockedJoints) {
     l.joint = renamePrefixIn(l.joint, from, to);
     for (std::string& state : l.states) state = renamePrefixIn(state, from, to);

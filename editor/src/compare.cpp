@@ -146,6 +146,7 @@ std::vector<std::string> differences(const CellDescription& a, const CellDescrip
   r.expect(x.goalGrasps == y.goalGrasps, "task.goalGrasps");
   compareValues(r, x.goalConfiguration, y.goalConfiguration, "task.goalConfiguration");
   r.expect(x.lockedJoints == y.lockedJoints, "task.lockedJoints");
+  r.expect(x.stateRules == y.stateRules, "task.stateRules");
   r.expect(same(x.projectionTolerance, y.projectionTolerance) &&
                x.errorThreshold == y.errorThreshold &&
                x.maxProjectionIterations == y.maxProjectionIterations,

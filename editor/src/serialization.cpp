@@ -291,7 +291,11 @@ json taskToJson(const TaskModel& t) {
   json locks = json::array();
   for (const LockedJoint& l : t.lockedJoints)
     locks.push_back({{"joint", l.joint}, {"values", l.values}, {"states", l.states}});
+  json stateRules = json::array();
+  for (const StateRule& r : t.stateRules)
+    stateRules.push_back({{"grippers", r.grippers}, {"handles", r.handles}, {"allow", r.allow}});
   return {{"initialGrasps", grasps[0]},
+          {"stateRules", stateRules},
           {"goalGrasps", grasps[1]},
           {"goalConfiguration", valueMap(t.goalConfiguration)},
           {"lockedJoints", locks},
@@ -311,6 +315,10 @@ TaskModel taskFromJson(const json& j) {
   for (const json& l : field(j, "lockedJoints"))
     t.lockedJoints.push_back({textField(l, "joint"), field(l, "values").get<std::vector<double>>(),
                               field(l, "states").get<std::vector<std::string>>()});
+  for (const json& r : field(j, "stateRules"))
+    t.stateRules.push_back({field(r, "grippers").get<std::vector<std::string>>(),
+                            field(r, "handles").get<std::vector<std::string>>(),
+                            field(r, "allow").get<bool>()});
   t.projectionTolerance = numberField(j, "projectionTolerance");
   if (const json& v = field(j, "errorThreshold"); !v.is_null()) t.errorThreshold = v.get<double>();
   if (const json& v = field(j, "maxProjectionIterations"); !v.is_null())

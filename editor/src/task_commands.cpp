@@ -21,6 +21,7 @@ std::shared_ptr<const Graph> graphOf(const CellDescription& cell) {
   go.rules = cell.graphRules;
   for (const LockedJoint& l : cell.task.lockedJoints)
     go.lockedJoints.push_back({l.joint, l.states});
+  go.stateRules = cell.task.stateRules;
   return buildGraph(buildCell(cell, importOptions()).model, go);
 }
 
@@ -143,6 +144,36 @@ class UnlockJoint : public SliceCommand {
   std::string joint_;
 };
 
+class SetStateRules : public SliceCommand {
+ public:
+  explicit SetStateRules(std::vector<StateRule> rules) : rules_(std::move(rules)) {}
+  std::string type() const override { return "set-state-rules"; }
+  json parameters() const override {
+    json list = json::array();
+    for (const StateRule& r : rules_)
+      list.push_back({{"grippers", r.grippers}, {"handles", r.handles}, {"allow", r.allow}});
+    return {{"rules", list}};
+  }
+  std::string description() const override { return "set the state rules"; }
+
+ protected:
+  Slice compute(const ProjectState& state) const override {
+    Slice s = capture(state);
+    s.task.stateRules = rules_;
+    CellDescription after = state.cell;
+    after.task = s.task;
+    // Refuses bad patterns, and rules that leave no state or exclude the task's own states.
+    const auto graph = graphOf(after);
+    graspStateOf(*graph, after.task.initialGrasps);
+    graspStateOf(*graph, after.task.goalGrasps);
+    return s;
+  }
+  std::vector<Change> changes() const override { return {{ChangeKind::Task, ""}}; }
+
+ private:
+  std::vector<StateRule> rules_;
+};
+
 class SetProjectionSettings : public SliceCommand {
  public:
   SetProjectionSettings(double tolerance, std::optional<double> threshold,
@@ -195,6 +226,9 @@ CommandPtr lockJoint(LockedJoint lock) {
 CommandPtr unlockJoint(std::string joint) {
   return std::make_unique<UnlockJoint>(std::move(joint));
 }
+CommandPtr setStateRules(std::vector<StateRule> rules) {
+  return std::make_unique<SetStateRules>(std::move(rules));
+}
 CommandPtr setProjectionSettings(double tolerance, std::optional<double> errorThreshold,
                                  std::optional<int> maxIterations) {
   return std::make_unique<SetProjectionSettings>(tolerance, errorThreshold, maxIterations);
@@ -216,6 +250,14 @@ CommandPtr taskCommandFromJson(const std::string& type, const json& p) {
     return lockJoint({text(parameter(p, "joint"), "joint"),
                       parameter(p, "values").get<std::vector<double>>(),
                       parameter(p, "states").get<std::vector<std::string>>()});
+  if (type == "set-state-rules") {
+    std::vector<StateRule> rules;
+    for (const json& r : parameter(p, "rules"))
+      rules.push_back({parameter(r, "grippers").get<std::vector<std::string>>(),
+                       parameter(r, "handles").get<std::vector<std::string>>(),
+                       parameter(r, "allow").get<bool>()});
+    return setStateRules(std::move(rules));
+  }
   if (type == "unlock-joint") return unlockJoint(text(parameter(p, "joint"), "joint"));
   if (type == "set-projection") {
     const json& t = parameter(p, "errorThreshold");

@@ -461,7 +461,8 @@ void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
   const char* context = "saving the task";
   connection.execute(
       "DELETE FROM task_grasps; DELETE FROM goal_configuration; "
-      "DELETE FROM locked_joint_states; DELETE FROM locked_joints;",
+      "DELETE FROM locked_joint_states; DELETE FROM locked_joints; "
+      "DELETE FROM state_rule_patterns; DELETE FROM state_rules;",
       context);
   {
     Statement s(connection,
@@ -497,6 +498,25 @@ void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
       for (std::size_t i = 0; i < l.states.size(); ++i) {
         state.bindAll(int(k), int(i), l.states[i]);
         state.run();
+      }
+    }
+  }
+  {
+    Statement rule(connection, "INSERT INTO state_rules (position, allow) VALUES (?, ?)", context);
+    Statement pattern(connection,
+                      "INSERT INTO state_rule_patterns (rule_position, position, gripper, handle) "
+                      "VALUES (?, ?, ?, ?)",
+                      context);
+    for (std::size_t k = 0; k < task.stateRules.size(); ++k) {
+      const StateRule& r = task.stateRules[k];
+      if (r.grippers.size() != r.handles.size())
+        throw std::invalid_argument("state rule " + std::to_string(k) +
+                                    ": as many gripper as handle patterns are needed");
+      rule.bindAll(int(k), r.allow ? 1 : 0);
+      rule.run();
+      for (std::size_t i = 0; i < r.grippers.size(); ++i) {
+        pattern.bindAll(int(k), int(i), r.grippers[i], r.handles[i]);
+        pattern.run();
       }
     }
   }
@@ -540,6 +560,24 @@ TaskModel ProjectDatabase::Impl::readTask() {
       while (states.step()) l.states.push_back(states.text(0));
       states.reset();
       task.lockedJoints.push_back(std::move(l));
+    }
+  }
+  {
+    Statement rules(c, "SELECT position, allow FROM state_rules ORDER BY position", context);
+    Statement patterns(c,
+                       "SELECT gripper, handle FROM state_rule_patterns WHERE rule_position = ? "
+                       "ORDER BY position",
+                       context);
+    while (rules.step()) {
+      StateRule r;
+      r.allow = rules.integer(1) != 0;
+      patterns.bind(1, rules.integer(0));
+      while (patterns.step()) {
+        r.grippers.push_back(patterns.text(0));
+        r.handles.push_back(patterns.text(1));
+      }
+      patterns.reset();
+      task.stateRules.push_back(std::move(r));
     }
   }
   Statement s(c,

@@ -254,6 +254,17 @@ CREATE TABLE locked_joint_states (
   state TEXT NOT NULL,
   PRIMARY KEY (lock_position, position)
 );
+CREATE TABLE state_rules (
+  position INTEGER PRIMARY KEY,
+  allow INTEGER NOT NULL CHECK (allow IN (0, 1))
+);
+CREATE TABLE state_rule_patterns (
+  rule_position INTEGER NOT NULL REFERENCES state_rules(position) ON DELETE CASCADE,
+  position INTEGER NOT NULL,
+  gripper TEXT NOT NULL,
+  handle TEXT NOT NULL,
+  PRIMARY KEY (rule_position, position)
+);
 CREATE TABLE task_settings (
   id INTEGER PRIMARY KEY CHECK (id = 1),
   projection_tolerance REAL NOT NULL CHECK (projection_tolerance >= 0),
@@ -285,8 +296,9 @@ std::vector<std::string> requiredTables(int version) {
   if (version >= 4)
     for (const char* t : {"graph_weights", "command_log"}) tables.push_back(t);
   if (version >= 5)
-    for (const char* t : {"task_grasps", "goal_configuration", "locked_joints",
-                          "locked_joint_states", "task_settings"})
+    for (const char* t :
+         {"task_grasps", "goal_configuration", "locked_joints", "locked_joint_states",
+          "state_rules", "state_rule_patterns", "task_settings"})
       tables.push_back(t);
   return tables;
 }

@@ -130,6 +130,27 @@ TEST(Diagnostics, BoxInTheAirFloats) {
   EXPECT_EQ(find(d.diagnostics, "initial-collision"), nullptr) << listing(d.diagnostics);
 }
 
+// The same goal in the air, in a state where the gripper holds the box: no floating verdict
+// and no unreachable handle; the goal state is reachable from the start.
+TEST(Diagnostics, AGoalHeldInTheAirIsNotFloating) {
+  CellDescription cell = exampleCell("pick-place");
+  box(cell, true)[2] += 0.15;
+  cell.task.goalGrasps = {{"arm/gripper", "box/top"}};
+  const CellDiagnosis d = run(cell);
+  EXPECT_FALSE(d.hasErrors()) << listing(d.diagnostics);
+  EXPECT_EQ(find(d.diagnostics, "goal-floating"), nullptr) << listing(d.diagnostics);
+  EXPECT_EQ(find(d.diagnostics, "goal-handle-unreachable"), nullptr) << listing(d.diagnostics);
+}
+
+TEST(Diagnostics, AnInitialHeldObjectIsNotFloating) {
+  CellDescription cell = exampleCell("pick-place");
+  cell.initialJointValues.erase("box/root_joint");
+  cell.task.initialGrasps = {{"arm/gripper", "box/top"}};
+  const CellDiagnosis d = run(cell);
+  EXPECT_EQ(find(d.diagnostics, "initial-floating"), nullptr) << listing(d.diagnostics);
+  EXPECT_EQ(find(d.diagnostics, "initial-state-unknown"), nullptr) << listing(d.diagnostics);
+}
+
 TEST(Diagnostics, GoalInTheAirFloats) {
   CellDescription cell = exampleCell("pick-place");
   box(cell, true)[2] += 0.25;

@@ -127,6 +127,10 @@ std::vector<Case> everyCommand() {
        [] {
          return lockJoint({"arm/wrist_1_joint", {0.1}, {"free"}});
        }},
+      {"set-state-rules",
+       [] {
+         return setStateRules({{{"arm/gripper"}, {"box/side_.*"}, false}, {{""}, {""}, true}});
+       }},
       {"set-projection", [] { return setProjectionSettings(0.02, 1e-6, 30); }},
   };
 }
@@ -211,6 +215,15 @@ TEST(EditorCommands, RefusedCommandsChangeNothing) {
       },
       [] { return unlockJoint("arm/wrist_1_joint"); },  // not locked
       [] { return setProjectionSettings(-1.0, std::nullopt, std::nullopt); },
+      [] {
+        return setStateRules({{{"arm/gripper"}, {"("}, true}});
+      },
+      [] {
+        return setStateRules({{{"arm/gripper"}, {}, true}});
+      },
+      [] {
+        return setStateRules({{{""}, {""}, false}});
+      },  // leaves no state
   };
   Project project(pickPlace());
   const ProjectState before = project.state();

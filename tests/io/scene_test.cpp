@@ -151,6 +151,39 @@ planner:
   EXPECT_EQ(scene.settings, expected);
 }
 
+TEST(SceneFile, TaskModelKeys) {
+  TempDir dir;
+  writePickPlaceModels(dir);
+  const SceneFile scene = loadText(dir, std::string(kPickPlaceScene) + R"(
+initial_grasps: [{gripper: arm/gripper, handle: box/top}]
+goal_grasps:
+  - {gripper: arm/gripper, handle: box/side_x_minus}
+goal_configuration:
+  arm/elbow_joint: 0.5
+  box: {xyz: [0.6, -0.2, 0.7]}
+locked_joints:
+  - {joint: arm/left_finger_joint, value: 0.03}
+  - {joint: arm/wrist_3_joint, value: [0.1], states: [free]}
+state_rules:
+  - {grippers: [arm/gripper], handles: [""], allow: true}
+  - {grippers: [arm/gripper], handles: [box/top|box/side_.*], allow: true}
+projection: {tolerance: 0.01, error_threshold: 1.0e-6, max_iterations: 25}
+)");
+  const TaskModel& t = scene.cell.task;
+  EXPECT_EQ(t.initialGrasps, (std::vector<HeldHandle>{{"arm/gripper", "box/top"}}));
+  EXPECT_EQ(t.goalGrasps, (std::vector<HeldHandle>{{"arm/gripper", "box/side_x_minus"}}));
+  EXPECT_EQ(t.goalConfiguration.at("arm/elbow_joint"), std::vector<double>{0.5});
+  EXPECT_EQ(t.goalConfiguration.at("box/root_joint"),
+            (std::vector<double>{0.6, -0.2, 0.7, 0, 0, 0, 1}));
+  ASSERT_EQ(t.lockedJoints.size(), 2u);
+  EXPECT_EQ(t.lockedJoints[1], (LockedJoint{"arm/wrist_3_joint", {0.1}, {"free"}}));
+  ASSERT_EQ(t.stateRules.size(), 2u);
+  EXPECT_EQ(t.stateRules[0], (StateRule{{"arm/gripper"}, {""}, true}));
+  EXPECT_EQ(t.projectionTolerance, 0.01);
+  EXPECT_EQ(t.errorThreshold, 1e-6);
+  EXPECT_EQ(t.maxProjectionIterations, 25);
+}
+
 TEST(SceneFile, DefaultsWithoutOptionalKeys) {
   TempDir dir;
   writePickPlaceModels(dir);
@@ -415,6 +448,26 @@ objects:
        9,
        "objects[0] (box).annotations.contacts[0].polygons",
        {"point index 3 is out of range"}},
+      {"UnknownGripperOfAGrasp",
+       arm + box.substr(1) + "goal_grasps:\n  - {gripper: arm/griper, handle: box/top}\n",
+       12,
+       "goal_grasps[0].gripper",
+       {"no gripper 'arm/griper'", "did you mean 'arm/gripper'?"}},
+      {"LockedValueOutsideLimits",
+       arm + "locked_joints:\n  - {joint: arm/left_finger_joint, value: 0.2}\n",
+       7,
+       "locked_joints[0].joint",
+       {"outside its limits", "[0, 0.05]"}},
+      {"StateRuleListsOfUnequalLength",
+       arm + "state_rules:\n  - {grippers: [arm/gripper], handles: [], allow: true}\n",
+       7,
+       "state_rules[0]",
+       {"1 gripper patterns and 0 handle patterns"}},
+      {"UnknownProjectionKey",
+       arm + "projection: {tolerence: 1}\n",
+       6,
+       "projection.tolerence",
+       {"did you mean 'tolerance'?"}},
       {"BadRegex",
        arm + "rules:\n  - {grippers: \"arm/(\", allow: false}\n",
        7,

@@ -358,6 +358,8 @@ TEST(StorageFiles, Version4FilesAreUpgradedWithTheDefaultTaskAndStoreTheTaskMode
   cell.task.lockedJoints = {
       {"pr2/torso_lift_joint", {0.2}, {}},
       {"pr2/head_pan_joint", {0.1}, {"free", "pr2/l_gripper grasps box/handle"}}};
+  cell.task.stateRules = {{{"romeo/l_hand", "romeo/r_hand"}, {"placard/low", ""}, true},
+                          {{""}, {""}, false}};
   cell.task.projectionTolerance = 0.25;
   cell.task.errorThreshold = 1e-4;
   cell.task.maxProjectionIterations = 40;

@@ -7,6 +7,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "afford/graph/state_rules.hpp"
+
 namespace afford {
 
 RuleMatcher::RuleMatcher(const std::vector<GraphRule>& rules) {
@@ -238,9 +240,18 @@ void Factory::enumerate() {
                       listAllows(options_, model_.grippers[g].name, model_.handles[h].name);
   std::vector<int> a(ng, -1);
   std::vector<char> usedHandle(nh, 0);
+  std::vector<std::string> gripperNames;
+  for (const auto& g : model_.grippers) gripperNames.push_back(g.name);
+  const StateRuleMatcher stateRules(options_.stateRules, gripperNames);
+  const auto stateAllowed = [&](const std::vector<int>& assignment) {
+    if (stateRules.empty()) return true;
+    std::vector<std::string> held;
+    for (int h : assignment) held.push_back(h < 0 ? std::string() : model_.handles[h].name);
+    return stateRules.allows(held);
+  };
   std::function<void(int)> assign = [&](int g) {
     if (g == ng) {
-      if (!hasCycle(a)) assignments_.push_back(a);
+      if (!hasCycle(a) && stateAllowed(a)) assignments_.push_back(a);
       return;
     }
     a[g] = -1;
@@ -255,6 +266,10 @@ void Factory::enumerate() {
     }
   };
   assign(0);
+  if (assignments_.empty())
+    throw std::invalid_argument(
+        "the graph rules leave no grasp state (a state rule applies to no assignment, or "
+        "forbids all); check the state rules");
 }
 
 ConstraintSet Factory::stateConstraints(const std::vector<int>& a) {

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "afford/graph/state_rules.hpp"
 #include "afford/io/package_resolver.hpp"
 #include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
@@ -139,6 +140,7 @@ class SceneReader {
       goalConfiguration = readValues(n, "goal_configuration", scene.cell);
     if (const Node n = root["locked_joints"]) task.lockedJoints = readLocks(n, locks);
     if (const Node n = root["projection"]) readProjection(n, task);
+    if (const Node n = root["state_rules"]) task.stateRules = readStateRules(n);
     if (const Node n = root["planner"]) scene.settings = readPlanner(n);
 
     // Embedded first, so that the check below builds the cell from the embedded bytes as a
@@ -168,7 +170,8 @@ class SceneReader {
                                                            "goal_grasps",
                                                            "goal_configuration",
                                                            "locked_joints",
-                                                           "projection"};
+                                                           "projection",
+                                                           "state_rules"};
 
   // --- errors and basic values ---------------------------------------------------------------
 
@@ -779,6 +782,43 @@ class SceneReader {
       names.push_back(
           {lock.joint, NamedEntry::Kind::Joint, at(l["joint"], p + ".joint"), lock.values});
       out.push_back(std::move(lock));
+    }
+    return out;
+  }
+
+  std::vector<StateRule> readStateRules(const Node& n) const {
+    const char* what =
+        "a list of state rules {grippers: [patterns], handles: [patterns], allow: bool}";
+    requireList(n, "state_rules", what);
+    std::vector<StateRule> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string p = "state_rules[" + std::to_string(i) + "]";
+      const Node r = n[i];
+      requireMap(r, p, what);
+      checkKeys(r, p, {"grippers", "handles", "allow"});
+      StateRule rule;
+      for (const char* key : {"grippers", "handles"}) {
+        if (!r[key]) fail(r, p, std::string("missing '") + key + "' (a list of patterns)");
+        const Node list = requireList(r[key], p + "." + key, "a list of patterns");
+        auto& target = std::string(key) == "grippers" ? rule.grippers : rule.handles;
+        for (std::size_t k = 0; k < list.size(); ++k) {
+          const std::string pk = p + "." + key + "[" + std::to_string(k) + "]";
+          target.push_back(list[k].IsNull() ? std::string() : text(list[k], pk));
+        }
+      }
+      if (rule.grippers.size() != rule.handles.size())
+        fail(r, p,
+             "the rule has " + std::to_string(rule.grippers.size()) + " gripper patterns and " +
+                 std::to_string(rule.handles.size()) +
+                 " handle patterns; give one handle pattern per gripper (\"\" = holds nothing)");
+      if (!r["allow"]) fail(r, p, "missing 'allow' (true or false)");
+      rule.allow = boolean(r["allow"], p + ".allow");
+      try {
+        StateRuleMatcher({rule}, {});
+      } catch (const std::invalid_argument& e) {
+        fail(r, p, e.what());
+      }
+      out.push_back(std::move(rule));
     }
     return out;
   }

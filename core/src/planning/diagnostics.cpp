@@ -323,6 +323,17 @@ class Diagnoser {
   // -------------------------------------------------------------------------------------------
   // Support: held, resting, floating or unstable
 
+  /// Whether the task's initial or goal state (TaskModel::initialGrasps / goalGrasps) has a
+  /// gripper on a handle of part p.
+  bool taskHolds(Moment m, int p) const {
+    const auto& grasps = m == Moment::Initial ? cell_.task.initialGrasps : cell_.task.goalGrasps;
+    return std::any_of(grasps.begin(), grasps.end(), [&](const HeldHandle& g) {
+      const auto h = std::find_if(model_.handles.begin(), model_.handles.end(),
+                                  [&](const auto& a) { return a.name == g.handle; });
+      return h != model_.handles.end() && partOfLink(model_, h->link) == p;
+    });
+  }
+
   void checkSupport(Moment m, const Vector& q) {
     Data data(model_);
     forwardKinematics(model_, data, q);
@@ -333,6 +344,7 @@ class Diagnoser {
       if (part.kind != PartKind::Object || !hasFreeRoot(part)) continue;
       // In the goal only objects the goal moves: the others are where they start.
       if (m == Moment::Goal && !movingParts_.count(p)) continue;
+      if (taskHolds(m, p)) continue;  // held by the task's state, not resting
       if (std::any_of(held.begin(), held.end(), [&](const GraspPair& g) {
             return partOfLink(model_, model_.handles[g.handle].link) == p;
           }))
@@ -528,10 +540,11 @@ class Diagnoser {
       return;
     }
     if (cell_.goalJointValues.empty()) return;
-    std::vector<StateIndex> targets;
-    for (StateIndex s = 0; s < static_cast<StateIndex>(graph_.states().size()); ++s)
-      if (!graph_.state(s).isWaypoint() && graph_.contains(s, goal_, o_.placementTolerance))
-        targets.push_back(s);
+    std::vector<StateIndex> targets = problem_.goalStates;  // a goal state the task names
+    if (targets.empty())
+      for (StateIndex s = 0; s < static_cast<StateIndex>(graph_.states().size()); ++s)
+        if (!graph_.state(s).isWaypoint() && graph_.contains(s, goal_, o_.placementTolerance))
+          targets.push_back(s);
     const bool goalInState = !targets.empty();
     if (!goalInState)  // the goal pose is reported above; aim at any grasp-free state
       for (StateIndex s = 0; s < static_cast<StateIndex>(graph_.states().size()); ++s) {
@@ -706,6 +719,8 @@ class Diagnoser {
       if (model_.parts[p].kind != PartKind::Object) continue;
       for (Moment m : {Moment::Initial, Moment::Goal}) {
         if (m == Moment::Goal && !movingParts_.count(p)) continue;
+        // The goal state holds it: goal generation puts a gripper on it, no handle to reach.
+        if (m == Moment::Goal && taskHolds(m, p)) continue;
         // An object that does not rest there gets its placement finding, not this one.
         if (unsupported_[static_cast<int>(m)].count(p)) continue;
         checkObjectReachability(m, p);

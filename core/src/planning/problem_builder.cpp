@@ -94,6 +94,7 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
                       "locked joint '" + lock.joint + "'");
     go.lockedJoints.push_back({lock.joint, lock.states});
   }
+  go.stateRules = task.stateRules;
   problem->graph = buildGraph(cell.model, go);
   const Graph& graph = *problem->graph;
 

@@ -63,6 +63,19 @@ struct GraphRule {
   bool allow = true;
 };
 
+/// A rule over whole grasp states (HPP's Rule(grippers, handles, link)): grippers[i] and
+/// handles[i] pair up. Each gripper pattern selects the grippers it fully matches, which must
+/// then hold a handle fully matching handles[i]; an empty handle pattern means "holds
+/// nothing", an empty gripper pattern selects no gripper. Grippers no pattern selects may hold
+/// anything. Patterns are regular expressions on prefixed names (ECMAScript; HPP's Python
+/// anchors only the start, write "name.*" for that). See TaskModel::stateRules.
+struct StateRule {
+  std::vector<std::string> grippers;
+  std::vector<std::string> handles;
+  bool allow = true;
+  friend bool operator==(const StateRule&, const StateRule&) = default;
+};
+
 /// A gripper holding a handle, by the Model's prefixed names ("pr2/l_gripper", "box/handle").
 struct HeldHandle {
   std::string gripper;
@@ -97,6 +110,11 @@ struct TaskModel {
   /// refused when the projection moves it more than projectionTolerance.
   std::map<std::string, std::vector<double>> goalConfiguration;
   std::vector<LockedJoint> lockedJoints;
+  /// Rules over whole grasp states, applied with HPP's semantics to every complete grasp
+  /// assignment (after the pair rules, CellDescription::graphRules): the first rule that
+  /// applies decides, and a state no rule applies to is left out. Empty: every state the
+  /// pair rules allow.
+  std::vector<StateRule> stateRules;
   /// Largest distance (Lie-group, over the joints the user gave) by which projecting the
   /// initial or the complete goal configuration onto its state may move it.
   double projectionTolerance = 1e-3;

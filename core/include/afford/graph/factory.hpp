@@ -43,6 +43,9 @@ struct GraphOptions {
     std::vector<std::string> states;
   };
   std::vector<JointLock> lockedJoints;
+  /// Rules over whole grasp states (TaskModel::stateRules); empty: all states the pair rules
+  /// allow. Invalid patterns and rules with unequal list lengths throw std::invalid_argument.
+  std::vector<StateRule> stateRules;
   /// Level-set transitions for the crossed foliation (grasps with a free grasp parameter, and
   /// releases onto a support).
   bool levelSets = true;

@@ -116,6 +116,10 @@ CommandPtr setGoalConfiguration(std::map<std::string, std::vector<double>> value
 CommandPtr lockJoint(LockedJoint lock);
 /// Removes the lock of a joint ("unlock-joint"); refused when the joint is not locked.
 CommandPtr unlockJoint(std::string joint);
+/// Replaces the rules over whole states ("set-state-rules", TaskModel::stateRules). Applying
+/// refuses invalid patterns, unequal list lengths, rules that leave no state, and rules that
+/// exclude the task's initial or goal state.
+CommandPtr setStateRules(std::vector<StateRule> rules);
 /// Sets the projection tolerance, error threshold and iteration cap ("set-projection").
 /// Applying refuses a negative tolerance, a threshold <= 0 and a cap < 1.
 CommandPtr setProjectionSettings(double tolerance, std::optional<double> errorThreshold,

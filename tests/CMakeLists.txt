@@ -47,6 +47,7 @@ add_executable(afford_io_tests
   io/scene_test.cpp
   io/srdf_writer_test.cpp
   io/input_limits_test.cpp
+  io/hpp_examples_test.cpp
 )
 target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
@@ -75,6 +76,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CGRAPH REQUIRED IMPORTED_TARGET libcgraph)
 add_executable(afford_graph_tests graph/graph_test.cpp graph/examples_graph_test.cpp
   graph/rule_pattern_test.cpp)
+  graph/state_rules_test.cpp)
 target_link_libraries(afford_graph_tests PRIVATE afford_test_support PkgConfig::CGRAPH
   GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_graph_tests DISCOVERY_MODE PRE_TEST)
@@ -87,6 +89,7 @@ add_executable(afford_planning_tests
   planning/problem_test.cpp
   planning/collision_filter_test.cpp
   planning/solution_checker_test.cpp
+  planning/task_model_test.cpp
 )
 target_link_libraries(afford_planning_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_planning_tests DISCOVERY_MODE PRE_TEST)

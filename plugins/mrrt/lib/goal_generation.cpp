@@ -10,13 +10,9 @@ constexpr double kStateTolerance = 1e-6;
 }
 
 GoalGenerator::GoalGenerator(const Problem& problem) : problem_(&problem) {
-  if (problem.goalJointValues.empty()) return;
-  for (const auto& [joint, values] : problem.goalJointValues)
-    locks_.merge(lockedJoint(*problem.model, joint));
-  const Graph& graph = *problem.graph;
-  for (int s = 0; s < static_cast<int>(graph.states().size()); ++s)
-    if (!graph.state(s).isWaypoint() && graph.state(s).numberOfGrasps() == 0)
-      freeStates_.push_back(s);
+  if (!generatesGoals(problem)) return;
+  locks_ = goalJointLocks(problem);
+  freeStates_ = goalGenerationStates(problem);
 }
 
 std::optional<GoalConfiguration> GoalGenerator::generate(
@@ -30,8 +26,7 @@ std::optional<GoalConfiguration> GoalGenerator::generate(
     const StateIndex s =
         freeStates_[std::uniform_int_distribution<std::size_t>(0, freeStates_.size() - 1)(rng)];
     Vector q = randomConfiguration(m, rng);
-    for (const auto& [joint, values] : p.goalJointValues)
-      setJointConfiguration(m, m.jointIndex(joint), values, q);
+    applyGoalJointValues(p, q);
     Solver solver(p.model, ConstraintSet::merged(graph.state(s).constraints, locks_));
     solver.setRightHandSideFromConfiguration(q);
     SolverData data(solver);

@@ -1,6 +1,7 @@
 /// @file goal_generation.hpp
 /// Goal configurations from the problem's goal joint values: a random configuration with the
-/// goal joints set, projected onto a grasp-free state's constraints with the goal joints
+/// goal joints (and locked joints) set, projected onto a goal state's constraints (the problem's
+/// goal states, else every grasp-free state) with those joints
 /// locked, in that state, and valid.
 ///
 /// Thread safety: one planner thread.
@@ -27,8 +28,8 @@ class GoalGenerator {
   /// Precondition: problem.graph and problem.model are set; `problem` outlives this.
   explicit GoalGenerator(const Problem& problem);
 
-  /// Whether goals can be generated (the problem has goal joint values and the graph a
-  /// grasp-free state that is not a waypoint).
+  /// Whether goals can be generated (generatesGoals(problem) and goalGenerationStates is not
+  /// empty).
   bool enabled() const { return !freeStates_.empty(); }
 
   /// Up to `attempts` samples drawn from `rng`; the first that projects, lands in the state

@@ -64,6 +64,68 @@ struct GraphRule {
   bool allow = true;
 };
 
+/// A rule over whole grasp states (HPP's Rule(grippers, handles, link)): grippers[i] and
+/// handles[i] pair up. Each gripper pattern selects the grippers it fully matches, which must
+/// then hold a handle fully matching handles[i]; an empty handle pattern means "holds
+/// nothing", an empty gripper pattern selects no gripper. Grippers no pattern selects may hold
+/// anything. Patterns are regular expressions on prefixed names (ECMAScript; HPP's Python
+/// anchors only the start, write "name.*" for that). See TaskModel::stateRules.
+struct StateRule {
+  std::vector<std::string> grippers;
+  std::vector<std::string> handles;
+  bool allow = true;
+  friend bool operator==(const StateRule&, const StateRule&) = default;
+};
+
+/// A gripper holding a handle, by the Model's prefixed names ("pr2/l_gripper", "box/handle").
+struct HeldHandle {
+  std::string gripper;
+  std::string handle;
+  friend bool operator==(const HeldHandle&, const HeldHandle&) = default;
+};
+
+/// A joint held at a value (HPP's locked joint): fingers, a head, a torso, a mobile base.
+struct LockedJoint {
+  std::string joint;  ///< prefixed name
+  /// The value, in the joint's layout (CellDescription::initialJointValues); it must lie
+  /// within the joint's limits.
+  std::vector<double> values;
+  /// Names of the graph states in which it is locked (and so along every transition inside
+  /// them); empty: every state and transition.
+  std::vector<std::string> states;
+  friend bool operator==(const LockedJoint&, const LockedJoint&) = default;
+};
+
+/// What the task states beyond joint values: the graph states of the initial and goal
+/// configurations, a complete goal configuration, locked joints and the projection settings.
+/// Defaults state today's task (start and goal in the grasp-free state, nothing locked).
+struct TaskModel {
+  /// The grasps holding in the initial configuration; empty: the grasp-free state. When not
+  /// empty, the initial configuration is projected onto that state's constraints (a held
+  /// object whose pose is not given is put in its gripper).
+  std::vector<HeldHandle> initialGrasps;
+  /// The grasps holding at the goal; empty: the grasp-free state.
+  std::vector<HeldHandle> goalGrasps;
+  /// A complete goal configuration (layout as initialJointValues; joints not listed keep
+  /// their initial values), used as given: projected onto the goal state's constraints, and
+  /// refused when the projection moves it more than projectionTolerance.
+  std::map<std::string, std::vector<double>> goalConfiguration;
+  std::vector<LockedJoint> lockedJoints;
+  /// Rules over whole grasp states, applied with HPP's semantics to every complete grasp
+  /// assignment (after the pair rules, CellDescription::graphRules): the first rule that
+  /// applies decides, and a state no rule applies to is left out. Empty: every state the
+  /// pair rules allow.
+  std::vector<StateRule> stateRules;
+  /// Largest distance (Lie-group, over the joints the user gave) by which projecting the
+  /// initial or the complete goal configuration onto its state may move it.
+  double projectionTolerance = 1e-3;
+  /// Newton projection settings of the problem (HPP's setErrorThreshold and
+  /// setMaxIterProjection); nullopt: the solver's defaults.
+  std::optional<double> errorThreshold;
+  std::optional<int> maxProjectionIterations;
+  friend bool operator==(const TaskModel&, const TaskModel&) = default;
+};
+
 struct CellDescription {
   std::string name;
   std::string summary;
@@ -81,6 +143,7 @@ struct CellDescription {
   /// Weights of graph transitions or chains by name (GraphOptions::weights): how often a
   /// planner picks them. Names the graph does not have are refused by buildGraph.
   std::map<std::string, double> graphWeights;
+  TaskModel task;
 };
 
 struct Cell {
@@ -102,5 +165,10 @@ void embedMeshes(ModelSource& source, const ImportOptions& options,
 /// The part's annotations: `annotations` when set, else those of its SRDF (empty without one).
 /// Throws ImportError for a malformed SRDF.
 PartAnnotations annotationsOf(const CellPart& part);
+
+/// Throws std::invalid_argument starting with `what` when `values` (layout as above) put a
+/// coordinate of the joint outside its position limits, or as setJointConfiguration throws.
+void checkWithinLimits(const Model& model, JointIndex joint, const std::vector<double>& values,
+                       const std::string& what);
 
 }  // namespace afford

@@ -10,6 +10,7 @@ add_executable(afford
   cli/bench.cpp
   cli/render.cpp
   cli/edit.cpp
+  cli/suggest.cpp
 )
 # The plugins are found beside the executable (../lib/afford/plugins).
 add_dependencies(afford ${AFFORD_PLUGINS})

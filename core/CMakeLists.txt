@@ -73,6 +73,7 @@ add_library(afford_core SHARED
   src/planning/parameters.cpp
   src/planning/planner.cpp
   src/planning/plugin.cpp
+  src/planning/plugin_validation.cpp
   src/planning/problem_builder.cpp
   src/planning/collision_filter.cpp
   src/planning/race.cpp

@@ -12,6 +12,8 @@ add_library(afford_storage STATIC
   src/replay.cpp
   src/solve_run.cpp
   src/project_writer.cpp
+  src/cell_hash.cpp
+  src/cell_validation.cpp
 )
 add_library(afford::storage ALIAS afford_storage)
 target_include_directories(afford_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

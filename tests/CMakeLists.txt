@@ -52,14 +52,18 @@ gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
 
 # The command line, run as a real process.
 add_executable(afford_cli_tests app/cli_test.cpp app/project_cli_test.cpp app/edit_cli_test.cpp
-  app/diagnostics_cli_test.cpp)
+  app/diagnostics_cli_test.cpp app/storage_safety_cli_test.cpp)
 target_compile_definitions(afford_cli_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:afford>"
-  AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# edit_cli_test and diagnostics_cli_test read and write project files through afford::storage.
+  AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AFFORD_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
+# edit_cli_test and diagnostics_cli_test read and write project files through afford::storage;
+# storage_safety_cli_test plants hostile content with raw SQL.
+find_package(SQLite3 REQUIRED)
 target_link_libraries(afford_cli_tests PRIVATE afford_test_support afford::storage
-  nlohmann_json::nlohmann_json
+  nlohmann_json::nlohmann_json SQLite::SQLite3
   GTest::gtest_main afford::warnings)
-add_dependencies(afford_cli_tests afford)
+# storage_safety_cli_test lists the refused fixture modules through `afford plugins`.
+add_dependencies(afford_cli_tests afford afford_plugin_fixtures)
 gtest_discover_tests(afford_cli_tests DISCOVERY_MODE PRE_TEST)
 
 # cell: the built-in example cells (build, resting contacts, reachable grasps)
@@ -98,21 +102,25 @@ function(afford_add_test_plugin name)
   target_link_libraries(${name} PRIVATE afford::core afford::warnings)
 endfunction()
 afford_add_test_plugin(afford-test-straight plugins/straight_planner_plugin.cpp)
-set(_bad_kinds wrong-abi wrong-version no-entry duplicate)
-foreach(k RANGE 1 4)
+set(_bad_kinds wrong-abi wrong-version no-entry duplicate entry-is-data wrong-table
+  count-overflow null-factory bad-name shadow short-table)
+set(_bad_plugin_targets)
+foreach(k RANGE 1 11)
   math(EXPR i "${k} - 1")
   list(GET _bad_kinds ${i} _name)
   afford_add_test_plugin(afford-test-${_name} plugins/bad_plugins.cpp)
   target_compile_definitions(afford-test-${_name} PRIVATE AFFORD_BAD_PLUGIN_KIND=${k})
+  list(APPEND _bad_plugin_targets afford-test-${_name})
 endforeach()
 
+add_custom_target(afford_plugin_fixtures)
+add_dependencies(afford_plugin_fixtures afford-test-straight ${_bad_plugin_targets})
 add_executable(afford_plugin_tests planning/plugin_test.cpp planning/planner_contract_test.cpp)
 target_compile_definitions(afford_plugin_tests PRIVATE
   AFFORD_TEST_PLUGIN_DIR="${AFFORD_TEST_PLUGIN_DIR}"
   AFFORD_BUILD_PLUGIN_DIR="${AFFORD_PLUGIN_OUTPUT_DIRECTORY}")
 target_link_libraries(afford_plugin_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
-add_dependencies(afford_plugin_tests afford-test-straight afford-test-wrong-abi afford-test-wrong-version
-  afford-test-no-entry afford-test-duplicate ${AFFORD_PLUGINS})
+add_dependencies(afford_plugin_tests afford-test-straight ${_bad_plugin_targets} ${AFFORD_PLUGINS})
 gtest_discover_tests(afford_plugin_tests DISCOVERY_MODE PRE_TEST)
 # post-processing: the shortcut optimizer plugin and time parametrization
 add_executable(afford_post_tests
@@ -157,6 +165,7 @@ add_executable(afford_storage_tests
   storage/cell_test.cpp
   storage/runs_test.cpp
   storage/files_test.cpp
+  storage/safety_test.cpp
 )
 # files_test builds old-schema files from the storage library's own version-1 SQL.
 target_include_directories(afford_storage_tests PRIVATE ${PROJECT_SOURCE_DIR}/storage/src)

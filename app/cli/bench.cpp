@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "afford/math/statistics.hpp"
+#include "afford/planning/race.hpp"
 #include "afford/planning/solve_pipeline.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -37,6 +38,9 @@ int runBench(const BenchOptions& o) {
   settings.threads = o.threads;
   settings.optimizer = "none";  // the planner is measured, not the optimizer
   validate(settings);
+  std::string capped;
+  settings.threads = capRaceThreads(settings.threads, &capped);
+  if (!capped.empty()) std::cerr << "afford: warning: " << capped << "\n";
   const auto problem = problemOf(loaded.cell, o.acmSamples, o.firstSeed);
 
   std::ofstream csv;
@@ -104,7 +108,9 @@ void addBenchCommand(CLI::App& app) {
       "N_f, e_distri, e_foliation (runs are not stored)");
   addCellInput(c, benchOptions.input, "to benchmark");
   c->add_option("--seeds", benchOptions.seeds, "Number of seeds")->capture_default_str();
-  c->add_option("--first-seed", benchOptions.firstSeed, "First seed")->capture_default_str();
+  c->add_option("--first-seed", benchOptions.firstSeed, "First seed")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   c->add_option("--time-limit", benchOptions.timeLimit, "Seconds per seed")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -96,10 +96,12 @@ std::atomic<bool>& CancelOnInterrupt::flag() {
 CancelOnInterrupt::CancelOnInterrupt() {
   flag() = false;
   previous_ = std::signal(SIGINT, raiseCancel);
+  previousTerm_ = std::signal(SIGTERM, raiseCancel);
 }
 
 CancelOnInterrupt::~CancelOnInterrupt() {
   std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_);
+  std::signal(SIGTERM, previousTerm_ == SIG_ERR ? SIG_DFL : previousTerm_);
 }
 
 std::string formatSeconds(double seconds) {

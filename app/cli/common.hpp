@@ -63,8 +63,8 @@ class ProgressLine {
   std::chrono::steady_clock::time_point last_;
 };
 
-/// While alive, Ctrl-C (SIGINT) raises `flag()` instead of killing the process, so a solve
-/// stops cleanly and its run is stored as cancelled.
+/// While alive, Ctrl-C (SIGINT) and SIGTERM (kill, a batch system's time limit) raise `flag()`
+/// instead of ending the process, so a solve stops cleanly and its run is stored as cancelled.
 class CancelOnInterrupt {
  public:
   CancelOnInterrupt();
@@ -75,6 +75,7 @@ class CancelOnInterrupt {
 
  private:
   void (*previous_)(int) = SIG_DFL;
+  void (*previousTerm_)(int) = SIG_DFL;
 };
 
 std::string formatSeconds(double seconds);

@@ -33,6 +33,7 @@ struct EditOptions {
   std::uint64_t seed = 1;
   bool goal = false, clear = false, json = false;
   std::vector<std::string> touching;
+  std::vector<std::string> packagePaths;
   // set-planner: only the given fields change.
   std::optional<std::string> planner, optimizer;
   std::optional<std::vector<std::string>> plannerParameters, optimizerParameters;
@@ -57,12 +58,22 @@ ed::JointRole role() {
   return o.goal ? ed::JointRole::Goal : ed::JointRole::Initial;
 }
 
-/// Loads the project, runs `edit` on it and stores the result in one transaction.
+ImportOptions importOptions() {
+  ImportOptions options;
+  for (const auto& p : o.packagePaths) options.packageRoots.emplace_back(p);
+  return options;
+}
+
+/// Loads the project, runs `edit` on it and stores the result, all in one write transaction:
+/// another `afford edit` of the same file waits for it (up to the busy timeout) and then reads
+/// what this one wrote, so no edit is lost.
 int withProject(const std::function<void(ed::Project&)>& edit) {
   auto db = storage::ProjectDatabase::open(o.file);
-  ed::Project project = ed::Project::load(db);
-  edit(project);
-  project.save(db);
+  db.writeLocked([&] {
+    ed::Project project = ed::Project::load(db);
+    edit(project);
+    project.save(db);
+  });
   return 0;
 }
 
@@ -90,6 +101,7 @@ int printLog() {
   storage::OpenOptions readOnly;
   readOnly.readOnly = true;
   const auto db = storage::ProjectDatabase::open(o.file, readOnly);
+  ed::Project::load(db);  // refuses a damaged log, naming the entry
   const auto log = db.loadCommandLog();
   if (o.json) {
     nlohmann::json out = nlohmann::json::array();
@@ -145,13 +157,16 @@ void addEditCommand(CLI::App& app) {
             [robot] {
               return applyOne([robot](const ed::Project&) {
                 const SE3 pose = poseOf(o.xyz, o.rpy);
-                return ed::importPart(robot ? ed::robotPart(o.prefix, o.path, o.srdf, pose)
-                                            : ed::environmentPart(o.prefix, o.path, o.srdf, pose));
+                return ed::importPart(
+                    robot ? ed::robotPart(o.prefix, o.path, o.srdf, pose, importOptions())
+                          : ed::environmentPart(o.prefix, o.path, o.srdf, pose, importOptions()));
               });
             });
     c->add_option("prefix", o.prefix, "Prefix of its names")->required();
     c->add_option("urdf", o.path, "URDF file")->required()->check(CLI::ExistingFile);
     c->add_option("--srdf", o.srdf, "SRDF file")->check(CLI::ExistingFile);
+    c->add_option("--package-path", o.packagePaths,
+                  "Folder holding ROS packages for package:// mesh paths (repeatable)");
     poseOptions(c);
   }
   auto* io =
@@ -161,8 +176,9 @@ void addEditCommand(CLI::App& app) {
               const Vector3 lower = vectorOr(o.lower, -INFINITY);
               const Vector3 upper = vectorOr(o.upper, INFINITY);
               const bool urdf = std::filesystem::path(o.path).extension() == ".urdf";
-              return ed::importPart(urdf ? ed::objectPart(o.prefix, o.path, o.srdf, lower, upper)
-                                         : ed::meshObjectPart(o.prefix, o.path, lower, upper));
+              return ed::importPart(
+                  urdf ? ed::objectPart(o.prefix, o.path, o.srdf, lower, upper, importOptions())
+                       : ed::meshObjectPart(o.prefix, o.path, lower, upper));
             });
           });
   io->add_option("prefix", o.prefix, "Prefix of its names")->required();
@@ -170,6 +186,8 @@ void addEditCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   io->add_option("--srdf", o.srdf, "SRDF file (URDF objects)")->check(CLI::ExistingFile);
+  io->add_option("--package-path", o.packagePaths,
+                 "Folder holding ROS packages for package:// mesh paths (repeatable)");
   io->add_option("--lower", o.lower, "Lower translation bounds X Y Z")->expected(3);
   io->add_option("--upper", o.upper, "Upper translation bounds X Y Z")->expected(3);
 
@@ -344,7 +362,7 @@ void addEditCommand(CLI::App& app) {
   });
   gr->add_option("gripper", o.prefix, "Prefixed gripper, e.g. arm/gripper")->required();
   gr->add_option("handle", o.other, "Prefixed handle, e.g. box/top")->required();
-  gr->add_option("--seed", o.seed, "Seed of the random restarts");
+  gr->add_option("--seed", o.seed, "Seed of the random restarts")->check(CLI::NonNegativeNumber);
   gr->add_option("--attempts", o.attempts, "Random restarts");
 
   auto* sj = sub(edit, "set-joint", "Set a joint's initial (or --goal) values", [] {
@@ -434,7 +452,7 @@ void addEditCommand(CLI::App& app) {
   spl->add_option("--param", o.plannerParameters, "KEY=VALUE (replaces the list)");
   spl->add_option("--optimizer", o.optimizer);
   spl->add_option("--optimizer-param", o.optimizerParameters, "KEY=VALUE (replaces the list)");
-  spl->add_option("--seed", o.settingsSeed);
+  spl->add_option("--seed", o.settingsSeed)->check(CLI::NonNegativeNumber);
   spl->add_option("--time-limit", o.timeLimit);
   spl->add_option("--max-iterations", o.maxIterations);
   spl->add_option("--threads", o.threads);

@@ -8,6 +8,7 @@
 #include "afford/io/scene.hpp"
 #include "afford/io/srdf_writer.hpp"
 #include "afford/planning/trajectory_export.hpp"
+#include "afford/storage/cell_hash.hpp"
 #include "afford/storage/project_database.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -55,6 +56,10 @@ int runExport(const ExportOptions& o) {
   const CellDescription cell = db.loadCell();
   if (o.format == "json" || o.format == "csv") {
     const storage::RunRecord run = pickRun(db, o.run, true);
+    if (!run.cellHash.empty() && run.cellHash != storage::cellHash(cell))
+      std::cerr << "afford: warning: run " << run.id
+                << " was solved for another cell than the project's current one (edited after "
+                   "the solve began); its trajectory may not fit the cell\n";
     const TrajectoryExport data = trajectoryExportOf(run, cell.name);
     std::ofstream out = openOutput(o.output);
     if (o.format == "json") {

@@ -317,7 +317,9 @@ void addInspectCommand(CLI::App& app) {
                 "Random configurations validated for the summary")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  c->add_option("--seed", inspectOptions.seed, "Random seed")->capture_default_str();
+  c->add_option("--seed", inspectOptions.seed, "Random seed")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   c->add_flag("--json", inspectOptions.json, "Print JSON instead of text");
   c->get_option("urdf")->excludes("--example");
   registerCommand(c, [] { return runInspect(inspectOptions); });

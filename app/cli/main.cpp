@@ -5,11 +5,13 @@
 #include <vector>
 
 #include <iostream>
+#include <system_error>
 
 #include "afford/io/import_error.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/storage/storage_error.hpp"
 #include "commands.hpp"
+#include "suggest.hpp"
 
 namespace afford::cli {
 namespace {
@@ -50,7 +52,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    const int status = app.exit(e);
+    if (status == 0) return 0;
+    if (const std::string hint = afford::cli::suggestionFor(app, argc, argv); !hint.empty())
+      std::cerr << "afford: " << hint << "\n";
+    return 2;
   }
   try {
     return afford::cli::runSelected();
@@ -69,6 +75,9 @@ int main(int argc, char** argv) {
   } catch (const std::out_of_range& e) {
     std::cerr << "afford: " << e.what() << "\n";
     return 2;
+  } catch (const std::system_error& e) {
+    std::cerr << "afford: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "afford: internal error: " << e.what() << "\n";
     return 1;

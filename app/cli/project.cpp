@@ -9,6 +9,7 @@
 #include "afford/graph/graph.hpp"
 #include "afford/io/urdf.hpp"
 #include "afford/planning/diagnostics.hpp"
+#include "afford/storage/cell_hash.hpp"
 #include "afford/storage/project_database.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -95,6 +96,19 @@ void printRuns(const std::vector<storage::RunSummary>& runs) {
       std::cout << std::setw(11) << "-";
     std::cout << "\n";
   }
+}
+
+/// A sentence for each run solved for another cell than the stored one (edited or replaced
+/// since the solve began).
+std::vector<std::string> staleRunWarnings(const storage::ProjectDatabase& db,
+                                          const std::string& currentCell) {
+  std::vector<std::string> out;
+  for (const auto& r : db.listRuns())
+    if (!r.cellHash.empty() && r.cellHash != currentCell)
+      out.push_back("run " + std::to_string(r.id) +
+                    " was solved for another cell than the project's current one (the cell "
+                    "was edited after the solve began); its trajectory may not fit the cell");
+  return out;
 }
 
 storage::ProjectDatabase openReadOnly(const std::string& file) {
@@ -188,8 +202,15 @@ int runCheck(const CheckOptions& o) {
   const auto db = openReadOnly(o.file);
   std::vector<storage::CheckFinding> findings = db.check();
   CellDiagnosis diagnosis;
+  std::vector<std::string> warnings;
   try {
     const CellDescription cell = db.loadCell();
+    if (cell.goalJointValues.empty())
+      warnings.push_back(
+          "the project has no goal: a solve has nothing to reach (set one with afford edit " +
+          o.file + " set-goal OBJECT --xyz X Y Z, or place --goal)");
+    for (std::string& w : staleRunWarnings(db, storage::cellHash(cell)))
+      warnings.push_back(std::move(w));
     const SolveSettings settings = db.loadSettings();
     validate(settings);
     DiagnosticOptions options;
@@ -206,6 +227,7 @@ int runCheck(const CheckOptions& o) {
   for (const auto& f : findings)
     j["findings"].push_back({{"subject", f.subject}, {"problem", f.problem}});
   j["diagnostics"] = diagnosticsJson(diagnosis.diagnostics);
+  j["warnings"] = warnings;
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -215,6 +237,7 @@ int runCheck(const CheckOptions& o) {
     else
       std::cout << o.file << ": " << findings.size() << " problem(s)\n";
     for (const auto& f : findings) std::cout << "  " << f.subject << ": " << f.problem << "\n";
+    for (const auto& w : warnings) std::cout << "warning: " << w << "\n";
     printDiagnostics(diagnosis.diagnostics, std::cout);
     if (ok) std::cout << o.file << ": ok (the cell builds, no error diagnostic)\n";
   }

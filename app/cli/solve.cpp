@@ -8,6 +8,7 @@
 #include "afford/graph/graph.hpp"
 #include "afford/planning/diagnostics.hpp"
 #include "afford/planning/path.hpp"
+#include "afford/planning/race.hpp"
 #include "afford/planning/solve_pipeline.hpp"
 #include "afford/storage/project_database.hpp"
 #include "afford/storage/solve_run.hpp"
@@ -167,8 +168,11 @@ void printText(const nlohmann::json& j, const std::string& summary) {
 
 int runSolve(const SolveCommandOptions& o) {
   const LoadedCell loaded = loadCellInput(o.input);
-  const SolveSettings settings = effectiveSettings(loaded.settings);
+  SolveSettings settings = effectiveSettings(loaded.settings);
   validate(settings);
+  std::string capped;
+  settings.threads = capRaceThreads(settings.threads, &capped);
+  if (!capped.empty()) std::cerr << "afford: warning: " << capped << "\n";
   PluginRegistry& reg = plugins();
   if (!reg.hasPlanner(settings.planner)) reg.createPlanner(settings.planner);  // lists the known
   const ProblemFactory factory = [&](const CellDescription& cell) {
@@ -216,13 +220,21 @@ int runSolve(const SolveCommandOptions& o) {
        << formatSeconds(p.elapsed);
     line.update(os.str());
   };
+  if (store) {
+    const auto free = storage::freeBytesBeside(o.input.file);
+    if (free && *free < storage::kLowDiskSpaceBytes)
+      std::cerr << "afford: warning: only " << *free / (1u << 20) << " MiB are free beside '"
+                << o.input.file
+                << "': the run may not be stored (a solution is then kept in a trajectory file "
+                   "named when the solve ends)\n";
+  }
   SolveOutcome out;
   storage::RunId run = 0;
   try {
     if (store) {
       auto db = storage::ProjectDatabase::open(o.input.file);
-      storage::StoredSolve stored =
-          storage::solveAndStore(db, reg, problem, settings, &CancelOnInterrupt::flag(), progress);
+      storage::StoredSolve stored = storage::solveAndStore(db, reg, loaded.cell, problem, settings,
+                                                           &CancelOnInterrupt::flag(), progress);
       run = stored.run;
       out = std::move(stored.outcome);
     } else {
@@ -285,6 +297,9 @@ int runPlugins(bool json) {
            {"file", p.file.string()},
            {"description", p.description},
            {"parameters", parametersJson(reg.createOptimizer(p.name)->parameters())}});
+    j["refused"] = nlohmann::json::array();
+    for (const auto& r : reg.refused())
+      j["refused"].push_back({{"file", r.file.string()}, {"reason", r.reason}});
     std::cout << j.dump(2) << "\n";
     return 0;
   }
@@ -309,6 +324,10 @@ int runPlugins(bool json) {
   for (const auto& p : reg.planners()) show(p, reg.createPlanner(p.name)->parameters());
   std::cout << "Optimizers\n";
   for (const auto& p : reg.optimizers()) show(p, reg.createOptimizer(p.name)->parameters());
+  if (!reg.refused().empty()) {
+    std::cout << "Refused modules (not loaded; docs/plugins.md)\n";
+    for (const auto& r : reg.refused()) std::cout << "  " << r.reason << "\n";
+  }
   return 0;
 }
 
@@ -333,13 +352,16 @@ void addSolveCommand(CLI::App& app) {
   given.optimizerParams = c->add_option("--optimizer-param", s.optimizerParameters,
                                         "Optimizer parameter KEY=VALUE (repeatable)");
   given.seed = c->add_option("--seed", s.seed, "Random seed (thread i uses seed + i)")
+                   ->check(CLI::NonNegativeNumber)
                    ->capture_default_str();
   given.timeLimit = c->add_option("--time-limit", s.timeLimit, "Seconds")
                         ->check(CLI::PositiveNumber)
                         ->capture_default_str();
   given.maxIterations =
       c->add_option("--max-iterations", s.maxIterations, "Iteration cap (default: none)");
-  given.threads = c->add_option("--threads", s.threads, "Independently seeded planners racing")
+  given.threads = c->add_option("--threads", s.threads,
+                                "Independently seeded planners racing (capped at 4 x the "
+                                "hardware threads, at most 256)")
                       ->check(CLI::PositiveNumber)
                       ->capture_default_str();
   c->add_option("--acm-samples", solveOptions.acmSamples, "Samples of the self-collision matrix")

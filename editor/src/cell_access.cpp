@@ -80,10 +80,16 @@ RobotDescription robotOf(const CellPart& part) {
   return parseUrdfString(part.source.urdf, part.source.urdfName, part.source.baseDirectory, o);
 }
 
+std::string linkNames(const RobotDescription& robot) {
+  std::string names;
+  for (const LinkDescription& l : robot.links) names += (names.empty() ? "" : ", ") + l.name;
+  return names.empty() ? "none" : names;
+}
+
 void checkLink(const RobotDescription& robot, const std::string& link, const std::string& who) {
   if (!robot.findLink(link))
     throw std::invalid_argument(who + ": link '" + link + "' is not a link of '" + robot.name +
-                                "'");
+                                "' (its links: " + linkNames(robot) + ")");
 }
 
 namespace {

@@ -35,6 +35,8 @@ std::size_t partIndex(const CellDescription& cell, const std::string& prefix);
 PartAnnotations editableAnnotations(const CellPart& part);
 /// The part's URDF parsed from its embedded sources.
 RobotDescription robotOf(const CellPart& part);
+/// The names of the links of `robot`, comma-separated ("none" when it has none), for messages.
+std::string linkNames(const RobotDescription& robot);
 /// Throws std::invalid_argument naming `who` and the link when the robot has no such link.
 void checkLink(const RobotDescription& robot, const std::string& link, const std::string& who);
 

@@ -16,7 +16,9 @@ constexpr double kPi = 3.141592653589793;
 
 const LinkDescription& linkOf(const RobotDescription& robot, const std::string& link) {
   const LinkDescription* l = robot.findLink(link);
-  if (!l) throw std::invalid_argument("link '" + link + "' is not a link of '" + robot.name + "'");
+  if (!l)
+    throw std::invalid_argument("link '" + link + "' is not a link of '" + robot.name +
+                                "' (its links: " + linkNames(robot) + ")");
   return *l;
 }
 

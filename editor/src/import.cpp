@@ -20,7 +20,8 @@ std::string readText(const std::filesystem::path& file) {
 }
 
 CellPart fromUrdf(const std::string& prefix, PartKind kind, JointType root,
-                  const std::filesystem::path& urdf, const std::filesystem::path& srdf) {
+                  const std::filesystem::path& urdf, const std::filesystem::path& srdf,
+                  const ImportOptions& options) {
   if (prefix.empty()) throw std::invalid_argument("part prefix '' (empty)");
   CellPart part;
   part.prefix = prefix;
@@ -33,30 +34,33 @@ CellPart fromUrdf(const std::string& prefix, PartKind kind, JointType root,
     part.source.srdf = readText(srdf);
   }
   part.source.baseDirectory = std::filesystem::absolute(urdf).parent_path().string();
-  embedMeshes(part.source, ImportOptions());
+  embedMeshes(part.source, options);
   return part;
 }
 
 }  // namespace
 
 CellPart robotPart(const std::string& prefix, const std::filesystem::path& urdf,
-                   const std::filesystem::path& srdf, const SE3& pose) {
-  CellPart part = fromUrdf(prefix, PartKind::Robot, JointType::Fixed, urdf, srdf);
+                   const std::filesystem::path& srdf, const SE3& pose,
+                   const ImportOptions& options) {
+  CellPart part = fromUrdf(prefix, PartKind::Robot, JointType::Fixed, urdf, srdf, options);
   part.basePose = pose;
   return part;
 }
 
 CellPart objectPart(const std::string& prefix, const std::filesystem::path& urdf,
-                    const std::filesystem::path& srdf, const Vector3& lower, const Vector3& upper) {
-  CellPart part = fromUrdf(prefix, PartKind::Object, JointType::Floating, urdf, srdf);
+                    const std::filesystem::path& srdf, const Vector3& lower, const Vector3& upper,
+                    const ImportOptions& options) {
+  CellPart part = fromUrdf(prefix, PartKind::Object, JointType::Floating, urdf, srdf, options);
   part.rootLower = lower;
   part.rootUpper = upper;
   return part;
 }
 
 CellPart environmentPart(const std::string& prefix, const std::filesystem::path& urdf,
-                         const std::filesystem::path& srdf, const SE3& pose) {
-  CellPart part = fromUrdf(prefix, PartKind::Environment, JointType::Fixed, urdf, srdf);
+                         const std::filesystem::path& srdf, const SE3& pose,
+                         const ImportOptions& options) {
+  CellPart part = fromUrdf(prefix, PartKind::Environment, JointType::Fixed, urdf, srdf, options);
   part.basePose = pose;
   return part;
 }

@@ -5,6 +5,7 @@
 
 #include "afford/editor/commands.hpp"
 #include "afford/editor/serialization.hpp"
+#include "afford/storage/storage_error.hpp"
 
 namespace afford::editor {
 
@@ -38,14 +39,25 @@ Project Project::load(const storage::ProjectDatabase& db) {
   p.state_.cell = db.loadCell();
   p.state_.settings = db.loadSettings();
   std::vector<storage::CommandLogEntry> log = db.loadCommandLog();
+  // Every entry is read as a command now, so that a damaged log is refused when the project
+  // opens (the file is damaged) rather than on some later undo.
+  const auto damaged = [&](std::size_t k, const std::string& what) {
+    return storage::StorageError(db.path().string(), "is damaged: command log entry " +
+                                                         std::to_string(k) + " " + what +
+                                                         "; restore the file from a backup");
+  };
   std::size_t first = 0;
   if (!log.empty()) {
     const json entry = json::parse(log[0].command, nullptr, false);
-    if (entry.is_discarded())
-      throw std::invalid_argument("project '" + db.path().string() +
-                                  "': command log entry 0 is not JSON");
-    if (entry.value("command", "") == kBase) {
+    if (entry.is_discarded()) throw damaged(0, "is not JSON");
+    if (entry.is_object() && entry.value("command", json()) == kBase) {
+      if (!entry.contains("parameters")) throw damaged(0, "is a base snapshot without parameters");
       p.base_ = entry.at("parameters");
+      try {
+        stateFromJson(*p.base_);
+      } catch (const std::exception& e) {
+        throw damaged(0, std::string("(the base snapshot) cannot be read: ") + e.what());
+      }
       first = 1;
     }
   } else if (!isEmpty(p.state_)) {
@@ -53,9 +65,12 @@ Project Project::load(const storage::ProjectDatabase& db) {
   }
   for (std::size_t k = first; k < log.size(); ++k) {
     json entry = json::parse(log[k].command, nullptr, false);
-    if (entry.is_discarded())
-      throw std::invalid_argument("project '" + db.path().string() + "': command log entry " +
-                                  std::to_string(k) + " is not JSON");
+    if (entry.is_discarded()) throw damaged(k, "is not JSON");
+    try {
+      commandFromJson(entry);
+    } catch (const std::exception& e) {
+      throw damaged(k, std::string("is not a command: ") + e.what());
+    }
     p.entries_.push_back({std::move(entry), nullptr});
     if (!log[k].undone) p.cursor_ = p.entries_.size();
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "afford/collision/collision.hpp"
@@ -21,8 +22,30 @@ const ContactAnnotation& contactNamed(const Model& model, const std::string& nam
                                       const char* what) {
   for (const ContactAnnotation& c : model.contacts)
     if (c.name == name) return c;
+  std::string known;
+  for (const ContactAnnotation& c : model.contacts) known += (known.empty() ? "" : ", ") + c.name;
   throw std::invalid_argument(std::string(what) + " '" + name +
-                              "' is not a contact surface of the cell");
+                              "' is not a contact surface of the cell (its contact surfaces: " +
+                              (known.empty() ? std::string("none") : known) + ")");
+}
+
+/// Whether `p` (on the contact's plane, link frame) lies inside one of its polygons, by the
+/// crossing rule in the plane spanned by two directions orthogonal to `normal`.
+bool insideContact(const ContactAnnotation& c, const Vector3& normal, const Vector3& p) {
+  const Vector3 u = normal.unitOrthogonal(), v = normal.cross(u);
+  for (const auto& polygon : c.polygons) {
+    bool inside = false;
+    for (std::size_t k = 0, l = polygon.size() - 1; k < polygon.size(); l = k++) {
+      const Vector3& a = c.points.at(std::size_t(polygon[k]));
+      const Vector3& b = c.points.at(std::size_t(polygon[l]));
+      const double ay = (a - p).dot(v), by = (b - p).dot(v);
+      if ((ay > 0) == (by > 0)) continue;
+      const double ax = (a - p).dot(u), bx = (b - p).dot(u);
+      if (ax + (bx - ax) * (0 - ay) / (by - ay) > 0) inside = !inside;
+    }
+    if (inside) return true;
+  }
+  return false;
 }
 
 /// Centroid and unit normal (right-hand rule over the vertex order) of a contact's first
@@ -109,6 +132,20 @@ PlacementResult solvePlacement(const CellDescription& cell, const PlaceRequest& 
                        Quaternion::FromTwoVectors(objectNormal, -supportNormal).toRotationMatrix();
   const Vector3 above(r.x, r.y, supportCentroid.z());
   const Vector3 onPlane = above - (above - supportCentroid).dot(supportNormal) * supportNormal;
+  // The projection below would pull a point off the support back onto it: a position the user
+  // did not ask for. Refuse it instead, saying where the support is.
+  if (!insideContact(support, supportNormalLocal, world_M_support.inverse().act(onPlane))) {
+    Vector3 lo = Vector3::Constant(INFINITY), hi = Vector3::Constant(-INFINITY);
+    for (const Vector3& p : support.points) {
+      lo = lo.cwiseMin(world_M_support.act(p));
+      hi = hi.cwiseMax(world_M_support.act(p));
+    }
+    std::ostringstream os;
+    os << "position (" << r.x << ", " << r.y << ") is off support '" << r.support
+       << "', which spans x " << lo.x() << " .. " << hi.x() << " and y " << lo.y() << " .. "
+       << hi.y() << " (world); give a position on it";
+    throw std::invalid_argument(os.str());
+  }
   const SE3 world_M_link(turn, onPlane - turn * objectCentroid);
   const SE3 root_M_link = data.oMi[std::size_t(root)].inverse() * data.oMf[std::size_t(objectLink)];
   setJointConfiguration(model, root, rootJointValues(part, world_M_link * root_M_link.inverse()),

@@ -53,7 +53,7 @@ void SolveWorker::run() {
     auto db = storage::ProjectDatabase::open(path_);
     lastReport_.start();
     const storage::StoredSolve stored = storage::solveAndStore(
-        db, studioPlugins(), problem, settings_, &cancel, [this](const Progress& p) {
+        db, studioPlugins(), cell_, problem, settings_, &cancel, [this](const Progress& p) {
           if (lastReport_.elapsed() < 100) return;  // the GUI needs 10 updates a second at most
           lastReport_.restart();
           emit progress(p.iterations, p.nodes, p.leavesReached, p.elapsed);

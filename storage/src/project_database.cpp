@@ -3,17 +3,23 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cassert>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "afford/io/urdf.hpp"
+#include "afford/storage/cell_hash.hpp"
 #include "afford/storage/sha256.hpp"
+#include "cell_validation.hpp"
 #include "schema.hpp"
 #include "sqlite.hpp"
 
@@ -169,18 +175,59 @@ void checkRunTrajectory(const RunTrajectory& t) {
     expect(s >= 0 && std::size_t(s) < n, "stop " + std::to_string(s) + " is not a sample");
 }
 
+/// A "file:" URI of `path` (absolute, percent-encoded) with `query`.
+std::string fileUri(const std::filesystem::path& path, const std::string& query) {
+  std::error_code ec;
+  const std::string absolute = std::filesystem::absolute(path, ec).string();
+  std::string out = "file:";
+  static const char hex[] = "0123456789ABCDEF";
+  for (unsigned char ch : absolute.empty() ? path.string() : absolute) {
+    if (std::isalnum(ch) || ch == '/' || ch == '-' || ch == '_' || ch == '.' || ch == '~') {
+      out += char(ch);
+    } else {
+      out += '%';
+      out += hex[ch >> 4];
+      out += hex[ch & 15];
+    }
+  }
+  return out + "?" + query;
+}
+
+bool writable(const std::filesystem::path& path) {
+  return ::access(path.c_str(), W_OK) == 0;
+}
+
+std::filesystem::path folderOf(const std::filesystem::path& path) {
+  const auto parent = path.parent_path();
+  return parent.empty() ? std::filesystem::path(".") : parent;
+}
+
+/// The (type, name) of every object a file of schema `version` holds, from the schema's own
+/// SQL run on an empty in-memory database.
+std::set<std::pair<std::string, std::string>> schemaObjects(int version) {
+  Connection reference(":memory:", SQLITE_OPEN_READWRITE | SQLITE_OPEN_MEMORY, 0);
+  reference.execute(detail::kCreateVersion1, "building the reference schema");
+  for (int v = 1; v < version; ++v)
+    reference.execute(detail::migrations().at(std::size_t(v - 1)), "building the reference schema");
+  std::set<std::pair<std::string, std::string>> out;
+  Statement s(reference, "SELECT type, name FROM sqlite_schema", "building the reference schema");
+  while (s.step()) out.emplace(s.text(0), s.text(1));
+  return out;
+}
+
 }  // namespace
 
-// ---------------------------------------------------------------------------------------------
-
 struct ProjectDatabase::Impl {
-  Impl(const std::filesystem::path& file, int flags, const OpenOptions& o)
-      : path(file), options(o), connection(file.string(), flags, o.busyTimeoutMs) {}
+  Impl(const std::filesystem::path& file, int flags, const OpenOptions& o, std::string uri = {})
+      : path(file), options(o), connection(file.string(), flags, o.busyTimeoutMs, std::move(uri)) {}
 
   std::filesystem::path path;
   OpenOptions options;
   Connection connection;
   int version = 0;
+  /// A read-only connection that found no journal beside the file: those SQLite creates for
+  /// it are removed when it closes.
+  bool removeReaderJournals = false;
 
   StorageError damaged(const std::string& what) const {
     return StorageError(path.string(), "is damaged: " + what);
@@ -204,6 +251,7 @@ struct ProjectDatabase::Impl {
     s.step();
   }
   void migrate();
+  void refuseForeignObjects();
   void markInterruptedRuns();
   void writeCell(const CellDescription& cell);
   void writePart(const CellPart& part, int position);
@@ -222,6 +270,23 @@ void ProjectDatabase::Impl::migrate() {
                      "upgrading the schema");
   tx.commit();
   version = kSchemaVersion;
+}
+
+void ProjectDatabase::Impl::refuseForeignObjects() {
+  const auto own = schemaObjects(version);
+  Statement s(connection, "SELECT type, name FROM sqlite_schema", "reading the schema");
+  while (s.step()) {
+    const std::string type = s.text(0), name = s.text(1);
+    if (own.count({type, name})) continue;
+    // SQLite's own bookkeeping tables and the indexes it makes for UNIQUE constraints.
+    if (name.rfind("sqlite_", 0) == 0 && (type == "table" || type == "index")) continue;
+    throw StorageError(path.string(), "holds " + std::string(type == "index" ? "an " : "a ") +
+                                          type + " '" + name +
+                                          "', which Afford projects never contain; it was "
+                                          "refused (a trigger or view would run or be read by "
+                                          "every command). Export what you need with the sqlite3 "
+                                          "tool and import the models again");
+  }
 }
 
 void ProjectDatabase::Impl::markInterruptedRuns() {
@@ -259,7 +324,21 @@ void ProjectDatabase::Impl::markInterruptedRuns() {
 ProjectDatabase::ProjectDatabase(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 ProjectDatabase::ProjectDatabase(ProjectDatabase&&) noexcept = default;
 ProjectDatabase& ProjectDatabase::operator=(ProjectDatabase&&) noexcept = default;
-ProjectDatabase::~ProjectDatabase() = default;
+ProjectDatabase::~ProjectDatabase() {
+  if (!impl_ || !impl_->removeReaderJournals) return;
+  const std::filesystem::path path = impl_->path;
+  impl_.reset();
+  // SQLite removes the -wal and -shm when the last connection closes, but only a connection
+  // that may write does; ours could not. One read-write handle that reads the header only
+  // closes as that last connection when there is no other.
+  try {
+    Connection cleaner(path.string(), SQLITE_OPEN_READWRITE, 100);
+    cleaner.execute("PRAGMA query_only = ON; SELECT count(*) FROM sqlite_schema",
+                    "removing the journals of a read-only connection");
+  } catch (const std::exception&) {
+    // Another process holds the file or it vanished: its journals are not ours to remove.
+  }
+}
 
 const std::filesystem::path& ProjectDatabase::path() const {
   return impl_->path;
@@ -311,7 +390,19 @@ ProjectDatabase ProjectDatabase::open(const std::filesystem::path& path,
   if (!std::filesystem::is_regular_file(path, ec))
     throw StorageError(path.string(), "does not exist or is not a file");
   const int flags = options.readOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
-  auto impl = std::make_unique<Impl>(path, flags, options);
+  std::string uri;
+  bool removeReaderJournals = false;
+  if (options.readOnly) {
+    const bool wal = std::filesystem::exists(path.string() + "-wal", ec);
+    const bool shm = std::filesystem::exists(path.string() + "-shm", ec);
+    const bool folderWritable = writable(folderOf(path));
+    // Without a -wal the file holds every commit, and in a folder that cannot be written no
+    // writer can start one: the file cannot change while it is read.
+    if (!wal && !folderWritable) uri = fileUri(path, "mode=ro&immutable=1");
+    removeReaderJournals = !wal && !shm && folderWritable && writable(path);
+  }
+  auto impl = std::make_unique<Impl>(path, flags, options, uri);
+  impl->removeReaderJournals = removeReaderJournals;
   impl->setConnectionPragmas();
   const std::int64_t applicationId = impl->pragmaInteger("application_id");
   const int version = int(impl->pragmaInteger("user_version"));
@@ -330,6 +421,7 @@ ProjectDatabase ProjectDatabase::open(const std::filesystem::path& path,
   impl->version = version;
   for (const std::string& table : detail::requiredTables(version))
     if (!impl->hasTable(table)) throw impl->damaged("table '" + table + "' is missing");
+  impl->refuseForeignObjects();
   if (version < kSchemaVersion) {
     if (options.readOnly)
       throw StorageError(path.string(),
@@ -634,10 +726,29 @@ CellDescription ProjectDatabase::loadCell() const {
       Statement s(c, "SELECT name, weight FROM graph_weights ORDER BY name", context);
       while (s.step()) cell.graphWeights[s.text(0)] = s.real(1);
     }
+    detail::validateStoredCell(cell);
   } catch (const std::invalid_argument& e) {
     throw impl_->damaged(e.what());
   }
   return cell;
+}
+
+std::string ProjectDatabase::storedCellHash() const {
+  const CellDescription cell = loadCell();
+  try {
+    return cellHash(cell);
+  } catch (const std::exception& e) {
+    throw impl_->damaged(e.what());
+  }
+}
+
+void ProjectDatabase::writeLocked(const std::function<void()>& body) {
+  if (impl_->options.readOnly)
+    throw std::logic_error("writeLocked on a read-only connection to " + impl_->path.string());
+  assert(sqlite3_get_autocommit(impl_->connection.handle()) != 0);
+  WriteTransaction tx(impl_->connection, "editing the project");
+  body();
+  tx.commit();
 }
 
 void ProjectDatabase::saveProject(const CellDescription& cell, const SolveSettings& settings,
@@ -710,28 +821,38 @@ SolveSettings ProjectDatabase::loadSettings() const {
   out.seed = std::uint64_t(s.integer(4));
   out.timeLimit = s.real(5);
   out.maxIterations = s.integer(6);
-  out.threads = int(s.integer(7));
+  const std::int64_t threads = s.integer(7);
+  out.threads = int(std::clamp<std::int64_t>(threads, std::numeric_limits<int>::min(),
+                                             std::numeric_limits<int>::max()));
+  try {
+    validate(out);
+  } catch (const std::invalid_argument& e) {
+    throw impl_->damaged(e.what());
+  }
   return out;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Runs
 
-RunId ProjectDatabase::beginRun(const SolveSettings& settings) {
+RunId ProjectDatabase::beginRun(const SolveSettings& settings, const std::string& cellHash) {
   validate(settings);
+  if (cellHash.size() != 64 || cellHash.find_first_not_of("0123456789abcdef") != std::string::npos)
+    throw std::invalid_argument("beginRun: cell hash '" + cellHash +
+                                "' is not 64 hexadecimal digits");
   const char* context = "beginning a run";
   WriteTransaction tx(impl_->connection, context);
   Statement s(impl_->connection,
               "INSERT INTO runs (planner, planner_parameters, optimizer, optimizer_parameters, "
               "seed, time_limit, max_iterations, threads, afford_version, started_at, status, "
-              "writer_host, writer_pid, writer_process_start, schema_at_start) "
-              "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, ?)",
+              "writer_host, writer_pid, writer_process_start, schema_at_start, cell_hash) "
+              "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, ?, ?)",
               context);
   const std::int64_t pid = getpid();
   s.bindAll(settings.planner, jsonStrings(settings.plannerParameters), settings.optimizer,
             jsonStrings(settings.optimizerParameters), std::int64_t(settings.seed),
             settings.timeLimit, settings.maxIterations, settings.threads, AFFORD_VERSION_STRING,
-            utcNow(), hostName(), pid, processStartTime(pid), kSchemaVersion);
+            utcNow(), hostName(), pid, processStartTime(pid), kSchemaVersion, cellHash);
   s.run();
   const RunId id = sqlite3_last_insert_rowid(impl_->connection.handle());
   tx.commit();
@@ -830,7 +951,7 @@ std::vector<RunSummary> ProjectDatabase::listRuns() const {
   Statement s(impl_->connection,
               "SELECT id, status, planner, optimizer, seed, started_at, ended_at, path_length, "
               "optimized_length, duration, "
-              "EXISTS (SELECT 1 FROM run_trajectories t WHERE t.run_id = runs.id) "
+              "EXISTS (SELECT 1 FROM run_trajectories t WHERE t.run_id = runs.id), cell_hash "
               "FROM runs ORDER BY id",
               "listing the runs");
   std::vector<RunSummary> out;
@@ -850,6 +971,7 @@ std::vector<RunSummary> ProjectDatabase::listRuns() const {
     if (!s.isNull(8)) r.optimizedLength = s.real(8);
     if (!s.isNull(9)) r.duration = s.real(9);
     r.hasTrajectory = s.integer(10) != 0;
+    r.cellHash = s.text(11);
     out.push_back(std::move(r));
   }
   return out;
@@ -868,7 +990,7 @@ RunRecord ProjectDatabase::loadRun(RunId run) const {
                   "seed, time_limit, max_iterations, threads, afford_version, started_at, "
                   "ended_at, message, writer_host, writer_pid, time, iterations, nodes, "
                   "connected_components, states_reached, leaves, e_distribution, e_foliation, "
-                  "path_length, optimized_length, duration FROM runs WHERE id = ?",
+                  "path_length, optimized_length, duration, cell_hash FROM runs WHERE id = ?",
                   context);
       s.bind(1, run);
       if (!s.step()) throw StorageError(impl_->path.string(), "has no run " + std::to_string(run));
@@ -901,6 +1023,7 @@ RunRecord ProjectDatabase::loadRun(RunId run) const {
       st.pathLength = s.real(23);
       st.optimizedLength = s.real(24);
       st.duration = s.real(25);
+      r.cellHash = s.text(26);
     }
     {
       Statement s(c,

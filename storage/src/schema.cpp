@@ -227,10 +227,17 @@ CREATE TABLE command_log (
 );
 )sql";
 
+// Version 5: each run is bound to the cell it solved (storage::cellHash, 64 hex digits), so a
+// run whose cell was edited or replaced since is told apart from one of the current cell.
+// Runs begun before version 5 have NULL: their cell is unknown.
+const char* const kVersion5 = R"sql(
+ALTER TABLE runs ADD COLUMN cell_hash TEXT;
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4};
+  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5};
   return steps;
 }
 

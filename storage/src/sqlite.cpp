@@ -4,9 +4,10 @@
 
 namespace afford::storage::detail {
 
-Connection::Connection(std::string path, int flags, int busyTimeoutMs)
+Connection::Connection(std::string path, int flags, int busyTimeoutMs, std::string uri)
     : path_(std::move(path)), busyTimeoutMs_(busyTimeoutMs) {
-  const int rc = sqlite3_open_v2(path_.c_str(), &db_, flags, nullptr);
+  if (uri.empty()) uri = path_;
+  const int rc = sqlite3_open_v2(uri.c_str(), &db_, flags | SQLITE_OPEN_URI, nullptr);
   if (rc != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
     sqlite3_close(db_);
@@ -137,27 +138,34 @@ std::string Statement::blob(int column) const {
 }
 
 WriteTransaction::WriteTransaction(Connection& connection, std::string_view context)
-    : connection_(connection), context_(context) {
-  connection_.execute("BEGIN IMMEDIATE", context_);
+    : connection_(connection),
+      context_(context),
+      nested_(sqlite3_get_autocommit(connection.handle()) == 0) {
+  // Inside an outer transaction (ProjectDatabase::writeLocked) the lock is already held: a
+  // savepoint lets this part fail alone while the outer one decides.
+  connection_.execute(nested_ ? "SAVEPOINT afford_write" : "BEGIN IMMEDIATE", context_);
 }
 
 WriteTransaction::~WriteTransaction() {
-  if (open_) sqlite3_exec(connection_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+  if (!open_) return;
+  sqlite3_exec(connection_.handle(),
+               nested_ ? "ROLLBACK TO afford_write; RELEASE afford_write" : "ROLLBACK", nullptr,
+               nullptr, nullptr);
 }
 
 void WriteTransaction::commit() {
   assert(open_);
-  connection_.execute("COMMIT", context_);
+  connection_.execute(nested_ ? "RELEASE afford_write" : "COMMIT", context_);
   open_ = false;
 }
 
 ReadTransaction::ReadTransaction(Connection& connection, std::string_view context)
-    : connection_(connection) {
-  connection_.execute("BEGIN", context);
+    : connection_(connection), nested_(sqlite3_get_autocommit(connection.handle()) == 0) {
+  if (!nested_) connection_.execute("BEGIN", context);
 }
 
 ReadTransaction::~ReadTransaction() {
-  sqlite3_exec(connection_.handle(), "COMMIT", nullptr, nullptr, nullptr);
+  if (!nested_) sqlite3_exec(connection_.handle(), "COMMIT", nullptr, nullptr, nullptr);
 }
 
 }  // namespace afford::storage::detail

@@ -21,8 +21,10 @@ struct BlobView {
 
 class Connection {
  public:
-  /// Opens `path` with `flags` (SQLITE_OPEN_*). Throws StorageError when it cannot be opened.
-  Connection(std::string path, int flags, int busyTimeoutMs);
+  /// Opens `path` with `flags` (SQLITE_OPEN_*), through `uri` when given (a "file:" URI of
+  /// the same file with query parameters such as immutable=1; `path` names it in messages).
+  /// Throws StorageError when it cannot be opened.
+  Connection(std::string path, int flags, int busyTimeoutMs, std::string uri = {});
   ~Connection();
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
@@ -93,7 +95,8 @@ class Statement {
 };
 
 /// BEGIN IMMEDIATE (the write lock is taken at once, waiting up to the busy timeout), rolled
-/// back by the destructor unless commit() was called.
+/// back by the destructor unless commit() was called. Inside a transaction already open on
+/// the connection it is a savepoint of it instead (the lock is held already).
 class WriteTransaction {
  public:
   WriteTransaction(Connection& connection, std::string_view context);
@@ -105,10 +108,12 @@ class WriteTransaction {
  private:
   Connection& connection_;
   std::string context_;
+  bool nested_;
   bool open_ = true;
 };
 
-/// BEGIN (deferred): a consistent snapshot for several reads; ended by the destructor.
+/// BEGIN (deferred): a consistent snapshot for several reads; ended by the destructor. Nothing
+/// inside a transaction already open (its snapshot is used).
 class ReadTransaction {
  public:
   ReadTransaction(Connection& connection, std::string_view context);
@@ -118,6 +123,7 @@ class ReadTransaction {
 
  private:
   Connection& connection_;
+  bool nested_;
 };
 
 }  // namespace afford::storage::detail

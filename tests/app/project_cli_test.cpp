@@ -232,21 +232,8 @@ TEST_F(ProjectCli, PluginsAndHelpForEveryCommand) {
   }
 }
 
-// Spawns `afford ARGS...` with its output discarded; returns its pid.
 pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(AFFORD_CLI));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    dup2(devnull, 1);
-    dup2(devnull, 2);
-    execv(AFFORD_CLI, argv.data());
-    _exit(127);
-  }
-  return pid;
+  return test::spawnAfford(args);
 }
 
 TEST_F(ProjectCli, CtrlCCancelsTheSolveAndStoresTheRunAsCancelled) {

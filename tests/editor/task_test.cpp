@@ -70,6 +70,33 @@ TEST(Place, InCollisionOrOnAnUnknownSupportIsRefused) {
   EXPECT_THROW(solvePlacement(project.cell(), onB), std::invalid_argument);
 }
 
+// The placement projection would pull a point off the support back onto it, somewhere the
+// user did not ask for: such a position is refused, naming the support and where it is.
+TEST(Place, APositionOffTheSupportIsRefusedNotMoved) {
+  Project project(test::pickPlace());
+  PlaceRequest r;
+  r.object = "box";
+  r.support = "table/top";
+  r.x = 2.5;
+  r.y = 0.1;
+  try {
+    solvePlacement(project.cell(), r);
+    ADD_FAILURE() << "a position 2 m off the table was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("off support 'table/top'"), std::string::npos)
+        << e.what();
+  }
+  r.support = "table/nothing";
+  try {
+    solvePlacement(project.cell(), r);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("its contact surfaces: "), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("table/top"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Grasp, TheGripperFrameIsOnTheHandle) {
   for (const char* handle : {"box/top", "box/side_y_minus"}) {
     SCOPED_TRACE(handle);

@@ -1,6 +1,9 @@
 // The plugin registry against real modules: the straight-planner fixture and modules it must
-// refuse (wrong ABI, wrong Afford version, no entry point, duplicate name).
+// refuse (wrong ABI, wrong Afford version, no entry point, duplicate name, lying tables,
+// a shadowed built-in name, files others can write).
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <cstdlib>
 
@@ -57,11 +60,87 @@ TEST(PluginRegistry, LoadFoldersReportsRefusalsAndGoesOn) {
   PluginRegistry r;
   std::vector<std::string> errors;
   const std::size_t loaded = r.loadFolders({kFixtures}, &errors);
-  // Modules load in name order: the duplicate ("afford-test-duplicate") comes first and wins
-  // the name; the straight planner is then refused as the duplicate.
+  // Every fixture but the straight planner is refused (the duplicate, loaded first in name
+  // order, is refused for its factory returning no planner), and only costs itself.
   EXPECT_EQ(loaded, 1u);
-  EXPECT_EQ(errors.size(), 4u);
+  EXPECT_EQ(errors.size(), 11u);
   for (const auto& e : errors) EXPECT_NE(e.find(kFixtures.string()), std::string::npos) << e;
+  EXPECT_TRUE(r.hasPlanner("test-straight"));
+  ASSERT_EQ(r.refused().size(), errors.size());
+  for (std::size_t k = 0; k < errors.size(); ++k) EXPECT_EQ(r.refused()[k].reason, errors[k]);
+}
+
+// Modules that lie about what they return: each refused with its reason, no crash, and a good
+// module loaded after them still works.
+TEST(PluginRegistry, RefusesEveryLyingModuleWithItsReason) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"afford-test-entry-is-data.so", "as data, not as a function"},
+      {"afford-test-wrong-table.so", "pointer outside the module"},
+      {"afford-test-count-overflow.so", "more than 256"},
+      {"afford-test-short-table.so", "does not hold that many"},
+      {"afford-test-null-factory.so", "returned no planner"},
+      {"afford-test-bad-name.so", "not valid UTF-8"},
+  };
+  PluginRegistry r;
+  for (const auto& [file, reason] : cases) {
+    const std::string m = refusal(r, file);
+    EXPECT_NE(m.find(reason), std::string::npos) << file << ": " << m;
+    EXPECT_NE(m.find(file), std::string::npos) << m;
+  }
+  EXPECT_TRUE(r.planners().empty());
+  EXPECT_EQ(r.refused().size(), cases.size());
+  r.loadModule(kFixtures / "afford-test-straight.so");
+  EXPECT_EQ(r.createPlanner("test-straight")->specs().name, "test-straight");
+}
+
+TEST(PluginRegistry, AUserModuleMayNotShadowABuiltInPlugin) {
+  PluginRegistry r;
+  r.loadModule(std::filesystem::path(AFFORD_BUILD_PLUGIN_DIR) / "afford-mrrt.so",
+               ModuleOrigin::BuiltIn);
+  ASSERT_TRUE(r.hasPlanner("mrrt"));
+  const std::string m = refusal(r, "afford-test-shadow.so");
+  EXPECT_NE(m.find("shadow the built-in plugin"), std::string::npos) << m;
+  EXPECT_NE(m.find("afford-mrrt.so"), std::string::npos) << m;
+  EXPECT_TRUE(r.createPlanner("mrrt"));
+}
+
+// A user module others could have changed is refused before dlopen runs its constructors.
+TEST(PluginRegistry, RefusesUserModulesOthersCanWrite) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "afford_plugin_permissions";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path module = dir / "afford-test-straight.so";
+  fs::copy_file(kFixtures / "afford-test-straight.so", module);
+  const auto refusedFor = [&](const char* what) {
+    PluginRegistry r;
+    std::vector<std::string> errors;
+    EXPECT_EQ(r.loadFolders({dir}, &errors), 0u) << what;
+    return errors.empty() ? std::string() : errors.front();
+  };
+  fs::permissions(dir, fs::perms(0777));
+  std::string m = refusedFor("world-writable folder");
+  EXPECT_NE(m.find("folder"), std::string::npos) << m;
+  EXPECT_NE(m.find("can be written by anyone"), std::string::npos) << m;
+  fs::permissions(dir, fs::perms(0755));
+  fs::permissions(module, fs::perms(0666));
+  m = refusedFor("world-writable file");
+  EXPECT_NE(m.find("file"), std::string::npos) << m;
+  EXPECT_NE(m.find("0666"), std::string::npos) << m;
+  fs::permissions(module, fs::perms(0755));
+  if (::geteuid() == 0) {
+    ASSERT_EQ(::chown(module.c_str(), 65534, 65534), 0);
+    m = refusedFor("foreign owner");
+    EXPECT_NE(m.find("owned by user 65534"), std::string::npos) << m;
+    ASSERT_EQ(::chown(module.c_str(), 0, 0), 0);
+  }
+  PluginRegistry r;
+  EXPECT_EQ(r.loadFolders({dir}), 1u);
+  // Built-in modules are not held to it: they come with Afford.
+  fs::permissions(module, fs::perms(0777));
+  PluginRegistry builtIn;
+  EXPECT_EQ(builtIn.loadFolders({dir}, nullptr, ModuleOrigin::BuiltIn), 1u);
+  fs::remove_all(dir);
 }
 
 TEST(PluginRegistry, UnknownNameListsTheLoadedOnes) {

@@ -9,6 +9,7 @@
 #include "afford/graph/graph.hpp"
 #include "afford/io/urdf.hpp"
 #include "afford/planning/problem_builder.hpp"
+#include "afford/storage/cell_hash.hpp"
 #include "storage_test_support.hpp"
 
 namespace afford::storage {
@@ -131,7 +132,7 @@ TEST(StorageCell, AFailedSaveLeavesTheFileAsItWas) {
   auto db = ProjectDatabase::create(file);
   CellDescription first = exampleCell("pick-place");
   db.saveCell(first);
-  const RunId run = db.beginRun(SolveSettings());
+  const RunId run = db.beginRun(SolveSettings(), cellHash(CellDescription()));
   const std::string before = test::dumpContents(file);
   const CellDescription loadedBefore = db.loadCell();
 
@@ -171,7 +172,7 @@ TEST(StorageCell, SavingTheCellLeavesRunsAndSettingsAlone) {
   settings.threads = 3;
   db.saveSettings(settings);
   db.saveCell(exampleCell("drawer"));
-  const RunId run = db.beginRun(settings);
+  const RunId run = db.beginRun(settings, cellHash(CellDescription()));
   RunResult result;
   result.status = RunStatus::Timeout;
   result.statistics.iterations = 7;

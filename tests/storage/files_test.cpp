@@ -10,6 +10,7 @@
 
 #include "afford/cell/examples.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/storage/cell_hash.hpp"
 #include "schema.hpp"
 #include "storage_test_support.hpp"
 
@@ -19,12 +20,7 @@ namespace {
 using test::TempFolder;
 
 std::string messageOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const StorageError& e) {
-    return e.what();
-  }
-  return "";
+  return test::storageErrorOf(action);
 }
 
 #define EXPECT_STORAGE_ERROR(action, file, fragment)                          \
@@ -90,7 +86,7 @@ TEST(StorageFiles, Version1FilesAreUpgradedAndKeepTheirData) {
   expectVersion1Data(db);
   EXPECT_TRUE(db.check().empty());
   // New runs go on after the old ones, with trajectories.
-  const RunId run = db.beginRun(SolveSettings());
+  const RunId run = db.beginRun(SolveSettings(), cellHash(CellDescription()));
   EXPECT_EQ(run, 3);
   RunResult result;
   result.trajectory = test::syntheticTrajectory(10, 0);
@@ -139,7 +135,7 @@ TEST(StorageFiles, Version3FilesAreUpgradedWithoutWeightsOrCommandLog) {
   test::rawSql(file, std::string(detail::migrations()[0]) + detail::migrations()[1] +
                          "PRAGMA user_version = 3;");
   auto db = ProjectDatabase::open(file);
-  EXPECT_EQ(db.schemaVersion(), 4);
+  EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
   expectVersion1Data(db);
   EXPECT_TRUE(db.loadCell().graphWeights.empty());
   EXPECT_TRUE(db.loadCommandLog().empty());
@@ -216,7 +212,7 @@ std::filesystem::path fullProject(const TempFolder& dir) {
   auto db = ProjectDatabase::create(file);
   db.saveCell(exampleCell("handover"));
   for (int k = 0; k < 3; ++k) {
-    const RunId run = db.beginRun(SolveSettings());
+    const RunId run = db.beginRun(SolveSettings(), cellHash(CellDescription()));
     RunResult result;
     result.trajectory = test::syntheticTrajectory(3000, k);
     db.completeRun(run, result);
@@ -302,7 +298,8 @@ TEST(StorageFiles, ReadOnlyOpensReadAndRefuseWrites) {
   EXPECT_TRUE(db.readOnly());
   EXPECT_EQ(db.loadCell().name, exampleCell("swap").name);
   EXPECT_STORAGE_ERROR(db.saveCell(exampleCell("flip")), file, "cannot be written");
-  EXPECT_STORAGE_ERROR(db.beginRun(SolveSettings()), file, "cannot be written");
+  EXPECT_STORAGE_ERROR(db.beginRun(SolveSettings(), cellHash(CellDescription())), file,
+                       "cannot be written");
 }
 
 TEST(StorageFiles, ReadersDoNotWaitForAWriterAndWritersTimeOut) {
@@ -327,7 +324,8 @@ TEST(StorageFiles, ReadersDoNotWaitForAWriterAndWritersTimeOut) {
     EXPECT_STORAGE_ERROR(reader.saveSettings(SolveSettings()), file,
                          "is locked by another writer for more than 100 ms; close the other "
                          "program or try again");
-    EXPECT_STORAGE_ERROR(reader.beginRun(SolveSettings()), file, "is locked by another writer");
+    EXPECT_STORAGE_ERROR(reader.beginRun(SolveSettings(), cellHash(CellDescription())), file,
+                         "is locked by another writer");
     OpenOptions readOnly = impatient;
     readOnly.readOnly = true;
     EXPECT_EQ(ProjectDatabase::open(file, readOnly).loadCell().name, name);

@@ -18,6 +18,7 @@
 #include "afford/planning/path.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/problem_builder.hpp"
+#include "afford/storage/cell_hash.hpp"
 #include "storage_test_support.hpp"
 
 namespace afford::storage {
@@ -49,7 +50,7 @@ TEST(StorageRuns, ARealSolveIsStoredAndLoadedBackEqual) {
   TempFolder dir;
   auto db = ProjectDatabase::create(dir / "solve.afford");
   db.saveCell(cell);
-  const RunId run = db.beginRun(settings);
+  const RunId run = db.beginRun(settings, cellHash(CellDescription()));
   EXPECT_EQ(db.listRuns().at(0).status, RunStatus::Running);
   RunResult result;
   result.status = runStatusOf(status);
@@ -96,7 +97,7 @@ TEST(StorageRuns, LaterRunsLeaveEarlierOnesUntouched) {
   for (int k = 0; k < 4; ++k) {
     SolveSettings settings;
     settings.seed = std::uint64_t(k + 1);
-    const RunId run = db.beginRun(settings);
+    const RunId run = db.beginRun(settings, cellHash(CellDescription()));
     RunResult result;
     result.status = k % 2 == 0 ? RunStatus::Solved : RunStatus::IterationLimit;
     result.statistics.iterations = 100 * k;
@@ -123,7 +124,7 @@ TEST(StorageRuns, LaterRunsLeaveEarlierOnesUntouched) {
 TEST(StorageRuns, CompleteRunPreconditions) {
   TempFolder dir;
   auto db = ProjectDatabase::create(dir / "pre.afford");
-  const RunId run = db.beginRun(SolveSettings());
+  const RunId run = db.beginRun(SolveSettings(), cellHash(CellDescription()));
   RunResult solvedWithout;
   EXPECT_THROW(db.completeRun(run, solvedWithout), std::invalid_argument);
   RunResult running;
@@ -151,13 +152,13 @@ TEST(StorageRuns, CompleteRunPreconditions) {
   EXPECT_THROW(db.loadRun(run + 100), StorageError);
   SolveSettings bad;
   bad.timeLimit = -1;
-  EXPECT_THROW(db.beginRun(bad), std::invalid_argument);
+  EXPECT_THROW(db.beginRun(bad, cellHash(CellDescription())), std::invalid_argument);
 }
 
 TEST(StorageRuns, RunsOfLiveWritersStayRunning) {
   TempFolder dir;
   auto writer = ProjectDatabase::create(dir / "live.afford");
-  const RunId run = writer.beginRun(SolveSettings());
+  const RunId run = writer.beginRun(SolveSettings(), cellHash(CellDescription()));
   auto other = ProjectDatabase::open(dir / "live.afford");  // this process is alive
   EXPECT_EQ(other.loadRun(run).status, RunStatus::Running);
   RunResult result;
@@ -173,7 +174,7 @@ TEST(StorageRuns, RunsOfLiveWritersStayRunning) {
     for (std::uint64_t k = 0;; ++k) {
       SolveSettings settings;
       settings.seed = k;
-      const RunId run = db.beginRun(settings);
+      const RunId run = db.beginRun(settings, cellHash(CellDescription()));
       RunResult result;
       result.statistics.iterations = std::int64_t(k);
       result.statistics.transitions = {{"transit", 1, 0, 0, 0, 1}};

@@ -25,6 +25,15 @@ TempFolder::~TempFolder() {
   std::filesystem::remove_all(path_, ec);
 }
 
+std::string storageErrorOf(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const StorageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 void rawSql(const std::filesystem::path& file, const std::string& sql) {
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);

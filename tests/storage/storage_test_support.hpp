@@ -6,6 +6,7 @@
 #include <sqlite3.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "afford/cell/cell.hpp"
@@ -24,6 +25,9 @@ class TempFolder {
  private:
   std::filesystem::path path_;
 };
+
+/// The StorageError message `action` throws, "" when it throws none.
+std::string storageErrorOf(const std::function<void()>& action);
 
 /// Runs `sql` on `file` through a raw SQLite connection; fails the test on error.
 void rawSql(const std::filesystem::path& file, const std::string& sql);

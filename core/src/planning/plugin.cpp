@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "plugin_validation.hpp"
+
 namespace afford {
 
 const char* version() {
@@ -28,32 +30,53 @@ struct PluginRegistry::Entry {
   PluginInfo info;
   const AffordPluginFactory* factory = nullptr;
   std::shared_ptr<Module> module;
+  ModuleOrigin origin = ModuleOrigin::User;
 };
 
 PluginRegistry::PluginRegistry() = default;
 PluginRegistry::~PluginRegistry() = default;
 
-std::vector<std::filesystem::path> PluginRegistry::defaultSearchPath() {
+namespace {
+void addFolder(std::vector<std::filesystem::path>& out, const std::filesystem::path& p) {
+  std::error_code ec;
+  if (p.empty() || !std::filesystem::is_directory(p, ec)) return;
+  const auto c = std::filesystem::weakly_canonical(p, ec);
+  if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
+}
+}  // namespace
+
+std::vector<std::filesystem::path> PluginRegistry::builtInSearchPath() {
   std::vector<std::filesystem::path> out;
-  auto add = [&](const std::filesystem::path& p) {
-    std::error_code ec;
-    if (p.empty() || !std::filesystem::is_directory(p, ec)) return;
-    const auto c = std::filesystem::weakly_canonical(p, ec);
-    if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
-  };
-  if (const char* env = std::getenv("AFFORD_PLUGIN_PATH"); env && *env) {
-    std::stringstream ss(env);
-    std::string dir;
-    while (std::getline(ss, dir, ':')) add(dir);
-  }
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) add(exe.parent_path() / ".." / "lib" / "afford" / "plugins");
-  add(AFFORD_INSTALL_PLUGIN_DIR);
+  if (!ec) addFolder(out, exe.parent_path() / ".." / "lib" / "afford" / "plugins");
+  addFolder(out, AFFORD_INSTALL_PLUGIN_DIR);
   return out;
 }
 
-void PluginRegistry::loadModule(const std::filesystem::path& file) {
+std::vector<std::filesystem::path> PluginRegistry::defaultSearchPath() {
+  std::vector<std::filesystem::path> out;
+  if (const char* env = std::getenv("AFFORD_PLUGIN_PATH"); env && *env) {
+    std::stringstream ss(env);
+    std::string dir;
+    while (std::getline(ss, dir, ':')) addFolder(out, dir);
+  }
+  for (const auto& p : builtInSearchPath()) addFolder(out, p);
+  return out;
+}
+
+void PluginRegistry::loadModule(const std::filesystem::path& file, ModuleOrigin origin) {
+  try {
+    loadChecked(file, origin);
+  } catch (const PluginError& e) {
+    refused_.push_back({file, e.what()});
+    throw;
+  }
+}
+
+void PluginRegistry::loadChecked(const std::filesystem::path& file, ModuleOrigin origin) {
+  // Before dlopen: opening runs the module's constructors.
+  if (origin == ModuleOrigin::User) detail::checkUserModuleFile(file);
   auto module = std::make_shared<Module>();
   module->file = file;
   // RTLD_LOCAL: a plugin's own symbols stay private; afford_core is shared by NEEDED.
@@ -67,39 +90,31 @@ void PluginRegistry::loadModule(const std::filesystem::path& file) {
   if (!symbol)
     throw PluginError(file, "has no symbol '" AFFORD_PLUGIN_ENTRY_SYMBOL
                             "': it is not an Afford plugin (see docs/plugins.md)");
+  const detail::ModuleImage image = detail::ModuleImage::of(module->handle, file);
+  detail::checkEntrySymbol(image, symbol, file);
   const auto entry = reinterpret_cast<AffordPluginEntry>(symbol);
   const AffordPluginTable* table = entry();
-  if (!table) throw PluginError(file, "its entry point returned no table");
-  if (table->abiVersion != AFFORD_PLUGIN_ABI_VERSION)
-    throw PluginError(file, "was built for plugin ABI " + std::to_string(table->abiVersion) +
-                                ", this Afford uses ABI " +
-                                std::to_string(AFFORD_PLUGIN_ABI_VERSION) + "; rebuild it");
-  if (!table->affordVersion || std::string(table->affordVersion) != version())
-    throw PluginError(file, std::string("was built against Afford ") +
-                                (table->affordVersion ? table->affordVersion : "?") +
-                                ", this is Afford " + version() + "; rebuild it");
-  if (table->count == 0 || !table->factories) throw PluginError(file, "declares no factory");
+  detail::checkPluginTable(image, table, file);
   std::vector<Entry> added;
   for (std::uint32_t i = 0; i < table->count; ++i) {
     const AffordPluginFactory& f = table->factories[i];
-    if (!f.name || !*f.name)
-      throw PluginError(file, "factory " + std::to_string(i) + " has no name");
-    const bool planner = f.kind == AFFORD_PLUGIN_PLANNER,
-               optimizer = f.kind == AFFORD_PLUGIN_OPTIMIZER;
-    if ((!planner && !optimizer) || (planner && !f.createPlanner) ||
-        (optimizer && !f.createOptimizer))
-      throw PluginError(
-          file, std::string("factory '") + f.name + "' has an unknown kind or no create function");
     auto clash = [&](const Entry& e) { return e.info.name == f.name && e.info.kind == f.kind; };
-    if (auto it = std::find_if(entries_.begin(), entries_.end(), clash); it != entries_.end())
+    if (auto it = std::find_if(entries_.begin(), entries_.end(), clash); it != entries_.end()) {
+      if (origin == ModuleOrigin::User && it->origin == ModuleOrigin::BuiltIn)
+        throw PluginError(file, std::string("declares '") + f.name +
+                                    "', which would shadow the built-in plugin of that name (" +
+                                    it->info.file.string() + "); rename it");
       throw PluginError(file, std::string("declares '") + f.name + "', already loaded from " +
                                   it->info.file.string());
+    }
     if (std::find_if(added.begin(), added.end(), clash) != added.end())
       throw PluginError(file, std::string("declares '") + f.name + "' twice");
+    detail::probeFactory(f, file);
     Entry e;
     e.info = {f.name, f.kind, f.version ? f.version : "", f.description ? f.description : "", file};
     e.factory = &f;
     e.module = module;
+    e.origin = origin;
     added.push_back(std::move(e));
   }
   for (auto& e : added) entries_.push_back(std::move(e));
@@ -107,7 +122,7 @@ void PluginRegistry::loadModule(const std::filesystem::path& file) {
 }
 
 std::size_t PluginRegistry::loadFolders(const std::vector<std::filesystem::path>& folders,
-                                        std::vector<std::string>* errors) {
+                                        std::vector<std::string>* errors, ModuleOrigin origin) {
   std::size_t loaded = 0;
   for (const auto& dir : folders) {
     std::error_code ec;
@@ -117,7 +132,7 @@ std::size_t PluginRegistry::loadFolders(const std::vector<std::filesystem::path>
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
       try {
-        loadModule(f);
+        loadModule(f, origin);
         ++loaded;
       } catch (const PluginError& e) {
         if (errors) errors->push_back(e.what());
@@ -128,7 +143,12 @@ std::size_t PluginRegistry::loadFolders(const std::vector<std::filesystem::path>
 }
 
 std::size_t PluginRegistry::loadDefault(std::vector<std::string>* errors) {
-  return loadFolders(defaultSearchPath(), errors);
+  const auto builtIn = builtInSearchPath();
+  std::size_t loaded = loadFolders(builtIn, errors, ModuleOrigin::BuiltIn);
+  std::vector<std::filesystem::path> user;
+  for (const auto& folder : defaultSearchPath())
+    if (std::find(builtIn.begin(), builtIn.end(), folder) == builtIn.end()) user.push_back(folder);
+  return loaded + loadFolders(user, errors, ModuleOrigin::User);
 }
 
 namespace {
@@ -166,8 +186,10 @@ std::shared_ptr<Planner> PluginRegistry::createPlanner(const std::string& name) 
   for (const auto& e : entries_) {
     if (e.info.kind != AFFORD_PLUGIN_PLANNER || e.info.name != name) continue;
     auto module = e.module;
+    Planner* created = e.factory->createPlanner();
+    if (!created) throw PluginError(e.info.file, "factory '" + name + "' returned no planner");
     // The deleter keeps the module loaded while the object lives (its vtable is there).
-    return std::shared_ptr<Planner>(e.factory->createPlanner(), [module](Planner* p) { delete p; });
+    return std::shared_ptr<Planner>(created, [module](Planner* p) { delete p; });
   }
   throw std::invalid_argument("no planner named '" + name +
                               "' (known: " + knownNames(entries_, AFFORD_PLUGIN_PLANNER) + ")");
@@ -177,8 +199,9 @@ std::shared_ptr<Optimizer> PluginRegistry::createOptimizer(const std::string& na
   for (const auto& e : entries_) {
     if (e.info.kind != AFFORD_PLUGIN_OPTIMIZER || e.info.name != name) continue;
     auto module = e.module;
-    return std::shared_ptr<Optimizer>(e.factory->createOptimizer(),
-                                      [module](Optimizer* p) { delete p; });
+    Optimizer* created = e.factory->createOptimizer();
+    if (!created) throw PluginError(e.info.file, "factory '" + name + "' returned no optimizer");
+    return std::shared_ptr<Optimizer>(created, [module](Optimizer* p) { delete p; });
   }
   throw std::invalid_argument("no optimizer named '" + name +
                               "' (known: " + knownNames(entries_, AFFORD_PLUGIN_OPTIMIZER) + ")");

@@ -74,16 +74,18 @@ Matrix3 viewAxes(View view) {
 Camera fitCamera(const AxisAlignedBox& box, double aspect, const CameraFit& fit,
                  const Matrix3& boxAxes) {
   if (box.empty() || !box.min.allFinite() || !box.max.allFinite())
-    throw std::invalid_argument("fitCamera: the box is empty or not finite (nothing to look at)");
+    throw std::invalid_argument(
+        "nothing to look at: the scene's bounding box is empty or not finite (the cell has no "
+        "part with geometry, or a pose is not finite)");
   if (!(aspect > 0.0) || !std::isfinite(aspect))
-    throw std::invalid_argument("fitCamera: aspect is " + std::to_string(aspect) +
+    throw std::invalid_argument("the view's aspect ratio is " + std::to_string(aspect) +
                                 ", expected a positive width/height ratio");
   if (!(fit.verticalFovDegrees > 0.0 && fit.verticalFovDegrees < 180.0))
-    throw std::invalid_argument("fitCamera: vertical field of view is " +
+    throw std::invalid_argument("the camera's vertical field of view is " +
                                 std::to_string(fit.verticalFovDegrees) +
                                 " degrees, expected a value in (0, 180)");
   if (!(fit.margin >= 0.0 && fit.margin <= 0.45))
-    throw std::invalid_argument("fitCamera: margin is " + std::to_string(fit.margin) +
+    throw std::invalid_argument("the framing margin is " + std::to_string(fit.margin) +
                                 ", expected a value in [0, 0.45]");
 
   const Matrix3 axes = viewAxes(fit.view);

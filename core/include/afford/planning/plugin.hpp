@@ -3,11 +3,25 @@
 /// symbol, `afford_plugin_entry`, that returns its ABI version, the Afford version it was
 /// built against, and a table of factories (name, kind, version, description, create).
 ///
+/// Loading a module runs its code: its static constructors run inside dlopen, before anything
+/// of it can be checked, and its entry point and factories are called to check what they
+/// return. Load only modules you trust, from the plugin path (never from a path stored in a
+/// project, which Afford never does).
+///
 /// A module is refused, with a message naming its file, when it cannot be opened, lacks the
-/// symbol, was built for another ABI or Afford version, or declares a name already loaded.
-/// Modules are searched in the folders of AFFORD_PLUGIN_PATH (colon-separated), then beside
-/// the running executable (../lib/afford/plugins: the build tree and the install), then the
-/// install's plugin folder; never in a path stored in a project.
+/// symbol or it is not a function, was built for another ABI or Afford version, returns a
+/// table, factory array or string that does not lie in the module's own loaded data (a lying
+/// or corrupt module), declares more than kMaxPluginFactories factories, a name that is empty,
+/// longer than kMaxPluginNameLength bytes, not UTF-8 or holding control characters, a create
+/// function outside its code or a factory that returns no object (each factory is called once
+/// and its object destroyed), or declares a name already loaded. A user module (from
+/// AFFORD_PLUGIN_PATH) is also refused before it is opened when it or its folder can be
+/// written by anyone or is owned by another user than you or root, and when it declares a name
+/// a built-in module declares. One refused module costs only itself: refused() lists it.
+///
+/// Built-in modules are loaded first, from beside the running executable
+/// (../lib/afford/plugins: the build tree and the install) and the install's plugin folder;
+/// then the user modules of the folders of AFFORD_PLUGIN_PATH (colon-separated).
 ///
 /// Writing a plugin: see docs/plugins.md and AFFORD_DEFINE_PLUGIN below.
 ///
@@ -68,6 +82,21 @@ class PluginError : public std::runtime_error {
   std::filesystem::path file_;
 };
 
+/// Bounds on what a module may declare (see the file comment).
+constexpr std::uint32_t kMaxPluginFactories = 256;
+constexpr std::size_t kMaxPluginNameLength = 128;
+constexpr std::size_t kMaxPluginTextLength = 4096;
+
+/// Where a module comes from: built-in modules ship with Afford; user modules come from
+/// AFFORD_PLUGIN_PATH and may not shadow a built-in name or live in a folder others can write.
+enum class ModuleOrigin { BuiltIn, User };
+
+/// A module that was refused, and why (the PluginError message).
+struct RefusedModule {
+  std::filesystem::path file;
+  std::string reason;
+};
+
 struct PluginInfo {
   std::string name;
   AffordPluginKind kind = AFFORD_PLUGIN_PLANNER;
@@ -83,33 +112,44 @@ class PluginRegistry {
   PluginRegistry(const PluginRegistry&) = delete;
   PluginRegistry& operator=(const PluginRegistry&) = delete;
 
-  /// AFFORD_PLUGIN_PATH's folders, then <executable>/../lib/afford/plugins, then the
-  /// install's plugin folder; existing folders only, without duplicates.
+  /// AFFORD_PLUGIN_PATH's folders, then the built-in folders; existing folders only, without
+  /// duplicates.
   static std::vector<std::filesystem::path> defaultSearchPath();
+  /// <executable>/../lib/afford/plugins, then the install's plugin folder (existing ones).
+  static std::vector<std::filesystem::path> builtInSearchPath();
 
-  /// Loads one module. Throws PluginError (naming the file) when it is refused; nothing of a
-  /// refused module is registered.
-  void loadModule(const std::filesystem::path& file);
+  /// Loads one module. Throws PluginError (naming the file and the reason) when it is refused
+  /// (see the file comment); nothing of a refused module is registered, and it is added to
+  /// refused().
+  void loadModule(const std::filesystem::path& file, ModuleOrigin origin = ModuleOrigin::User);
   /// Loads every "*.so" of the folders, in name order. Refused modules are reported in
   /// `errors` (one message each, naming the file) and skipped. Returns the number loaded.
   std::size_t loadFolders(const std::vector<std::filesystem::path>& folders,
-                          std::vector<std::string>* errors = nullptr);
-  /// loadFolders(defaultSearchPath()).
+                          std::vector<std::string>* errors = nullptr,
+                          ModuleOrigin origin = ModuleOrigin::User);
+  /// The built-in folders (builtInSearchPath) as ModuleOrigin::BuiltIn, then the other folders
+  /// of defaultSearchPath as ModuleOrigin::User.
   std::size_t loadDefault(std::vector<std::string>* errors = nullptr);
+
+  /// Every module refused so far, in the order tried.
+  const std::vector<RefusedModule>& refused() const { return refused_; }
 
   std::vector<PluginInfo> planners() const;
   std::vector<PluginInfo> optimizers() const;
   bool hasPlanner(const std::string& name) const;
 
-  /// Throws std::invalid_argument listing the known names when `name` is not loaded.
+  /// Throws std::invalid_argument listing the known names when `name` is not loaded,
+  /// PluginError when its factory returns no object.
   std::shared_ptr<Planner> createPlanner(const std::string& name) const;
   std::shared_ptr<Optimizer> createOptimizer(const std::string& name) const;
 
  private:
   struct Module;
   struct Entry;
+  void loadChecked(const std::filesystem::path& file, ModuleOrigin origin);
   std::vector<std::shared_ptr<Module>> modules_;
   std::vector<Entry> entries_;
+  std::vector<RefusedModule> refused_;
 };
 
 }  // namespace afford

@@ -24,11 +24,23 @@ struct RaceResult {
   double elapsed = 0.0;  ///< wall-clock seconds until every thread stopped
 };
 
+/// The most planners a race runs: 4 × std::thread::hardware_concurrency(), at least 4 and at
+/// most 256. More threads than cores only slow each planner down; the bound keeps a mistyped
+/// `--threads 2000` or a stored `threads = 100000` from exhausting the process's threads.
+int maxRaceThreads();
+
+/// `requested` capped to [1, maxRaceThreads()]; `message` (when given) is set to a sentence
+/// saying so when it was capped, else cleared.
+int capRaceThreads(int requested, std::string* message = nullptr);
+
 /// Creates `threads` planners `name` from the registry, applies the KEY=VALUE assignments,
 /// sets each up with seed baseSeed + i, and solves them concurrently under `stop` (plus a
 /// shared cancel flag raised by the first solution, or by stop.cancel). With threads == 1
-/// this is a plain solve. Throws std::invalid_argument for threads < 1, an unknown planner or
-/// a bad parameter. The progress callback, if any, receives thread 0's reports.
+/// this is a plain solve. Throws std::invalid_argument for threads < 1 or above
+/// maxRaceThreads() (cap it with capRaceThreads), an unknown planner or a bad parameter;
+/// std::system_error naming the thread when the system refuses to start one (the threads
+/// already started are stopped and joined first). The progress callback, if any, receives
+/// thread 0's reports.
 RaceResult raceSolve(const PluginRegistry& registry, const std::string& name,
                      const std::vector<std::string>& assignments,
                      const std::shared_ptr<const Problem>& problem, std::uint64_t baseSeed,

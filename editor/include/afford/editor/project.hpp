@@ -42,8 +42,9 @@ class Project {
   /// base snapshot.
   explicit Project(ProjectState state);
 
-  /// Reads the cell, the settings and the command log of `db`. Throws StorageError for a bad
-  /// file and std::invalid_argument for a command log that is not the editor's JSON.
+  /// Reads the cell, the settings and the command log of `db`; every log entry is read as a
+  /// command. Throws StorageError for a bad file, a command log entry that is not JSON or not
+  /// one of the editor's commands included ("is damaged: command log entry N …").
   static Project load(const storage::ProjectDatabase& db);
   /// Writes cell, settings and command log in one transaction (saveProject), clears the
   /// dirty flag and closes the merge (a drag after a save is a new history entry). Throws

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,9 +28,9 @@
 
 namespace afford::storage {
 
-/// The schema version this build writes and the newest it reads (1 → 2 → 3 → 4, see
+/// The schema version this build writes and the newest it reads (1 → 2 → 3 → 4 → 5, see
 /// docs/project-file.md).
-constexpr int kSchemaVersion = 4;
+constexpr int kSchemaVersion = 5;
 
 /// One entry of the editor's command log (schema 4): a JSON object naming a command and its
 /// parameters (the format is the editor's, see docs/editing.md; storage keeps it verbatim).
@@ -42,12 +43,18 @@ struct CommandLogEntry {
 
 struct OpenOptions {
   /// open(): read-only connections never write, never migrate and never mark runs
-  /// interrupted; they refuse a file that needs a migration.
+  /// interrupted; they refuse a file that needs a migration. They open the file with
+  /// SQLITE_OPEN_READONLY, so they work on files and in folders the user cannot write; in a
+  /// folder that cannot be written and without a -wal journal the file is opened immutable
+  /// (nobody can be writing it). A read-only connection that found no -wal/-shm beside the file
+  /// leaves none behind (see ~ProjectDatabase).
   bool readOnly = false;
   /// How long a write waits for another writer's lock before StorageError ("is locked by
   /// another writer for more than N ms"). Also bounds waits of reads on a checkpoint.
   int busyTimeoutMs = 5000;
-  /// create(): replace an existing file (and its -wal/-shm) instead of refusing.
+  /// create(): replace an existing file (and its -wal/-shm) instead of refusing. Only for a
+  /// file nobody else has open (a fresh temporary one); to replace a project others may be
+  /// reading, use storage::writeProject.
   bool overwrite = false;
 };
 
@@ -70,11 +77,18 @@ class ProjectDatabase {
   /// process of this host that no longer exists. Throws StorageError when the file is
   /// missing, not an SQLite database, an SQLite database that is not an Afford project, of a
   /// newer schema ("was written by a newer Afford (schema N, this build reads up to M);
-  /// upgrade Afford"), missing one of its tables, damaged, or locked during a migration.
+  /// upgrade Afford"), missing one of its tables, damaged, or locked during a migration; and
+  /// when it holds anything but the schema's own tables and indexes (a trigger, a view, another
+  /// table: "holds a trigger 'x', which Afford projects never contain; it was refused"), since
+  /// such objects would run or be read by every later command.
   static ProjectDatabase open(const std::filesystem::path& path, const OpenOptions& options = {});
 
   ProjectDatabase(ProjectDatabase&&) noexcept;
   ProjectDatabase& operator=(ProjectDatabase&&) noexcept;
+  /// Closes the connection. A read-only one that found no -wal/-shm beside the file when it
+  /// opened it then lets SQLite remove the two it created, through one read-write handle that
+  /// reads nothing and writes nothing; SQLite removes them only when no other connection of
+  /// any process has the file open. Never throws.
   ~ProjectDatabase();
 
   const std::filesystem::path& path() const;
@@ -96,7 +110,23 @@ class ProjectDatabase {
 
   /// The stored cell. Parts come back with `annotations` always set (annotationsOf of the
   /// saved part, stored as rows) and `source.meshes` filled, so buildCell needs no file.
+  /// The values are checked as strictly as an import checks them (validateStoredCell): a
+  /// non-finite or out-of-range number, a rotation that is not one, bounds crossed, a polygon
+  /// index outside its points, and a part that refers to a mesh it does not embed (it would
+  /// be read from the file system) are StorageError "is damaged: …".
   CellDescription loadCell() const;
+
+  /// cellHash(loadCell()): what check() and the exports compare a run's cell hash with.
+  std::string storedCellHash() const;
+
+  /// Runs `body` in one write transaction (BEGIN IMMEDIATE): the lock is taken before `body`
+  /// reads anything, so every read inside sees the state its writes replace and no other
+  /// writer can commit in between (read-modify-write without lost updates). Another writer
+  /// holding the lock is waited for up to the busy timeout, then StorageError "is locked by
+  /// another writer for more than N ms". The writes of `body` (saveProject, saveCell, …) join
+  /// the transaction; it commits when `body` returns and rolls back when it throws, leaving
+  /// the file as it was. Precondition: not read-only, no transaction of this object open.
+  void writeLocked(const std::function<void()>& body);
 
   /// Replaces the cell (as saveCell), the solve settings (as saveSettings) and the command log
   /// in one transaction: the editor's save, so that the log always describes the stored cell.
@@ -114,9 +144,11 @@ class ProjectDatabase {
   SolveSettings loadSettings() const;
 
   /// Appends a run with status `running`, committed at once, recording the settings (after
-  /// validate()), the start time, this Afford's version and this process (host name, pid,
-  /// process start time) so that other processes can tell whether it is still being written.
-  RunId beginRun(const SolveSettings& settings);
+  /// validate()), the cell it solves (`cellHash`, storage::cellHash of the cell the problem was
+  /// built from; 64 hexadecimal digits, else std::invalid_argument), the start time, this
+  /// Afford's version and this process (host name, pid, process start time) so that other
+  /// processes can tell whether it is still being written.
+  RunId beginRun(const SolveSettings& settings, const std::string& cellHash);
 
   /// Stores how the run ended in one transaction: status, end time, statistics with
   /// per-transition counts, and the trajectory. Touches only that run, which must be

@@ -84,7 +84,6 @@ struct RunTrajectory {
 RunTrajectory recordTrajectory(const Trajectory& trajectory, const Model& model,
                                const Graph* graph);
 
-
 /// How a run ended, given to ProjectDatabase::completeRun.
 struct RunResult {
   RunStatus status = RunStatus::Solved;  ///< not Running nor Interrupted
@@ -107,6 +106,8 @@ struct RunSummary {
   std::optional<double> optimizedLength;
   std::optional<double> duration;
   bool hasTrajectory = false;
+  /// cellHash of the cell the run solved (schema 5); empty for runs begun before.
+  std::string cellHash;
 };
 
 /// A run as stored, all of it.
@@ -121,6 +122,8 @@ struct RunRecord {
   /// Who began it; empty/0 for runs begun before schema 2.
   std::string writerHost;
   std::int64_t writerPid = 0;
+  /// cellHash of the cell the run solved (schema 5); empty for runs begun before.
+  std::string cellHash;
   /// Statistics as completed; all zero while running and for interrupted runs.
   PlannerStatistics statistics;
   std::optional<RunTrajectory> trajectory;

@@ -11,7 +11,10 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,13 +29,24 @@ struct StoredSolve {
   SolveOutcome outcome;
 };
 
-/// Begins a run with `settings`, solves with solveWithSettings and completes the run. Throws
-/// what solveWithSettings throws (after storing the run as failed) and what the database
-/// throws.
+/// Begins a run with `settings` bound to `cell` (cellHash: the cell `problem` was built from),
+/// solves with solveWithSettings and completes the run. Throws what solveWithSettings throws
+/// (after storing the run as failed) and what the database throws. When the run cannot be
+/// completed (a full disk, a file made read-only meanwhile), its solution is first kept in a
+/// trajectory file (docs/trajectory-format.md) beside the project or, when that cannot be
+/// written either, in the temporary folder; the StorageError thrown then names that file.
 StoredSolve solveAndStore(ProjectDatabase& db, const PluginRegistry& registry,
+                          const CellDescription& cell,
                           const std::shared_ptr<const Problem>& problem,
                           const SolveSettings& settings, const std::atomic<bool>* cancel = nullptr,
                           const ProgressCallback& progress = {});
+
+/// Free bytes on the file system holding `file`'s folder, or nullopt when it cannot be told.
+std::optional<std::uintmax_t> freeBytesBeside(const std::filesystem::path& file);
+
+/// Below this many free bytes beside a project, `afford solve` warns before solving that the
+/// run may not be stored (a stored trajectory takes up to a few MiB).
+constexpr std::uintmax_t kLowDiskSpaceBytes = 64ull << 20;
 
 /// Sentences saying why a solve ended without a path: the status in words, then the
 /// transitions that were tried and never succeeded (most tries first, at most `maxItems`),

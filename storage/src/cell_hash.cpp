@@ -1,0 +1,130 @@
+#include "afford/storage/cell_hash.hpp"
+
+#include <bit>
+#include <cstdint>
+
+#include "afford/storage/sha256.hpp"
+
+namespace afford::storage {
+namespace {
+
+// Every field goes in with its length or a fixed width, so that no two different cells give
+// the same byte stream ("ab","c" and "a","bc" differ).
+class Fingerprint {
+ public:
+  void integer(std::uint64_t v) {
+    char bytes[8];
+    for (int b = 0; b < 8; ++b) bytes[b] = char((v >> (8 * b)) & 0xff);
+    sha_.update(std::string_view(bytes, 8));
+  }
+  void number(double v) { integer(std::bit_cast<std::uint64_t>(v)); }
+  void text(std::string_view s) {
+    integer(s.size());
+    sha_.update(s);
+  }
+  void vector3(const Vector3& v) {
+    for (int k = 0; k < 3; ++k) number(v[k]);
+  }
+  void pose(const SE3& p) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) number(p.R(r, c));
+    vector3(p.t);
+  }
+  void numbers(const std::vector<double>& v) {
+    integer(v.size());
+    for (double x : v) number(x);
+  }
+  std::string hex() {
+    static const char digits[] = "0123456789abcdef";
+    std::string out;
+    for (std::uint8_t byte : sha_.digest()) {
+      out += digits[byte >> 4];
+      out += digits[byte & 15];
+    }
+    return out;
+  }
+
+ private:
+  Sha256 sha_;
+};
+
+void addAnnotations(Fingerprint& f, const PartAnnotations& a) {
+  f.integer(a.grippers.size());
+  for (const GripperAnnotation& g : a.grippers) {
+    f.text(g.name);
+    f.text(g.link);
+    f.pose(g.position);
+    f.number(g.clearance);
+    f.integer(g.disabledCollisionLinks.size());
+    for (const std::string& l : g.disabledCollisionLinks) f.text(l);
+  }
+  f.integer(a.handles.size());
+  for (const HandleAnnotation& h : a.handles) {
+    f.text(h.name);
+    f.text(h.link);
+    f.pose(h.position);
+    f.number(h.clearance);
+    for (bool b : h.mask) f.integer(b);
+    f.integer(h.maskComplement.has_value());
+    if (h.maskComplement)
+      for (bool b : *h.maskComplement) f.integer(b);
+    f.vector3(h.approachingDirection);
+  }
+  f.integer(a.contacts.size());
+  for (const ContactAnnotation& c : a.contacts) {
+    f.text(c.name);
+    f.text(c.link);
+    f.integer(c.points.size());
+    for (const Vector3& p : c.points) f.vector3(p);
+    f.integer(c.polygons.size());
+    for (const auto& polygon : c.polygons) {
+      f.integer(polygon.size());
+      for (int v : polygon) f.integer(std::uint64_t(std::int64_t(v)));
+    }
+  }
+}
+
+}  // namespace
+
+std::string cellHash(const CellDescription& cell) {
+  Fingerprint f;
+  f.text("afford cell 1");
+  f.integer(cell.parts.size());
+  for (const CellPart& part : cell.parts) {
+    f.text(part.prefix);
+    f.text(toString(part.kind));
+    f.text(toString(part.rootJoint));
+    f.pose(part.basePose);
+    f.vector3(part.rootLower);
+    f.vector3(part.rootUpper);
+    f.text(part.source.urdf);
+    f.text(part.source.srdf);
+    f.integer(part.source.meshes.size());
+    for (const auto& [uri, bytes] : part.source.meshes) {
+      f.text(uri);
+      f.text(sha256Hex(bytes));
+    }
+    addAnnotations(f, annotationsOf(part));
+  }
+  for (const auto* values : {&cell.initialJointValues, &cell.goalJointValues}) {
+    f.integer(values->size());
+    for (const auto& [joint, v] : *values) {
+      f.text(joint);
+      f.numbers(v);
+    }
+  }
+  f.integer(cell.graphRules.size());
+  for (const GraphRule& r : cell.graphRules) {
+    f.text(r.grippers);
+    f.text(r.handles);
+    f.integer(r.allow);
+  }
+  f.integer(cell.graphWeights.size());
+  for (const auto& [name, weight] : cell.graphWeights) {
+    f.text(name);
+    f.number(weight);
+  }
+  return f.hex();
+}
+
+}  // namespace afford::storage

@@ -274,10 +274,17 @@ CREATE TABLE task_settings (
 INSERT INTO task_settings (id, projection_tolerance) VALUES (1, 1e-3);
 )sql";
 
+// Version 6: each run is bound to the cell it solved (storage::cellHash, 64 hex digits), so a
+// run whose cell was edited or replaced since is told apart from one of the current cell.
+// Runs begun before version 6 have NULL: their cell is unknown.
+const char* const kVersion6 = R"sql(
+ALTER TABLE runs ADD COLUMN cell_hash TEXT;
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5};
+  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5, kVersion6};
   return steps;
 }
 

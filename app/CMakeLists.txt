@@ -7,6 +7,7 @@ add_executable(afford
   cli/common.cpp
   cli/project.cpp
   cli/export.cpp
+  cli/post_processors.cpp
   cli/bench.cpp
   cli/render.cpp
   cli/edit.cpp

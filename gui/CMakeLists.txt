@@ -57,6 +57,8 @@ add_library(afford_gui STATIC
   src/graph_panel.cpp
   src/solve_panels.cpp
   src/import_dialog.cpp
+  src/export_program_dialog.hpp
+  src/export_program_dialog.cpp
   src/main_window.cpp
 )
 add_library(afford::gui ALIAS afford_gui)

@@ -1,4 +1,4 @@
-# Planner and optimizer plugins: one shared module each, built into build/lib/afford/plugins/
+# Planner, optimizer and post-processor plugins: one shared module each, built into build/lib/afford/plugins/
 # and loaded at run time by afford::PluginRegistry (core/include/afford/planning/plugin.hpp).
 
 # afford_add_plugin(NAME src...) — a module NAME.so exporting afford_plugin_entry.
@@ -18,3 +18,8 @@ set(AFFORD_PLUGINS "" CACHE INTERNAL "")
 # Each plugin folder is added below.
 add_subdirectory(shortcut)
 add_subdirectory(mrrt)
+# Controller post-processors (docs/post-processors.md).
+add_subdirectory(joint-trajectory)
+add_subdirectory(urscript)
+add_subdirectory(rapid)
+add_subdirectory(krl)

@@ -10,6 +10,7 @@ add_library(afford_storage STATIC
   src/run.cpp
   src/project_database.cpp
   src/replay.cpp
+  src/program_export.cpp
   src/solve_run.cpp
   src/project_writer.cpp
 )

@@ -181,7 +181,7 @@ gtest_discover_tests(afford_editor_tests DISCOVERY_MODE PRE_TEST)
 # studio executables run as processes for the back-end choice at start (and under Xvfb when
 # xvfb-run exists). AFFORD_WRITE_SCREENSHOTS=1 writes docs/images/studio/ (target
 # studio-screenshots).
-add_executable(afford_studio_tests studio/studio_test.cpp)
+add_executable(afford_studio_tests studio/studio_test.cpp studio/export_program_test.cpp)
 target_compile_definitions(afford_studio_tests PRIVATE
   AFFORD_STUDIO="$<TARGET_FILE:afford-studio>")
 target_link_libraries(afford_studio_tests PRIVATE afford::gui_software afford_test_support
@@ -195,3 +195,24 @@ add_custom_target(studio-screenshots
   DEPENDS afford_studio_tests
   COMMENT "Writing docs/images/studio/*.png"
   VERBATIM)
+# postprocess: the post-processor contract (every post-processor module and the guide's example
+# plugin), programs read back and compared with solved runs (pick-place, handover), and
+# `afford export --format <post-processor>` / `afford post-processors` as processes.
+# The guide's example plugin, in a folder of its own (tests/plugins is the planner fixtures').
+afford_add_test_plugin(afford-example-csv postprocess/example_post_processor_plugin.cpp)
+set_target_properties(afford-example-csv PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/postprocess-plugins)
+add_executable(afford_postprocess_tests
+  postprocess/program_readers.cpp
+  postprocess/post_processor_contract_test.cpp
+  postprocess/round_trip_test.cpp
+  postprocess/export_cli_test.cpp
+)
+target_compile_definitions(afford_postprocess_tests PRIVATE
+  AFFORD_EXAMPLE_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-example-csv>"
+  AFFORD_BUILD_PLUGIN_DIR="${AFFORD_PLUGIN_OUTPUT_DIRECTORY}"
+  AFFORD_CLI="$<TARGET_FILE:afford>")
+target_link_libraries(afford_postprocess_tests PRIVATE afford::storage afford_test_support yaml-cpp
+  nlohmann_json::nlohmann_json GTest::gtest_main afford::warnings)
+add_dependencies(afford_postprocess_tests afford afford-example-csv ${AFFORD_PLUGINS})
+gtest_discover_tests(afford_postprocess_tests DISCOVERY_MODE PRE_TEST)

@@ -18,6 +18,8 @@ void addProjectCommands(CLI::App& app);  ///< project.cpp: info, runs, check
 void addSolveCommand(CLI::App& app);     ///< solve.cpp: solve, planners
 void addGraphCommand(CLI::App& app);     ///< graph.cpp
 void addExportCommands(CLI::App& app);   ///< export.cpp: export, import
+/// post_processors.cpp: post-processors
+void addPostProcessorsCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);     ///< bench.cpp
 void addRenderCommand(CLI::App& app);    ///< render.cpp
 void addEditCommand(CLI::App& app);      ///< edit.cpp: edit FILE COMMAND

@@ -108,4 +108,34 @@ std::string formatSeconds(double seconds) {
   return os.str();
 }
 
+nlohmann::json parametersJson(const ParameterSet& params) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& s : params.specs()) {
+    nlohmann::json p = {{"name", s.name},
+                        {"type", toString(s.type)},
+                        {"default", formatParameterValue(s.defaultValue)},
+                        {"help", s.help}};
+    if (s.type == ParameterType::Int || s.type == ParameterType::Double)
+      p["range"] = {s.minimum, s.maximum};
+    if (s.type == ParameterType::Choice) p["choices"] = s.choices;
+    list.push_back(p);
+  }
+  return list;
+}
+
+void printParameters(std::ostream& out, const ParameterSet& params) {
+  for (const auto& s : params.specs()) {
+    out << "    " << std::left << std::setw(24) << s.name << std::setw(8) << toString(s.type)
+        << " default " << formatParameterValue(s.defaultValue);
+    if (s.type == ParameterType::Int || s.type == ParameterType::Double)
+      out << " in [" << s.minimum << ", " << s.maximum << "]";
+    if (s.type == ParameterType::Choice) {
+      out << " (one of:";
+      for (std::size_t k = 0; k < s.choices.size(); ++k) out << (k ? ", " : " ") << s.choices[k];
+      out << ")";
+    }
+    out << "\n      " << s.help << "\n";
+  }
+}
+
 }  // namespace afford::cli

@@ -6,6 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -78,6 +80,12 @@ class CancelOnInterrupt {
 };
 
 std::string formatSeconds(double seconds);
+
+/// A plugin's declared parameters as `afford plugins --json` and `afford post-processors --json`
+/// print them: name, type, default, help, range or choices.
+nlohmann::json parametersJson(const ParameterSet& params);
+/// The same as text, two lines per parameter (name, type, default, range; help).
+void printParameters(std::ostream& out, const ParameterSet& params);
 
 // Shared with the studio (afford::storage): replaying and exporting runs, writing projects.
 using storage::configurationAt;

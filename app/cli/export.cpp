@@ -1,5 +1,7 @@
-// `afford export`: a stored run's trajectory (JSON or CSV), a part's annotations (SRDF), or the
-// constraint graph (DOT), from a project file; and `afford import`: a project from a scene file.
+// `afford export`: a stored run's trajectory (JSON or CSV), one robot's controller program
+// (a post-processor plugin: urscript, rapid, krl, joint-trajectory, ...), a part's annotations
+// (SRDF), or the constraint graph (DOT), from a project file; and `afford import`: a project
+// from a scene file.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -8,6 +10,7 @@
 #include "afford/io/scene.hpp"
 #include "afford/io/srdf_writer.hpp"
 #include "afford/planning/trajectory_export.hpp"
+#include "afford/storage/program_export.hpp"
 #include "afford/storage/project_database.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -21,6 +24,9 @@ struct ExportOptions {
   std::string format;
   std::string output;
   std::string part;
+  std::string robot;
+  std::vector<std::string> parameters;
+  std::string outputDirectory;
 } exportOptions;
 
 struct ImportCommandOptions {
@@ -48,7 +54,63 @@ std::string eventsPath(const std::string& output) {
   return (p.parent_path() / (stem + ".events.csv")).string();
 }
 
+bool isFileFormat(const std::string& format) {
+  return format == "json" || format == "csv" || format == "srdf" || format == "dot";
+}
+
+// A controller program through a post-processor plugin; the export is recorded in the project.
+int runProgramExport(const ExportOptions& o) {
+  if (!o.output.empty())
+    throw std::invalid_argument("--format " + o.format +
+                                " writes a program of one or more files: give a folder with --out "
+                                "DIR, not -o");
+  if (o.robot.empty()) {
+    storage::OpenOptions ro;
+    ro.readOnly = true;
+    const auto db = storage::ProjectDatabase::open(o.file, ro);
+    std::string robots;
+    for (const CellPart& p : db.loadCell().parts)
+      if (p.kind == PartKind::Robot) robots += (robots.empty() ? "" : ", ") + p.prefix;
+    throw std::invalid_argument("--format " + o.format + " needs --robot NAME (robots: " +
+                                (robots.empty() ? "none" : robots) + ")");
+  }
+  auto db = storage::ProjectDatabase::open(o.file);
+  storage::ProgramExportRequest request;
+  request.run = o.run;
+  request.postProcessor = o.format;
+  request.robot = o.robot;
+  request.parameters = o.parameters;
+  request.outputDirectory = o.outputDirectory.empty() ? "." : o.outputDirectory;
+  const auto result = storage::exportProgram(db, plugins(), request);
+  std::cout << "wrote";
+  for (const auto& f : result.files) std::cout << " " << f.string();
+  std::cout << ": robot '" << o.robot << "' of run " << result.run << " (" << o.format
+            << "), recorded as export " << result.exportId << ", sha256 "
+            << result.outputHash.substr(0, 12) << "\n";
+  return 0;
+}
+
 int runExport(const ExportOptions& o) {
+  if (!isFileFormat(o.format)) {
+    std::string known;
+    for (const PluginInfo& p : plugins().postProcessors()) {
+      if (p.name == o.format) return runProgramExport(o);
+      known += ", " + p.name;
+    }
+    throw std::invalid_argument("--format '" + o.format + "': expected json, csv, srdf, dot" +
+                                (known.empty() ? " (no post-processor loaded: check "
+                                                 "AFFORD_PLUGIN_PATH)"
+                                               : known));
+  }
+  for (const auto& [flag, given] : {std::pair<const char*, bool>{"--robot", !o.robot.empty()},
+                                    {"--param", !o.parameters.empty()},
+                                    {"--out", !o.outputDirectory.empty()}})
+    if (given)
+      throw std::invalid_argument(std::string(flag) +
+                                  " is for program formats (afford "
+                                  "post-processors lists them), not --format " +
+                                  o.format);
+  if (o.output.empty()) throw std::invalid_argument("--format " + o.format + " needs -o FILE");
   storage::OpenOptions ro;
   ro.readOnly = true;
   const auto db = storage::ProjectDatabase::open(o.file, ro);
@@ -107,7 +169,7 @@ int runExport(const ExportOptions& o) {
               << " transitions (render: dot -Tsvg FILE -o FILE.svg)\n";
     return 0;
   }
-  throw std::invalid_argument("--format '" + o.format + "': expected json, csv, srdf or dot");
+  throw std::logic_error("--format '" + o.format + "' is not handled");
 }
 
 int runImport(const ImportCommandOptions& o) {
@@ -130,13 +192,22 @@ void addExportCommands(CLI::App& app) {
   auto* c = app.add_subcommand(
       "export",
       "Export from a project: a run's trajectory (json, csv: time, joint values, segment "
-      "transitions, gripper events), a model's annotations (srdf) or the constraint graph (dot)");
+      "transitions, gripper events), one robot's controller program (urscript, rapid, krl, "
+      "joint-trajectory: any post-processor, see 'afford post-processors'), a model's "
+      "annotations (srdf) or the constraint graph (dot)");
   c->add_option("file", exportOptions.file, "Project file")->required();
   c->add_option("--run", exportOptions.run, "Run id (default: the latest solved run)");
-  c->add_option("--format", exportOptions.format, "json, csv, srdf or dot")
-      ->required()
-      ->check(CLI::IsMember({"json", "csv", "srdf", "dot"}));
-  c->add_option("-o,--output", exportOptions.output, "File to write")->required();
+  c->add_option("--format", exportOptions.format,
+                "json, csv, srdf, dot, or a post-processor (urscript, rapid, krl, "
+                "joint-trajectory, ...)")
+      ->required();
+  c->add_option("-o,--output", exportOptions.output, "File to write (json, csv, srdf, dot)");
+  c->add_option("--robot", exportOptions.robot, "The robot whose program to write (programs)");
+  c->add_option("--param", exportOptions.parameters,
+                "Post-processor parameter KEY=VALUE (repeatable; 'afford post-processors' "
+                "lists them)");
+  c->add_option("--out", exportOptions.outputDirectory,
+                "Folder for the program's files (programs; default: the current folder)");
   c->add_option("--part", exportOptions.part, "The model whose SRDF to write (srdf)");
   registerCommand(c, [] { return runExport(exportOptions); });
 

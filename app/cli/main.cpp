@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   afford::cli::addSolveCommand(app);
   afford::cli::addGraphCommand(app);
   afford::cli::addExportCommands(app);
+  afford::cli::addPostProcessorsCommand(app);
   afford::cli::addBenchCommand(app);
   afford::cli::addRenderCommand(app);
   afford::cli::addEditCommand(app);

@@ -252,21 +252,6 @@ int runSolve(const SolveCommandOptions& o) {
   return out.status == PlannerStatus::Solved ? 0 : 3;
 }
 
-nlohmann::json parametersJson(const ParameterSet& params) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& s : params.specs()) {
-    nlohmann::json p = {{"name", s.name},
-                        {"type", toString(s.type)},
-                        {"default", formatParameterValue(s.defaultValue)},
-                        {"help", s.help}};
-    if (s.type == ParameterType::Int || s.type == ParameterType::Double)
-      p["range"] = {s.minimum, s.maximum};
-    if (s.type == ParameterType::Choice) p["choices"] = s.choices;
-    list.push_back(p);
-  }
-  return list;
-}
-
 int runPlugins(bool json) {
   PluginRegistry& reg = plugins();
   if (json) {
@@ -291,19 +276,7 @@ int runPlugins(bool json) {
   auto show = [](const PluginInfo& info, const ParameterSet& params) {
     std::cout << info.name << " " << info.version << "  (" << info.file.string() << ")\n  "
               << info.description << "\n";
-    for (const auto& s : params.specs()) {
-      std::cout << "    " << std::left << std::setw(24) << s.name << std::setw(8)
-                << toString(s.type) << " default " << formatParameterValue(s.defaultValue);
-      if (s.type == ParameterType::Int || s.type == ParameterType::Double)
-        std::cout << " in [" << s.minimum << ", " << s.maximum << "]";
-      if (s.type == ParameterType::Choice) {
-        std::cout << " (one of:";
-        for (std::size_t k = 0; k < s.choices.size(); ++k)
-          std::cout << (k ? ", " : " ") << s.choices[k];
-        std::cout << ")";
-      }
-      std::cout << "\n      " << s.help << "\n";
-    }
+    printParameters(std::cout, params);
   };
   std::cout << "Planners\n";
   for (const auto& p : reg.planners()) show(p, reg.createPlanner(p.name)->parameters());

@@ -32,6 +32,7 @@
 #include "afford/render/scene.hpp"
 #include "afford/storage/project_writer.hpp"
 #include "afford/storage/replay.hpp"
+#include "export_program_dialog.hpp"
 #include "panels.hpp"
 
 namespace afford::gui {
@@ -214,6 +215,12 @@ void MainWindow::buildMenus() {
   exportMenu->addAction(tr("Trajectory as &CSV..."), this, [this] { exportTrajectory(true); });
   exportMenu->addAction(tr("Annotations as &SRDF..."), this, &MainWindow::exportSrdf);
   exportMenu->addAction(tr("Constraint graph as &DOT..."), this, &MainWindow::exportDot);
+  exportMenu
+      ->addAction(tr("P&rogram for a robot..."), this,
+                  [this] {
+                    if (document_) showExportProgramDialog(this, document_->path());
+                  })
+      ->setObjectName("actionExportProgram");
   exportMenu->addAction(tr("&PNG snapshot of the view..."), this, &MainWindow::exportImage)
       ->setObjectName("actionExportPng");
   file->addSeparator();

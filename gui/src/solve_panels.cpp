@@ -5,6 +5,7 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QLineEdit>
 #include <QListWidget>
 #include <QMessageBox>
 #include <QPlainTextEdit>
@@ -197,6 +198,13 @@ void SolvePanel::rebuildParameters() {
         connect(box, &QComboBox::currentTextChanged, this, &SolvePanel::storeSettings);
         read = [box] { return box->currentText().toStdString(); };
         editor = box;
+        break;
+      }
+      case ParameterType::Text: {
+        auto* line = new QLineEdit(QString::fromStdString(std::get<std::string>(value)));
+        connect(line, &QLineEdit::editingFinished, this, &SolvePanel::storeSettings);
+        read = [line] { return line->text().toStdString(); };
+        editor = line;
         break;
       }
     }

@@ -826,6 +826,59 @@ void ProjectDatabase::completeRun(RunId run, const RunResult& result) {
   tx.commit();
 }
 
+std::int64_t ProjectDatabase::recordExport(const ExportRecord& r) {
+  if (r.postProcessor.empty() || r.robot.empty() || r.files.empty())
+    throw std::invalid_argument("recordExport: a post-processor, a robot and files are needed");
+  if (r.outputHash.size() != 64 ||
+      r.outputHash.find_first_not_of("0123456789abcdef") != std::string::npos)
+    throw std::invalid_argument("recordExport: output hash '" + r.outputHash +
+                                "' is not 64 lower-case hexadecimal digits");
+  const char* context = "recording an export";
+  WriteTransaction tx(impl_->connection, context);
+  {
+    Statement run(impl_->connection, "SELECT 1 FROM runs WHERE id = ?", context);
+    run.bind(1, r.run);
+    if (!run.step())
+      throw StorageError(impl_->path.string(), "has no run " + std::to_string(r.run));
+  }
+  Statement s(impl_->connection,
+              "INSERT INTO exports (run_id, post_processor, robot, parameters, files, "
+              "output_hash, afford_version, exported_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+              context);
+  s.bindAll(r.run, r.postProcessor, r.robot, jsonStrings(r.parameters), jsonStrings(r.files),
+            r.outputHash, AFFORD_VERSION_STRING, utcNow());
+  s.run();
+  const std::int64_t id = sqlite3_last_insert_rowid(impl_->connection.handle());
+  tx.commit();
+  return id;
+}
+
+std::vector<ExportRecord> ProjectDatabase::listExports() const {
+  Statement s(impl_->connection,
+              "SELECT id, run_id, post_processor, robot, parameters, files, output_hash, "
+              "afford_version, exported_at FROM exports ORDER BY id",
+              "listing the exports");
+  std::vector<ExportRecord> out;
+  while (s.step()) {
+    ExportRecord r;
+    r.id = s.integer(0);
+    r.run = s.integer(1);
+    r.postProcessor = s.text(2);
+    r.robot = s.text(3);
+    try {
+      r.parameters = stringsFromJson(s.text(4));
+      r.files = stringsFromJson(s.text(5));
+    } catch (const std::invalid_argument& e) {
+      throw impl_->damaged("export " + std::to_string(r.id) + " holds " + e.what());
+    }
+    r.outputHash = s.text(6);
+    r.affordVersion = s.text(7);
+    r.exportedAt = s.text(8);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 std::vector<RunSummary> ProjectDatabase::listRuns() const {
   Statement s(impl_->connection,
               "SELECT id, status, planner, optimizer, seed, started_at, ended_at, path_length, "

@@ -227,10 +227,29 @@ CREATE TABLE command_log (
 );
 )sql";
 
+// Version 5: the controller programs written from runs by post-processors (`afford export
+// --format urscript|rapid|krl|joint-trajectory`): which run, post-processor, robot and
+// parameters ("KEY=VALUE" as given, a JSON list), the file names (a JSON list) and the SHA-256
+// of the files, so a program on a controller can be traced back to the run it came from.
+const char* const kVersion5 = R"sql(
+CREATE TABLE exports (
+  id INTEGER PRIMARY KEY,
+  run_id INTEGER NOT NULL REFERENCES runs(id),
+  post_processor TEXT NOT NULL,
+  robot TEXT NOT NULL,
+  parameters TEXT NOT NULL,
+  files TEXT NOT NULL,
+  output_hash TEXT NOT NULL CHECK (length(output_hash) = 64),
+  afford_version TEXT NOT NULL,
+  exported_at TEXT NOT NULL
+);
+CREATE INDEX exports_by_run ON exports(run_id);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4};
+  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5};
   return steps;
 }
 
@@ -248,6 +267,7 @@ std::vector<std::string> requiredTables(int version) {
       tables.push_back(t);
   if (version >= 4)
     for (const char* t : {"graph_weights", "command_log"}) tables.push_back(t);
+  if (version >= 5) tables.push_back("exports");
   return tables;
 }
 

@@ -132,6 +132,41 @@ TEST(StorageFiles, Version2FilesAreUpgradedAndTheirDeadWritersRunsInterrupted) {
   EXPECT_TRUE(db.check().empty());
 }
 
+TEST(StorageFiles, Version4FilesAreUpgradedWithAnEmptyExportListAndRecordExports) {
+  TempFolder dir;
+  const auto file = dir / "v4.afford";
+  writeVersion1(file);
+  test::rawSql(file, std::string(detail::migrations()[0]) + detail::migrations()[1] +
+                         detail::migrations()[2] + "PRAGMA user_version = 4;");
+  auto db = ProjectDatabase::open(file);
+  EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
+  expectVersion1Data(db);
+  EXPECT_TRUE(db.listExports().empty());
+  ExportRecord record;
+  record.run = 1;
+  record.postProcessor = "krl";
+  record.robot = "arm";
+  record.parameters = {"motion=ptp"};
+  record.files = {"arm.src", "arm.dat"};
+  record.outputHash = std::string(64, 'a');
+  const std::int64_t id = db.recordExport(record);
+  const auto exports = ProjectDatabase::open(file).listExports();
+  ASSERT_EQ(exports.size(), 1u);
+  EXPECT_EQ(exports[0].id, id);
+  EXPECT_EQ(exports[0].files, record.files);
+  EXPECT_EQ(exports[0].parameters, record.parameters);
+  EXPECT_EQ(exports[0].affordVersion, AFFORD_VERSION_STRING);
+  EXPECT_FALSE(exports[0].exportedAt.empty());
+  EXPECT_TRUE(db.check().empty());
+  // Refused without writing: no such run, a malformed hash.
+  record.run = 99;
+  EXPECT_STORAGE_ERROR(db.recordExport(record), file, "has no run 99");
+  record.run = 1;
+  record.outputHash = "xyz";
+  EXPECT_THROW(db.recordExport(record), std::invalid_argument);
+  EXPECT_EQ(db.listExports().size(), 1u);
+}
+
 TEST(StorageFiles, Version3FilesAreUpgradedWithoutWeightsOrCommandLog) {
   TempFolder dir;
   const auto file = dir / "v3.afford";
@@ -139,7 +174,7 @@ TEST(StorageFiles, Version3FilesAreUpgradedWithoutWeightsOrCommandLog) {
   test::rawSql(file, std::string(detail::migrations()[0]) + detail::migrations()[1] +
                          "PRAGMA user_version = 3;");
   auto db = ProjectDatabase::open(file);
-  EXPECT_EQ(db.schemaVersion(), 4);
+  EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
   expectVersion1Data(db);
   EXPECT_TRUE(db.loadCell().graphWeights.empty());
   EXPECT_TRUE(db.loadCommandLog().empty());

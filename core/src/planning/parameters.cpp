@@ -17,6 +17,8 @@ const char* toString(ParameterType type) {
       return "double";
     case ParameterType::Choice:
       return "choice";
+    case ParameterType::Text:
+      return "text";
   }
   return "?";
 }
@@ -48,6 +50,8 @@ std::string rangeText(const ParameterSpec& s) {
     for (const auto& c : s.choices) os << " " << c;
   } else if (s.type == ParameterType::Bool) {
     os << "true or false";
+  } else if (s.type == ParameterType::Text) {
+    os << "on one line";
   } else {
     os << "in [" << s.minimum << ", " << s.maximum << "]";
   }
@@ -87,6 +91,12 @@ ParameterValue checked(const ParameterSpec& s, const ParameterValue& v) {
       for (const auto& c : s.choices)
         if (c == std::get<std::string>(v)) return v;
       throw bad("not an allowed choice");
+    }
+    case ParameterType::Text: {
+      if (!std::holds_alternative<std::string>(v)) throw bad("not a text");
+      if (std::get<std::string>(v).find_first_of("\r\n") != std::string::npos)
+        throw bad("holds a line break");
+      return v;
     }
   }
   throw bad("unknown type");
@@ -159,6 +169,7 @@ void ParameterSet::setFromString(const std::string& name, const std::string& tex
       return set(name, x);
     }
     case ParameterType::Choice:
+    case ParameterType::Text:
       return set(name, text);
   }
 }

@@ -85,9 +85,10 @@ void PluginRegistry::loadModule(const std::filesystem::path& file) {
     if (!f.name || !*f.name)
       throw PluginError(file, "factory " + std::to_string(i) + " has no name");
     const bool planner = f.kind == AFFORD_PLUGIN_PLANNER,
-               optimizer = f.kind == AFFORD_PLUGIN_OPTIMIZER;
-    if ((!planner && !optimizer) || (planner && !f.createPlanner) ||
-        (optimizer && !f.createOptimizer))
+               optimizer = f.kind == AFFORD_PLUGIN_OPTIMIZER,
+               postProcessor = f.kind == AFFORD_PLUGIN_POST_PROCESSOR;
+    if ((!planner && !optimizer && !postProcessor) || (planner && !f.createPlanner) ||
+        (optimizer && !f.createOptimizer) || (postProcessor && !f.createPostProcessor))
       throw PluginError(
           file, std::string("factory '") + f.name + "' has an unknown kind or no create function");
     auto clash = [&](const Entry& e) { return e.info.name == f.name && e.info.kind == f.kind; };
@@ -155,6 +156,9 @@ std::vector<PluginInfo> PluginRegistry::planners() const {
 std::vector<PluginInfo> PluginRegistry::optimizers() const {
   return infosOf(entries_, AFFORD_PLUGIN_OPTIMIZER);
 }
+std::vector<PluginInfo> PluginRegistry::postProcessors() const {
+  return infosOf(entries_, AFFORD_PLUGIN_POST_PROCESSOR);
+}
 
 bool PluginRegistry::hasPlanner(const std::string& name) const {
   for (const auto& e : entries_)
@@ -182,6 +186,17 @@ std::shared_ptr<Optimizer> PluginRegistry::createOptimizer(const std::string& na
   }
   throw std::invalid_argument("no optimizer named '" + name +
                               "' (known: " + knownNames(entries_, AFFORD_PLUGIN_OPTIMIZER) + ")");
+}
+
+std::shared_ptr<PostProcessor> PluginRegistry::createPostProcessor(const std::string& name) const {
+  for (const auto& e : entries_) {
+    if (e.info.kind != AFFORD_PLUGIN_POST_PROCESSOR || e.info.name != name) continue;
+    auto module = e.module;
+    return std::shared_ptr<PostProcessor>(e.factory->createPostProcessor(),
+                                          [module](PostProcessor* p) { delete p; });
+  }
+  throw std::invalid_argument("no post-processor named '" + name + "' (known: " +
+                              knownNames(entries_, AFFORD_PLUGIN_POST_PROCESSOR) + ")");
 }
 
 }  // namespace afford

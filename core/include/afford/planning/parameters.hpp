@@ -15,7 +15,8 @@
 
 namespace afford {
 
-enum class ParameterType { Bool, Int, Double, Choice };
+/// Text: any string without a line break (signal names, lists of names).
+enum class ParameterType { Bool, Int, Double, Choice, Text };
 const char* toString(ParameterType type);
 
 using ParameterValue = std::variant<bool, std::int64_t, double, std::string>;
@@ -58,6 +59,7 @@ class ParameterSet {
   std::int64_t getInt(const std::string& name) const;
   double getDouble(const std::string& name) const;
   const std::string& getChoice(const std::string& name) const;
+  const std::string& getText(const std::string& name) const { return getChoice(name); }
   /// Current values by name.
   std::map<std::string, ParameterValue> values() const;
 

@@ -1,6 +1,6 @@
 /// @file plugin.hpp
-/// Planner and optimizer plugins (DESIGN §6): a plugin is a shared module exporting one C
-/// symbol, `afford_plugin_entry`, that returns its ABI version, the Afford version it was
+/// Planner, optimizer and post-processor plugins (DESIGN §6): a plugin is a shared module exporting
+/// one C symbol, `afford_plugin_entry`, that returns its ABI version, the Afford version it was
 /// built against, and a table of factories (name, kind, version, description, create).
 ///
 /// A module is refused, with a message naming its file, when it cannot be opened, lacks the
@@ -23,14 +23,20 @@
 #include <vector>
 
 #include "afford/planning/planner.hpp"
+#include "afford/planning/post_processor.hpp"
 
-/// Bumped whenever Planner, Optimizer, Problem or the table below change incompatibly.
-#define AFFORD_PLUGIN_ABI_VERSION 1u
+/// Bumped whenever Planner, Optimizer, PostProcessor, Problem or the table below change
+/// incompatibly (2: post-processors).
+#define AFFORD_PLUGIN_ABI_VERSION 2u
 #define AFFORD_PLUGIN_ENTRY_SYMBOL "afford_plugin_entry"
 
 extern "C" {
 
-enum AffordPluginKind : std::uint32_t { AFFORD_PLUGIN_PLANNER = 1, AFFORD_PLUGIN_OPTIMIZER = 2 };
+enum AffordPluginKind : std::uint32_t {
+  AFFORD_PLUGIN_PLANNER = 1,
+  AFFORD_PLUGIN_OPTIMIZER = 2,
+  AFFORD_PLUGIN_POST_PROCESSOR = 3
+};
 
 struct AffordPluginFactory {
   const char* name;
@@ -40,6 +46,7 @@ struct AffordPluginFactory {
   /// Exactly one is non-null, per kind. The caller owns the returned object.
   afford::Planner* (*createPlanner)();
   afford::Optimizer* (*createOptimizer)();
+  afford::PostProcessor* (*createPostProcessor)() = nullptr;
 };
 
 struct AffordPluginTable {
@@ -99,11 +106,13 @@ class PluginRegistry {
 
   std::vector<PluginInfo> planners() const;
   std::vector<PluginInfo> optimizers() const;
+  std::vector<PluginInfo> postProcessors() const;
   bool hasPlanner(const std::string& name) const;
 
   /// Throws std::invalid_argument listing the known names when `name` is not loaded.
   std::shared_ptr<Planner> createPlanner(const std::string& name) const;
   std::shared_ptr<Optimizer> createOptimizer(const std::string& name) const;
+  std::shared_ptr<PostProcessor> createPostProcessor(const std::string& name) const;
 
  private:
   struct Module;

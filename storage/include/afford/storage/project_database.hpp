@@ -27,9 +27,9 @@
 
 namespace afford::storage {
 
-/// The schema version this build writes and the newest it reads (1 → 2 → 3 → 4, see
+/// The schema version this build writes and the newest it reads (1 → 2 → 3 → 4 → 5, see
 /// docs/project-file.md).
-constexpr int kSchemaVersion = 4;
+constexpr int kSchemaVersion = 5;
 
 /// One entry of the editor's command log (schema 4): a JSON object naming a command and its
 /// parameters (the format is the editor's, see docs/editing.md; storage keeps it verbatim).
@@ -38,6 +38,19 @@ struct CommandLogEntry {
   std::string command;  ///< JSON text
   bool undone = false;
   bool operator==(const CommandLogEntry&) const = default;
+};
+
+/// A controller program a post-processor wrote from a run (schema 5).
+struct ExportRecord {
+  std::int64_t id = 0;  ///< set by recordExport
+  RunId run = 0;
+  std::string postProcessor;            ///< "urscript"
+  std::string robot;                    ///< the robot's prefix
+  std::vector<std::string> parameters;  ///< "KEY=VALUE" as given
+  std::vector<std::string> files;       ///< file names, as written
+  std::string outputHash;               ///< SHA-256 (64 hex digits) of the files, see exportProgram
+  std::string affordVersion;            ///< set by recordExport
+  std::string exportedAt;               ///< set by recordExport, UTC ISO-8601
 };
 
 struct OpenOptions {
@@ -130,6 +143,13 @@ class ProjectDatabase {
   std::vector<RunSummary> listRuns() const;
   /// Throws StorageError when there is no run `run`.
   RunRecord loadRun(RunId run) const;
+
+  /// Records a program written from run `record.run` in one transaction; returns its id.
+  /// Throws StorageError when there is no such run, std::invalid_argument when the hash is not
+  /// 64 hexadecimal digits or the post-processor, robot or file list is empty.
+  std::int64_t recordExport(const ExportRecord& record);
+  /// Every recorded export, oldest first.
+  std::vector<ExportRecord> listExports() const;
 
   /// Runs SQLite's integrity_check and foreign_key_check and Afford's own consistency checks
   /// (mesh bytes hash to their key and have their recorded size, every referenced mesh is

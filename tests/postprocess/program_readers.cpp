@@ -211,32 +211,54 @@ ReadProgram readJointTrajectory(const std::string& yaml, const std::string& io) 
 }
 
 namespace {
-double toPolyline(const std::vector<double>& q, const std::vector<std::vector<double>>& line) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < line.size(); ++k) {
-    const auto& a = line[k];
-    const auto& b = line[std::min(k + 1, line.size() - 1)];
-    double dot = 0.0, len2 = 0.0;
-    for (std::size_t j = 0; j < q.size(); ++j) {
-      dot += (q[j] - a[j]) * (b[j] - a[j]);
-      len2 += (b[j] - a[j]) * (b[j] - a[j]);
-    }
-    const double s = len2 > 0.0 ? std::clamp(dot / len2, 0.0, 1.0) : 0.0;
-    double worst = 0.0;
-    for (std::size_t j = 0; j < q.size(); ++j)
-      worst = std::max(worst, std::abs(q[j] - (a[j] + s * (b[j] - a[j]))));
-    best = std::min(best, worst);
+// Per-joint distance of q from segment k of `line` (closest point in joint space).
+double toSegment(const std::vector<double>& q, const std::vector<std::vector<double>>& line,
+                 std::size_t k) {
+  const auto& a = line[k];
+  const auto& b = line[std::min(k + 1, line.size() - 1)];
+  double dot = 0.0, len2 = 0.0;
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    dot += (q[j] - a[j]) * (b[j] - a[j]);
+    len2 += (b[j] - a[j]) * (b[j] - a[j]);
   }
-  return best;
+  const double s = len2 > 0.0 ? std::clamp(dot / len2, 0.0, 1.0) : 0.0;
+  double worst = 0.0;
+  for (std::size_t j = 0; j < q.size(); ++j)
+    worst = std::max(worst, std::abs(q[j] - (a[j] + s * (b[j] - a[j]))));
+  return worst;
 }
 }  // namespace
 
-double pathDistance(const std::vector<std::vector<double>>& a,
-                    const std::vector<std::vector<double>>& b) {
+double pathDeviation(const std::vector<std::vector<double>>& a,
+                     const std::vector<std::vector<double>>& b, double tolerance) {
   if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
+  constexpr std::size_t kAhead = 20000;
   double worst = 0.0;
-  for (const auto& q : a) worst = std::max(worst, toPolyline(q, b));
-  for (const auto& q : b) worst = std::max(worst, toPolyline(q, a));
+  std::size_t from = 0;
+  for (const auto& q : a) {
+    // The earliest segment ahead within the tolerance (then the closest of it and its
+    // neighbours); when there is none, the closest one ahead, which fails the check.
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t at = from;
+    const std::size_t last = std::min(b.size(), from + kAhead);
+    for (std::size_t k = from; k < last; ++k) {
+      const double d = toSegment(q, b, k);
+      if (d < best) {
+        best = d;
+        at = k;
+      }
+      if (d <= tolerance) {
+        for (std::size_t n = k + 1; n < std::min(last, k + 3); ++n)
+          if (const double dn = toSegment(q, b, n); dn < best) {
+            best = dn;
+            at = n;
+          }
+        break;
+      }
+    }
+    worst = std::max(worst, best);
+    if (best <= tolerance) from = at;
+  }
   return worst;
 }
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -50,30 +51,47 @@ std::string prefixOf(const std::string& name) {
   return name.substr(0, name.find('/'));
 }
 
+// Events at one stop (dwells one after the other) form a group: a sync point is an event whose
+// object another robot holds before or after its group.
 std::vector<AbstractAction> expectedActions(const storage::RunTrajectory& t,
                                             const std::string& robot, int& syncCount) {
   std::map<std::string, std::set<std::string>> holders;
   std::vector<AbstractAction> out;
   syncCount = 0;
-  for (const storage::RunGripperEvent& e : t.events) {
-    const std::string actor = prefixOf(e.gripper), object = prefixOf(e.handle);
-    std::set<std::string> others = holders[object];
-    others.erase(actor);
-    const bool sync = !others.empty();
-    const int k = sync ? syncCount++ : -1;
-    const bool close = e.kind == GripperEvent::Kind::Close;
-    if (actor == robot) {
-      if (sync) out.push_back({AbstractAction::Kind::Wait, k});
-      out.push_back({close ? AbstractAction::Kind::Close : AbstractAction::Kind::Open, -1});
-      if (sync) out.push_back({AbstractAction::Kind::Signal, k});
-    } else if (others.count(robot)) {
-      out.push_back({AbstractAction::Kind::Signal, k});
-      out.push_back({AbstractAction::Kind::Wait, k});
+  const auto& events = t.events;
+  for (std::size_t first = 0; first < events.size();) {
+    std::size_t end = first + 1;
+    while (end < events.size() &&
+           std::abs(events[end].time - events[end - 1].time - events[end - 1].duration) < 1e-9)
+      ++end;
+    auto after = holders;
+    for (std::size_t k = first; k < end; ++k) {
+      auto& set = after[prefixOf(events[k].handle)];
+      if (events[k].kind == GripperEvent::Kind::Close)
+        set.insert(prefixOf(events[k].gripper));
+      else
+        set.erase(prefixOf(events[k].gripper));
     }
-    if (close)
-      holders[object].insert(actor);
-    else
-      holders[object].erase(actor);
+    for (std::size_t k = first; k < end; ++k) {
+      const auto& e = events[k];
+      const std::string actor = prefixOf(e.gripper), object = prefixOf(e.handle);
+      std::set<std::string> others = holders[object];
+      others.insert(after[object].begin(), after[object].end());
+      others.erase(actor);
+      const bool sync = !others.empty();
+      const int index = sync ? syncCount++ : -1;
+      const bool close = e.kind == GripperEvent::Kind::Close;
+      if (actor == robot) {
+        if (sync) out.push_back({AbstractAction::Kind::Wait, index});
+        out.push_back({close ? AbstractAction::Kind::Close : AbstractAction::Kind::Open, -1});
+        if (sync) out.push_back({AbstractAction::Kind::Signal, index});
+      } else if (others.count(robot)) {
+        out.push_back({AbstractAction::Kind::Signal, index});
+        out.push_back({AbstractAction::Kind::Wait, index});
+      }
+    }
+    holders = std::move(after);
+    first = end;
   }
   return out;
 }
@@ -117,6 +135,16 @@ std::vector<IoAction> concreteIo(const std::string& format, const std::vector<Ab
   return out;
 }
 
+// Controller rounding: one unit of the last digit written (half of it for plain rounding, a
+// whole one where a value is rounded toward the inside of a joint limit): 1e-9 rad (ROS),
+// 1e-8 rad (URScript), 1e-4 deg = 1.7e-6 rad (RAPID, KRL: 32-bit reals).
+constexpr double kRosRounding = 1e-9 + 1e-12;
+constexpr double kRadRounding = 1e-8 + 1e-12;
+constexpr double kDegRounding = 1e-4 * 3.14159265358979 / 180.0 + 1e-12;
+// servoj: the controller interpolates linearly between set-points 8 ms apart, which cuts the
+// run's path where it bends between two of them; measured at most 6e-4 rad on these cells.
+constexpr double kServoInterpolation = 2e-3;
+
 struct SolvedExample {
   std::filesystem::path project;
   std::shared_ptr<const Model> model;
@@ -135,18 +163,36 @@ class ProgramRoundTrip : public ::testing::Test {
     std::filesystem::create_directories(folder_);
     examples_ = new std::map<std::string, SolvedExample>();
     measured_ = new std::vector<Measured>();
-    std::vector<std::pair<std::string, CellDescription>> cells = {
-        {"pick-place", exampleCell("pick-place")}, {"handover", exampleCell("handover")}};
-    if (const auto shared = test::sharedDataDir()) {
-      SceneOptions options;
-      options.packageRoots = {*shared};
-      cells.emplace_back("ur5-box",
-                         loadSceneFile(std::filesystem::path(AFFORD_SOURCE_DIR) /
-                                           "docs/examples/ur5-box.yaml",
-                                       options)
-                             .cell);
-    }
-    for (const auto& [name, cell] : cells) {
+  }
+  static void TearDownTestSuite() {
+    // The measured round-trip errors (docs/benchmarks.md#post-processors).
+    std::printf("\n%-11s %-10s %-17s %-40s %12s %12s %6s\n", "example", "robot", "format",
+                "parameters", "program->run", "run->program", "I/O");
+    for (const Measured& m : *measured_)
+      std::printf("%-11s %-10s %-17s %-40s %12.3g %12.3g %6s\n", m.example.c_str(), m.robot.c_str(),
+                  m.format.c_str(), m.parameters.c_str(), m.error, m.coverage,
+                  m.ioEqual ? "equal" : "DIFF");
+    delete measured_;
+    std::error_code ec;
+    std::filesystem::remove_all(folder_, ec);
+    delete examples_;
+    delete registry_;
+  }
+
+  // The example solved once per process, when a test first needs it (ctest runs every test in
+  // a process of its own).
+  const SolvedExample& solved(const std::string& name) {
+    if (!examples_->count(name)) {
+      CellDescription cell;
+      if (name == "ur5-box") {
+        SceneOptions options;
+        options.packageRoots = {*test::sharedDataDir()};
+        cell = loadSceneFile(
+                   std::filesystem::path(AFFORD_SOURCE_DIR) / "docs/examples/ur5-box.yaml", options)
+                   .cell;
+      } else {
+        cell = exampleCell(name);
+      }
       SolveSettings settings;
       settings.seed = 3;
       settings.timeLimit = 600.0;  // a cap only (loaded machines): the iteration count decides
@@ -161,22 +207,6 @@ class ProgramRoundTrip : public ::testing::Test {
       ex.model = buildCell(db.loadCell(), ImportOptions()).model;
       (*examples_)[name] = ex;
     }
-  }
-  static void TearDownTestSuite() {
-    // The measured round-trip errors (docs/benchmarks.md#post-processors).
-    std::printf("\n%-11s %-10s %-17s %-42s %14s %6s\n", "example", "robot", "format",
-                "parameters", "max error rad", "I/O");
-    for (const Measured& m : *measured_)
-      std::printf("%-11s %-10s %-17s %-42s %14.3g %6s\n", m.example.c_str(), m.robot.c_str(),
-                  m.format.c_str(), m.parameters.c_str(), m.error, m.ioEqual ? "equal" : "DIFF");
-    delete measured_;
-    std::error_code ec;
-    std::filesystem::remove_all(folder_, ec);
-    delete examples_;
-    delete registry_;
-  }
-
-  const SolvedExample& solved(const std::string& name) {
     const SolvedExample& ex = examples_->at(name);
     EXPECT_EQ(ex.run.status, storage::RunStatus::Solved) << name << ", seed 3";
     return ex;
@@ -215,13 +245,21 @@ class ProgramRoundTrip : public ::testing::Test {
     EXPECT_NE(read.header.find("seed 3"), std::string::npos);
     EXPECT_NE(read.header.find("cell " + example), std::string::npos);
 
-    const double error = test::pathDistance(read.positions, reference.positions);
+    // Program points on the run's path within `tolerance`; the run's samples on the program's
+    // path within it too, or within the servo interpolation for servoj set-points.
+    const bool servo = format == "urscript" && std::find(parameters.begin(), parameters.end(),
+                                                         "motion=movej") == parameters.end();
+    const double error = test::pathDeviation(read.positions, reference.positions, tolerance);
+    const double coverage = test::pathDeviation(reference.positions, read.positions,
+                                                servo ? kServoInterpolation : tolerance);
     EXPECT_LE(error, tolerance) << example << " " << robot << " " << format;
+    EXPECT_LE(coverage, servo ? kServoInterpolation : tolerance)
+        << example << " " << robot << " " << format << ": run samples off the program's path";
     for (std::size_t j = 0; j < reference.joints.size(); ++j) {
       EXPECT_NEAR(read.positions.front()[j], reference.positions.front()[j], 1e-6);
       EXPECT_NEAR(read.positions.back()[j], reference.positions.back()[j], 1e-6);
     }
-    if (format == "urscript" && parameters.empty()) {
+    if (servo) {
       // servoj set-points: the velocity between consecutive ones stays within the run's limits.
       double worst = 0.0;
       for (std::size_t i = 2; i < read.positions.size(); ++i)
@@ -239,12 +277,12 @@ class ProgramRoundTrip : public ::testing::Test {
     std::string given;
     for (const std::string& p : parameters) given += (given.empty() ? "" : " ") + p;
     measured_->push_back({example, robot, format, given.empty() ? "(defaults)" : given, error,
-                          read.io == expected});
+                          coverage, read.io == expected});
     if (compareTiming) {
       // servoj's last set-point of a motion lands on its end within one period; RAPID writes
       // \T in ms (half a ms of rounding per move); ROS keeps nanoseconds.
-      const double slack = format == "urscript"          ? 0.2
-                           : format == "rapid"           ? 0.0005 * double(read.positions.size())
+      const double slack = format == "urscript"           ? 0.2
+                           : format == "rapid"            ? 0.0005 * double(read.positions.size())
                            : format == "joint-trajectory" ? 1e-6
                                                           : 0.0;
       EXPECT_NEAR(read.times.back(), reference.times.back(), slack) << format;
@@ -273,21 +311,16 @@ class ProgramRoundTrip : public ::testing::Test {
   static inline int counter_ = 0;
   struct Measured {
     std::string example, robot, format, parameters;
-    double error = 0.0;
+    double error = 0.0, coverage = 0.0;
     bool ioEqual = false;
   };
   static inline std::vector<Measured>* measured_ = nullptr;
 };
 
-// Controller rounding: 1e-9 rad (ROS), 1e-8 rad (URScript), 1e-4 deg = 1.7e-6 rad (RAPID, KRL:
-// 32-bit reals), each half a unit of the last digit written.
-constexpr double kRadRounding = 0.5e-8 + 1e-12;
-constexpr double kDegRounding = 0.5e-4 * 3.14159265358979 / 180.0 + 1e-12;
-
 TEST_F(ProgramRoundTrip, JointTrajectoryKeepsEverySampleAndTheTiming) {
   for (const char* example : {"pick-place", "handover"})
     for (const std::string& robot : robots(example))
-      roundTrip(example, robot, "joint-trajectory", {}, 0.5e-9 + 1e-12, true);
+      roundTrip(example, robot, "joint-trajectory", {}, kRosRounding, true);
 }
 
 TEST_F(ProgramRoundTrip, UrScriptServojFollowsTheRunAtTheControllerPeriod) {
@@ -326,7 +359,7 @@ TEST_F(ProgramRoundTrip, KrlSplineAndPtpStayWithinTheWaypointTolerance) {
 TEST_F(ProgramRoundTrip, Ur5BoxOnThirdPartyModelsRoundTripsInEveryFormat) {
   AFFORD_REQUIRE_SHARED_DATA(shared);
   for (const std::string& robot : robots("ur5-box")) {
-    roundTrip("ur5-box", robot, "joint-trajectory", {}, 0.5e-9 + 1e-12, true);
+    roundTrip("ur5-box", robot, "joint-trajectory", {}, kRosRounding, true);
     roundTrip("ur5-box", robot, "urscript", {}, kRadRounding, true);
     roundTrip("ur5-box", robot, "urscript", {"motion=movej", "blend_radius=0.01"},
               0.01 + kRadRounding, true);

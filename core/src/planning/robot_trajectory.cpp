@@ -156,8 +156,10 @@ RobotTrajectory robotTrajectoryOf(const Model& model, const std::string& robot,
     out.toolSpeeds.push_back(dt > 0 ? (toolPositions[b] - toolPositions[a]).norm() / dt : 0.0);
   }
 
-  // Who holds which object, event after event; events acting on an object another robot
-  // holds are the sync points.
+  // Who holds which object, event after event. Events at one stop (dwells that follow each
+  // other without motion) form a group; an event is a sync point when another robot holds its
+  // object just before or just after the group (a handover closes one gripper and opens the
+  // other at the same stop, in either order).
   std::map<int, std::set<int>> holders;  // object part -> robot parts holding it
   auto sampleAtOrBefore = [&](double t) {
     const auto it = std::upper_bound(times.begin(), times.end(), t + 1e-9);
@@ -170,36 +172,56 @@ RobotTrajectory robotTrajectoryOf(const Model& model, const std::string& robot,
   std::vector<TrajectoryEventExport> ordered = events;
   std::stable_sort(ordered.begin(), ordered.end(),
                    [](const auto& x, const auto& y) { return x.time < y.time; });
-  int syncCount = 0;
+  struct Acting {
+    int actor, object;
+  };
+  std::vector<Acting> acting;
   for (const TrajectoryEventExport& e : ordered) {
     const int actor = partOfName(model, e.gripper), object = partOfName(model, e.handle);
     if (actor < 0 || object < 0)
       throw std::invalid_argument("the run's gripper event at t = " + std::to_string(e.time) +
                                   " names '" + e.gripper + "' and '" + e.handle +
                                   "', which are not in the cell");
-    std::set<int> others = holders[object];
-    others.erase(actor);
-    ProgramEvent pe;
-    pe.time = e.time;
-    pe.duration = e.duration;
-    pe.kind = e.kind;
-    pe.gripper = e.gripper;
-    pe.handle = e.handle;
-    pe.role = actor == partIndex        ? ProgramEvent::Role::Own
-              : others.count(partIndex) ? ProgramEvent::Role::Passive
-                                        : ProgramEvent::Role::Other;
-    if (!others.empty()) {
-      ++syncCount;
-      out.syncNames.push_back("sync" + std::to_string(syncCount));
-      if (pe.role != ProgramEvent::Role::Other) pe.sync = syncCount - 1;
+    acting.push_back({actor, object});
+  }
+  int syncCount = 0;
+  for (std::size_t first = 0; first < ordered.size();) {
+    std::size_t end = first + 1;
+    while (end < ordered.size() &&
+           std::abs(ordered[end].time - (ordered[end - 1].time + ordered[end - 1].duration)) < 1e-9)
+      ++end;
+    std::map<int, std::set<int>> after = holders;
+    for (std::size_t k = first; k < end; ++k) {
+      if (ordered[k].kind == GripperEvent::Kind::Close)
+        after[acting[k].object].insert(acting[k].actor);
+      else
+        after[acting[k].object].erase(acting[k].actor);
     }
-    pe.startSample = sampleAtOrBefore(e.time);
-    pe.endSample = sampleAtOrAfter(e.time + e.duration, pe.startSample);
-    out.events.push_back(pe);
-    if (e.kind == GripperEvent::Kind::Close)
-      holders[object].insert(actor);
-    else
-      holders[object].erase(actor);
+    for (std::size_t k = first; k < end; ++k) {
+      const TrajectoryEventExport& e = ordered[k];
+      std::set<int> others = holders[acting[k].object];
+      others.insert(after[acting[k].object].begin(), after[acting[k].object].end());
+      others.erase(acting[k].actor);
+      ProgramEvent pe;
+      pe.time = e.time;
+      pe.duration = e.duration;
+      pe.kind = e.kind;
+      pe.gripper = e.gripper;
+      pe.handle = e.handle;
+      pe.role = acting[k].actor == partIndex ? ProgramEvent::Role::Own
+                : others.count(partIndex)    ? ProgramEvent::Role::Passive
+                                             : ProgramEvent::Role::Other;
+      if (!others.empty()) {
+        ++syncCount;
+        out.syncNames.push_back("sync" + std::to_string(syncCount));
+        if (pe.role != ProgramEvent::Role::Other) pe.sync = syncCount - 1;
+      }
+      pe.startSample = sampleAtOrBefore(e.time);
+      pe.endSample = sampleAtOrAfter(e.time + e.duration, pe.startSample);
+      out.events.push_back(pe);
+    }
+    holders = std::move(after);
+    first = end;
   }
   return out;
 }

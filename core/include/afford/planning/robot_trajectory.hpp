@@ -30,10 +30,11 @@ std::vector<JointIndex> programJointsOf(const Model& model, const std::string& r
 /// The RobotTrajectory of `robot` from the samples of a run solved on `model` (times,
 /// configurations of size nq, velocities of size nv, the cell's gripper events by name).
 /// Limits are effectiveLimits(model, timing): pass the options the run was timed with.
-/// Sync points are the events where a robot's gripper acts on an object another robot holds;
-/// they are named sync1, sync2, … in time order. Throws std::invalid_argument for an unknown
-/// robot (listing the robots), a robot joint that is planar or floating, samples of the wrong
-/// size, or an event naming an unknown gripper.
+/// Sync points are the events where a robot's gripper acts on an object another robot holds
+/// just before or just after the event's stop (the gripper events that follow each other
+/// without motion); they are named sync1, sync2, … in time order. Throws std::invalid_argument for
+/// an unknown robot (listing the robots), a robot joint that is planar or floating, samples of the
+/// wrong size, or an event naming an unknown gripper.
 RobotTrajectory robotTrajectoryOf(const Model& model, const std::string& robot,
                                   const std::vector<double>& times,
                                   const std::vector<Vector>& configurations,

@@ -236,8 +236,8 @@ double pathDeviation(const std::vector<std::vector<double>>& a,
   double worst = 0.0;
   std::size_t from = 0;
   for (const auto& q : a) {
-    // The earliest segment ahead within the tolerance (then the closest of it and its
-    // neighbours); when there is none, the closest one ahead, which fails the check.
+    // The earliest segment ahead within the tolerance, then the closest of it and the next two;
+    // when there is none, the closest one ahead, which fails the check.
     double best = std::numeric_limits<double>::infinity();
     std::size_t at = from;
     const std::size_t last = std::min(b.size(), from + kAhead);
@@ -248,6 +248,8 @@ double pathDeviation(const std::vector<std::vector<double>>& a,
         at = k;
       }
       if (d <= tolerance) {
+        // The closest of it and the next two (not further: a robot standing still repeats a
+        // configuration it reaches again later).
         for (std::size_t n = k + 1; n < std::min(last, k + 3); ++n)
           if (const double dn = toSegment(q, b, n); dn < best) {
             best = dn;

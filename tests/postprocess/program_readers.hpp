@@ -45,9 +45,10 @@ ReadProgram readJointTrajectory(const std::string& yaml, const std::string& io);
 
 /// The largest per-joint distance from a point of `a` to the polyline `b` (closest point in
 /// joint space), in path order: each point is matched on the earliest segment of `b`, from the
-/// one the previous point was matched on, that is within `tolerance` (then on the closest of it
-/// and its next two), so that a path passing a configuration twice is compared in order. A
-/// point with no segment ahead within `tolerance` gives the distance to the closest one ahead.
+/// one the previous point was matched on, that is within `tolerance` (then on the closest of it and
+/// the next two), so that a path passing a configuration twice is
+/// compared in order. A point with no segment ahead within `tolerance` gives the distance to the
+/// closest one ahead.
 double pathDeviation(const std::vector<std::vector<double>>& a,
                      const std::vector<std::vector<double>>& b, double tolerance);
 

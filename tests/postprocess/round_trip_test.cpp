@@ -45,6 +45,7 @@ std::string slurp(const std::filesystem::path& file) {
 struct AbstractAction {
   enum class Kind { Close, Open, Signal, Wait } kind;
   int sync = -1;
+  double dwell = 0.0;  ///< for the wait of the robot holding the object: the other's dwell
 };
 
 std::string prefixOf(const std::string& name) {
@@ -87,7 +88,7 @@ std::vector<AbstractAction> expectedActions(const storage::RunTrajectory& t,
         if (sync) out.push_back({AbstractAction::Kind::Signal, index});
       } else if (others.count(robot)) {
         out.push_back({AbstractAction::Kind::Signal, index});
-        out.push_back({AbstractAction::Kind::Wait, index});
+        out.push_back({AbstractAction::Kind::Wait, index, e.duration});
       }
     }
     holders = std::move(after);
@@ -141,9 +142,6 @@ std::vector<IoAction> concreteIo(const std::string& format, const std::vector<Ab
 constexpr double kRosRounding = 1e-9 + 1e-12;
 constexpr double kRadRounding = 1e-8 + 1e-12;
 constexpr double kDegRounding = 1e-4 * 3.14159265358979 / 180.0 + 1e-12;
-// servoj: the controller interpolates linearly between set-points 8 ms apart, which cuts the
-// run's path where it bends between two of them; measured at most 6e-4 rad on these cells.
-constexpr double kServoInterpolation = 2e-3;
 
 struct SolvedExample {
   std::filesystem::path project;
@@ -250,10 +248,16 @@ class ProgramRoundTrip : public ::testing::Test {
     const bool servo = format == "urscript" && std::find(parameters.begin(), parameters.end(),
                                                          "motion=movej") == parameters.end();
     const double error = test::pathDeviation(read.positions, reference.positions, tolerance);
+    // servoj: the controller interpolates linearly between set-points one period apart; in one
+    // period a joint moves at most vmax * period, so the run's path lies within half of that
+    // of the chord.
+    double servoInterpolation = 0.0;
+    for (const ProgramJoint& j : reference.joints)
+      servoInterpolation = std::max(servoInterpolation, 0.5 * j.velocityLimit * 0.008);
     const double coverage = test::pathDeviation(reference.positions, read.positions,
-                                                servo ? kServoInterpolation : tolerance);
+                                                servo ? servoInterpolation : tolerance);
     EXPECT_LE(error, tolerance) << example << " " << robot << " " << format;
-    EXPECT_LE(coverage, servo ? kServoInterpolation : tolerance)
+    EXPECT_LE(coverage, servo ? servoInterpolation : tolerance)
         << example << " " << robot << " " << format << ": run samples off the program's path";
     for (std::size_t j = 0; j < reference.joints.size(); ++j) {
       EXPECT_NEAR(read.positions.front()[j], reference.positions.front()[j], 1e-6);
@@ -271,8 +275,8 @@ class ProgramRoundTrip : public ::testing::Test {
       EXPECT_LE(worst, 1.0 + 1e-6) << "share of the velocity limit";
     }
     int syncs = 0;
-    const auto expected =
-        concreteIo(format, expectedActions(*ex.run.trajectory, robot, syncs), syncs);
+    const auto actions = expectedActions(*ex.run.trajectory, robot, syncs);
+    const auto expected = concreteIo(format, actions, syncs);
     EXPECT_EQ(read.io, expected) << example << " " << robot << " " << format;
     std::string given;
     for (const std::string& p : parameters) given += (given.empty() ? "" : " ") + p;
@@ -285,7 +289,14 @@ class ProgramRoundTrip : public ::testing::Test {
                            : format == "rapid"            ? 0.0005 * double(read.positions.size())
                            : format == "joint-trajectory" ? 1e-6
                                                           : 0.0;
-      EXPECT_NEAR(read.times.back(), reference.times.back(), slack) << format;
+      // A sequential program waiting for the other robot (a passive sync point) does not count
+      // the other's dwell: the reader cannot know how long a wait lasts (ROS times are
+      // absolute).
+      double waited = 0.0;
+      if (format != "joint-trajectory")
+        for (const AbstractAction& a : actions)
+          if (a.kind == AbstractAction::Kind::Wait) waited += a.dwell;
+      EXPECT_NEAR(read.times.back() + waited, reference.times.back(), slack) << format;
     }
     // The export is recorded with the run, the parameters and the hash of what was written.
     const auto exports = db.listExports();

@@ -281,10 +281,30 @@ const char* const kVersion6 = R"sql(
 ALTER TABLE runs ADD COLUMN cell_hash TEXT;
 )sql";
 
+// Version 7: the controller programs written from runs by post-processors (`afford export
+// --format urscript|rapid|krl|joint-trajectory`): which run, post-processor, robot and
+// parameters ("KEY=VALUE" as given, a JSON list), the file names (a JSON list) and the SHA-256
+// of the files, so a program on a controller can be traced back to the run it came from.
+const char* const kVersion7 = R"sql(
+CREATE TABLE exports (
+  id INTEGER PRIMARY KEY,
+  run_id INTEGER NOT NULL REFERENCES runs(id),
+  post_processor TEXT NOT NULL,
+  robot TEXT NOT NULL,
+  parameters TEXT NOT NULL,
+  files TEXT NOT NULL,
+  output_hash TEXT NOT NULL CHECK (length(output_hash) = 64),
+  afford_version TEXT NOT NULL,
+  exported_at TEXT NOT NULL
+);
+CREATE INDEX exports_by_run ON exports(run_id);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5, kVersion6};
+  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5, kVersion6,
+                                                 kVersion7};
   return steps;
 }
 
@@ -307,6 +327,7 @@ std::vector<std::string> requiredTables(int version) {
          {"task_grasps", "goal_configuration", "locked_joints", "locked_joint_states",
           "state_rules", "state_rule_patterns", "task_settings"})
       tables.push_back(t);
+  if (version >= 7) tables.push_back("exports");
   return tables;
 }
 

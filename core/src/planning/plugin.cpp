@@ -175,6 +175,9 @@ std::vector<PluginInfo> PluginRegistry::planners() const {
 std::vector<PluginInfo> PluginRegistry::optimizers() const {
   return infosOf(entries_, AFFORD_PLUGIN_OPTIMIZER);
 }
+std::vector<PluginInfo> PluginRegistry::postProcessors() const {
+  return infosOf(entries_, AFFORD_PLUGIN_POST_PROCESSOR);
+}
 
 bool PluginRegistry::hasPlanner(const std::string& name) const {
   for (const auto& e : entries_)
@@ -205,6 +208,17 @@ std::shared_ptr<Optimizer> PluginRegistry::createOptimizer(const std::string& na
   }
   throw std::invalid_argument("no optimizer named '" + name +
                               "' (known: " + knownNames(entries_, AFFORD_PLUGIN_OPTIMIZER) + ")");
+}
+
+std::shared_ptr<PostProcessor> PluginRegistry::createPostProcessor(const std::string& name) const {
+  for (const auto& e : entries_) {
+    if (e.info.kind != AFFORD_PLUGIN_POST_PROCESSOR || e.info.name != name) continue;
+    auto module = e.module;
+    return std::shared_ptr<PostProcessor>(e.factory->createPostProcessor(),
+                                          [module](PostProcessor* p) { delete p; });
+  }
+  throw std::invalid_argument("no post-processor named '" + name + "' (known: " +
+                              knownNames(entries_, AFFORD_PLUGIN_POST_PROCESSOR) + ")");
 }
 
 }  // namespace afford

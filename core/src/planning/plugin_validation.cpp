@@ -160,6 +160,8 @@ const void* createFunctionOf(const AffordPluginFactory& f) {
       return reinterpret_cast<const void*>(f.createPlanner);
     case AFFORD_PLUGIN_OPTIMIZER:
       return reinterpret_cast<const void*>(f.createOptimizer);
+    case AFFORD_PLUGIN_POST_PROCESSOR:
+      return reinterpret_cast<const void*>(f.createPostProcessor);
   }
   return nullptr;
 }
@@ -177,6 +179,12 @@ void probeFactory(const AffordPluginFactory& f, const std::filesystem::path& fil
       case AFFORD_PLUGIN_OPTIMIZER: {
         Optimizer* p = f.createOptimizer();
         if (!p) throw PluginError(file, who + " returned no optimizer");
+        delete p;
+        return;
+      }
+      case AFFORD_PLUGIN_POST_PROCESSOR: {
+        PostProcessor* p = f.createPostProcessor();
+        if (!p) throw PluginError(file, who + " returned no post-processor");
         delete p;
         return;
       }

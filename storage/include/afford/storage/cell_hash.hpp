@@ -1,5 +1,5 @@
 /// @file cell_hash.hpp
-/// The fingerprint a run is bound to (schema 5, docs/project-file.md): a SHA-256 over what
+/// The fingerprint a run is bound to (schema 6, docs/project-file.md): a SHA-256 over what
 /// decides a solve — every part's prefix, kind, root joint, base pose and bounds, URDF and SRDF
 /// text, embedded mesh bytes by URI, annotations (its own, else its SRDF's), the initial and
 /// goal joint values, the graph rules and weights. The cell's name, summary and the file names

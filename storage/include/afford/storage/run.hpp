@@ -106,7 +106,7 @@ struct RunSummary {
   std::optional<double> optimizedLength;
   std::optional<double> duration;
   bool hasTrajectory = false;
-  /// cellHash of the cell the run solved (schema 5); empty for runs begun before.
+  /// cellHash of the cell the run solved (schema 6); empty for runs begun before.
   std::string cellHash;
 };
 
@@ -122,7 +122,7 @@ struct RunRecord {
   /// Who began it; empty/0 for runs begun before schema 2.
   std::string writerHost;
   std::int64_t writerPid = 0;
-  /// cellHash of the cell the run solved (schema 5); empty for runs begun before.
+  /// cellHash of the cell the run solved (schema 6); empty for runs begun before.
   std::string cellHash;
   /// Statistics as completed; all zero while running and for interrupted runs.
   PlannerStatistics statistics;

@@ -47,6 +47,7 @@ add_library(afford_core SHARED
   src/io/srdf.cpp
   src/io/import.cpp
   src/io/srdf_writer.cpp
+  src/io/yaml_reader.cpp
   src/io/scene.cpp
   # collision
   src/collision/collision.cpp

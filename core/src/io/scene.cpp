@@ -15,57 +15,13 @@
 #include "afford/io/package_resolver.hpp"
 #include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/io/yaml_reader.hpp"
 
 namespace afford {
 namespace fs = std::filesystem;
 using YAML::Node;
 
 namespace {
-
-// Levenshtein distance, to suggest the valid key closest to a typo.
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string joined(const std::vector<std::string>& items, const char* separator = ", ") {
-  std::string out;
-  for (const std::string& s : items) {
-    if (!out.empty()) out += separator;
-    out += s;
-  }
-  return out;
-}
-
-std::string describe(const Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing (null)";
-    case YAML::NodeType::Scalar:
-      return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a map";
-    default:
-      return "an undefined value";
-  }
-}
-
-std::string lowercase(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
 
 /// A joint or object value of `initial`/`goal`, kept with its place in the file until the cell
 /// is built and the joint can be checked.
@@ -75,19 +31,19 @@ struct ValueEntry {
   SourceLocation where;
 };
 
-class SceneReader {
+class SceneReader : YamlReader {
  public:
   SceneReader(std::string file, fs::path baseDirectory, const SceneOptions& options)
-      : file_(std::move(file)), base_(std::move(baseDirectory)), options_(options) {}
+      : YamlReader(std::move(file)), base_(std::move(baseDirectory)), options_(options) {}
 
   SceneFile run(const Node& root) {
     if (!root.IsMap())
       fail(root, "",
-           "the scene file holds " + describe(root) + ", expected a map with the keys " +
+           "the scene file holds " + describeYaml(root) + ", expected a map with the keys " +
                joined(kTopKeys));
     checkKeys(root, "", kTopKeys);
     SceneFile scene;
-    scene.cell.name = fs::path(file_).stem().string();
+    scene.cell.name = fs::path(file()).stem().string();
     if (const Node n = root["name"]) scene.cell.name = text(n, "name");
     if (const Node n = root["summary"]) scene.cell.summary = text(n, "summary");
     readPackagePaths(root["package_paths"], scene);
@@ -108,7 +64,7 @@ class SceneReader {
       if (section == sections.end()) continue;
       const Node list = item.second;
       if (!list.IsSequence())
-        fail(list, key, "expected a list of parts ('- name: ...'), got " + describe(list));
+        fail(list, key, "expected a list of parts ('- name: ...'), got " + describeYaml(list));
       for (std::size_t i = 0; i < list.size(); ++i)
         scene.cell.parts.push_back(readPart(list[i], key + ("[" + std::to_string(i) + "]"),
                                             section->second, scene.warnings));
@@ -137,118 +93,6 @@ class SceneReader {
   inline static const std::vector<std::string> kTopKeys = {
       "name",        "summary", "package_paths", "robots", "objects",
       "environment", "initial", "goal",          "rules",  "planner"};
-
-  // --- errors and basic values ---------------------------------------------------------------
-
-  SourceLocation at(const Node& n, const std::string& path) const {
-    const int line = n.Mark().is_null() ? 0 : n.Mark().line + 1;
-    return SourceLocation{file_, line, path};
-  }
-
-  [[noreturn]] void fail(const Node& n, const std::string& path, const std::string& message) const {
-    throw ImportError(at(n, path), message);
-  }
-
-  /// Every key of `map` must be one of `valid`, given once.
-  void checkKeys(const Node& map, const std::string& path,
-                 const std::vector<std::string>& valid) const {
-    std::map<std::string, int> seen;
-    for (const auto& item : map) {
-      const Node key = item.first;
-      if (!key.IsScalar())
-        fail(key, path, "a key is " + describe(key) + "; keys are plain names: " + joined(valid));
-      const std::string name = key.Scalar();
-      const std::string where = path.empty() ? name : path + "." + name;
-      if (std::find(valid.begin(), valid.end(), name) == valid.end()) {
-        std::string closest;
-        std::size_t best = 3;  // suggest only near misses
-        for (const std::string& v : valid)
-          if (const std::size_t d = editDistance(name, v); d < best) best = d, closest = v;
-        fail(key, where,
-             "unknown key '" + name + "'" +
-                 (closest.empty() ? "" : " (did you mean '" + closest + "'?)") + "; valid keys" +
-                 (path.empty() ? "" : " of " + path) + ": " + joined(valid));
-      }
-      const int line = at(key, "").line;
-      if (auto [it2, fresh] = seen.emplace(name, line); !fresh)
-        fail(key, where,
-             "key '" + name + "' given twice (first at line " + std::to_string(it2->second) +
-                 "); keep one");
-    }
-  }
-
-  const Node& requireMap(const Node& n, const std::string& path, const char* what) const {
-    if (!n.IsMap()) fail(n, path, std::string("expected ") + what + ", got " + describe(n));
-    return n;
-  }
-
-  const Node& requireList(const Node& n, const std::string& path, const char* what) const {
-    if (!n.IsSequence()) fail(n, path, std::string("expected ") + what + ", got " + describe(n));
-    return n;
-  }
-
-  std::string text(const Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(n, path, "expected a text value, got " + describe(n));
-    return n.Scalar();
-  }
-
-  /// A non-empty name without blanks.
-  std::string name(const Node& n, const std::string& path) const {
-    const std::string s = text(n, path);
-    if (s.empty() ||
-        std::any_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); }))
-      fail(n, path, "name '" + s + "' is empty or contains blanks; use a plain name");
-    return s;
-  }
-
-  double number(const Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(n, path, "expected a number, got " + describe(n));
-    const std::string& s = n.Scalar();
-    double v = 0.0;
-    const char* end = s.data() + s.size();
-    const auto [ptr, ec] = std::from_chars(s.data() + (s.size() > 1 && s[0] == '+'), end, v);
-    if (ec != std::errc() || ptr != end || s.empty()) fail(n, path, "'" + s + "' is not a number");
-    if (!std::isfinite(v)) fail(n, path, "'" + s + "' is not a finite number");
-    return v;
-  }
-
-  template <class Int>
-  Int integer(const Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(n, path, "expected an integer, got " + describe(n));
-    const std::string& s = n.Scalar();
-    Int v = 0;
-    const char* end = s.data() + s.size();
-    const auto [ptr, ec] = std::from_chars(s.data(), end, v);
-    if (ec != std::errc() || ptr != end || s.empty())
-      fail(n, path, "'" + s + "' is not an integer in range");
-    return v;
-  }
-
-  bool boolean(const Node& n, const std::string& path) const {
-    if (n.IsScalar()) {
-      const std::string s = lowercase(n.Scalar());
-      if (s == "true") return true;
-      if (s == "false") return false;
-    }
-    fail(n, path, "expected true or false, got " + describe(n));
-  }
-
-  /// A list of exactly `count` numbers (any count when 0).
-  std::vector<double> numbers(const Node& n, const std::string& path, std::size_t count,
-                              const std::string& layout) const {
-    if (!n.IsSequence())
-      fail(n, path,
-           "expected a list of " + std::to_string(count) + " numbers (" + layout + "), got " +
-               describe(n));
-    if (count != 0 && n.size() != count)
-      fail(n, path,
-           "expected " + std::to_string(count) + " numbers (" + layout + "), got " +
-               std::to_string(n.size()));
-    std::vector<double> out;
-    for (std::size_t i = 0; i < n.size(); ++i)
-      out.push_back(number(n[i], path + "[" + std::to_string(i) + "]"));
-    return out;
-  }
 
   Vector3 vector3(const Node& n, const std::string& path, const std::string& layout) const {
     const auto v = numbers(n, path, 3, layout);
@@ -461,7 +305,7 @@ class SceneReader {
         return out;
       }
     }
-    fail(n, path, "bad mask " + describe(n) + help);
+    fail(n, path, "bad mask " + describeYaml(n) + help);
   }
 
   double clearance(const Node& n, const std::string& path) const {
@@ -659,7 +503,7 @@ class SceneReader {
       } else {
         fail(value, p,
              "expected a number or a list of numbers for joint '" + key +
-                 "' (or the name of an object with a pose), got " + describe(value));
+                 "' (or the name of an object with a pose), got " + describeYaml(value));
       }
       if (!seen.insert(e.joint).second)
         fail(keyNode, p, "'" + e.joint + "' is given twice in " + path);
@@ -693,17 +537,6 @@ class SceneReader {
       rules.push_back(rule);
     }
     return rules;
-  }
-
-  std::vector<std::string> assignments(const Node& n, const std::string& path) const {
-    requireMap(n, path, "a map of parameter: value");
-    std::vector<std::string> out;
-    for (const auto& item : n) {
-      const Node keyNode = item.first, value = item.second;
-      const std::string key = text(keyNode, path);
-      out.push_back(key + "=" + text(value, path + "." + key));
-    }
-    return out;
   }
 
   SolveSettings readPlanner(const Node& n) const {
@@ -748,7 +581,7 @@ class SceneReader {
     try {
       cell = buildCell(bare, importOptions_);
     } catch (const std::invalid_argument& e) {
-      throw ImportError(SourceLocation{file_, 0, ""},
+      throw ImportError(SourceLocation{file(), 0, ""},
                         std::string("the cell does not build: ") + e.what());
     }
     const Model& model = *cell.model;
@@ -772,7 +605,7 @@ class SceneReader {
       };
       if (!matchesAny(rule.grippers, model.grippers) || !matchesAny(rule.handles, model.handles))
         scene.warnings.push_back(ImportError::format(
-            SourceLocation{file_, 0, "rules[" + std::to_string(i) + "]"},
+            SourceLocation{file(), 0, "rules[" + std::to_string(i) + "]"},
             "the rule matches no " +
                 std::string(matchesAny(rule.grippers, model.grippers) ? "handle" : "gripper") +
                 " of the cell (names are prefixed, e.g. 'arm/gripper'), so it has no effect"));
@@ -795,7 +628,6 @@ class SceneReader {
            "': " + (joints.empty() ? std::string("none") : joined(joints)) + ")";
   }
 
-  std::string file_;
   fs::path base_;
   SceneOptions options_;
   PackageResolver resolver_;
@@ -808,13 +640,7 @@ class SceneReader {
 
 SceneFile parseSceneString(const std::string& text, const std::string& sourceName,
                            const fs::path& baseDirectory, const SceneOptions& options) {
-  Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ImportError(SourceLocation{sourceName, e.mark.is_null() ? 0 : e.mark.line + 1, ""},
-                      "YAML syntax error: " + e.msg);
-  }
+  const Node root = parseYaml(text, sourceName);
   return SceneReader(sourceName, baseDirectory, options).run(root);
 }
 

@@ -1,3 +1,5 @@
+add_subdirectory(campaign)
+
 # afford — the headless command line (no Qt).
 add_executable(afford
   cli/main.cpp
@@ -10,10 +12,15 @@ add_executable(afford
   cli/bench.cpp
   cli/render.cpp
   cli/edit.cpp
+  cli/campaign.cpp
+  cli/campaign_run.cpp
+  cli/campaign_task.cpp
+  cli/campaign_submit.cpp
+  cli/campaign_collect.cpp
 )
 # The plugins are found beside the executable (../lib/afford/plugins).
 add_dependencies(afford ${AFFORD_PLUGINS})
-target_link_libraries(afford PRIVATE afford::core afford::storage afford::editor afford::render CLI11::CLI11 nlohmann_json::nlohmann_json afford::warnings)
+target_link_libraries(afford PRIVATE afford::core afford::storage afford::campaign afford::editor afford::render CLI11::CLI11 nlohmann_json::nlohmann_json afford::warnings)
 
 # afford-studio — the graphical workbench (Qt). One source, two executables that differ only in
 # the viewport back-end they link (gui/CMakeLists.txt): afford-studio draws with OpenGL and,

@@ -12,6 +12,7 @@ add_library(afford_storage STATIC
   src/replay.cpp
   src/solve_run.cpp
   src/project_writer.cpp
+  src/benchmark_database.cpp
 )
 add_library(afford::storage ALIAS afford_storage)
 target_include_directories(afford_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -52,12 +52,12 @@ gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
 
 # The command line, run as a real process.
 add_executable(afford_cli_tests app/cli_test.cpp app/project_cli_test.cpp app/edit_cli_test.cpp
-  app/diagnostics_cli_test.cpp)
+  app/diagnostics_cli_test.cpp app/campaign_cli_test.cpp)
 target_compile_definitions(afford_cli_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:afford>"
   AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # edit_cli_test and diagnostics_cli_test read and write project files through afford::storage.
 target_link_libraries(afford_cli_tests PRIVATE afford_test_support afford::storage
-  nlohmann_json::nlohmann_json
+  afford::campaign nlohmann_json::nlohmann_json
   GTest::gtest_main afford::warnings)
 add_dependencies(afford_cli_tests afford)
 gtest_discover_tests(afford_cli_tests DISCOVERY_MODE PRE_TEST)
@@ -195,3 +195,19 @@ add_custom_target(studio-screenshots
   DEPENDS afford_studio_tests
   COMMENT "Writing docs/images/studio/*.png"
   VERBATIM)
+
+# campaign: campaign files, task hashes, result files, the OMPL benchmark database, the report
+find_package(SQLite3 REQUIRED)
+add_executable(afford_campaign_tests campaign/campaign_file_test.cpp campaign/task_test.cpp
+  campaign/results_test.cpp)
+target_link_libraries(afford_campaign_tests PRIVATE afford_test_support afford::campaign
+  SQLite::SQLite3 GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_campaign_tests DISCOVERY_MODE PRE_TEST)
+
+# campaign on a real one-node Slurm cluster (root and slurm-wlm/munge, skipped otherwise)
+add_executable(afford_slurm_tests app/campaign_slurm_test.cpp)
+target_compile_definitions(afford_slurm_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:afford>")
+target_link_libraries(afford_slurm_tests PRIVATE afford_test_support afford::campaign
+  SQLite::SQLite3 GTest::gtest_main afford::warnings)
+add_dependencies(afford_slurm_tests afford)
+gtest_discover_tests(afford_slurm_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 90)

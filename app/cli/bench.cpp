@@ -6,8 +6,8 @@
 #include <iomanip>
 #include <iostream>
 
+#include "afford/campaign/measure.hpp"
 #include "afford/math/statistics.hpp"
-#include "afford/planning/solve_pipeline.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 
@@ -56,13 +56,16 @@ int runBench(const BenchOptions& o) {
             << "\n";
   for (int k = 0; k < o.seeds && !CancelOnInterrupt::flag(); ++k) {
     settings.seed = o.firstSeed + static_cast<std::uint64_t>(k);
-    const SolveOutcome out = solveWithSettings(
-        plugins(), problem, settings, &CancelOnInterrupt::flag(), [&](const Progress& p) {
+    // The same measured solve as every campaign task (progress samples unused here).
+    const campaign::Measurement measured = campaign::measureSolve(
+        plugins(), problem, settings, settings.timeLimit, &CancelOnInterrupt::flag(),
+        [&](const Progress& p) {
           std::ostringstream os;
           os << "seed " << settings.seed << " (" << k + 1 << "/" << o.seeds << "): " << p.iterations
              << " iterations, " << p.nodes << " nodes; solved so far " << solved << "/" << run;
           line.update(os.str());
         });
+    const SolveOutcome& out = measured.outcome;
     if (out.status == PlannerStatus::Cancelled) break;
     ++run;
     const PlannerStatistics& st = out.statistics;

@@ -21,5 +21,6 @@ void addExportCommands(CLI::App& app);   ///< export.cpp: export, import
 void addBenchCommand(CLI::App& app);     ///< bench.cpp
 void addRenderCommand(CLI::App& app);    ///< render.cpp
 void addEditCommand(CLI::App& app);      ///< edit.cpp: edit FILE COMMAND
+void addCampaignCommands(CLI::App& app); ///< campaign*.cpp: plan, run, run-task, submit, ...
 
 }  // namespace afford::cli

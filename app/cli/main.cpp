@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   afford::cli::addBenchCommand(app);
   afford::cli::addRenderCommand(app);
   afford::cli::addEditCommand(app);
+  afford::cli::addCampaignCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

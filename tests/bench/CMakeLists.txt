@@ -45,6 +45,7 @@ add_dependencies(planner_bench afford-mrrt)
 # and pick-place, about 3 minutes); writes build/bench/sweep_<example>.csv and
 # docs/images/sweep-<example>.svg.
 afford_add_benchmark(sweep_bench sweep_bench.cpp)
+target_link_libraries(sweep_bench PRIVATE afford::campaign)
 target_compile_definitions(sweep_bench PRIVATE
   AFFORD_BENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-mrrt>"
   AFFORD_BENCH_OUT_DIR="${AFFORD_BENCH_OUT}"
@@ -63,3 +64,7 @@ if(OMPL_FOUND AND AFFORD_OMPL_LIBRARY)
 else()
   message(STATUS "OMPL not found: transit_bench runs without the OMPL comparison")
 endif()
+# campaign: plan of a 100,000-task campaign (target < 2 s) and collect of 10,000 generated
+# results into the OMPL benchmark database (target < 10 s).
+afford_add_benchmark(campaign_bench campaign_bench.cpp)
+target_link_libraries(campaign_bench PRIVATE afford::campaign)

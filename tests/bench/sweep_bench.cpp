@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "afford/campaign/svg.hpp"
 #include "afford/cell/examples.hpp"
 #include "afford/graph/factory.hpp"
 #include "afford/graph/graph.hpp"
@@ -137,11 +138,7 @@ std::vector<Cell> buildGrid(const std::string& example) {
   return cells;
 }
 
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
+using campaign::formatNumber;
 
 void writeCsv(const std::string& path, const std::vector<Cell>& cells) {
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
@@ -157,71 +154,20 @@ void printTable(const std::string& example, const std::vector<Cell>& cells) {
             << "| P(NH→H) | P(H→NH) | seeds | success | mean nodes | e_distri | e_foliation |\n"
             << "|---|---|---|---|---|---|---|\n";
   for (const Cell& c : cells)
-    std::cout << "| " << fmt("%.1f", c.pNhH) << " | " << fmt("%.1f", c.pHNh) << " | " << c.seeds
-              << " | " << fmt("%.2f", c.success()) << " | " << fmt("%.1f", c.meanNodes()) << " | "
-              << fmt("%.4f", c.meanEDistri()) << " | " << fmt("%.3f", c.meanEFoliation()) << " |\n";
+    std::cout << "| " << formatNumber("%.1f", c.pNhH) << " | " << formatNumber("%.1f", c.pHNh)
+              << " | " << c.seeds << " | " << formatNumber("%.2f", c.success()) << " | "
+              << formatNumber("%.1f", c.meanNodes()) << " | "
+              << formatNumber("%.4f", c.meanEDistri()) << " | "
+              << formatNumber("%.3f", c.meanEFoliation()) << " |\n";
   std::cout << std::flush;
 }
 
-// --- A minimal SVG writer: heat maps over the grid ---------------------------------------
+// --- Heat maps over the grid (afford::campaign's SVG writer) ---------------------------
 
-std::string escape(const std::string& s) {
-  std::string r;
-  for (char ch : s) {
-    if (ch == '<')
-      r += "&lt;";
-    else if (ch == '>')
-      r += "&gt;";
-    else if (ch == '&')
-      r += "&amp;";
-    else
-      r += ch;
-  }
-  return r;
-}
-
-class Svg {
- public:
-  Svg(double width, double height) : width_(width), height_(height) {}
-  void rect(double x, double y, double w, double h, const std::string& fill) {
-    body_ << "<rect x=\"" << x << "\" y=\"" << y << "\" width=\"" << w << "\" height=\"" << h
-          << "\" fill=\"" << fill << "\" stroke=\"#ffffff\" stroke-width=\"1\"/>\n";
-  }
-  void text(double x, double y, const std::string& s, double size = 12,
-            const std::string& anchor = "middle", double rotate = 0.0,
-            const std::string& fill = "#000000") {
-    body_ << "<text x=\"" << x << "\" y=\"" << y << "\" font-size=\"" << size << "\" text-anchor=\""
-          << anchor << "\" fill=\"" << fill << "\"";
-    if (rotate != 0.0) body_ << " transform=\"rotate(" << rotate << ' ' << x << ' ' << y << ")\"";
-    body_ << ">" << escape(s) << "</text>\n";
-  }
-  std::string str() const {
-    std::ostringstream out;
-    out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_ << "\" height=\""
-        << height_ << "\" viewBox=\"0 0 " << width_ << ' ' << height_
-        << "\" font-family=\"sans-serif\">\n"
-        << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n"
-        << body_.str() << "</svg>\n";
-    return out.str();
-  }
-
- private:
-  double width_, height_;
-  std::ostringstream body_;
-};
-
-// t in [0, 1] → a light-to-dark blue ramp.
-std::string colour(double t) {
-  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
-  const auto mix = [t](int a, int b) { return static_cast<int>(std::lround(a + (b - a) * t)); };
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", mix(0xf7, 0x08), mix(0xfb, 0x30),
-                mix(0xff, 0x6b));
-  return buf;
-}
+using campaign::SvgDocument;
 
 // One heat map at (x0, y0): x = P(H→NH), y = P(NH→H) (high values at the top).
-void heatMap(Svg& svg, double x0, double y0, const std::string& title,
+void heatMap(SvgDocument& svg, double x0, double y0, const std::string& title,
              const std::vector<Cell>& cells, const std::function<double(const Cell&)>& value,
              double lo, double hi, const char* format) {
   const double cell = 56.0;
@@ -236,13 +182,15 @@ void heatMap(Svg& svg, double x0, double y0, const std::string& title,
     const double y = y0 + static_cast<double>(n - 1 - iy) * cell;
     const double v = value(c);
     const double t = hi > lo ? (v - lo) / (hi - lo) : 0.5;
-    svg.rect(x, y, cell, cell, colour(t));
-    svg.text(x + cell / 2, y + cell / 2 + 4, fmt(format, v), 11, "middle", 0.0,
+    svg.rect(x, y, cell, cell, campaign::blueRamp(t));
+    svg.text(x + cell / 2, y + cell / 2 + 4, formatNumber(format, v), 11, "middle", 0.0,
              t > 0.55 ? "#ffffff" : "#000000");
   }
   for (int i = 0; i < n; ++i) {
-    svg.text(x0 + (i + 0.5) * cell, y0 + n * cell + 16, fmt("%.1f", kProbabilities[i]), 11);
-    svg.text(x0 - 8, y0 + (n - 1 - i + 0.5) * cell + 4, fmt("%.1f", kProbabilities[i]), 11, "end");
+    svg.text(x0 + (i + 0.5) * cell, y0 + n * cell + 16, formatNumber("%.1f", kProbabilities[i]),
+             11);
+    svg.text(x0 - 8, y0 + (n - 1 - i + 0.5) * cell + 4, formatNumber("%.1f", kProbabilities[i]), 11,
+             "end");
   }
   svg.text(x0 + n * cell / 2, y0 + n * cell + 36, "P(H→NH) (release vs transfer loop)", 12);
   svg.text(x0 - 36, y0 + n * cell / 2, "P(NH→H) (grasp vs transit loop)", 12, "middle", -90.0);
@@ -255,7 +203,7 @@ void writeSvg(const std::string& path, const std::string& example, const std::ve
     maxNodes = std::max(maxNodes, c.meanNodes());
     minNodes = std::min(minNodes, c.meanNodes());
   }
-  Svg svg(760, 430);
+  SvgDocument svg(760, 430);
   svg.text(380, 24,
            "mrrt on '" + example + "': transition-probability sweep (" + std::to_string(seeds) +
                " seeds per cell, ≤ " + std::to_string(kMaxIterations) + " iterations)",
@@ -266,8 +214,7 @@ void writeSvg(const std::string& path, const std::string& example, const std::ve
   heatMap(
       svg, 440, 70, "mean nodes", cells, [](const Cell& c) { return c.meanNodes(); }, minNodes,
       maxNodes, "%.0f");
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-  std::ofstream(path) << svg.str();
+  svg.save(path);
 }
 
 int benchmarksStarted = 0;

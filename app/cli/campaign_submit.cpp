@@ -2,8 +2,9 @@
 // (an element per task, or per chunk of tasks), written as an sbatch script into the results
 // folder and submitted — or printed with --dry-run. Re-submitting after a failure or an
 // `scancel` submits only what is not finished yet.
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -92,6 +93,10 @@ int runSubmit(SubmitOptions o) {
   const fs::path path = folder / ("submit-" + stamp + ".sh");
   std::ofstream(path) << script;
   if (!fs::exists(path)) throw std::runtime_error("cannot write '" + path.string() + "'");
+  if (::system("command -v sbatch >/dev/null 2>&1") != 0)
+    throw std::invalid_argument("sbatch is not on the PATH: submit from a Slurm login node, or "
+                                "print the script with --dry-run (written to " +
+                                path.string() + ")");
   const std::string jobId = runShell("sbatch --parsable '" + path.string() + "'");
   std::cout << "submitted job array " << jobId.substr(0, jobId.find_first_of(";\n")) << ": "
             << indices.size() << " element(s) of " << chunk << " task(s), script " << path.string()

@@ -2,9 +2,10 @@
 // 10,000 task results under 10 s. The results are generated (a realistic size each: about a
 // hundred progress samples and a dozen transitions), written once through ResultStore into a
 // temporary results folder, then read and merged into the OMPL benchmark database as
-// `afford campaign collect` does. Counters: tasks, and seconds per item.
+// `afford campaign collect` does. Counter: tasks (plan) or runs (collect).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 
@@ -31,9 +32,6 @@ void BM_Plan100kTasks(benchmark::State& state) {
     tasks = plan.size();
   }
   state.counters["tasks"] = double(tasks);
-  state.counters["us_per_task"] =
-      benchmark::Counter(double(tasks) * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
-                                                   benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Plan100kTasks)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
@@ -70,13 +68,20 @@ void BM_Collect10kResults(benchmark::State& state) {
   const ResultStore store(c.resultsDir);
   for (const Task& t : tasks) store.write(generated(c, t));
   std::size_t runs = 0;
+  double readSeconds = 0.0, writeSeconds = 0.0;
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     const Collected collected = collectResults(store, tasks);
+    const auto read = std::chrono::steady_clock::now();
     writeCampaignDatabase(c, collected.finished, dir / "benchmark.db");
+    readSeconds = std::chrono::duration<double>(read - start).count();
+    writeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - read).count();
     runs = collected.finished.size();
   }
   state.counters["tasks"] = double(runs);
-  state.counters["db_MiB"] = double(fs::file_size(dir / "benchmark.db")) / (1024.0 * 1024.0);
+  std::cout << "collect (last iteration): reading the results " << readSeconds
+            << " s, writing the database " << writeSeconds << " s; " << runs << " runs, database "
+            << double(fs::file_size(dir / "benchmark.db")) / (1024.0 * 1024.0) << " MiB\n";
   fs::remove_all(dir);
 }
 BENCHMARK(BM_Collect10kResults)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);

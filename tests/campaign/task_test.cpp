@@ -116,7 +116,7 @@ TEST(Slurm, ScriptRunsTheElementsWithTheCampaignsResources) {
   o.arrayLimit = 4;
   o.chunk = 3;
   const std::string script = sbatchScript(c, o, {0, 2, 3}, "abc123");
-  for (const std::string& line :
+  for (const char* line :
        {"#SBATCH --array=0,2-3%4", "#SBATCH --cpus-per-task=2", "#SBATCH --mem=1024M",
         "#SBATCH --partition=short", "#SBATCH --time=0-00:04:00",  // 3 × (2 × 5 + 60) s
         "exec '/opt/afford/bin/afford' campaign run-task '/shared/it'\\''s/c.yaml' --index "

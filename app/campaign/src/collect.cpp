@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "afford/storage/benchmark_database.hpp"
 
@@ -41,9 +42,20 @@ CampaignProgress scanProgress(const ResultStore& store, const std::vector<Task>&
 }
 
 Collected collectResults(const ResultStore& store, const std::vector<Task>& tasks) {
+  // Reading and parsing thousands of result files is most of a collect: spread it over the
+  // cores, each thread filling its own slice, then merge in plan order.
+  std::vector<std::optional<TaskResult>> read(tasks.size());
+  const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
+  const std::size_t slice = (tasks.size() + threads - 1) / threads;
+  std::vector<std::thread> workers;
+  for (std::size_t w = 0; w < threads && w * slice < tasks.size(); ++w)
+    workers.emplace_back([&, w] {
+      for (std::size_t i = w * slice; i < std::min(tasks.size(), (w + 1) * slice); ++i)
+        read[i] = store.read(tasks[i].hash);
+    });
+  for (std::thread& t : workers) t.join();
   Collected c;
-  for (const Task& t : tasks) {
-    auto r = store.read(t.hash);
+  for (std::optional<TaskResult>& r : read) {
     if (!r)
       ++c.missing;
     else if (isFinished(r->outcome))

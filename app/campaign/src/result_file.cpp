@@ -189,7 +189,7 @@ std::string toJson(const TaskResult& r) {
                   {"host", r.host},
                   {"started", r.started},
                   {"version", r.version}};
-  return j.dump(1) + "\n";
+  return j.dump() + "\n";  // compact: collect parses many thousands of these
 }
 
 TaskResult resultFromJson(const std::string& text, const std::string& source) {

@@ -30,7 +30,7 @@ struct Collected {
   std::size_t missing = 0;           ///< tasks without a result
 };
 
-/// Reads every task's result from `store`.
+/// Reads every task's result from `store` (on several threads).
 Collected collectResults(const ResultStore& store, const std::vector<Task>& tasks);
 
 /// Writes the finished results as an OMPL benchmark database at `file` (replaced atomically).

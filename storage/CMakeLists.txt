@@ -15,6 +15,7 @@ add_library(afford_storage STATIC
   src/project_writer.cpp
   src/cell_hash.cpp
   src/cell_validation.cpp
+  src/benchmark_database.cpp
 )
 add_library(afford::storage ALIAS afford_storage)
 target_include_directories(afford_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -55,6 +55,7 @@ gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
 # The command line, run as a real process.
 add_executable(afford_cli_tests app/cli_test.cpp app/project_cli_test.cpp app/edit_cli_test.cpp
   app/diagnostics_cli_test.cpp app/storage_safety_cli_test.cpp)
+  app/diagnostics_cli_test.cpp app/campaign_cli_test.cpp)
 target_compile_definitions(afford_cli_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:afford>"
   AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AFFORD_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
@@ -63,6 +64,7 @@ target_compile_definitions(afford_cli_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:af
 find_package(SQLite3 REQUIRED)
 target_link_libraries(afford_cli_tests PRIVATE afford_test_support afford::storage
   nlohmann_json::nlohmann_json SQLite::SQLite3
+  afford::campaign nlohmann_json::nlohmann_json
   GTest::gtest_main afford::warnings)
 # storage_safety_cli_test lists the refused fixture modules through `afford plugins`.
 add_dependencies(afford_cli_tests afford afford_plugin_fixtures)
@@ -245,3 +247,18 @@ target_link_libraries(afford_postprocess_tests PRIVATE afford::storage afford_te
   nlohmann_json::nlohmann_json GTest::gtest_main afford::warnings)
 add_dependencies(afford_postprocess_tests afford afford-example-csv ${AFFORD_PLUGINS})
 gtest_discover_tests(afford_postprocess_tests DISCOVERY_MODE PRE_TEST)
+# campaign: campaign files, task hashes, result files, the OMPL benchmark database, the report
+find_package(SQLite3 REQUIRED)
+add_executable(afford_campaign_tests campaign/campaign_file_test.cpp campaign/task_test.cpp
+  campaign/results_test.cpp)
+target_link_libraries(afford_campaign_tests PRIVATE afford_test_support afford::campaign
+  SQLite::SQLite3 GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_campaign_tests DISCOVERY_MODE PRE_TEST)
+
+# campaign on a real one-node Slurm cluster (root and slurm-wlm/munge, skipped otherwise)
+add_executable(afford_slurm_tests app/campaign_slurm_test.cpp)
+target_compile_definitions(afford_slurm_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:afford>")
+target_link_libraries(afford_slurm_tests PRIVATE afford_test_support afford::campaign
+  SQLite::SQLite3 GTest::gtest_main afford::warnings)
+add_dependencies(afford_slurm_tests afford)
+gtest_discover_tests(afford_slurm_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 90)

@@ -82,6 +82,7 @@ add_library(afford_core SHARED
   src/planning/time_parametrization.cpp
   src/planning/solution_checker.cpp
   src/planning/trajectory_export.cpp
+  src/planning/segment_labels.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -84,6 +84,7 @@ add_executable(afford_planning_tests
   planning/problem_test.cpp
   planning/collision_filter_test.cpp
   planning/solution_checker_test.cpp
+  planning/segment_labels_test.cpp
 )
 target_link_libraries(afford_planning_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_planning_tests DISCOVERY_MODE PRE_TEST)

@@ -7,6 +7,7 @@
 #include "afford/graph/export.hpp"
 #include "afford/io/scene.hpp"
 #include "afford/io/srdf_writer.hpp"
+#include "afford/planning/segment_labels.hpp"
 #include "afford/planning/trajectory_export.hpp"
 #include "afford/storage/project_database.hpp"
 #include "commands.hpp"
@@ -68,7 +69,8 @@ int runExport(const ExportOptions& o) {
       closeOutput(out, o.output);
       const std::string events = eventsPath(o.output);
       std::ofstream ev = openOutput(events);
-      writeGripperEventsCsv(ev, data);
+      // The graph the run was solved on names each event's step in plain words.
+      writeGripperEventsCsv(ev, data, eventSteps(*problemOf(cell, 0, 0)->graph, data));
       closeOutput(ev, events);
       std::cout << "wrote " << o.output << " (" << data.size() << " samples) and " << events << " ("
                 << data.events.size() << " gripper events): run " << run.id << "\n";

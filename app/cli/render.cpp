@@ -7,6 +7,7 @@
 
 #include "afford/cell/examples.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/planning/segment_labels.hpp"
 #include "afford/render/image.hpp"
 #include "afford/render/snapshot.hpp"
 #include "commands.hpp"
@@ -78,11 +79,16 @@ int runRender(const RenderCommandOptions& o) {
   std::string what = "initial configuration";
   if (run && o.frames > 0) {
     const storage::RunTrajectory& t = *run->trajectory;
+    // Captions in plain words ("1.2 s  grasp box by top"), not the graph's transition names.
+    const TrajectoryExport samples = trajectoryExportOf(*run, description.name);
+    const std::vector<std::string> steps =
+        sampleLabels(*problemOf(description, 0, 0)->graph, samples);
     std::vector<render::TrajectoryFrame> frames;
     for (int k = 0; k < o.frames; ++k) {
       const double time = o.frames == 1 ? 0.0 : t.duration * k / (o.frames - 1);
       std::ostringstream label;
-      label << std::fixed << std::setprecision(1) << time << " s  " << transitionAt(t, time);
+      label << std::fixed << std::setprecision(1) << time << " s  "
+            << steps.at(sampleAt(samples, time));
       frames.push_back({configurationAt(*cell.model, t, time), label.str()});
     }
     render::ContactSheetOptions sheet;

@@ -8,6 +8,7 @@
 #include "afford/graph/graph.hpp"
 #include "afford/planning/diagnostics.hpp"
 #include "afford/planning/path.hpp"
+#include "afford/planning/segment_labels.hpp"
 #include "afford/planning/solve_pipeline.hpp"
 #include "afford/storage/project_database.hpp"
 #include "afford/storage/solve_run.hpp"
@@ -113,6 +114,14 @@ nlohmann::json outcomeJson(const LoadedCell& loaded, const SolveSettings& settin
     const std::string s = stateName(*problem.graph, out.path->end());
     if (s != last) states.push_back(s);
     j["path"]["states"] = states;
+    // The solution in plain words (the graph names stay in "states" and "transitions").
+    std::vector<TransitionIndex> followed;
+    std::vector<Vector> ends;
+    for (std::size_t i = 0; i < out.path->numSegments(); ++i) {
+      followed.push_back(out.path->segment(i)->transition());
+      ends.push_back(out.path->segment(i)->end());
+    }
+    j["path"]["steps"] = distinctSteps(segmentLabels(*problem.graph, followed, ends));
   }
   return j;
 }
@@ -145,6 +154,8 @@ void printText(const nlohmann::json& j, const std::string& summary) {
     std::cout << ", " << p["segments"] << " segments, duration " << p["duration"].get<double>()
               << " s, " << p["gripper_events"] << " gripper events\n  states:";
     for (const auto& s : p["states"]) std::cout << "\n    " << s.get<std::string>();
+    std::cout << "\n  steps:";
+    for (const auto& s : p["steps"]) std::cout << "\n    " << s.get<std::string>();
     std::cout << "\n";
   } else {
     std::cout << "no path: the per-transition counts below say where extensions failed "

@@ -286,11 +286,30 @@ void writeTrajectoryCsv(std::ostream& out, const TrajectoryExport& d) {
   }
 }
 
-void writeGripperEventsCsv(std::ostream& out, const TrajectoryExport& d) {
-  out << "time,duration,kind,gripper,handle\n";
-  for (const TrajectoryEventExport& e : d.events)
+namespace {
+void writeEvents(std::ostream& out, const TrajectoryExport& d,
+                 const std::vector<std::string>* steps) {
+  out << "time,duration,kind,gripper,handle" << (steps ? ",step" : "") << '\n';
+  for (std::size_t k = 0; k < d.events.size(); ++k) {
+    const TrajectoryEventExport& e = d.events[k];
     out << number(e.time) << ',' << number(e.duration) << ',' << toString(e.kind) << ','
-        << csvField(e.gripper) << ',' << csvField(e.handle) << '\n';
+        << csvField(e.gripper) << ',' << csvField(e.handle);
+    if (steps) out << ',' << csvField((*steps)[k]);
+    out << '\n';
+  }
+}
+}  // namespace
+
+void writeGripperEventsCsv(std::ostream& out, const TrajectoryExport& d) {
+  writeEvents(out, d, nullptr);
+}
+
+void writeGripperEventsCsv(std::ostream& out, const TrajectoryExport& d,
+                           const std::vector<std::string>& steps) {
+  if (steps.size() != d.events.size())
+    throw std::invalid_argument("writeGripperEventsCsv: " + std::to_string(steps.size()) +
+                                " steps for " + std::to_string(d.events.size()) + " events");
+  writeEvents(out, d, &steps);
 }
 
 }  // namespace afford

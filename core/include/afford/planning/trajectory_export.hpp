@@ -94,5 +94,10 @@ void writeTrajectoryCsv(std::ostream& out, const TrajectoryExport& data);
 /// Writes the gripper events as CSV: header `time,duration,kind,gripper,handle` (kind is
 /// "close" or "open"), one row per event in time order.
 void writeGripperEventsCsv(std::ostream& out, const TrajectoryExport& data);
+/// The same with a last column `step`, the event in plain words (`steps[k]` for event k, as
+/// eventSteps in segment_labels.hpp gives them). Throws std::invalid_argument when `steps`
+/// does not have one entry per event.
+void writeGripperEventsCsv(std::ostream& out, const TrajectoryExport& data,
+                           const std::vector<std::string>& steps);
 
 }  // namespace afford

@@ -15,6 +15,7 @@
 #include "afford/io/urdf.hpp"
 #include "afford/model/builder.hpp"
 #include "afford/model/configuration.hpp"
+#include "afford/model/kinematics.hpp"
 #include "commands.hpp"
 
 namespace afford::cli {
@@ -131,6 +132,26 @@ int runInspect(const InspectOptions& o) {
       e["velocity"] = model.velocityLimit[jt.idxV];
     j["joints"].push_back(e);
   }
+  // Links (body frames): what a gripper, handle or contact is put on; where each is at the
+  // initial configuration, and what it draws and collides with.
+  {
+    Data at(model);
+    framesForwardKinematics(model, at, cell.initialConfiguration);
+    std::map<FrameIndex, std::pair<int, int>> geometries;  // visual, collision
+    for (const auto& g : model.visualGeometries) ++geometries[g.body].first;
+    for (const auto& g : model.collisionGeometries) ++geometries[g.body].second;
+    for (std::size_t f = 0; f < model.frames.size(); ++f) {
+      const Frame& frame = model.frames[f];
+      if (frame.type != FrameType::Body || frame.part < 0) continue;
+      const Vector3& p = at.oMf[f].t;
+      const auto counts = geometries[FrameIndex(f)];
+      j["links"].push_back({{"name", frame.name},
+                            {"parent_joint", model.joints[std::size_t(frame.parentJoint)].name},
+                            {"visuals", counts.first},
+                            {"collisions", counts.second},
+                            {"position", {p.x(), p.y(), p.z()}}});
+    }
+  }
   for (const auto& g : model.grippers)
     j["grippers"].push_back({{"name", g.name}, {"link", g.link}, {"clearance", g.clearance}});
   for (const auto& h : model.handles)
@@ -238,6 +259,15 @@ int runInspect(const InspectOptions& o) {
     if (e.contains("velocity")) std::cout << "  vmax " << number(e["velocity"]);
     if (e.contains("mimics")) std::cout << "  mimics " << e["mimics"].get<std::string>();
     std::cout << "\n";
+  }
+  std::cout << "\nLinks (position at the initial configuration, m)\n";
+  for (const auto& e : j.value("links", nlohmann::json::array())) {
+    const auto& p = e["position"];
+    std::cout << "  " << std::left << std::setw(34) << e["name"].get<std::string>() << "on "
+              << std::setw(34) << e["parent_joint"].get<std::string>() << std::right << "("
+              << number(p[0]) << ", " << number(p[1]) << ", " << number(p[2]) << ")  "
+              << e["visuals"].get<int>() << " visual, " << e["collisions"].get<int>()
+              << " collision\n";
   }
   std::cout << "\nAnnotations\n";
   for (const auto& g : j.value("grippers", nlohmann::json::array()))

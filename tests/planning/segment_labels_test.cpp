@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "afford/cell/examples.hpp"
 #include "afford/planning/problem_builder.hpp"
@@ -122,6 +123,54 @@ TEST(SegmentLabels, ThePlaceLabelNamesThePadTheObjectEndsOn) {
   // Without the end configuration the pad is unknown.
   EXPECT_EQ(segmentLabels(g, std::vector<TransitionIndex>{place}),
             std::vector<std::string>{"place box a"});
+}
+
+// A sampled trajectory as exports keep it: per sample its segment, transition name and
+// configuration; the close event ends the grasp segment, the open starts the release.
+TEST(SegmentLabels, SamplesAndEventsOfAnExportGetTheirSegmentsLabels) {
+  const auto problem = problemOf(exampleCell("pick-place"));
+  const Graph& g = *problem->graph;
+  const WaypointChain& grasp = chainFor(g, TransitionKind::Grasp, "box/top", "free");
+  const WaypointChain& release =
+      chainFor(g, TransitionKind::Release, "box/top", "arm/gripper grasps box/top");
+  const std::vector<double> q(problem->initial.data(),
+                              problem->initial.data() + problem->initial.size());
+  TrajectoryExport data;
+  // Segment k lasts [k, k + 1) s with two samples; the gripper closes at 2 s (end of the
+  // second grasp edge) and opens from 5.5 to 6 s (before the third release edge).
+  const std::vector<TransitionIndex> path{
+      grasp.edges[0],   grasp.edges[1],   grasp.edges[2],   loopOf(g, "arm/gripper grasps box/top"),
+      release.edges[0], release.edges[1], release.edges[2], release.edges[3]};
+  for (std::size_t k = 0; k < path.size(); ++k)
+    for (double dt : {0.0, 0.5}) {
+      data.times.push_back(double(k) + dt);
+      data.segments.push_back(int(k));
+      data.transitions.push_back(g.transition(path[k]).name);
+      data.configurations.push_back(q);
+    }
+  data.events.push_back({2.0, 0.5, GripperEvent::Kind::Close, "arm/gripper", "box/top"});
+  data.events.push_back({5.5, 0.5, GripperEvent::Kind::Open, "arm/gripper", "box/top"});
+  const std::vector<std::string> labels = sampleLabels(g, data);
+  ASSERT_EQ(labels.size(), data.size());
+  EXPECT_EQ(labels.front(), "grasp box by top");
+  EXPECT_EQ(labels[6], "carry box");
+  EXPECT_EQ(labels.back(), "retreat from box");
+  EXPECT_EQ(labels.at(sampleAt(data, 2.7)), "lift box");
+  EXPECT_EQ(distinctSteps(labels), (std::vector<std::string>{"grasp box by top", "lift box",
+                                                             "carry box", "place box on table top",
+                                                             "release box", "retreat from box"}));
+  const std::vector<std::string> steps = eventSteps(g, data);
+  EXPECT_EQ(steps, (std::vector<std::string>{"grasp box by top", "release box"}));
+
+  std::ostringstream csv;
+  writeGripperEventsCsv(csv, data, steps);
+  std::istringstream lines(csv.str());
+  std::string header, close;
+  std::getline(lines, header);
+  std::getline(lines, close);
+  EXPECT_EQ(header, "time,duration,kind,gripper,handle,step");
+  EXPECT_EQ(close, "2,0.5,close,arm/gripper,box/top,grasp box by top");
+  EXPECT_THROW(writeGripperEventsCsv(csv, data, {"one"}), std::invalid_argument);
 }
 
 TEST(SegmentLabels, BadInputNamesTheValue) {

@@ -94,6 +94,7 @@ add_library(afford_core SHARED
   src/planning/post_processor.cpp
   src/planning/robot_trajectory.cpp
   src/planning/program_steps.cpp
+  src/planning/segment_labels.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -54,8 +54,7 @@ gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
 
 # The command line, run as a real process.
 add_executable(afford_cli_tests app/cli_test.cpp app/project_cli_test.cpp app/edit_cli_test.cpp
-  app/diagnostics_cli_test.cpp app/storage_safety_cli_test.cpp)
-  app/diagnostics_cli_test.cpp app/campaign_cli_test.cpp)
+  app/diagnostics_cli_test.cpp app/storage_safety_cli_test.cpp app/campaign_cli_test.cpp)
 target_compile_definitions(afford_cli_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:afford>"
   AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AFFORD_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
@@ -63,8 +62,7 @@ target_compile_definitions(afford_cli_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:af
 # storage_safety_cli_test plants hostile content with raw SQL.
 find_package(SQLite3 REQUIRED)
 target_link_libraries(afford_cli_tests PRIVATE afford_test_support afford::storage
-  nlohmann_json::nlohmann_json SQLite::SQLite3
-  afford::campaign nlohmann_json::nlohmann_json
+  nlohmann_json::nlohmann_json SQLite::SQLite3 afford::campaign
   GTest::gtest_main afford::warnings)
 # storage_safety_cli_test lists the refused fixture modules through `afford plugins`.
 add_dependencies(afford_cli_tests afford afford_plugin_fixtures)
@@ -81,8 +79,7 @@ gtest_discover_tests(afford_cell_tests DISCOVERY_MODE PRE_TEST)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CGRAPH REQUIRED IMPORTED_TARGET libcgraph)
 add_executable(afford_graph_tests graph/graph_test.cpp graph/examples_graph_test.cpp
-  graph/rule_pattern_test.cpp)
-  graph/state_rules_test.cpp)
+  graph/rule_pattern_test.cpp graph/state_rules_test.cpp)
 target_link_libraries(afford_graph_tests PRIVATE afford_test_support PkgConfig::CGRAPH
   GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_graph_tests DISCOVERY_MODE PRE_TEST)

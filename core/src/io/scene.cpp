@@ -1,6 +1,5 @@
 #include "afford/io/scene.hpp"
 
-#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include <yaml-cpp/depthguard.h>
+
 #include "value_check.hpp"
 
 namespace afford {

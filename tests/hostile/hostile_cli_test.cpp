@@ -61,9 +61,14 @@ TEST(HostileInputs, UrdfStructure) {
   expectAllRefused(urdfStructureCases(dir), 30);
 }
 
-TEST(HostileInputs, UrdfValues) {
-  ScratchDir dir("values");
-  expectAllRefused(urdfValueCases(dir), 100);
+TEST(HostileInputs, UrdfNumbers) {
+  ScratchDir dir("numbers");
+  expectAllRefused(urdfNumberCases(dir), 60);
+}
+
+TEST(HostileInputs, UrdfRanges) {
+  ScratchDir dir("ranges");
+  expectAllRefused(urdfRangeCases(dir), 50);
 }
 
 TEST(HostileInputs, Names) {

@@ -203,11 +203,23 @@ std::vector<HostileCase> urdfStructureCases(const ScratchDir& dir) {
   return cases;
 }
 
-std::vector<HostileCase> urdfValueCases(const ScratchDir& dir) {
+namespace {
+// The arm with `changes` for each case, written as PREFIX_N.urdf.
+struct ArmCases {
+  const ScratchDir& dir;
+  const char* prefix;
   std::vector<HostileCase> cases;
-  int n = 0;
-  auto add = [&](const std::string& label, const std::map<std::string, std::string>& changes) {
-    cases.push_back(inspect(label, dir.write(indexed("value_", n++) + ".urdf", arm(changes))));
+  void add(const std::string& label, const std::map<std::string, std::string>& changes) {
+    cases.push_back(
+        inspect(label, dir.write(indexed(prefix, cases.size()) + ".urdf", arm(changes))));
+  }
+};
+}  // namespace
+
+std::vector<HostileCase> urdfNumberCases(const ScratchDir& dir) {
+  ArmCases arms{dir, "number_", {}};
+  const auto add = [&](const std::string& label, const std::map<std::string, std::string>& c) {
+    arms.add(label, c);
   };
   const std::vector<std::string> nonFinite = {"nan",    "NaN",      "inf", "-inf", "1e309",
                                               "-1e999", "0x1p2000", "abc", "1..2", ""};
@@ -220,6 +232,14 @@ std::vector<HostileCase> urdfValueCases(const ScratchDir& dir) {
     add("axis '" + v + "'", {{"AXIS", "0 0 " + v}});
     add("lower limit '" + v + "'", {{"LOWER", v}});
   }
+  return arms.cases;
+}
+
+std::vector<HostileCase> urdfRangeCases(const ScratchDir& dir) {
+  ArmCases arms{dir, "range_", {}};
+  const auto add = [&](const std::string& label, const std::map<std::string, std::string>& c) {
+    arms.add(label, c);
+  };
   // Sizes that are zero, negative, tiny, huge or not finite.
   for (const std::string v : {"0", "-0.1", "-1e300", "1e300", "1e-400", "nan", "inf"}) {
     add("box size '" + v + "'", {{"SHAPE", "<box size=\"0.1 " + std::string(v) + " 0.1\"/>"}});
@@ -244,7 +264,7 @@ std::vector<HostileCase> urdfValueCases(const ScratchDir& dir) {
   add("an axis of two numbers", {{"AXIS", "0 1"}});
   add("an unknown geometry", {{"SHAPE", "<capsule radius=\"1\" length=\"1\"/>"}});
   add("an empty geometry", {{"SHAPE", ""}});
-  return cases;
+  return arms.cases;
 }
 
 std::vector<HostileCase> nameCases(const ScratchDir& dir) {

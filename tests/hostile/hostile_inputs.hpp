@@ -37,7 +37,10 @@ class ScratchDir {
 
 // Each generator writes its inputs into `dir` and returns the cases; names are unique.
 std::vector<HostileCase> urdfStructureCases(const ScratchDir& dir);
-std::vector<HostileCase> urdfValueCases(const ScratchDir& dir);
+/// Numbers that are not finite or do not parse, in every kind of URDF attribute.
+std::vector<HostileCase> urdfNumberCases(const ScratchDir& dir);
+/// Sizes, scales, positions and limits out of range.
+std::vector<HostileCase> urdfRangeCases(const ScratchDir& dir);
 std::vector<HostileCase> nameCases(const ScratchDir& dir);
 std::vector<HostileCase> fileKindCases(const ScratchDir& dir);
 std::vector<HostileCase> meshCases(const ScratchDir& dir);

@@ -188,7 +188,7 @@ objects:
           clearance: 0.07
         - name: corner
           link: )" + srdf.handles[0].link + R"(
-          pose: {xyz: [0.1, 0, 0], quaternion: [0, 0, 1, 1]}
+          pose: {xyz: [0.1, 0, 0], quaternion: [0, 0, 0.70710678, 0.70710678]}
           mask: [true, true, true, false, false, true]
           approach: [0, 0, -2]
       grippers:
@@ -342,7 +342,7 @@ objects:
        arm + "    pose: {quaternion: [0, 0, 0, 0]}\n",
        6,
        "robots[0] (arm).pose.quaternion",
-       {"the quaternion is zero"}},
+       {"the quaternion has norm 0; a rotation quaternion must have norm 1"}},
       {"RpyAndQuaternion",
        arm + "    pose: {rpy: [0, 0, 0], quaternion: [0, 0, 0, 1]}\n",
        6,

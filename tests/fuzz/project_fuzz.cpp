@@ -3,6 +3,7 @@
 // integrity check, and the cell built from what was stored.
 #include "afford/cell/cell.hpp"
 #include "afford/editor/project.hpp"
+#include "afford/io/urdf.hpp"
 #include "afford/storage/project_database.hpp"
 #include "afford/storage/storage_error.hpp"
 #include "fuzz_support.hpp"

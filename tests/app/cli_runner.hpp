@@ -8,9 +8,12 @@
 
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "afford/storage/project_database.hpp"
+#include "afford/storage/replay.hpp"
 #include "test_support.hpp"
 
 namespace afford::test {
@@ -44,6 +47,26 @@ inline int waitForExit(pid_t pid) {
   int raw = 0;
   waitpid(pid, &raw, 0);
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+}
+
+/// What `afford export FILE --run RUN --format json` writes, read in this process (read-only):
+/// to compare a stored run after each of many kills without starting a process each time.
+inline std::string exportedRunJson(const std::string& file, storage::RunId run) {
+  storage::OpenOptions ro;
+  ro.readOnly = true;
+  const auto db = storage::ProjectDatabase::open(file, ro);
+  std::ostringstream out;
+  writeTrajectoryJson(out, storage::trajectoryExportOf(db.loadRun(run), db.loadCell().name));
+  return out.str();
+}
+
+/// The storage checks of `afford check` (ProjectDatabase::check, no task diagnostics) in this
+/// process: "" when the file is sound, else its first finding.
+inline std::string storageFindings(const std::string& file) {
+  storage::OpenOptions ro;
+  ro.readOnly = true;
+  const auto findings = storage::ProjectDatabase::open(file, ro).check();
+  return findings.empty() ? "" : findings[0].subject + ": " + findings[0].problem;
 }
 
 /// The bytes of a file ("" when it cannot be read).

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "afford/io/srdf.hpp"
+#include "afford/storage/project_database.hpp"
 #include "cli_runner.hpp"
 
 namespace afford {
@@ -42,7 +43,8 @@ class ProjectCli : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (std::string("afford_cli_") + info->name());
+    dir_ = fs::temp_directory_path() /
+           (std::string("afford_cli_") + info->name() + "-" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -268,8 +270,10 @@ TEST_F(ProjectCli, KilledWritersLeaveACheckedFileWithEarlierRunsIntact) {
   const std::string file = project("flip-crossed");
   ASSERT_EQ(afford("solve " + file + " --seed 3 --acm-samples 300 --optimizer none").status, 0);
   const std::string reference = path("run1.json"), now = path("now.json");
-  ASSERT_EQ(afford("export " + file + " --run 1 --format json -o " + reference).status, 0);
+  const CliRun exported = afford("export " + file + " --run 1 --format json -o " + reference);
+  ASSERT_EQ(exported.status, 0) << exported.out;
   const std::string run1 = readFile(reference);
+  ASSERT_EQ(test::exportedRunJson(file, 1), run1);  // the same bytes as the command writes
 
   std::mt19937 rng(2026);
   std::uniform_int_distribution<int> delayMs(0, 3000);
@@ -283,11 +287,13 @@ TEST_F(ProjectCli, KilledWritersLeaveACheckedFileWithEarlierRunsIntact) {
     std::this_thread::sleep_for(std::chrono::milliseconds(delayMs(rng)));
     kill(pid, SIGKILL);
     waitpid(pid, nullptr, 0);
-    const CliRun check = afford("check " + file);
-    ASSERT_EQ(check.status, 0) << "trial " << trial << ": " << check.out;
-    ASSERT_EQ(afford("export " + file + " --run 1 --format json -o " + now).status, 0);
-    ASSERT_EQ(readFile(now), run1) << "trial " << trial;
+    // The storage checks of `afford check` after every kill (its task diagnostics take
+    // seconds; the whole command runs at the end).
+    ASSERT_EQ(test::storageFindings(file), "") << "trial " << trial;
+    ASSERT_EQ(test::exportedRunJson(file, 1), run1) << "trial " << trial;
   }
+  ASSERT_EQ(afford("export " + file + " --run 1 --format json -o " + now).status, 0);
+  EXPECT_EQ(readFile(now), run1);
   // Opening read-write marks the dead writers' runs; every run is either complete or
   // interrupted, none half-stored.
   ASSERT_EQ(afford("solve " + file + " --acm-samples 300 --seed 3 --optimizer none").status, 0);

@@ -55,7 +55,8 @@ class StorageSafetyCli : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (std::string("afford_safety_cli_") + info->name());
+    dir_ = fs::temp_directory_path() /
+           (std::string("afford_safety_cli_") + info->name() + "-" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -157,7 +158,8 @@ TEST_F(StorageSafetyCli, ReadOnlyCommandsLeaveNoJournalAndWorkInAReadOnlyFolder)
   const std::string file = project("flip-crossed", "cell");
   ASSERT_EQ(afford("solve " + file + " --seed 3 --acm-samples 300 --optimizer none").status, 0);
   ASSERT_FALSE(journals(file));
-  const fs::path out = fs::temp_directory_path() / "afford_safety_cli_readonly_out";
+  const fs::path out =
+      fs::temp_directory_path() / ("afford_safety_cli_readonly_out-" + std::to_string(::getpid()));
   fs::remove_all(out);
   fs::create_directories(out);
   fs::permissions(out, fs::perms::all);
@@ -420,6 +422,7 @@ TEST_F(StorageSafetyCli, KilledEditsAndSolvesLoseNothingCommitted) {
   const std::string reference = path("run1.json"), now = path("now.json");
   ASSERT_EQ(afford("export " + file + " --run 1 --format json -o " + reference).status, 0);
   const std::string run1 = readFile(reference);
+  ASSERT_EQ(test::exportedRunJson(file, 1), run1);  // the same bytes as the command writes
   std::mt19937 rng(17);
   std::uniform_int_distribution<int> delayMs(0, 900);
   constexpr int kKills = 30;
@@ -439,11 +442,15 @@ TEST_F(StorageSafetyCli, KilledEditsAndSolvesLoseNothingCommitted) {
     waitpid(pid, &raw, 0);
     if (WIFEXITED(raw) && WEXITSTATUS(raw) == 0 && editing) finished.insert(rule);
     killedMidway += alive && WIFSIGNALED(raw);
-    const CliRun check = afford("check " + file + " --acm-samples 300");
-    ASSERT_EQ(check.status, 0) << "trial " << trial << ": " << check.out;
-    ASSERT_EQ(afford("export " + file + " --run 1 --format json -o " + now).status, 0);
-    ASSERT_EQ(readFile(now), run1) << "trial " << trial;
+    // The storage checks of `afford check` (its task diagnostics take seconds; they run at
+    // the end).
+    ASSERT_EQ(test::storageFindings(file), "") << "trial " << trial;
+    ASSERT_EQ(test::exportedRunJson(file, 1), run1) << "trial " << trial;
   }
+  const CliRun check = afford("check " + file + " --acm-samples 300");
+  EXPECT_EQ(check.status, 0) << check.out;
+  ASSERT_EQ(afford("export " + file + " --run 1 --format json -o " + now).status, 0);
+  EXPECT_EQ(readFile(now), run1);
   const CellDescription cell = storage::ProjectDatabase::open(file).loadCell();
   std::multiset<std::string> rules;
   for (const GraphRule& r : cell.graphRules) rules.insert(r.grippers);

@@ -107,7 +107,8 @@ TEST(PluginRegistry, AUserModuleMayNotShadowABuiltInPlugin) {
 // A user module others could have changed is refused before dlopen runs its constructors.
 TEST(PluginRegistry, RefusesUserModulesOthersCanWrite) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "afford_plugin_permissions";
+  const fs::path dir =
+      fs::temp_directory_path() / ("afford_plugin_permissions-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path module = dir / "afford-test-straight.so";

@@ -17,6 +17,7 @@
 
 #include "afford/campaign/collect.hpp"
 #include "cli_runner.hpp"
+#include "sqlite_scalar.hpp"
 
 namespace afford {
 namespace {
@@ -203,14 +204,8 @@ TEST(CampaignSlurm, JobArrayCancelResubmitCollect) {
     const fs::path db = campaign.resultsDir / "benchmark.db";
     sqlite3* h = nullptr;
     ASSERT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-    const auto count = [&](const std::string& sql) {
-      sqlite3_stmt* s = nullptr;
-      EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;
-      EXPECT_EQ(sqlite3_step(s), SQLITE_ROW) << sql;
-      const auto v = sqlite3_column_int64(s, 0);
-      sqlite3_finalize(s);
-      return v;
-    };
+    const auto count = [&](const std::string& sql) { return test::sqliteScalar(h, sql); };
+
     EXPECT_EQ(count("SELECT count(*) FROM runs"), 6);
     EXPECT_EQ(count("SELECT count(DISTINCT task_hash) FROM afford_tasks"), 6);
     EXPECT_EQ(count("SELECT count(*) FROM experiments"), 3);

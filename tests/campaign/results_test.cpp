@@ -10,6 +10,7 @@
 
 #include "afford/campaign/collect.hpp"
 #include "afford/campaign/report.hpp"
+#include "sqlite_scalar.hpp"
 
 namespace afford::campaign {
 namespace fs = std::filesystem;
@@ -130,14 +131,8 @@ TEST_F(ResultsTest, CollectWritesPlannerArenaTablesWithEveryTaskOnce) {
 
   sqlite3* h = nullptr;
   ASSERT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  const auto scalar = [&](const std::string& sql) {
-    sqlite3_stmt* s = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;
-    EXPECT_EQ(sqlite3_step(s), SQLITE_ROW) << sql;
-    const double v = sqlite3_column_double(s, 0);
-    sqlite3_finalize(s);
-    return v;
-  };
+  const auto scalar = [&](const std::string& sql) { return test::sqliteScalar(h, sql); };
+
   // Planner Arena reads columns 13 and beyond of `experiments` as problem parameters: there
   // are exactly OMPL's twelve.
   EXPECT_EQ(scalar("SELECT count(*) FROM pragma_table_info('experiments')"), 12);

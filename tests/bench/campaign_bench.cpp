@@ -20,7 +20,7 @@ const char* kLargeCampaign =
     "problems: [{example: all}]\n"
     "planners:\n"
     "  - planner: mrrt\n"
-    "    grid: {goal_bias: [0.05, 0.1, 0.15, 0.2, 0.25], extend_step: [0.1, 0.2]}\n"
+    "    grid: {goal_bias: [0.05, 0.1, 0.15, 0.2, 0.25], range: [0.1, 0.2]}\n"
     "seeds: 1430\ntime_limit: 60\n";
 
 void BM_Plan100kTasks(benchmark::State& state) {

@@ -35,16 +35,16 @@ TEST(CampaignFile, GridExpandsIntoOneConfigurationPerPoint) {
       "  - planner: mrrt\n"
       "    parameters: {goal_bias: 0.1}\n"
       "    grid:\n"
-      "      extend_step: [0.1, 0.2, 0.3]\n"
+      "      range: [0.1, 0.2, 0.3]\n"
       "      level_set_probability: [0.25, 1.0]\n"
       "seeds: 4\n");
   ASSERT_EQ(c.planners.size(), 6u);
   // The first grid key varies slowest; fixed parameters come first.
-  EXPECT_EQ(c.planners[0].label, "mrrt[extend_step=0.1,level_set_probability=0.25]");
-  EXPECT_EQ(c.planners[1].label, "mrrt[extend_step=0.1,level_set_probability=1.0]");
-  EXPECT_EQ(c.planners[5].label, "mrrt[extend_step=0.3,level_set_probability=1.0]");
-  EXPECT_EQ(c.planners[5].parameters, (std::vector<std::string>{"goal_bias=0.1", "extend_step=0.3",
-                                                                "level_set_probability=1.0"}));
+  EXPECT_EQ(c.planners[0].label, "mrrt[range=0.1,level_set_probability=0.25]");
+  EXPECT_EQ(c.planners[1].label, "mrrt[range=0.1,level_set_probability=1.0]");
+  EXPECT_EQ(c.planners[5].label, "mrrt[range=0.3,level_set_probability=1.0]");
+  EXPECT_EQ(c.planners[5].parameters,
+            (std::vector<std::string>{"goal_bias=0.1", "range=0.3", "level_set_probability=1.0"}));
   EXPECT_EQ(c.seeds, (std::vector<std::uint64_t>{1, 2, 3, 4}));
   ASSERT_EQ(c.optimizers.size(), 1u);
   EXPECT_EQ(c.optimizers[0].optimizer, "none");

@@ -11,7 +11,9 @@ namespace fs = std::filesystem;
 namespace {
 
 // OMPL's schema as ompl_benchmark_statistics.py creates it (and Planner Arena reads it), then
-// Afford's measurements: extra `runs` columns, and two tables Planner Arena ignores.
+// Afford's measurements: extra `runs` columns, and two tables Planner Arena ignores. The tables
+// keyed by (run, …) are WITHOUT ROWID: the same columns and key for every reader, one b-tree
+// instead of a table and its key index, which halves collect's writes.
 constexpr const char* kSchema = R"sql(
 PRAGMA foreign_keys = ON;
 CREATE TABLE experiments
@@ -35,12 +37,12 @@ CREATE TABLE runs
 CREATE TABLE progress
   (runid INTEGER, time REAL, iterations INTEGER, graph_states INTEGER,
    connected_components INTEGER, PRIMARY KEY (runid, time),
-   FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);
+   FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE) WITHOUT ROWID;
 CREATE TABLE afford_transitions
   (runid INTEGER, transition TEXT, tries INTEGER, projection_failures INTEGER,
    continuity_failures INTEGER, collision_failures INTEGER, successes INTEGER,
    PRIMARY KEY (runid, transition),
-   FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);
+   FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE) WITHOUT ROWID;
 CREATE TABLE afford_tasks
   (runid INTEGER PRIMARY KEY, task_hash TEXT UNIQUE NOT NULL, host TEXT, started DATETIME,
    message TEXT, FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);

@@ -105,6 +105,28 @@ TEST(Diagnostics, PickPlaceListsItsUnreachableSideHandles) {
 // ---------------------------------------------------------------------------------------------
 // Crafted cells, one thing broken each
 
+TEST(Diagnostics, AGripperFrameTurnedBackIsNamedInsteadOfMovingTheBox) {
+  CellDescription cell = exampleCell("pick-place");
+  for (CellPart& part : cell.parts)
+    if (part.prefix == "arm") {
+      PartAnnotations a = annotationsOf(part);
+      ASSERT_EQ(a.grippers.size(), 1u);
+      // Half a turn about the frame's z-axis: x (the approach) now points into the hand.
+      a.grippers.front().position.R =
+          a.grippers.front().position.R * Eigen::AngleAxisd(M_PI, Vector3::UnitZ()).matrix();
+      part.annotations = a;
+    }
+  const CellDiagnosis d = run(cell);
+  expectFinding(d, "gripper-frame-reversed", Severity::Warning, {"arm/gripper"});
+  const Diagnostic* unreachable = find(d.diagnostics, "handle-unreachable");
+  ASSERT_NE(unreachable, nullptr) << listing(d.diagnostics);
+  EXPECT_NE(unreachable->fix.find("the gripper frame points away"), std::string::npos)
+      << toString(*unreachable);
+  EXPECT_EQ(unreachable->fix.find("within reach"), std::string::npos) << toString(*unreachable);
+  // The example's own frame is not reversed.
+  EXPECT_EQ(find(run(exampleCell("pick-place")).diagnostics, "gripper-frame-reversed"), nullptr);
+}
+
 TEST(Diagnostics, BoxInTheTableCollides) {
   CellDescription cell = exampleCell("pick-place");
   box(cell)[2] -= 0.02;

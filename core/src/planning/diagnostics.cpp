@@ -101,6 +101,7 @@ class Diagnoser {
       if (!goalJoints_.empty()) checkSupport(Moment::Goal, goal_);
     }
     checkRules();
+    checkGripperFrames();
     if (configurationsValid) {
       checkGraph();
       if (o_.checkReachability) checkReachability();
@@ -701,6 +702,36 @@ class Diagnoser {
     }
   }
 
+  // A gripper approaches along its frame's x-axis (HPP's convention), out between its fingers,
+  // away from the link that carries it: an x-axis pointing back from the frame's origin
+  // towards the link's origin (by more than 60 degrees) is a frame turned the wrong way, and
+  // no handle can be approached with it.
+  bool pointsBack(const GripperAnnotation& g) const {
+    const Vector3 out = g.position.t;
+    if (out.norm() < 0.01) return false;  // at the link origin: no direction to compare with
+    return g.position.R.col(0).dot(out.normalized()) < -0.5;
+  }
+
+  static constexpr const char* kReversedFix =
+      "the gripper frame points away (gripper-frame-reversed): turn it so that its x-axis "
+      "points out of the hand, then diagnose again";
+
+  void checkGripperFrames() {
+    for (const GripperAnnotation& g : model_.grippers) {
+      if (model_.parts[partOfLink(model_, g.link)].kind != PartKind::Robot || !pointsBack(g))
+        continue;
+      add(Severity::Warning, "gripper-frame-reversed",
+          "the frame of gripper " + quoted(g.name) +
+              " points away from where it grasps: its x-axis (the approach direction) goes back "
+              "into " +
+              quoted(g.link) + " instead of out between the fingers",
+          {g.name, g.link},
+          "turn the gripper frame so that its x-axis points out of the hand (e.g. yaw 180 "
+          "degrees), in the Inspector or the SRDF <gripper> position; y is the closing "
+          "direction");
+    }
+  }
+
   void checkReachability() {
     for (int p = 0; p < static_cast<int>(model_.parts.size()); ++p) {
       if (model_.parts[p].kind != PartKind::Object) continue;
@@ -757,6 +788,11 @@ class Diagnoser {
     const std::string tries = std::to_string(samples + 1) + " starts per gripper";
     const std::string code =
         m == Moment::Initial ? "handle-unreachable" : "goal-handle-unreachable";
+    // When every gripper tried is turned the wrong way, that is what to fix, not the pose.
+    bool allReversed = !grippers.empty();
+    for (const std::string& name : grippers)
+      for (const GripperAnnotation& g : model_.grippers)
+        if (g.name == name) allReversed = allReversed && pointsBack(g);
     if (!reached.empty()) {
       for (const std::string& handle : missed)
         add(Severity::Info, code,
@@ -764,7 +800,9 @@ class Diagnoser {
                 " collision-free " + pose + " (" + tries + "); " + quoted(prefix) +
                 " has reachable handles (" + joinQuoted(reached) + ")",
             {handle, prefix},
-            "none needed; to save planning time, forbid this handle with a graph rule");
+            allReversed ? std::string(kReversedFix)
+                        : "none needed; to save planning time, forbid this handle with a graph "
+                          "rule");
       return;
     }
     const bool needed = movingParts_.count(p) > 0;
@@ -778,7 +816,8 @@ class Diagnoser {
                           std::string(m == Moment::Initial ? "picked" : "placed there")
                     : ""),
         subjects,
-        m == Moment::Initial
+        allReversed ? std::string(kReversedFix)
+        : m == Moment::Initial
             ? "move " + quoted(prefix) +
                   " within reach of a robot, or annotate a "
                   "handle the gripper can approach"

@@ -179,12 +179,20 @@ target_link_libraries(afford_editor_tests PRIVATE afford::editor afford_test_sup
   GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_editor_tests DISCOVERY_MODE PRE_TEST)
 # studio: the main window on Qt's offscreen platform with the software (OSMesa) viewport; the
-# studio executables run as processes for the back-end choice at start (and under Xvfb when
-# xvfb-run exists). AFFORD_WRITE_SCREENSHOTS=1 writes docs/images/studio/ (target
+# studio executables run as processes for the back-end choice at start and under an Xvfb the
+# tests start themselves (skipped, saying why, where Xvfb is missing or cannot start): the
+# OpenGL back-end's pictures are compared with the software back-end's (backends_test.cpp). AFFORD_WRITE_SCREENSHOTS=1 writes docs/images/studio/ (target
 # studio-screenshots).
-add_executable(afford_studio_tests studio/studio_test.cpp)
+add_executable(afford_studio_tests studio/studio_test.cpp studio/backends_test.cpp
+  studio/replay_test.cpp studio/graph_panel_test.cpp studio/command_line_test.cpp
+  studio/panels_test.cpp)
+# backends_test keeps the two back-ends' pictures and their difference in the build tree.
 target_compile_definitions(afford_studio_tests PRIVATE
-  AFFORD_STUDIO="$<TARGET_FILE:afford-studio>")
+  AFFORD_STUDIO="$<TARGET_FILE:afford-studio>"
+  AFFORD_STUDIO_SOFTWARE="$<TARGET_FILE:afford-studio-software>"
+  AFFORD_BACKEND_IMAGES="${CMAKE_BINARY_DIR}/backend-comparison")
+# The panels are the studio's own classes (gui/src/panels.hpp), read by the panel tests.
+target_include_directories(afford_studio_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(afford_studio_tests PRIVATE afford::gui_software afford_test_support
   GTest::gtest afford::warnings)
 add_dependencies(afford_studio_tests afford-studio afford-studio-software ${AFFORD_PLUGINS})
@@ -192,7 +200,7 @@ gtest_discover_tests(afford_studio_tests DISCOVERY_MODE PRE_TEST)
 add_custom_target(studio-screenshots
   COMMAND ${CMAKE_COMMAND} -E env AFFORD_WRITE_SCREENSHOTS=1
     AFFORD_SCREENSHOT_DIR=${PROJECT_SOURCE_DIR}/docs/images/studio
-    $<TARGET_FILE:afford_studio_tests> --gtest_filter=StudioTest.Opens*:StudioTest.Selecting*:StudioTest.Solve*:StudioTest.Importing*EmptyProject:StudioTest.Adding*:StudioTest.Poses*:StudioTest.AContact*:StudioTest.Diagnostics*:StudioTest.TwoRuns*:StudioTest.CollidingPairs*:StudioTest.DraggingTheGizmoArrow*
+    $<TARGET_FILE:afford_studio_tests> --gtest_filter=StudioTest.Opens*:StudioTest.Selecting*:StudioTest.Solve*:StudioTest.Importing*EmptyProject:StudioTest.Adding*:StudioTest.Poses*:StudioTest.AContact*:StudioTest.Diagnostics*:StudioTest.TwoRuns*:StudioTest.CollidingPairs*:StudioTest.DraggingTheGizmoArrow*:ReplayTest.TheTimelineNames*:GraphPanelTest.ZoomPan*
   DEPENDS afford_studio_tests
   COMMENT "Writing docs/images/studio/*.png"
   VERBATIM)

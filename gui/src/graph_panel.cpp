@@ -10,25 +10,103 @@
 #include <QGraphicsSimpleTextItem>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QPainterPathStroker>
 #include <QPushButton>
 #include <QSplitter>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <QWheelEvent>
+#include <cmath>
 #include <map>
 #include <set>
 
 #include "afford/editor/commands.hpp"
 #include "afford/graph/export.hpp"
+#include "afford/graph/factory.hpp"
 #include "afford/graph/graph.hpp"
 #include "panels.hpp"
 
 namespace afford::gui {
 namespace {
 
-const QColor kState(250, 250, 252), kStateOn(255, 214, 120), kEdge(120, 120, 130),
-    kEdgeOn(220, 120, 20);
+const QColor kState(250, 250, 252), kStateOn(255, 214, 120), kEdge(150, 150, 158),
+    kCurrent(20, 90, 230);
+// Point sizes of the names, whatever the zoom.
+constexpr double kStateFont = 8.0, kTransitionFont = 7.0;
+// Transition names are shown from this scale on (below it they overlap).
+constexpr double kTransitionNamesFrom = 0.75;
+
+// Red when every try failed, through orange to green when every try added a node.
+QColor successColour(const TransitionStatistics& t) {
+  const double ratio = t.tries > 0 ? double(t.successes) / double(t.tries) : 0.0;
+  const double hue = 120.0 * std::sqrt(std::clamp(ratio, 0.0, 1.0));  // 0 red .. 120 green
+  return QColor::fromHsvF(float(hue / 360.0), 0.85f, 0.8f);
+}
+
+QString statisticsText(const TransitionStatistics& t) {
+  if (t.tries == 0) return QObject::tr("not tried in the run shown");
+  return QObject::tr("%1 tries: %2 projection, %3 continuity, %4 collision failures; %5 successes")
+      .arg(t.tries)
+      .arg(t.projectionFailures)
+      .arg(t.continuityFailures)
+      .arg(t.collisionFailures)
+      .arg(t.successes);
+}
+
+// A name at a fixed size on screen, centred on its anchor, on a light background.
+QGraphicsItem* fixedSizeLabel(QGraphicsScene& scene, const QString& text, double points,
+                              const QPointF& at, const QColor& colour) {
+  auto* background = new QGraphicsRectItem;
+  background->setFlag(QGraphicsItem::ItemIgnoresTransformations);
+  background->setPen(Qt::NoPen);
+  background->setBrush(QColor(255, 255, 255, 190));
+  auto* label = new QGraphicsSimpleTextItem(text, background);
+  QFont f = label->font();
+  f.setPointSizeF(points);
+  label->setFont(f);
+  label->setBrush(colour);
+  const QRectF r = label->boundingRect();
+  label->setPos(-r.width() / 2, -r.height() / 2);
+  background->setRect(-r.width() / 2 - 2, -r.height() / 2, r.width() + 4, r.height());
+  background->setPos(at);
+  scene.addItem(background);
+  return background;
+}
+
+// The view: wheel zoom about the mouse, drag to pan, a click (press and release without
+// moving) reported with its position.
+class GraphView : public QGraphicsView {
+ public:
+  explicit GraphView(QGraphicsScene* scene) : QGraphicsView(scene) {
+    setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
+    setResizeAnchor(QGraphicsView::AnchorViewCenter);
+  }
+  std::function<void(double)> onWheel;
+  std::function<void(QPoint)> onClick;
+
+ protected:
+  void wheelEvent(QWheelEvent* event) override {
+    if (onWheel) onWheel(std::pow(1.0015, event->angleDelta().y()));
+    event->accept();
+  }
+  void mousePressEvent(QMouseEvent* event) override {
+    pressed_ = event->position().toPoint();
+    QGraphicsView::mousePressEvent(event);
+  }
+  void mouseReleaseEvent(QMouseEvent* event) override {
+    QGraphicsView::mouseReleaseEvent(event);
+    if (event->button() == Qt::LeftButton &&
+        (event->position().toPoint() - pressed_).manhattanLength() < 4 && onClick)
+      onClick(pressed_);
+  }
+
+ private:
+  QPoint pressed_;
+};
 
 // Graphviz keeps a context per layout; freed in every path (gvFreeLayout, agclose,
 // gvFreeContext).
@@ -48,10 +126,41 @@ struct Layout {
 
 GraphPanel::GraphPanel(QWidget* parent) : QWidget(parent) {
   scene_ = new QGraphicsScene(this);
-  view_ = new QGraphicsView(scene_);
+  auto* view = new GraphView(scene_);
+  view_ = view;
   view_->setObjectName("graphView");
   view_->setRenderHint(QPainter::Antialiasing);
   view_->setDragMode(QGraphicsView::ScrollHandDrag);
+  view->onWheel = [this](double factor) { zoomBy(factor); };
+  view->onClick = [this](QPoint at) {
+    const TransitionIndex t = transitionNear(at);
+    if (t >= 0 && document_) selectTransition(document_->graphProblem()->graph->transition(t).name);
+  };
+  auto* zoomIn = new QPushButton(tr("+"));
+  zoomIn->setObjectName("graphZoomIn");
+  zoomIn->setToolTip(tr("Zoom in (or the mouse wheel)"));
+  connect(zoomIn, &QPushButton::clicked, this, [this] { zoomBy(1.25); });
+  auto* zoomOut = new QPushButton(tr("-"));
+  zoomOut->setObjectName("graphZoomOut");
+  zoomOut->setToolTip(tr("Zoom out (or the mouse wheel)"));
+  connect(zoomOut, &QPushButton::clicked, this, [this] { zoomBy(0.8); });
+  auto* fit = new QPushButton(tr("Fit"));
+  fit->setObjectName("graphFit");
+  fit->setToolTip(tr("The whole graph in the view"));
+  connect(fit, &QPushButton::clicked, this, [this] { fitGraph(); });
+  for (QPushButton* b : {zoomIn, zoomOut}) b->setMaximumWidth(32);
+  auto* legend = new QLabel(
+      tr("Drag to pan. Edges of the run shown: green = tries succeeded, red = failed; wider = "
+         "more tries; thick = on the solution; blue = followed now. Click an edge for its "
+         "numbers."));
+  legend->setWordWrap(true);
+  QFont small = legend->font();
+  small.setPointSizeF(small.pointSizeF() * 0.85);
+  legend->setFont(small);
+  details_ = new QLabel;
+  details_->setObjectName("transitionDetails");
+  details_->setWordWrap(true);
+  details_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   statistics_ = new QTableWidget(0, 6);
   statistics_->setObjectName("transitionStatistics");
   statistics_->setHorizontalHeaderLabels({tr("transition"), tr("tries"), tr("projection"),
@@ -137,13 +246,29 @@ GraphPanel::GraphPanel(QWidget* parent) : QWidget(parent) {
   buttons->addStretch(1);
   buttons->addWidget(applyRules);
   rulesLayout->addLayout(buttons);
-  auto* tabs = new QTabWidget;
+  tabs_ = new QTabWidget;
+  auto* tabs = tabs_;
   tabs->setObjectName("graphTabs");
   tabs->addTab(statistics_, tr("Run statistics"));
   tabs->addTab(weights_, tr("Weights"));
   tabs->addTab(rulesBox, tr("Rules"));
+  connect(statistics_, &QTableWidget::cellClicked, this, [this](int row, int) {
+    if (QTableWidgetItem* item = statistics_->item(row, 0))
+      selectTransition(item->text().toStdString());
+  });
+  auto* top = new QWidget;
+  auto* topLayout = new QVBoxLayout(top);
+  topLayout->setContentsMargins(0, 0, 0, 0);
+  auto* tools = new QHBoxLayout;
+  tools->addWidget(zoomIn);
+  tools->addWidget(zoomOut);
+  tools->addWidget(fit);
+  tools->addWidget(legend, 1);
+  topLayout->addLayout(tools);
+  topLayout->addWidget(view_, 1);
+  topLayout->addWidget(details_);
   auto* split = new QSplitter(Qt::Vertical);
-  split->addWidget(view_);
+  split->addWidget(top);
   split->addWidget(tabs);
   split->setStretchFactor(0, 3);
   auto* layout = new QVBoxLayout(this);
@@ -158,8 +283,14 @@ void GraphPanel::setDocument(StudioDocument* document) {
     scene_->clear();
     stateItems_.clear();
     transitionItems_.clear();
+    transitionLabels_.clear();
+    statisticsOf_.clear();
+    onPath_.clear();
     statistics_->setRowCount(0);
+    details_->clear();
     highlighted_ = 0;
+    currentState_ = currentTransition_ = selected_ = -1;
+    fitted_ = true;
   }
   document_ = document;
   // Laid out when shown, and after edits only once they pause (300 ms): Graphviz takes
@@ -220,7 +351,11 @@ void GraphPanel::layout() {
   scene_->clear();
   stateItems_.clear();
   transitionItems_.clear();
+  transitionLabels_.clear();
+  statisticsOf_.assign(graph.transitions().size(), {});
+  onPath_.assign(graph.transitions().size(), 0);
   highlighted_ = 0;
+  currentState_ = currentTransition_ = selected_ = -1;
   const std::string dot = toDot(graph);
   Layout gv;
   gv.graph = agmemread(dot.c_str());
@@ -243,13 +378,9 @@ void GraphPanel::layout() {
     auto* box = scene_->addRect(c.x() - w / 2, c.y() - h / 2, w, h, QPen(kEdge), QBrush(kState));
     box->setToolTip(QString::fromStdString(graph.state(s).name));
     box->setZValue(1);
-    auto* label = scene_->addSimpleText(QString::fromStdString(graph.state(s).name));
-    QFont f = label->font();
-    f.setPointSizeF(7);
-    label->setFont(f);
-    label->setPos(c -
-                  QPointF(label->boundingRect().width() / 2, label->boundingRect().height() / 2));
-    label->setZValue(2);
+    fixedSizeLabel(*scene_, QString::fromStdString(graph.state(s).name), kStateFont, c,
+                   QColor(20, 20, 30))
+        ->setZValue(3);
     stateItems_.at(std::size_t(s)) = box;
     for (Agedge_t* e = agfstout(gv.graph, n); e; e = agnxtout(gv.graph, e)) {
       if (!ED_spl(e) || ED_spl(e)->size == 0) continue;
@@ -259,22 +390,150 @@ void GraphPanel::layout() {
         path.cubicTo(point(b.list[k]), point(b.list[k + 1]), point(b.list[k + 2]));
       if (b.eflag) path.lineTo(point(b.ep));
       auto* item = scene_->addPath(path, QPen(kEdge, 1.0));
-      // The DOT label is "<transition name>\nw=<weight>".
+      // The DOT label is "<transition name>\nw=<weight>"; cgraph gives it back with the
+      // two-character escape "\n", not a line break.
       const char* text = agget(e, const_cast<char*>("label"));
-      const std::string name =
-          text ? std::string(text).substr(0, std::string(text).find('\n')) : "";
+      std::string name = text ? text : "";
+      name = name.substr(0, std::min(name.find("\\n"), name.find('\n')));
       item->setToolTip(QString::fromStdString(name));
-      if (auto it = byName.find(name); it != byName.end())
+      if (auto it = byName.find(name); it != byName.end()) {
         transitionItems_[std::size_t(it->second)].push_back(item);
+        item->setData(0, it->second);
+      }
+      if (ED_label(e) && !name.empty()) {
+        QGraphicsItem* l = fixedSizeLabel(*scene_, QString::fromStdString(name), kTransitionFont,
+                                          point(ED_label(e)->pos), QColor(70, 70, 80));
+        l->setZValue(2);
+        transitionLabels_.push_back(l);
+      }
     }
   }
-  scene_->setSceneRect(scene_->itemsBoundingRect().adjusted(-10, -10, 10, 10));
-  view_->fitInView(scene_->sceneRect(), Qt::KeepAspectRatio);
+  scene_->setSceneRect(QRectF(0, 0, GD_bb(gv.graph).UR.x, top).adjusted(-20, -20, 20, 20));
+  applyStyles();
+  fitGraph();
+}
+
+void GraphPanel::fitGraph() {
+  fitted_ = true;
+  if (!scene_->items().isEmpty()) view_->fitInView(scene_->sceneRect(), Qt::KeepAspectRatio);
+  updateLabelVisibility();
+}
+
+double GraphPanel::zoom() const {
+  return view_->transform().m11();
+}
+
+void GraphPanel::zoomBy(double factor) {
+  const double next = std::clamp(zoom() * factor, 0.05, 8.0);
+  view_->scale(next / zoom(), next / zoom());
+  fitted_ = false;
+  updateLabelVisibility();
+}
+
+void GraphPanel::updateLabelVisibility() {
+  const bool show = zoom() >= kTransitionNamesFrom;
+  for (QGraphicsItem* l : transitionLabels_) l->setVisible(show);
+}
+
+TransitionIndex GraphPanel::transitionNear(QPoint position) const {
+  const QPointF at = view_->mapToScene(position);
+  QPainterPathStroker stroker;
+  stroker.setWidth(8.0 / std::max(1e-6, zoom()));  // 8 pixels wide whatever the zoom
+  TransitionIndex best = -1;
+  for (std::size_t t = 0; t < transitionItems_.size() && best < 0; ++t)
+    for (QGraphicsItem* item : transitionItems_[t])
+      if (stroker.createStroke(static_cast<QGraphicsPathItem*>(item)->path()).contains(at))
+        best = TransitionIndex(t);
+  return best;
+}
+
+void GraphPanel::applyStyles() {
+  for (std::size_t s = 0; s < stateItems_.size(); ++s)
+    if (auto* r = dynamic_cast<QGraphicsRectItem*>(stateItems_[s]))
+      r->setPen(StateIndex(s) == currentState_ ? QPen(kCurrent, 4.0) : QPen(kEdge, 1.0));
+  for (std::size_t t = 0; t < transitionItems_.size(); ++t) {
+    const TransitionStatistics* st =
+        t < statisticsOf_.size() && statisticsOf_[t].tries > 0 ? &statisticsOf_[t] : nullptr;
+    QColor colour = st ? successColour(*st) : kEdge;
+    double width = st ? 1.0 + std::log10(1.0 + double(st->tries)) : 1.0;
+    if (t < onPath_.size() && onPath_[t]) width += 2.0;
+    if (TransitionIndex(t) == currentTransition_) colour = kCurrent, width = std::max(width, 4.0);
+    if (TransitionIndex(t) == selected_) width += 1.5;
+    QPen pen(colour, width);
+    if (TransitionIndex(t) == selected_) pen.setStyle(Qt::DashLine);
+    for (QGraphicsItem* item : transitionItems_[t]) {
+      auto* path = static_cast<QGraphicsPathItem*>(item);
+      path->setPen(pen);
+      path->setZValue(TransitionIndex(t) == currentTransition_ ? 1.5 : 0.0);
+    }
+  }
+}
+
+void GraphPanel::setCurrentTransition(const std::string& name) {
+  // Not laid out yet (hidden panel, or a graph that does not build): nothing to outline; the
+  // graph problem is only read once a layout made it.
+  if (!document_ || stateItems_.empty()) return;
+  const Graph& graph = *document_->graphProblem()->graph;
+  const std::optional<TransitionIndex> t = name.empty() ? std::nullopt : graph.findTransition(name);
+  const TransitionIndex next = t ? *t : -1;
+  if (next == currentTransition_) return;
+  currentTransition_ = next;
+  currentState_ = t ? graph.transition(*t).containingState : -1;
+  applyStyles();
+}
+
+bool GraphPanel::selectTransition(const std::string& name) {
+  if (!document_) return false;
+  ensureLayout();
+  const Graph& graph = *document_->graphProblem()->graph;
+  const std::optional<TransitionIndex> found = graph.findTransition(name);
+  if (!found) return false;
+  selected_ = *found;
+  const Transition& t = graph.transition(*found);
+  const TransitionStatistics none;
+  const TransitionStatistics& st =
+      std::size_t(*found) < statisticsOf_.size() ? statisticsOf_[std::size_t(*found)] : none;
+  details_->setText(QString("<b>%1</b> (%2, %3 &rarr; %4): %5")
+                        .arg(QString::fromStdString(t.name).toHtmlEscaped(), toString(t.kind),
+                             QString::fromStdString(graph.state(t.from).name).toHtmlEscaped(),
+                             QString::fromStdString(graph.state(t.to).name).toHtmlEscaped(),
+                             statisticsText(st)));
+  // Weights: a chain is weighted as a whole (the row of its name); level-set shortcuts and
+  // loops by their own name.
+  const std::string weighted = t.chain >= 0 ? graph.chain(t.chain).name : t.name;
+  weights_->clearSelection();
+  for (int r = 0; r < weights_->rowCount(); ++r)
+    if (weights_->item(r, 0)->text().toStdString() == weighted) {
+      weights_->selectRow(r);
+      weights_->scrollToItem(weights_->item(r, 0));
+    }
+  // Rules: the rule deciding the grasp the transition makes or undoes.
+  rules_->clearSelection();
+  const ChainIndex chain = t.chain >= 0 ? t.chain : t.realizedBy;
+  if (chain >= 0 && document_) {
+    const GraspPair g = graph.chain(chain).grasp;
+    const Model& m = graph.model();
+    try {
+      const int rule = RuleMatcher(document_->cell().graphRules)
+                           .decidingRule(m.grippers.at(std::size_t(g.gripper)).name,
+                                         m.handles.at(std::size_t(g.handle)).name);
+      if (rule >= 0 && rule < rules_->rowCount()) rules_->selectRow(rule);
+    } catch (const std::invalid_argument&) {
+      // A rule with a bad pattern: the graph would not have built; nothing to select.
+    }
+  }
+  applyStyles();
+  return true;
+}
+
+std::string GraphPanel::selectedTransition() const {
+  if (selected_ < 0 || !document_) return {};
+  return document_->graphProblem()->graph->transition(selected_).name;
 }
 
 void GraphPanel::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
-  if (!scene_->items().isEmpty()) view_->fitInView(scene_->sceneRect(), Qt::KeepAspectRatio);
+  if (fitted_) fitGraph();
 }
 
 void GraphPanel::showEvent(QShowEvent* event) {
@@ -285,7 +544,7 @@ void GraphPanel::showEvent(QShowEvent* event) {
     scene_->clear();
     scene_->addSimpleText(tr("The constraint graph cannot be built: %1").arg(e.what()));
   }
-  if (!scene_->items().isEmpty()) view_->fitInView(scene_->sceneRect(), Qt::KeepAspectRatio);
+  if (fitted_) fitGraph();
 }
 
 void GraphPanel::showRun(const storage::RunRecord& run) {
@@ -294,21 +553,24 @@ void GraphPanel::showRun(const storage::RunRecord& run) {
   const Graph& graph = *document_->graphProblem()->graph;
   for (auto* item : stateItems_)
     if (auto* r = dynamic_cast<QGraphicsRectItem*>(item)) r->setBrush(kState);
-  for (auto& items : transitionItems_)
-    for (auto* item : items) static_cast<QGraphicsPathItem*>(item)->setPen(QPen(kEdge, 1.0));
+  statisticsOf_.assign(graph.transitions().size(), {});
+  onPath_.assign(graph.transitions().size(), 0);
+  for (const TransitionStatistics& st : run.statistics.transitions)
+    if (const auto t = graph.findTransition(st.name)) statisticsOf_[std::size_t(*t)] = st;
   std::set<StateIndex> states;
   if (run.trajectory)
     for (const std::string& name : run.trajectory->transitionNames)
       if (const auto t = graph.findTransition(name)) {
         states.insert(graph.transition(*t).from);
         states.insert(graph.transition(*t).to);
-        for (auto* item : transitionItems_[std::size_t(*t)])
-          static_cast<QGraphicsPathItem*>(item)->setPen(QPen(kEdgeOn, 2.5));
+        onPath_[std::size_t(*t)] = 1;
       }
   for (StateIndex s : states)
     if (auto* r = dynamic_cast<QGraphicsRectItem*>(stateItems_.at(std::size_t(s))))
       r->setBrush(kStateOn);
   highlighted_ = int(states.size());
+  currentState_ = currentTransition_ = -1;
+  applyStyles();
   statistics_->setSortingEnabled(false);
   statistics_->setRowCount(0);
   for (const TransitionStatistics& t : run.statistics.transitions) {

@@ -156,23 +156,71 @@ void Inspector::addNameField(const QString& key, const std::string& name,
 
 void Inspector::addPoseFields(const QString& key, const std::function<SE3()>& get,
                               const std::function<void(const SE3&)>& set) {
+  // As people write poses: x y z in metres, roll pitch yaw (fixed x-y-z axes) in degrees.
   static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  constexpr double kDegree = M_PI / 180.0;
   for (int k = 0; k < 6; ++k) {
     const bool angle = k >= 3;
-    addNumber(
+    QDoubleSpinBox* box = addNumber(
         key + "." + names[k], QString("%1 %2").arg(key.section('.', -1), names[k]),
-        angle ? -M_PI : -100.0, angle ? M_PI : 100.0, 4,
+        angle ? -180.0 : -100.0, angle ? 180.0 : 100.0, angle ? 2 : 4,
         [get, k, angle] {
           const SE3 pose = get();
-          return angle ? rpyOf(pose.R)[k - 3] : pose.t[k];
+          return angle ? rpyOf(pose.R)[k - 3] / kDegree : pose.t[k];
         },
         [get, set, k, angle](double v) {
           const SE3 pose = get();
           Vector3 xyz = pose.t, rpy = rpyOf(pose.R);
-          (angle ? rpy[k - 3] : xyz[k]) = v;
+          (angle ? rpy[k - 3] : xyz[k]) = angle ? v * kDegree : v;
           set(SE3::fromRpy(xyz, rpy));
         });
+    box->setSuffix(angle ? QStringLiteral(" °") : QStringLiteral(" m"));
+    if (angle) box->setSingleStep(1.0);
   }
+}
+
+void Inspector::addApproachChoice(
+    const QString& key,
+    const std::function<std::variant<HandleAnnotation, GripperAnnotation>()>& current,
+    const std::function<bool(std::variant<HandleAnnotation, GripperAnnotation>)>& put) {
+  // A gripper approaches along its frame's x-axis (HPP's convention; y is the closing
+  // direction): the choice turns the frame so that x is along an axis of its link, keeping y
+  // as near as it can to where it was. The approach axis is drawn in the view (View >
+  // Approach axes).
+  static const std::pair<const char*, Vector3> axes[6] = {
+      {"+x", Vector3::UnitX()},  {"-x", -Vector3::UnitX()}, {"+y", Vector3::UnitY()},
+      {"-y", -Vector3::UnitY()}, {"+z", Vector3::UnitZ()},  {"-z", -Vector3::UnitZ()}};
+  auto approachOf = [current] {
+    return std::get<GripperAnnotation>(current()).position.R.col(0).eval();
+  };
+  auto* box = new QComboBox;
+  box->setObjectName(key + ".approach");
+  box->setToolTip(
+      tr("The direction the gripper moves in to grasp (its frame's x-axis), along "
+         "an axis of its link; drawn as the yellow line through the frame"));
+  for (const auto& [name, axis] : axes) box->addItem(tr("link %1").arg(name));
+  box->addItem(tr("(other: set roll, pitch, yaw)"));
+  auto show = [box, approachOf] {
+    const QSignalBlocker block(box);
+    const Vector3 x = approachOf();
+    int index = 6;
+    for (int k = 0; k < 6; ++k)
+      if (x.dot(axes[k].second) > 1.0 - 1e-6) index = k;
+    box->setCurrentIndex(index);
+  };
+  show();
+  updaters_.push_back(show);
+  connect(box, &QComboBox::currentIndexChanged, this, [current, put, show](int index) {
+    if (index < 0 || index >= 6) return show();
+    GripperAnnotation g = std::get<GripperAnnotation>(current());
+    const Vector3 x = axes[index].second;
+    Vector3 y = g.position.R.col(1) - g.position.R.col(1).dot(x) * x;
+    if (y.norm() < 1e-6) y = g.position.R.col(2) - g.position.R.col(2).dot(x) * x;
+    y.normalize();
+    g.position.R << x, y, x.cross(y);
+    put(g);
+  });
+  form_->addRow(tr("approach"), box);
 }
 
 void Inspector::addPartFields(const CellPart& part) {
@@ -462,6 +510,7 @@ void Inspector::populate() {
             std::visit([&](auto& x) { x.clearance = v; }, a);
             put(a);
           });
+      if (!handle) addApproachChoice(key, current, put);
       if (handle) {
         static const char* dofs[6] = {"x", "y", "z", "rx", "ry", "rz"};
         auto* row = new QWidget;

@@ -18,6 +18,7 @@
 #include <QTreeWidgetItemIterator>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -153,6 +154,8 @@ void MainWindow::buildDocks() {
   connect(timeline_, &TimelinePanel::configurationAt, this, [this](const Vector& q) {
     replaying_ = true;
     showConfiguration(q);
+    if (followGripper_->isChecked()) followGripper();
+    graph_->setCurrentTransition(timeline_->currentTransition());
   });
   connect(runs_, &RunsPanel::runPicked, this, [this](qint64 id) {
     if (!document_) return;
@@ -160,7 +163,13 @@ void MainWindow::buildDocks() {
       const storage::RunRecord run = document_->loadRun(id);
       graph_->showRun(run);
       if (run.trajectory) {
-        timeline_->setRun(document_->model(), run);
+        std::shared_ptr<const Problem> problem;
+        try {
+          problem = document_->graphProblem();
+        } catch (const std::exception&) {
+          // A cell whose graph does not build still replays, with the graph's names.
+        }
+        timeline_->setRun(document_->model(), run, problem ? problem->graph.get() : nullptr);
         statusBar()->showMessage(tr("Run %1 loaded in the timeline.").arg(id));
       } else {
         timeline_->clear();
@@ -310,6 +319,15 @@ void MainWindow::buildMenus() {
     scene_->setCollisionVisible(on);
     viewport_->refresh();
   });
+  followGripper_ = viewMenu_->addAction(tr("Follow the &gripper during replay"));
+  followGripper_->setObjectName("actionFollowGripper");
+  followGripper_->setCheckable(true);
+  followGripper_->setToolTip(
+      tr("While a run plays, the camera keeps the moving gripper at the centre of the view"));
+  connect(followGripper_, &QAction::toggled, this, [this](bool on) {
+    followed_.clear();
+    if (on && replaying_) followGripper();
+  });
   gizmoLocalAxes_ = viewMenu_->addAction(tr("Gizmo in &local axes"));
   gizmoLocalAxes_->setObjectName("actionGizmoLocalAxes");
   gizmoLocalAxes_->setCheckable(true);
@@ -319,6 +337,7 @@ void MainWindow::buildMenus() {
   viewMenu_->addSeparator();
   viewMenu_->addAction(tr("Show the &initial configuration"), this, [this] {
     replaying_ = false;
+    graph_->setCurrentTransition({});
     if (document_) showConfiguration(document_->initialConfiguration());
   });
   viewMenu_->addSeparator();
@@ -326,7 +345,51 @@ void MainWindow::buildMenus() {
 }
 
 void MainWindow::showError(const QString& title, const std::exception& error) {
-  QMessageBox::critical(this, title, QString::fromStdString(error.what()));
+  lastError_ = QString::fromStdString(error.what());
+  if (interactive_) {
+    QMessageBox::critical(this, title, lastError_);
+  } else {
+    std::fprintf(stderr, "afford-studio: %s: %s\n", title.toLocal8Bit().constData(),
+                 lastError_.toLocal8Bit().constData());
+  }
+}
+
+bool MainWindow::showRun(qint64 id) {
+  if (!document_) return false;
+  for (const storage::RunSummary& r : document_->runs())
+    if (r.id == id) {
+      runs_->selectRun(id);
+      return true;
+    }
+  return false;
+}
+
+QString MainWindow::runList() const {
+  if (!document_ || document_->runs().empty()) return tr("no runs");
+  QStringList ids;
+  for (const storage::RunSummary& r : document_->runs()) ids << QString::number(r.id);
+  return tr("runs %1").arg(ids.join(", "));
+}
+
+bool MainWindow::showRunAt(double time) {
+  if (!timeline_->hasRun()) return false;
+  timeline_->seek(time);
+  return true;
+}
+
+bool MainWindow::raisePanel(const QString& name) {
+  const std::pair<const char*, QWidget*> panels[] = {
+      {"graph", graph_}, {"task", task_}, {"solve", solve_}, {"runs", runs_}};
+  for (const auto& [key, widget] : panels)
+    if (name == key) {
+      for (QWidget* w = widget; w; w = w->parentWidget())
+        if (auto* dock = qobject_cast<QDockWidget*>(w)) {
+          dock->show();
+          dock->raise();
+          return true;
+        }
+    }
+  return false;
 }
 
 bool MainWindow::openFile(const QString& path) {
@@ -351,6 +414,7 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
   replaying_ = false;
   timeline_->clear();
   graph_->setDocument(nullptr);  // forgets the last document's graph and run
+  replayCollisions_.reset();
   document_ = std::move(document);
   StudioDocument* d = document_.get();
   connect(d, &StudioDocument::initialConfigurationChanged, this, [this] {
@@ -366,6 +430,7 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
     task_->refresh();
   });
   connect(d, &StudioDocument::modelChanged, this, [this] {
+    replayCollisions_.reset();
     rebuildScene();
     rebuildTree();
     inspector_->refreshValues();
@@ -377,6 +442,7 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
     }
   });
   connect(d, &StudioDocument::taskChanged, this, [this] {
+    replayCollisions_.reset();
     graph_->setDocument(document_.get());
     task_->refresh();
   });
@@ -398,6 +464,14 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
   task_->setDocument(d);
   solve_->setDocument(d);
   runs_->setDocument(d);
+  // The latest run is the one a person reopening the project wants to see again: loaded in
+  // the timeline at its start, while the view stays on the (editable) initial configuration.
+  if (!d->runs().empty()) {
+    runs_->selectRun(d->runs().back().id);
+    replaying_ = false;
+    graph_->setCurrentTransition({});
+    showConfiguration(d->initialConfiguration());
+  }
   try {
     graph_->setDocument(d);
   } catch (const std::exception& e) {
@@ -445,11 +519,42 @@ void MainWindow::showConfiguration(const Vector& q) {
   viewport_->refresh();
 }
 
+void MainWindow::followGripper() {
+  if (!scene_) return;
+  const Model& model = scene_->model();
+  const Data& data = scene_->data();
+  // The gripper that moved most since the last frame (the one at work); the same one while
+  // none moves.
+  std::vector<Vector3> positions;
+  for (const GripperAnnotation& g : model.grippers)
+    positions.push_back((data.oMf.at(std::size_t(model.frameIndex(g.link))) * g.position).t);
+  if (positions.empty()) return;
+  if (followed_.size() != positions.size()) {
+    followed_ = positions;
+    followedIndex_ = 0;
+  }
+  double moved = 0.0;
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    const double d = (positions[k] - followed_[k]).norm();
+    if (d > moved + 1e-9) moved = d, followedIndex_ = k;
+  }
+  followed_ = positions;
+  viewport_->centreOn(positions.at(followedIndex_));
+}
+
 void MainWindow::updateCollisions() {
   if (!scene_ || !collision_ || &collision_->model() != &scene_->model()) return;
   render::CollidingPairsOptions touching;
   touching.touchTolerance = 1e-6;  // an object resting on its support is not in red
   try {
+    const std::string transition = replaying_ ? timeline_->currentTransition() : std::string();
+    if (!transition.empty()) {
+      if (!replayCollisions_)
+        replayCollisions_ = std::make_unique<render::ReplayCollisions>(document_->graphProblem());
+      scene_->setHighlightedBodies(replayCollisions_->collidingBodies(
+          scene_->model(), scene_->configuration(), transition, touching.touchTolerance));
+      return;
+    }
     scene_->setHighlightedBodies(render::collidingBodies(render::collidingPairs(
         *collision_, *collisionData_, *collisionKinematics_, scene_->configuration(), touching)));
   } catch (const std::exception& e) {

@@ -12,12 +12,15 @@
 #include <atomic>
 #include <functional>
 #include <optional>
+#include <variant>
 #include <vector>
 
 #include "afford/editor/geometry.hpp"
+#include "afford/graph/graph.hpp"
 #include "afford/gui/studio_document.hpp"
 #include "afford/planning/diagnostics.hpp"
 #include "afford/planning/plugin.hpp"
+#include "afford/planning/trajectory_export.hpp"
 #include "afford/storage/run.hpp"
 
 class QComboBox;
@@ -33,7 +36,9 @@ class QScrollArea;
 class QSlider;
 class QSpinBox;
 class QTableWidget;
+class QTabWidget;
 class QTimer;
+class QToolButton;
 class QTreeWidget;
 class QGraphicsScene;
 
@@ -74,6 +79,11 @@ class Inspector : public QWidget {
   void addLinkFields(const CellPart& part, const std::string& frame);
   void addPoseFields(const QString& key, const std::function<SE3()>& get,
                      const std::function<void(const SE3&)>& set);
+  /// A gripper's approach direction (its frame's x-axis) chosen among its link's axes.
+  void addApproachChoice(
+      const QString& key,
+      const std::function<std::variant<HandleAnnotation, GripperAnnotation>()>& current,
+      const std::function<bool(std::variant<HandleAnnotation, GripperAnnotation>)>& put);
   /// A number field; without `set`, an input read by a button (not refreshed).
   QDoubleSpinBox* addNumber(const QString& key, const QString& label, double minimum,
                             double maximum, int decimals, const std::function<double()>& get,
@@ -131,9 +141,13 @@ class TaskPanel : public QWidget {
   std::optional<std::uint64_t> diagnosedRevision_;
 };
 
-/// The constraint graph laid out by Graphviz (dot), the states of a run highlighted, the
-/// per-transition statistics of the run, and the graph's weights and rules edited
-/// (setGraphWeight, setGraphRules).
+/// The constraint graph laid out by Graphviz (dot) in a view with zoom (wheel, +/-), pan (drag)
+/// and fit; state names at a readable size whatever the zoom, transition names once zoomed
+/// in. A run's transitions are coloured by its statistics (successes over tries, width by
+/// tries) and those of its path drawn thick; during replay the state and transition being
+/// followed are outlined in blue. A click on a transition shows its statistics and selects it
+/// in the Weights tab (its chain's row) and its deciding rule in the Rules tab. The graph's
+/// weights and rules are edited here (setGraphWeight, setGraphRules).
 class GraphPanel : public QWidget {
   Q_OBJECT
  public:
@@ -146,11 +160,27 @@ class GraphPanel : public QWidget {
   /// Highlights the states and transitions `run` went through and shows its statistics.
   void showRun(const storage::RunRecord& run);
   int highlightedStates() const { return highlighted_; }
+  /// The transition being followed during replay (graph name; empty or unknown: none): its
+  /// state (the one its motion lies in) and its edge are outlined.
+  void setCurrentTransition(const std::string& name);
+  /// The state outlined as current, -1 when none.
+  StateIndex currentState() const { return currentState_; }
+  /// As a click on the transition: its statistics under the view, its row in the Weights tab
+  /// and its deciding rule in the Rules tab selected. Returns false for a name the graph does
+  /// not have.
+  bool selectTransition(const std::string& name);
+  /// The transition last selected (graph name, empty when none).
+  std::string selectedTransition() const;
+  /// Fits the whole graph in the view (and keeps it fitted on resize until the next zoom).
+  void fitGraph();
+  /// The view's scale (1: one scene point per pixel).
+  double zoom() const;
   /// Reports an edit of a weight or of the rules the document refused.
   std::function<void(const std::exception&)> onError;
 
  protected:
-  /// Keeps the whole graph in view (the first layout happens before the dock has a size).
+  /// Keeps the whole graph in view until the user zooms (the first layout happens before the
+  /// dock has a size).
   void resizeEvent(QResizeEvent* event) override;
   void showEvent(QShowEvent* event) override;
 
@@ -159,15 +189,32 @@ class GraphPanel : public QWidget {
   /// The weights of the graph's transitions and chains, the rules of the cell.
   void fillTables();
   void appendRule(const GraphRule& rule);
+  /// Pens of every edge and state from the run's statistics, its path and the current one.
+  void applyStyles();
+  /// Transition names shown only when zoomed in enough to read them without overlap.
+  void updateLabelVisibility();
+  void zoomBy(double factor);
+  /// The transition whose edge passes within a few pixels of view point `position`, or -1.
+  TransitionIndex transitionNear(QPoint position) const;
   StudioDocument* document_ = nullptr;
   QGraphicsScene* scene_ = nullptr;
   QTableWidget* weights_ = nullptr;
   QTableWidget* rules_ = nullptr;
+  QTabWidget* tabs_ = nullptr;
+  QLabel* details_ = nullptr;
   bool filling_ = false;
   QGraphicsView* view_ = nullptr;
   QTableWidget* statistics_ = nullptr;
   std::vector<QGraphicsItem*> stateItems_;
   std::vector<std::vector<QGraphicsItem*>> transitionItems_;
+  std::vector<QGraphicsItem*> transitionLabels_;
+  /// Of the run shown, per transition (tries 0 when none or not tried).
+  std::vector<TransitionStatistics> statisticsOf_;
+  std::vector<char> onPath_;
+  StateIndex currentState_ = -1;
+  TransitionIndex currentTransition_ = -1;
+  TransitionIndex selected_ = -1;
+  bool fitted_ = true;  ///< the view follows resizes until the user zooms
   int highlighted_ = 0;
   bool stale_ = false;
   QTimer* relayout_ = nullptr;
@@ -224,8 +271,10 @@ class SolvePanel : public QWidget {
   QComboBox* planner_ = nullptr;
   QFormLayout* parameters_ = nullptr;
   QWidget* parametersBox_ = nullptr;
+  QToolButton* advanced_ = nullptr;
   QDoubleSpinBox* timeLimit_ = nullptr;
   QSpinBox* seed_ = nullptr;
+  QSpinBox* threads_ = nullptr;
   QPushButton* solveButton_ = nullptr;
   QPushButton* cancelButton_ = nullptr;
   QLabel* progress_ = nullptr;
@@ -266,14 +315,23 @@ class TimelinePanel : public QWidget {
   Q_OBJECT
  public:
   explicit TimelinePanel(QWidget* parent = nullptr);
-  /// Loads `run`'s trajectory for `model`. Throws std::invalid_argument when the run has no
-  /// trajectory or its coordinates are not the model's.
-  void setRun(std::shared_ptr<const Model> model, const storage::RunRecord& run);
+  /// Loads `run`'s trajectory for `model`; `graph` (of the same cell; may be null) names its
+  /// segments in plain words (segment_labels.hpp), the graph names going to the tooltip.
+  /// Throws std::invalid_argument when the run has no trajectory or its coordinates are not
+  /// the model's.
+  void setRun(std::shared_ptr<const Model> model, const storage::RunRecord& run,
+              const Graph* graph = nullptr);
+  /// The plain-word label of the segment at the current time (empty without a run).
+  QString currentStep() const;
   void clear();
   bool hasRun() const { return trajectory_.has_value(); }
   double duration() const { return trajectory_ ? trajectory_->duration : 0.0; }
   /// Moves to `time` (clamped) and emits configurationAt.
   void seek(double time);
+  double currentTime() const { return current_; }
+  /// The graph name of the transition followed at the current time (empty when unlabelled or
+  /// no run is loaded).
+  std::string currentTransition() const;
 
  signals:
   void configurationAt(const Vector& q);
@@ -282,6 +340,8 @@ class TimelinePanel : public QWidget {
   void step();
   std::shared_ptr<const Model> model_;
   std::optional<storage::RunTrajectory> trajectory_;
+  TrajectoryExport samples_;        ///< the trajectory's times and segments, for the labels
+  std::vector<std::string> steps_;  ///< per sample; empty without a graph
   QSlider* slider_ = nullptr;
   QPushButton* play_ = nullptr;
   QComboBox* speed_ = nullptr;

@@ -14,6 +14,7 @@
 #include <QSplitter>
 #include <QTableWidget>
 #include <QTimer>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
@@ -21,6 +22,7 @@
 #include "afford/editor/commands.hpp"
 #include "afford/planning/parameters.hpp"
 #include "afford/planning/problem_builder.hpp"
+#include "afford/planning/segment_labels.hpp"
 #include "afford/storage/replay.hpp"
 #include "afford/storage/solve_run.hpp"
 #include "panels.hpp"
@@ -80,12 +82,33 @@ SolvePanel::SolvePanel(QWidget* parent) : QWidget(parent) {
   seed_ = new QSpinBox;
   seed_->setObjectName("seed");
   seed_->setRange(0, 1 << 30);
+  seed_->setToolTip(tr("The same seed and settings give the same run"));
   form->addRow(tr("seed"), seed_);
+  threads_ = new QSpinBox;
+  threads_->setObjectName("threads");
+  threads_->setRange(1, 64);
+  threads_->setToolTip(
+      tr("Planners racing with seeds seed, seed + 1, ...; the first to solve wins"));
+  form->addRow(tr("threads"), threads_);
   layout->addLayout(form);
+  // The planner's declared parameters: what most solves leave at their defaults.
+  advanced_ = new QToolButton;
+  advanced_->setObjectName("advancedToggle");
+  advanced_->setCheckable(true);
+  advanced_->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  advanced_->setArrowType(Qt::RightArrow);
+  advanced_->setAutoRaise(true);
+  layout->addWidget(advanced_);
   parametersBox_ = new QWidget;
+  parametersBox_->setObjectName("advancedParameters");
   parameters_ = new QFormLayout(parametersBox_);
-  parameters_->setContentsMargins(0, 0, 0, 0);
+  parameters_->setContentsMargins(12, 0, 0, 0);
+  parametersBox_->setVisible(false);
   layout->addWidget(parametersBox_);
+  connect(advanced_, &QToolButton::toggled, this, [this](bool open) {
+    advanced_->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
+    parametersBox_->setVisible(open);
+  });
   auto* buttons = new QHBoxLayout;
   solveButton_ = new QPushButton(tr("Solve"));
   solveButton_->setObjectName("solveButton");
@@ -113,6 +136,7 @@ SolvePanel::SolvePanel(QWidget* parent) : QWidget(parent) {
   });
   connect(timeLimit_, &QDoubleSpinBox::editingFinished, this, &SolvePanel::storeSettings);
   connect(seed_, &QSpinBox::editingFinished, this, &SolvePanel::storeSettings);
+  connect(threads_, &QSpinBox::editingFinished, this, &SolvePanel::storeSettings);
   std::vector<std::string> errors;
   const PluginRegistry& registry = studioPlugins(&errors);
   for (const auto& e : errors)
@@ -137,6 +161,7 @@ void SolvePanel::setDocument(StudioDocument* document) {
     planner_->setCurrentText(QString::fromStdString(s.planner));
   timeLimit_->setValue(s.timeLimit);
   seed_->setValue(int(s.seed));
+  threads_->setValue(s.threads);
   updating_ = false;
   rebuildParameters();
 }
@@ -210,7 +235,12 @@ void SolvePanel::rebuildParameters() {
       return v == byDefault ? std::string() : name + "=" + v;
     });
     parameters_->addRow(QString::fromStdString(spec.name), editor);
+    if (QWidget* label = parameters_->labelForField(editor))
+      label->setToolTip(QString::fromStdString(spec.help));
   }
+  advanced_->setText(tr("Advanced: %n parameter(s) of %1", nullptr, parameters_->rowCount())
+                         .arg(QString::fromStdString(planner)));
+  advanced_->setEnabled(parameters_->rowCount() > 0);
 }
 
 void SolvePanel::storeSettings() {
@@ -219,6 +249,7 @@ void SolvePanel::storeSettings() {
   s.planner = planner_->currentText().toStdString();
   s.timeLimit = timeLimit_->value();
   s.seed = std::uint64_t(seed_->value());
+  s.threads = threads_->value();
   s.plannerParameters.clear();
   for (const auto& assignment : assignments_)
     if (std::string a = assignment(); !a.empty()) s.plannerParameters.push_back(a);
@@ -508,6 +539,8 @@ TimelinePanel::TimelinePanel(QWidget* parent) : QWidget(parent) {
 void TimelinePanel::clear() {
   play_->setChecked(false);
   trajectory_.reset();
+  samples_ = TrajectoryExport();
+  steps_.clear();
   model_.reset();
   events_->clear();
   segment_->setText(tr("No run loaded: solve, or pick a solved run in the Runs panel."));
@@ -515,7 +548,8 @@ void TimelinePanel::clear() {
   setEnabled(false);
 }
 
-void TimelinePanel::setRun(std::shared_ptr<const Model> model, const storage::RunRecord& run) {
+void TimelinePanel::setRun(std::shared_ptr<const Model> model, const storage::RunRecord& run,
+                           const Graph* graph) {
   if (!run.trajectory)
     throw std::invalid_argument("run " + std::to_string(run.id) + " is " +
                                 storage::toString(run.status) + " and has no trajectory to play");
@@ -523,13 +557,25 @@ void TimelinePanel::setRun(std::shared_ptr<const Model> model, const storage::Ru
   play_->setChecked(false);
   model_ = std::move(model);
   trajectory_ = *run.trajectory;
+  samples_ = storage::trajectoryExportOf(run, std::string());
+  steps_.clear();
+  std::vector<std::string> eventNames(samples_.events.size());
+  if (graph) {
+    steps_ = sampleLabels(*graph, samples_);
+    eventNames = eventSteps(*graph, samples_);
+  }
   events_->clear();
-  for (const storage::RunGripperEvent& e : trajectory_->events) {
-    auto* item = new QListWidgetItem(
-        QString("%1 s  %2 %3 on %4")
-            .arg(e.time, 0, 'f', 2)
+  for (std::size_t k = 0; k < trajectory_->events.size(); ++k) {
+    const storage::RunGripperEvent& e = trajectory_->events[k];
+    const QString what =
+        QString("%1 %2 on %3")
             .arg(e.kind == GripperEvent::Kind::Close ? tr("close") : tr("open"))
-            .arg(QString::fromStdString(e.gripper), QString::fromStdString(e.handle)));
+            .arg(QString::fromStdString(e.gripper), QString::fromStdString(e.handle));
+    auto* item = new QListWidgetItem(k < eventNames.size() && !eventNames[k].empty()
+                                         ? QString("%1 s  %2 (%3)")
+                                               .arg(e.time, 0, 'f', 2)
+                                               .arg(QString::fromStdString(eventNames[k]), what)
+                                         : QString("%1 s  %2").arg(e.time, 0, 'f', 2).arg(what));
     item->setData(Qt::UserRole, e.time);
     events_->addItem(item);
   }
@@ -549,9 +595,22 @@ void TimelinePanel::seek(double time) {
   time_->setText(
       QString("%1 / %2 s").arg(current_, 0, 'f', 2).arg(trajectory_->duration, 0, 'f', 2));
   const std::string transition = storage::transitionAt(*trajectory_, current_);
-  segment_->setText(tr("following: ") +
-                    (transition.empty() ? tr("(unlabelled)") : QString::fromStdString(transition)));
+  const QString graphName =
+      transition.empty() ? tr("(unlabelled)") : QString::fromStdString(transition);
+  const QString step = currentStep();
+  // People read the step; the graph's name stays at hand for developers (tooltip).
+  segment_->setText(step.isEmpty() ? tr("following: ") + graphName : step);
+  segment_->setToolTip(tr("graph transition: ") + graphName);
   emit configurationAt(storage::configurationAt(*model_, *trajectory_, current_));
+}
+
+QString TimelinePanel::currentStep() const {
+  if (!trajectory_ || steps_.empty()) return {};
+  return QString::fromStdString(steps_.at(sampleAt(samples_, current_)));
+}
+
+std::string TimelinePanel::currentTransition() const {
+  return trajectory_ ? storage::transitionAt(*trajectory_, current_) : std::string();
 }
 
 void TimelinePanel::step() {

@@ -54,6 +54,7 @@ void Viewport::setScene(std::shared_ptr<render::Scene> scene) {
 
 void Viewport::setCamera(const render::Camera& camera) {
   camera_ = camera;
+  fitted_ = false;
   updateGizmoSize();
   refresh();
 }
@@ -71,6 +72,15 @@ void Viewport::fit(render::View view) {
   render::CameraFit fit;
   fit.view = view;
   setCamera(render::fitCamera(box, aspect(), fit, axes));
+  fitted_ = true;
+}
+
+void Viewport::centreOn(const Vector3& target) {
+  render::Camera c = camera_;
+  const Vector3 shift = target - c.target;
+  c.target += shift;
+  c.eye += shift;
+  setCamera(c);
 }
 
 void Viewport::fitLastView() {
@@ -283,6 +293,9 @@ void Viewport::mouseReleaseEvent(QMouseEvent* event) {
 
 void Viewport::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
+  // A fit made before the window got its size (a project opened at start) is made again;
+  // a camera the user moved is kept.
+  if (fitted_) fit(lastView_);
   updateGizmoSize();
 }
 

@@ -1,183 +1,13 @@
 // Offscreen smoke tests of afford-studio: the real main window on Qt's offscreen platform with
 // the software (OSMesa) viewport, on real project files, with the real planner plugins.
-#include <gtest/gtest.h>
-
-#include <QAction>
-#include <QApplication>
-#include <QCheckBox>
-#include <QComboBox>
-#include <QContextMenuEvent>
-#include <QDialog>
-#include <QDockWidget>
-#include <QDoubleSpinBox>
-#include <QElapsedTimer>
-#include <QImage>
-#include <QLabel>
-#include <QLineEdit>
-#include <QListWidget>
-#include <QMenu>
-#include <QMessageBox>
-#include <QMouseEvent>
-#include <QProcess>
-#include <QPushButton>
-#include <QSlider>
-#include <QSpinBox>
-#include <QStandardPaths>
-#include <QStatusBar>
-#include <QTableWidget>
-#include <QTimer>
-#include <QTreeWidget>
-#include <algorithm>
-#include <array>
-#include <cmath>
-#include <cstdint>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <map>
-#include <nlohmann/json.hpp>
-#include <set>
-
-#include "afford/cell/examples.hpp"
-#include "afford/editor/commands.hpp"
-#include "afford/editor/geometry.hpp"
-#include "afford/graph/graph.hpp"
-#include "afford/gui/main_window.hpp"
-#include "afford/gui/viewport.hpp"
-#include "afford/render/picking.hpp"
-#include "afford/storage/project_writer.hpp"
-#include "afford/storage/solve_run.hpp"
-#include "test_support.hpp"
-
-namespace fs = std::filesystem;
-using afford::gui::MainWindow;
+#include "studio_fixture.hpp"
 
 namespace {
 
-// Screenshots for docs/images/studio/ (the studio-screenshots target sets both variables).
-void keepScreenshot(const QImage& image, const std::string& name) {
-  const char* write = std::getenv("AFFORD_WRITE_SCREENSHOTS");
-  if (!write || std::string(write) != "1") return;
-  const char* dir = std::getenv("AFFORD_SCREENSHOT_DIR");
-  const fs::path folder = dir ? fs::path(dir) : fs::path(AFFORD_SOURCE_DIR) / "docs/images/studio";
-  fs::create_directories(folder);
-  ASSERT_TRUE(image.save(QString::fromStdString((folder / name).string()), "PNG"));
-}
-
-// Lets queued events and paints run.
-void settle() {
-  for (int i = 0; i < 5; ++i) {
-    QApplication::processEvents();
-    QApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);
-  }
-}
-
-// Waits until `done` holds, at most `seconds` (a bound on a hung solve, not a timing claim).
-template <class Condition>
-bool waitFor(Condition done, int seconds) {
-  QElapsedTimer clock;
-  clock.start();
-  while (!done()) {
-    if (clock.elapsed() > 1000 * seconds) return false;
-    QApplication::processEvents(QEventLoop::AllEvents, 50);
-  }
-  return true;
-}
-
-// Fraction of pixels of the central half of `image` that differ from its corner pixel (the
-// background).
-double centralCoverage(const QImage& image) {
-  const QRgb background = image.pixel(1, 1);
-  int differ = 0, total = 0;
-  for (int y = image.height() / 4; y < 3 * image.height() / 4; ++y)
-    for (int x = image.width() / 4; x < 3 * image.width() / 4; ++x, ++total)
-      differ += image.pixel(x, y) != background;
-  return double(differ) / total;
-}
-
-class StudioTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::path(testing::TempDir()) /
-           ("studio-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    project_ = (dir_ / "pick-place.afford").string();
-    afford::storage::writeProject(afford::exampleCell("pick-place"), afford::SolveSettings(),
-                                  project_, false);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  QTreeWidgetItem* treeItem(MainWindow& w, const QString& text, const QString& parentText) {
-    auto* tree = w.findChild<QTreeWidget*>("sceneTree");
-    for (QTreeWidgetItemIterator it(tree); *it; ++it)
-      if ((*it)->text(0) == text && (*it)->parent() && (*it)->parent()->text(0) == parentText)
-        return *it;
-    return nullptr;
-  }
-
-  // The tree item of a selection (kind as afford::gui::Selection::Kind, part, name).
-  QTreeWidgetItem* itemFor(MainWindow& w, int kind, const QString& part, const QString& name) {
-    auto* tree = w.findChild<QTreeWidget*>("sceneTree");
-    for (QTreeWidgetItemIterator it(tree); *it; ++it)
-      if ((*it)->data(0, Qt::UserRole).toInt() == kind &&
-          (*it)->data(0, Qt::UserRole + 1).toString() == part &&
-          (*it)->data(0, Qt::UserRole + 2).toString() == name)
-        return *it;
-    return nullptr;
-  }
-  bool select(MainWindow& w, int kind, const QString& part, const QString& name) {
-    QTreeWidgetItem* item = itemFor(w, kind, part, name);
-    if (!item) return false;
-    w.findChild<QTreeWidget*>("sceneTree")->setCurrentItem(item);
-    settle();
-    return true;
-  }
-  template <class T>
-  T* field(MainWindow& w, const QString& name) {
-    return w.findChild<T*>(name);
-  }
-
-  fs::path dir_;
-  std::string project_;
-};
-
-// Selection kinds of the scene tree (afford::gui::Selection::Kind).
-constexpr int kPart = 1, kLink = 2, kGripper = 3, kHandle = 4, kContact = 5;
-
-const afford::HandleAnnotation* handleNamed(const afford::CellDescription& cell,
-                                            const std::string& part, const std::string& name,
-                                            afford::PartAnnotations& storage) {
-  for (const auto& p : cell.parts)
-    if (p.prefix == part) {
-      storage = afford::annotationsOf(p);
-      for (const auto& h : storage.handles)
-        if (h.name == name) return &h;
-    }
-  return nullptr;
-}
-
-// Runs `action`, which opens a modal message box, and returns the box's text (the box is
-// closed from the event loop it runs).
-template <class Action>
-QString messageBoxTextOf(Action action) {
-  QString shown;
-  QTimer::singleShot(0, [&] {
-    waitFor([] { return qobject_cast<QMessageBox*>(QApplication::activeModalWidget()); }, 30);
-    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
-      shown = box->text();
-      box->accept();
-    }
-  });
-  action();
-  return shown;
-}
-
 TEST_F(StudioTest, OpensPickPlaceAndDrawsTheCell) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   settle();
   EXPECT_EQ(w.viewport()->backend(), afford::gui::ViewportBackend::Software);
   const QImage view = w.viewport()->grabFrame();
@@ -191,9 +21,9 @@ TEST_F(StudioTest, OpensPickPlaceAndDrawsTheCell) {
 }
 
 TEST_F(StudioTest, SelectingAHandleShowsItsValuesInTheInspector) {
-  MainWindow w;
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow({}, QSize(1280, 800));
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   QTreeWidgetItem* item = treeItem(w, "top", "Handles");
   ASSERT_NE(item, nullptr);
   w.findChild<QTreeWidget*>("sceneTree")->setCurrentItem(item);
@@ -212,10 +42,9 @@ TEST_F(StudioTest, SelectingAHandleShowsItsValuesInTheInspector) {
 }
 
 TEST_F(StudioTest, SolveStoresARunAndEnablesTheTimelineThenScrubbingMovesTheArm) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   auto* solve = w.findChild<QPushButton*>("solveButton");
   auto* timeline = w.findChild<QWidget*>("timelinePanel");
   ASSERT_NE(solve, nullptr);
@@ -287,9 +116,9 @@ TEST_F(StudioTest, ADamagedFileShowsAnErrorDialogAndKeepsTheWindow) {
 }
 
 TEST_F(StudioTest, UndoAndRedoAJointSliderThroughTheEditMenu) {
-  MainWindow w;
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow({}, QSize(1280, 800));
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   w.findChild<QTreeWidget*>("sceneTree")->setCurrentItem(treeItem(w, "arm", "Robots"));
   settle();
   const std::string joint = "arm/shoulder_pan_joint";
@@ -336,9 +165,9 @@ TEST_F(StudioTest, UndoAndRedoAJointSliderThroughTheEditMenu) {
 }
 
 TEST_F(StudioTest, EditingAHandleInTheInspectorIsAnUndoableEditorCommand) {
-  MainWindow w;
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow({}, QSize(1280, 800));
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   ASSERT_TRUE(select(w, kHandle, "box", "top"));
   afford::PartAnnotations a;
   const double clearance = handleNamed(w.document()->cell(), "box", "top", a)->clearance;
@@ -383,9 +212,9 @@ TEST_F(StudioTest, EditingAHandleInTheInspectorIsAnUndoableEditorCommand) {
 }
 
 TEST_F(StudioTest, ARefusedEditShowsTheErrorAndChangesNothing) {
-  MainWindow w;
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow({}, QSize(1280, 800));
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   ASSERT_TRUE(select(w, kHandle, "box", "top"));
   const std::uint64_t revision = w.document()->project().revision();
   auto* name = field<QLineEdit>(w, "handle.name");
@@ -398,10 +227,9 @@ TEST_F(StudioTest, ARefusedEditShowsTheErrorAndChangesNothing) {
 }
 
 TEST_F(StudioTest, AddingGrippersAndHandlesAndAcceptingASuggestion) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   ASSERT_TRUE(select(w, kLink, "box", "box/base_link"));
   field<QPushButton>(w, "suggestHandlesButton")->click();
   auto* list = field<QListWidget>(w, "handleSuggestions");
@@ -433,10 +261,9 @@ TEST_F(StudioTest, AddingGrippersAndHandlesAndAcceptingASuggestion) {
 }
 
 TEST_F(StudioTest, PosesPlaceAndGraspFromTheInspector) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   // The table's base pose.
   ASSERT_TRUE(select(w, kPart, "table", "table"));
   field<QDoubleSpinBox>(w, "base.x")->setValue(0.6);
@@ -491,10 +318,9 @@ void click(QWidget* widget, QPointF at) {
 }
 
 TEST_F(StudioTest, AContactSurfaceFromAFacePickOnTheTableTop) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   settle();
   afford::gui::Viewport* view = w.viewport();
   view->fit(afford::render::View::Top);
@@ -622,10 +448,9 @@ TEST_F(StudioTest, DiagnosticsListTheTaskProblemsAndAClickShowsTheObjectConcerne
 }
 
 TEST_F(StudioTest, GraphWeightsAndRulesAreEditedInTheGraphPanel) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   w.findChild<QDockWidget*>("GraphDock")->raise();
   settle();
   auto* weights = w.findChild<QTableWidget*>("graphWeights");
@@ -672,10 +497,9 @@ TEST_F(StudioTest, GraphWeightsAndRulesAreEditedInTheGraphPanel) {
 }
 
 TEST_F(StudioTest, TwoRunsAreComparedSideBySide) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   auto* solve = w.findChild<QPushButton*>("solveButton");
   auto* seed = w.findChild<QSpinBox*>("seed");
   ASSERT_NE(seed, nullptr);
@@ -843,9 +667,9 @@ TEST_F(StudioTest, ImportingTheUr5FromSharedData) {
   // Its meshes are package:// URIs, resolved through ROS_PACKAGE_PATH (as by afford edit).
   const QByteArray previous = qgetenv("ROS_PACKAGE_PATH");
   qputenv("ROS_PACKAGE_PATH", QByteArray::fromStdString(data.string()));
-  MainWindow w;
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow({}, QSize(1280, 800));
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   importThroughMenu(w, "actionImportRobot",
                     {{"importPrefix", "ur5"},
                      {"importFile", QString::fromStdString(urdf.string())},
@@ -861,9 +685,9 @@ TEST_F(StudioTest, ImportingTheUr5FromSharedData) {
 }
 
 TEST_F(StudioTest, AnImportOfAMissingFileIsRefusedWithItsName) {
-  MainWindow w;
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow({}, QSize(1280, 800));
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   const std::uint64_t revision = w.document()->project().revision();
   const QString missing = QString::fromStdString((dir_ / "nothing.urdf").string());
   QString shown;
@@ -919,18 +743,17 @@ TEST_F(StudioTest, TheStudioExecutableHandsOverToSoftwareWithoutOpenGl) {
 }
 
 TEST_F(StudioTest, OpenGlBackEndUnderXvfb) {
-  const QString xvfbRun = QStandardPaths::findExecutable("xvfb-run");
-  if (xvfbRun.isEmpty())
-    GTEST_SKIP() << "xvfb-run is not installed (package xvfb): the OpenGL "
-                    "back-end is not exercised";
+  XServer x;
+  if (const std::string why = x.start(); !why.empty())
+    GTEST_SKIP() << "no X server for the OpenGL back-end: " << why;
   const QString png = QString::fromStdString((dir_ / "window-gl.png").string());
   QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
   env.insert("QT_QPA_PLATFORM", "xcb");
+  env.insert("DISPLAY", QString::fromStdString(x.display()));
   QString output;
   int status = -1;
-  runStudio({xvfbRun, "-a", "-s", "-screen 0 1280x1024x24", AFFORD_STUDIO,
-             QString::fromStdString(project_), "--screenshot", png},
-            env, output, status);
+  runStudio({AFFORD_STUDIO, QString::fromStdString(project_), "--screenshot", png}, env, output,
+            status);
   EXPECT_EQ(status, 0) << output.toStdString();
   EXPECT_TRUE(output.contains("viewport: OpenGL")) << output.toStdString();
   const QImage image(png);
@@ -1013,10 +836,9 @@ TEST_F(StudioTest, CollidingPairsAreRedTheSunkBoxAndTheTableButNothingInPickPlac
 }
 
 TEST_F(StudioTest, ViewTogglesShowCollisionGeometryAndTheSelectionGlows) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   settle();
   auto* collision = w.findChild<QAction*>("actionShowCollision");
   ASSERT_NE(collision, nullptr);
@@ -1100,10 +922,9 @@ afford::SE3 initialPoseOf(MainWindow& w, const std::string& object) {
 }
 
 TEST_F(StudioTest, DraggingTheGizmoArrowMovesTheBoxAndOneUndoRestoresIt) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   settle();
   afford::gui::Viewport* view = w.viewport();
   EXPECT_EQ(view->gizmo(), nullptr);
@@ -1116,13 +937,17 @@ TEST_F(StudioTest, DraggingTheGizmoArrowMovesTheBoxAndOneUndoRestoresIt) {
   const double length = view->gizmo()->geometry().length;
   EXPECT_NEAR(length, 90.0 * metresPerPixel, 1e-9);  // 90 pixels whatever the zoom
   // and whatever the size of the view.
-  const QSize size = view->size();
-  view->resize(size.width(), size.height() / 2);
+  // The window made lower (the main window lays the view out: its height is what it gives).
+  const QSize size = view->size(), windowSize = w.size();
+  w.resize(windowSize.width(), windowSize.height() - size.height() / 2);
   settle();
+  ASSERT_LT(view->height(), size.height());
   EXPECT_NEAR(view->gizmo()->geometry().length, 90.0 * view->worldPerPixel(before.t), 1e-9);
-  EXPECT_NEAR(view->gizmo()->geometry().length, 2.0 * length, 0.02 * length);
-  view->resize(size);
+  EXPECT_NEAR(view->gizmo()->geometry().length, length * size.height() / view->height(),
+              0.02 * length);
+  w.resize(windowSize);
   settle();
+  ASSERT_EQ(view->size(), size);
   ASSERT_NEAR(view->gizmo()->geometry().length, length, 1e-9);
   keepScreenshot(w.grab().toImage(), "gizmo.png");
 
@@ -1178,10 +1003,9 @@ TEST_F(StudioTest, DraggingTheGizmoArrowMovesTheBoxAndOneUndoRestoresIt) {
 }
 
 TEST_F(StudioTest, ARotateDragWithA15DegreeStepTurnsTheBoxByAMultipleOf15Degrees) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   ASSERT_TRUE(select(w, kPart, "box", "box"));
   afford::gui::Viewport* view = w.viewport();
   const afford::SE3 before = initialPoseOf(w, "box");
@@ -1214,10 +1038,9 @@ TEST_F(StudioTest, ARotateDragWithA15DegreeStepTurnsTheBoxByAMultipleOf15Degrees
 }
 
 TEST_F(StudioTest, DraggingAHandleGizmoEditsTheHandlePose) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   ASSERT_TRUE(select(w, kHandle, "box", "top"));
   afford::gui::Viewport* view = w.viewport();
   ASSERT_NE(view->gizmo(), nullptr);
@@ -1288,10 +1111,9 @@ TEST_F(StudioTest, DraggingAHandleGizmoEditsTheHandlePose) {
 }
 
 TEST_F(StudioTest, SnapOntoSupportFromTheViewportContextMenuPlacesTheSelectedObject) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   ASSERT_TRUE(select(w, kPart, "box", "box"));
   // Lifted 10 cm above the table and moved.
   afford::SE3 lifted = initialPoseOf(w, "box");
@@ -1325,10 +1147,9 @@ TEST_F(StudioTest, SnapOntoSupportFromTheViewportContextMenuPlacesTheSelectedObj
 }
 
 TEST_F(StudioTest, DraggingTheGizmoOfTheEnvironmentMovesItsBasePose) {
-  MainWindow w;
-  w.resize(1280, 860);
-  w.show();
-  ASSERT_TRUE(w.openFile(QString::fromStdString(project_)));
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
   ASSERT_TRUE(select(w, kPart, "table", "table"));
   afford::gui::Viewport* view = w.viewport();
   ASSERT_NE(view->gizmo(), nullptr);

@@ -65,4 +65,38 @@ std::vector<FrameIndex> collidingBodies(const std::vector<CollidingPair>& pairs)
   return bodies;
 }
 
+namespace {
+const Problem& checkedProblem(const std::shared_ptr<const Problem>& problem) {
+  if (!problem || !problem->graph || !problem->collision)
+    throw std::invalid_argument(
+        "ReplayCollisions: the problem is null or has no graph or collision model");
+  return *problem;
+}
+}  // namespace
+
+ReplayCollisions::ReplayCollisions(std::shared_ptr<const Problem> problem)
+    : problem_(std::move(problem)),
+      filters_(*checkedProblem(problem_).graph, *problem_->collision),
+      cdata_(*problem_->collision),
+      data_(*problem_->model) {}
+
+ReplayCollisions::~ReplayCollisions() = default;
+
+std::vector<FrameIndex> ReplayCollisions::collidingBodies(const Model& model, const Vector& q,
+                                                          const std::string& transition,
+                                                          double touchTolerance) {
+  CollidingPairsOptions options;
+  options.touchTolerance = touchTolerance;
+  if (const auto t =
+          transition.empty() ? std::nullopt : problem_->graph->findTransition(transition))
+    options.ignoredPairs = &filters_.transition(*t);
+  std::vector<FrameIndex> bodies;
+  for (const CollidingPair& p : collidingPairs(*problem_->collision, cdata_, data_, q, options))
+    for (const std::string* name : {&p.name1, &p.name2})
+      if (const auto f = model.findFrame(*name)) bodies.push_back(*f);
+  std::sort(bodies.begin(), bodies.end());
+  bodies.erase(std::unique(bodies.begin(), bodies.end()), bodies.end());
+  return bodies;
+}
+
 }  // namespace afford::render

@@ -95,7 +95,13 @@ void makeUnlit(osg::StateSet* s) {
 
 void makeTranslucent(osg::StateSet* s) {
   s->setMode(GL_BLEND, osg::StateAttribute::ON);
-  s->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
+  // Colour: source over destination. Alpha: "over" as well (1 over an opaque background stays
+  // 1). The plain (SRC_ALPHA, ONE_MINUS_SRC_ALPHA) for alpha too would leave a^2 + (1 - a)
+  // behind a translucent surface, and a QOpenGLWidget's framebuffer is read and composited as
+  // premultiplied alpha: colours above that alpha overflow when un-premultiplied (a yellow
+  // clearance sphere came out blue, green contacts magenta, the ghost red and cyan).
+  s->setAttributeAndModes(
+      new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA));
   // Translucent surfaces do not hide what is behind them: no depth writes, drawn last.
   s->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false));
   s->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);

@@ -12,6 +12,7 @@
 #include <QString>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "afford/gui/studio_document.hpp"
 
@@ -30,7 +31,8 @@ struct Data;
 
 namespace afford::render {
 class Scene;
-}
+class ReplayCollisions;
+}  // namespace afford::render
 
 namespace afford::gui {
 
@@ -62,6 +64,24 @@ class MainWindow : public QMainWindow {
   /// The scene the viewport shows (null without a document).
   const std::shared_ptr<render::Scene>& scene() const { return scene_; }
 
+  /// Interactive (the default): errors open a message box. Not interactive (scripted
+  /// screenshots): no modal dialog ever opens; errors go to standard error and lastError().
+  void setInteractive(bool interactive) { interactive_ = interactive; }
+  bool interactive() const { return interactive_; }
+  /// The text of the last error shown (empty when none).
+  const QString& lastError() const { return lastError_; }
+  /// Selects run `id` in the Runs panel (the timeline and the graph panel follow). Returns
+  /// false when the document has no such run.
+  bool showRun(qint64 id);
+  /// The document's run numbers, for messages ("runs 1, 2, 3" or "no runs").
+  QString runList() const;
+  /// Moves the timeline to `time` seconds of the run it shows. Returns false when it shows
+  /// none.
+  bool showRunAt(double time);
+  /// Brings the panel `name` (graph, task, solve or runs) to the front. Returns false for
+  /// another name.
+  bool raisePanel(const QString& name);
+
  protected:
   void closeEvent(QCloseEvent* event) override;
 
@@ -82,8 +102,12 @@ class MainWindow : public QMainWindow {
   /// Makes the tree item of `selection` current (the inspector follows); none: no change.
   void selectItem(const Selection& selection);
   void showConfiguration(const Vector& q);
+  /// View > Follow the gripper: centres the view on the gripper that moved most since the
+  /// last frame.
+  void followGripper();
   /// Colliding pairs in red: the bodies of render::collidingPairs at the scene's configuration
-  /// (touching within 1e-6 m is not colliding) highlighted.
+  /// (touching within 1e-6 m is not colliding) highlighted; while a run replays, without the
+  /// pairs the transition being followed allows (render::ReplayCollisions).
   void updateCollisions();
   /// The selection's bodies glow (a part: all its bodies; a link; an annotation: its link).
   void updateSelectionGlow();
@@ -132,6 +156,9 @@ class MainWindow : public QMainWindow {
   QAction* showCollision_ = nullptr;
   QAction* showApproach_ = nullptr;
   QAction* gizmoLocalAxes_ = nullptr;
+  QAction* followGripper_ = nullptr;
+  std::vector<Vector3> followed_;  ///< gripper positions at the last followed frame
+  std::size_t followedIndex_ = 0;
   QComboBox* snapTranslation_ = nullptr;
   QComboBox* snapRotation_ = nullptr;
   /// For the colliding pairs: built with the document's model (the same Model pointer).
@@ -139,9 +166,13 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<CollisionModel> collision_;
   std::unique_ptr<CollisionData> collisionData_;
   std::unique_ptr<Data> collisionKinematics_;
+  /// Built on the document's graph problem on first replay; dropped when it changes.
+  std::unique_ptr<render::ReplayCollisions> replayCollisions_;
   bool gizmoDragOpen_ = false;  ///< a gizmo drag executed a command not yet closed
   QLabel* backendLabel_ = nullptr;
   bool replaying_ = false;  ///< the viewport shows a run's configuration, not the initial one
+  bool interactive_ = true;
+  QString lastError_;
 };
 
 }  // namespace afford::gui

@@ -67,8 +67,13 @@ class Viewport : public QWidget {
   void setCamera(const render::Camera& camera);
   /// Frames the scene from a named view (5 % margin), as `afford render --view` does.
   void fit(render::View view);
-  /// Fits again from the last named view (after the scene changed size).
+  /// Fits again from the last named view (after the scene changed size). Until the camera is
+  /// moved otherwise, a resize of the view fits again (the whole scene stays in the picture).
   void fitLastView();
+  /// Whether the camera is as the last fit left it (no orbit, pan, zoom or setCamera since).
+  bool fitted() const { return fitted_; }
+  /// Moves the camera so that it looks at `target` from the same direction and distance.
+  void centreOn(const Vector3& target);
   /// Frames the bodies named (prefixed body frame names) from the current view direction;
   /// names not drawn are ignored. Returns whether one was found.
   bool frameBodies(const std::vector<std::string>& frames);
@@ -140,6 +145,7 @@ class Viewport : public QWidget {
   std::shared_ptr<render::Scene> scene_;
   render::Camera camera_;
   render::View lastView_ = render::View::Iso;
+  bool fitted_ = false;
   struct Lights;
   std::unique_ptr<Lights> lights_;
   void updateGizmoSize();

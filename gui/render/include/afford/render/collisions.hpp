@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "afford/collision/collision.hpp"
+#include "afford/planning/collision_filter.hpp"
+#include "afford/planning/planner.hpp"
 
 namespace afford::render {
 
@@ -51,5 +53,35 @@ std::vector<CollidingPair> collidingPairs(const CollisionModel& cmodel, Collisio
 
 /// The bodies of the pairs, sorted, each once.
 std::vector<FrameIndex> collidingBodies(const std::vector<CollidingPair>& pairs);
+
+/// The colliding bodies while a run replays: the pairs the transition being followed allows
+/// are left out as the planner left them out (CollisionFilters: a held object against its
+/// gripper and the fingers touching it, objects resting where they are, an object leaving or
+/// reaching its support), so the box a gripper carries is not red. Built on a Problem of the
+/// cell (its graph, collision model and Model); the configurations and bodies are those of
+/// another build of the same cell (the studio's document), matched by body name.
+///
+/// Thread safety: not thread-safe (scratch inside); one per viewer.
+class ReplayCollisions {
+ public:
+  /// Throws std::invalid_argument for a null problem or one without a graph or collision model.
+  explicit ReplayCollisions(std::shared_ptr<const Problem> problem);
+  ~ReplayCollisions();
+
+  /// The bodies of `model` (the scene's; nq as the problem's) colliding at q along the
+  /// transition named `transition`; an empty or unknown name checks every active pair, as
+  /// collidingPairs does. `touchTolerance` as CollidingPairsOptions. Sorted, each once.
+  /// Throws std::invalid_argument for a q the problem's model does not take.
+  std::vector<FrameIndex> collidingBodies(const Model& model, const Vector& q,
+                                          const std::string& transition,
+                                          double touchTolerance = 1e-6);
+  const Problem& problem() const { return *problem_; }
+
+ private:
+  std::shared_ptr<const Problem> problem_;
+  CollisionFilters filters_;
+  CollisionData cdata_;
+  Data data_;
+};
 
 }  // namespace afford::render

@@ -541,7 +541,7 @@ void addEditCommand(CLI::App& app) {
       ->add_option("index", o.at)
       ->required();
 
-  auto* sp =
+  auto* proj =
       sub(edit, "set-projection", "Set projection tolerance and solver settings (given only)", [] {
         return applyOne([](const ed::Project& project) {
           const TaskModel& t = project.cell().task;
@@ -551,10 +551,10 @@ void addEditCommand(CLI::App& app) {
               o.projectionIterations ? o.projectionIterations : t.maxProjectionIterations);
         });
       });
-  sp->add_option("--tolerance", o.tolerance,
+  proj->add_option("--tolerance", o.tolerance,
                  "Largest move of the given values when projecting initial/goal");
-  sp->add_option("--error-threshold", o.errorThreshold, "Newton error threshold");
-  sp->add_option("--max-iterations", o.projectionIterations, "Newton iteration cap");
+  proj->add_option("--error-threshold", o.errorThreshold, "Newton error threshold");
+  proj->add_option("--max-iterations", o.projectionIterations, "Newton iteration cap");
 
   sub(edit, "undo", "Undo the last command of the log", [] {
     return withProject([](ed::Project& project) {

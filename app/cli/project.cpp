@@ -139,23 +139,18 @@ nlohmann::json taskJson(const TaskModel& task, const Problem& problem) {
 
 void printTask(const nlohmann::json& t) {
   std::cout << "  initial state: " << t["initial_state"].get<std::string>()
-            << "
-      goal state : " << t[" goal_state
-                   "].get<std::string>() << "
-                   ";
-                   for (const auto& [joint, values] : t["goal_configuration"].items()) {
+            << "\n  goal state:    " << t["goal_state"].get<std::string>() << "\n";
+  for (const auto& [joint, values] : t["goal_configuration"].items()) {
     std::cout << "  goal configuration " << joint << ":";
     for (const auto& v : values) std::cout << " " << v.get<double>();
-    std::cout << "
-                 ";
+    std::cout << "\n";
   }
   for (const auto& l : t["locked_joints"]) {
     std::cout << "  locked " << l["joint"].get<std::string>() << " at";
     for (const auto& v : l["value"]) std::cout << " " << v.get<double>();
     std::cout << (l["states"].empty() ? " in every state" : " in");
     for (const auto& s : l["states"]) std::cout << " '" << s.get<std::string>() << "'";
-    std::cout << "
-                 ";
+    std::cout << "\n";
   }
   for (const auto& r : t["state_rules"]) {
     std::cout << "  state rule " << (r["allow"].get<bool>() ? "allow" : "forbid") << ":";
@@ -171,9 +166,7 @@ void printTask(const nlohmann::json& t) {
             << ", iteration cap "
             << (p["max_iterations"].is_null() ? std::string("default") : p["max_iterations"].dump())
             << "; initial moved " << p["initial_moved"].get<double>() << ", goal moved "
-            << p["goal_moved"].get<double>()
-            << "
-               ";
+            << p["goal_moved"].get<double>() << "\n";
 }
 
 int runInfo(const FileOptions& o) {

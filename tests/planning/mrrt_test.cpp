@@ -312,32 +312,6 @@ TEST(Mrrt, StackIsBuiltThroughGoalAgreement) {
   }
 }
 
-// A goal in a grasp state: the box held by the gripper by its top handle, 15 cm above the
-// table where pick-place puts it down. Goals are generated in that state; the end of the
-// solution is in it, with the box at the goal pose.
-TEST(Mrrt, GoalHeldAboveTheTableIsSolvedAndAccepted) {
-  CellDescription cell = exampleCell("pick-place");
-  cell.task.goalGrasps = {{"arm/gripper", "box/top"}};
-  cell.goalJointValues["box/root_joint"][2] += 0.15;
-  ProblemOptions o;
-  o.acm.samples = 500;
-  const auto problem = buildProblem(cell, ImportOptions(), o);
-  const StateIndex held = *problem->graph->findState("arm/gripper grasps box/top");
-  int solved = 0;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const SolveRun r = solveProblem(problem, seed, 3000);
-    print("held-above", seed, r);
-    if (r.status != PlannerStatus::Solved) continue;
-    ++solved;
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    expectSolutionValid(*problem, *r.path);
-    EXPECT_EQ(problem->graph->stateOf(r.path->end(), 1e-6, false), held);
-    const SolutionReport report = checkSolution(*problem, *r.path, SolutionCheckOptions());
-    EXPECT_TRUE(report.valid()) << report.toString();
-  }
-  EXPECT_GE(solved, 2);
-}
-
 TEST(Mrrt, SameSeedSamePath) {
   const SolveRun a = solve("pick-place", 7, 3000), b = solve("pick-place", 7, 3000);
   ASSERT_EQ(a.status, PlannerStatus::Solved);

@@ -196,3 +196,8 @@ add_custom_target(studio-screenshots
   DEPENDS afford_studio_tests
   COMMENT "Writing docs/images/studio/*.png"
   VERBATIM)
+# mrrt's pieces (plugins/mrrt/lib) on built-in examples, linked from its static library.
+add_executable(afford_mrrt_lib_tests planning/mrrt_lib_test.cpp)
+target_link_libraries(afford_mrrt_lib_tests PRIVATE afford::mrrt_lib afford_test_support
+  GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_mrrt_lib_tests DISCOVERY_MODE PRE_TEST)

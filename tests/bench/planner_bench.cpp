@@ -43,7 +43,7 @@ constexpr double kSeedTimeLimit = 60.0;  // seconds
 // about 6 minutes, and the waypoints ablation, last, gets what is left (up to 60 s per seed).
 constexpr double kTotalBudget = 1800.0;
 constexpr int kBenchmarks =
-    10;  // registered below: shares of the budget (a filter leaves some unused)
+    13;  // registered below: shares of the budget (a filter leaves some unused)
 
 const Clock::time_point kStart = Clock::now();
 
@@ -177,6 +177,20 @@ void BM_MrrtPickPlaceNoWaypoints(benchmark::State& state) {
     state.counters["median_ratio_no_waypoints"] = s.medianAllSeconds / pickPlaceDiscretizedMedian;
 }
 
+// Ablations formerly run in the unit tests (tests/planning/mrrt_test.cpp keeps six seeds of
+// the first): leaf tracking on flip-crossed, both sides with goal_bias 0 (a goal-biased
+// sample's projection can land in the other component's leaf, which would blur what is
+// ablated); goal-leaf bias on stack.
+void BM_MrrtFlipCrossedGoalBias0(benchmark::State& state) {
+  runSeeds(state, "flip-crossed", true, {"goal_bias=0"});
+}
+void BM_MrrtFlipCrossedNoLeafTracking(benchmark::State& state) {
+  runSeeds(state, "flip-crossed", true, {"goal_bias=0", "leaf_tracking=false"});
+}
+void BM_MrrtStackNoGoalLeafBias(benchmark::State& state) {
+  runSeeds(state, "stack", true, {"goal_leaf_bias=0"});
+}
+
 // The same planner on a cell of third-party models: docs/examples/ur5-box.yaml (the UR5 of
 // example-robot-data moves the hpp_tutorial box 0.5 m along the hpp_tutorial table), with the
 // scene's planner parameters. Skipped when ../shared/data is absent.
@@ -217,6 +231,9 @@ BENCHMARK(BM_MrrtHandover)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecon
 BENCHMARK(BM_MrrtUr5BoxSharedData)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtPickPlaceDiscretized)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_MrrtPickPlaceNoWaypoints)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_MrrtFlipCrossedGoalBias0)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_MrrtFlipCrossedNoLeafTracking)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_MrrtStackNoGoalLeafBias)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace afford

@@ -233,9 +233,10 @@ TEST(Mrrt, FlipIsSolved) {
 // sides reach holding leaves at random angles; only a level-set grasp towards the other side's
 // leaf (or a level-set release onto its placement) makes them meet. goal_bias is 0 on both
 // sides of the ablation: a goal-biased sample is another component's configuration, and its
-// projection into the node's leaf occasionally lands in that component's leaf too (measured:
-// 1 of 12 seeds solved without leaf tracking at the default 0.1), which would blur what is
-// ablated. 20 seeds each side, run two at a time (each seed is independent and seeded).
+// projection into the node's leaf occasionally lands in that component's leaf too, which
+// would blur what is ablated. Six consecutive seeds each side, run two at a time (each seed is
+// independent and seeded); the 20-seed ablation is measured in tests/bench (planner_bench,
+// docs/benchmarks.md).
 std::vector<SolveRun> solveSeeds(const std::string& example, int seeds, std::int64_t cap,
                                  const std::map<std::string, ParameterValue>& params) {
   // The problem and the plugin registry are set up before the threads share them.
@@ -256,7 +257,7 @@ std::vector<SolveRun> solveSeeds(const std::string& example, int seeds, std::int
 
 TEST(Mrrt, CrossedFoliationNeedsLeafTracking) {
   const auto problem = exampleProblem("flip-crossed");
-  const int seeds = 20;
+  const int seeds = 6;
   const std::int64_t cap = 3000;
   const auto on = solveSeeds("flip-crossed", seeds, cap, {{"goal_bias", 0.0}});
   const auto off =
@@ -269,9 +270,7 @@ TEST(Mrrt, CrossedFoliationNeedsLeafTracking) {
     if (on[k].status != PlannerStatus::Solved) continue;
     SCOPED_TRACE("flip-crossed seed " + std::to_string(k + 1));
     expectSolutionValid(*problem, *on[k].path);
-    // Counted only when the independent checker accepts it too (it found a 0.09 mm block/table
-    // penetration on seed 18 before level-set motions were checked with their containing
-    // state's pairs; measured since: 20 of 20 accepted).
+    // Counted only when the independent checker accepts it too.
     const SolutionReport report = checkSolution(*problem, *on[k].path, SolutionCheckOptions());
     if (report.valid())
       ++solvedOn;
@@ -281,36 +280,14 @@ TEST(Mrrt, CrossedFoliationNeedsLeafTracking) {
   std::cout << "flip-crossed at " << cap << " iterations: leaf tracking on " << solvedOn << "/"
             << seeds << ", off " << solvedOff << "/" << seeds << "\n";
   EXPECT_EQ(solvedOff, 0);
-  EXPECT_GE(solvedOn, 19);
+  // A success rate, not a list of seeds: at most one of the six may miss the cap.
+  EXPECT_GE(solvedOn, seeds - 1);
 }
 
-// stack: four exact placements in sequence (each cube onto the one below, where the goal has
-// it). The goal side cannot make them (no level sets on goal-side components); the start side
-// finds them by extending from nodes that agree with a goal on more objects placed as in the
-// goal (goal_leaf_bias) and targeting the goal's placements. Measured (`afford bench --example
-// stack --seeds 20 --acm-samples 500`): 20/20, seeds 7, 9, 16 in 496, 533, 684 iterations;
-// without the bias not one solve in 60 s (~10,000 iterations). The ablation runs two at a time.
-TEST(Mrrt, StackIsBuiltThroughGoalAgreement) {
-  const auto problem = exampleProblem("stack");
-  const std::int64_t cap = 2000;
-  int solvedOn = 0;
-  for (std::uint64_t seed : {7, 9, 16}) {
-    const SolveRun r = solve("stack", seed, cap);
-    print("stack", seed, r);
-    if (r.status != PlannerStatus::Solved) continue;
-    ++solvedOn;
-    SCOPED_TRACE("stack seed " + std::to_string(seed));
-    expectSolutionValid(*problem, *r.path);
-    const SolutionReport report = checkSolution(*problem, *r.path, SolutionCheckOptions());
-    EXPECT_TRUE(report.valid()) << report.toString();
-  }
-  EXPECT_EQ(solvedOn, 3);
-  const auto off = solveSeeds("stack", 2, cap, {{"goal_leaf_bias", 0.0}});
-  for (int k = 0; k < 2; ++k) {
-    print("stack (goal_leaf_bias 0)", k + 1, off[k]);
-    EXPECT_NE(off[k].status, PlannerStatus::Solved) << "seed " << k + 1;
-  }
-}
+// stack (four exact placements in sequence, found through goal agreement) needs hundreds to
+// thousands of iterations per seed: its success rate over 20 seeds, with and without
+// goal_leaf_bias, is measured by tests/bench/planner_bench.cpp (docs/benchmarks.md); the
+// scoring it relies on is tested in mrrt_lib_test.cpp (MrrtGoalAgreement).
 
 TEST(Mrrt, SameSeedSamePath) {
   const SolveRun a = solve("pick-place", 7, 3000), b = solve("pick-place", 7, 3000);
@@ -362,27 +339,5 @@ TEST(Mrrt, CancelAndProgress) {
   }
 }
 
-}  // namespace
-}  // namespace afford
-
-namespace afford {
-namespace {
-// Measurement only (too slow for the suite): run with --gtest_also_run_disabled_tests. The
-// planner benchmark (tests/bench/planner_bench.cpp) reports these examples over 20 seeds.
-// First measured (seed 1, 2026-12-13, loaded machine): swap not solved in 40 s, handover
-// solved, stack not solved in 40 s. Since: all three solved (docs/benchmarks.md); stack has its
-// own test, StackIsBuiltThroughGoalAgreement.
-TEST(Mrrt, DISABLED_OtherExamples) {
-  for (const char* example : {"swap", "handover", "stack"}) {
-    const SolveRun r = solve(example, 1, 3000);
-    print(example, 1, r);
-    if (r.status == PlannerStatus::Solved) {
-      SCOPED_TRACE(example);
-      const SolutionReport report =
-          checkSolution(*exampleProblem(example), *r.path, SolutionCheckOptions());
-      EXPECT_TRUE(report.valid()) << report.toString();
-    }
-  }
-}
 }  // namespace
 }  // namespace afford

@@ -126,6 +126,12 @@ class NearestNeighbors {
                     const NeighborFilter& keep = {}) const;
 
  protected:
+  /// A point as implementations store it, by slot.
+  struct Point {
+    int id;
+    Vector q;
+    bool removed = false;
+  };
   /// `slot` numbers points 0, 1, 2... in insertion order (stable until rebuild or clear).
   virtual void doAdd(int slot, int id, const Vector& q) = 0;
   virtual void doRemove(int slot) = 0;
@@ -158,11 +164,6 @@ class LinearNearestNeighbors final : public NearestNeighbors {
                const NeighborFilter& keep) const override;
 
  private:
-  struct Point {
-    int id;
-    Vector q;
-    bool removed = false;
-  };
   std::vector<Point> points_;
 };
 
@@ -197,11 +198,6 @@ class GnatNearestNeighbors final : public NearestNeighbors {
                const NeighborFilter& keep) const override;
 
  private:
-  struct Point {
-    int id;
-    Vector q;
-    bool removed = false;
-  };
   struct Node {
     std::vector<int> bucket;    ///< leaf: point indices
     std::vector<int> pivots;    ///< internal: point indices, one per child

@@ -269,3 +269,8 @@ target_link_libraries(afford_slurm_tests PRIVATE afford_test_support afford::cam
   SQLite::SQLite3 GTest::gtest_main afford::warnings)
 add_dependencies(afford_slurm_tests afford)
 gtest_discover_tests(afford_slurm_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 90)
+# mrrt's pieces (plugins/mrrt/lib) on built-in examples, linked from its static library.
+add_executable(afford_mrrt_lib_tests planning/mrrt_lib_test.cpp)
+target_link_libraries(afford_mrrt_lib_tests PRIVATE afford::mrrt_lib afford_test_support
+  GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_mrrt_lib_tests DISCOVERY_MODE PRE_TEST)

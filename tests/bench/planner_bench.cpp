@@ -177,7 +177,7 @@ void BM_MrrtPickPlaceNoWaypoints(benchmark::State& state) {
     state.counters["median_ratio_no_waypoints"] = s.medianAllSeconds / pickPlaceDiscretizedMedian;
 }
 
-// Ablations formerly run in the unit tests (tests/planning/mrrt_test.cpp keeps six seeds of
+// Ablations formerly run in the unit tests (tests/planning/mrrt_test.cpp keeps four seeds of
 // the first): leaf tracking on flip-crossed, both sides with goal_bias 0 (a goal-biased
 // sample's projection can land in the other component's leaf, which would blur what is
 // ablated); goal-leaf bias on stack.

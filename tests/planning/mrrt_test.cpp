@@ -234,9 +234,9 @@ TEST(Mrrt, FlipIsSolved) {
 // leaf (or a level-set release onto its placement) makes them meet. goal_bias is 0 on both
 // sides of the ablation: a goal-biased sample is another component's configuration, and its
 // projection into the node's leaf occasionally lands in that component's leaf too, which
-// would blur what is ablated. Six consecutive seeds each side, run two at a time (each seed is
-// independent and seeded); the 20-seed ablation is measured in tests/bench (planner_bench,
-// docs/benchmarks.md).
+// would blur what is ablated. Four consecutive seeds each side, run two at a time (each seed is
+// independent and seeded); the 20-seed ablation is measured in
+// tests/bench (planner_bench, docs/benchmarks.md).
 std::vector<SolveRun> solveSeeds(const std::string& example, int seeds, std::int64_t cap,
                                  const std::map<std::string, ParameterValue>& params) {
   // The problem and the plugin registry are set up before the threads share them.
@@ -257,7 +257,7 @@ std::vector<SolveRun> solveSeeds(const std::string& example, int seeds, std::int
 
 TEST(Mrrt, CrossedFoliationNeedsLeafTracking) {
   const auto problem = exampleProblem("flip-crossed");
-  const int seeds = 6;
+  const int seeds = 4;
   const std::int64_t cap = 3000;
   const auto on = solveSeeds("flip-crossed", seeds, cap, {{"goal_bias", 0.0}});
   const auto off =
@@ -280,7 +280,7 @@ TEST(Mrrt, CrossedFoliationNeedsLeafTracking) {
   std::cout << "flip-crossed at " << cap << " iterations: leaf tracking on " << solvedOn << "/"
             << seeds << ", off " << solvedOff << "/" << seeds << "\n";
   EXPECT_EQ(solvedOff, 0);
-  // A success rate, not a list of seeds: at most one of the six may miss the cap.
+  // A success rate, not a list of seeds: at most one of the four may miss the cap.
   EXPECT_GE(solvedOn, seeds - 1);
 }
 

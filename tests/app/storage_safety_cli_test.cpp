@@ -133,7 +133,9 @@ TEST_F(StorageSafetyCli, ConcurrentEditPairsLoseNoUpdate) {
   constexpr int kPairs = 20;
   int bothSucceeded = 0;
   for (int pair = 0; pair < kPairs; ++pair) {
-    const std::string a = "p" + std::to_string(pair) + "a", b = "p" + std::to_string(pair) + "b";
+    // std::string(...) + : GCC 12 warns falsely (-Wrestrict) on "literal" + std::to_string.
+    const std::string a = std::string("p") + std::to_string(pair) + "a",
+                      b = std::string("p") + std::to_string(pair) + "b";
     const pid_t first = spawn({"edit", file, "set-rule", a, ".*", "allow"});
     const pid_t second = spawn({"edit", file, "set-rule", b, ".*", "allow"});
     const int s1 = waitFor(first), s2 = waitFor(second);
@@ -146,7 +148,7 @@ TEST_F(StorageSafetyCli, ConcurrentEditPairsLoseNoUpdate) {
   for (const GraphRule& r : cell.graphRules) names.insert(r.grippers);
   int lost = 0;
   for (int pair = 0; pair < kPairs; ++pair)
-    for (const char* side : {"a", "b"}) lost += !names.count("p" + std::to_string(pair) + side);
+    for (const char* side : {"a", "b"}) lost += !names.count(std::string("p") + std::to_string(pair) + side);
   EXPECT_EQ(lost, 0);
   EXPECT_EQ(cell.graphRules.size(), before + 2 * kPairs);
   EXPECT_EQ(storage::ProjectDatabase::open(file).loadCommandLog().size(), 2u * kPairs + 1);
@@ -430,7 +432,7 @@ TEST_F(StorageSafetyCli, KilledEditsAndSolvesLoseNothingCommitted) {
   int killedMidway = 0;
   for (int trial = 0; trial < kKills; ++trial) {
     const bool editing = trial % 2 == 0;
-    const std::string rule = "k" + std::to_string(trial);
+    const std::string rule = std::string("k") + std::to_string(trial);
     const pid_t pid =
         editing
             ? spawn({"edit", file, "set-rule", rule, ".*", "allow"})
@@ -459,7 +461,9 @@ TEST_F(StorageSafetyCli, KilledEditsAndSolvesLoseNothingCommitted) {
   for (const auto& r : runsOf(file)) {
     const std::string status = r["status"];
     EXPECT_TRUE(status == "solved" || status == "interrupted" || status == "running") << r.dump();
-    if (status == "solved") EXPECT_TRUE(r["has_trajectory"].get<bool>()) << r.dump();
+    if (status == "solved") {
+      EXPECT_TRUE(r["has_trajectory"].get<bool>()) << r.dump();
+    }
   }
   std::cout << kKills << " kills during edits and solves (" << killedMidway
             << " while running): 0 integrity failures, run 1 intact, " << finished.size()

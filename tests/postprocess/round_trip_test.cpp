@@ -200,7 +200,7 @@ class ProgramRoundTrip : public ::testing::Test {
       storage::writeProject(cell, settings, ex.project.string(), true);
       auto db = storage::ProjectDatabase::open(ex.project);
       const auto stored = storage::solveAndStore(
-          db, *registry_, buildSolveProblem(cell, 500, settings.seed), settings);
+          db, *registry_, cell, buildSolveProblem(cell, 500, settings.seed), settings);
       ex.run = db.loadRun(stored.run);
       ex.model = buildCell(db.loadCell(), ImportOptions()).model;
       (*examples_)[name] = ex;

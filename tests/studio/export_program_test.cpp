@@ -38,9 +38,9 @@ TEST(StudioExportProgram, TheDialogExportsWithTheParametersSetInIt) {
     afford::PluginRegistry registry;
     registry.loadDefault();
     auto db = afford::storage::ProjectDatabase::open(project);
+    const afford::CellDescription cell = afford::exampleCell("pick-place");
     const auto stored = afford::storage::solveAndStore(
-        db, registry, afford::buildSolveProblem(afford::exampleCell("pick-place"), 500, 3),
-        settings);
+        db, registry, cell, afford::buildSolveProblem(cell, 500, 3), settings);
     ASSERT_EQ(stored.outcome.status, afford::PlannerStatus::Solved);
   }
 

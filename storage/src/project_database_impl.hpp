@@ -1,0 +1,64 @@
+/// @file project_database_impl.hpp
+/// ProjectDatabase's state (one SQLite connection and what was learnt opening it), shared by
+/// the files that implement ProjectDatabase: project_database.cpp (opening, migrations, cell,
+/// task, settings, command log), project_runs.cpp (runs and exports) and project_check.cpp.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "afford/storage/project_database.hpp"
+#include "afford/storage/storage_error.hpp"
+#include "column_codecs.hpp"
+#include "sqlite.hpp"
+#include "writer_identity.hpp"
+
+namespace afford::storage {
+
+using detail::Connection;
+using detail::Statement;
+
+struct ProjectDatabase::Impl {
+  Impl(const std::filesystem::path& file, int flags, const OpenOptions& o, std::string uri = {})
+      : path(file), options(o), connection(file.string(), flags, o.busyTimeoutMs, std::move(uri)) {}
+
+  std::filesystem::path path;
+  OpenOptions options;
+  Connection connection;
+  int version = 0;
+  /// A read-only connection that found no journal beside the file: those SQLite creates for
+  /// it are removed when it closes.
+  bool removeReaderJournals = false;
+
+  StorageError damaged(const std::string& what) const {
+    return StorageError(path.string(), "is damaged: " + what);
+  }
+  std::int64_t pragmaInteger(const char* pragma) {
+    Statement s(connection, std::string("PRAGMA ") + pragma, "reading the header");
+    return s.step() ? s.integer(0) : 0;
+  }
+  bool hasTable(const std::string& table) {
+    Statement s(connection, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?",
+                "reading the schema");
+    s.bind(1, table);
+    return s.step();
+  }
+  void setConnectionPragmas() {
+    connection.execute("PRAGMA trusted_schema = OFF; PRAGMA foreign_keys = ON;",
+                       "setting up the connection");
+  }
+  void useWal() {
+    Statement s(connection, "PRAGMA journal_mode = WAL", "switching to WAL");
+    s.step();
+  }
+  void migrate();
+  void refuseForeignObjects();
+  void markInterruptedRuns();
+  void writeCell(const CellDescription& cell);
+  void writeTask(const TaskModel& task);
+  TaskModel readTask();
+  void writePart(const CellPart& part, int position);
+  void writeSettings(const SolveSettings& settings);
+};
+
+}  // namespace afford::storage

@@ -255,18 +255,18 @@ std::vector<SolveRun> solveSeeds(const std::string& example, int seeds, std::int
   return runs;
 }
 
-TEST(Mrrt, CrossedFoliationNeedsLeafTracking) {
+// The crossed-foliation ablation (its 20-seed form is in tests/bench/planner_bench.cpp), in
+// two tests so that each stays well under a minute: with leaf tracking flip-crossed is solved
+// on consecutive seeds within the cap, without it on none.
+constexpr std::int64_t kCrossedCap = 3000;
+
+TEST(Mrrt, CrossedFoliationIsSolvedWithLeafTracking) {
   const auto problem = exampleProblem("flip-crossed");
   const int seeds = 4;
-  const std::int64_t cap = 3000;
-  const auto on = solveSeeds("flip-crossed", seeds, cap, {{"goal_bias", 0.0}});
-  const auto off =
-      solveSeeds("flip-crossed", seeds, cap, {{"goal_bias", 0.0}, {"leaf_tracking", false}});
-  int solvedOn = 0, solvedOff = 0;
+  const auto on = solveSeeds("flip-crossed", seeds, kCrossedCap, {{"goal_bias", 0.0}});
+  int solvedOn = 0;
   for (int k = 0; k < seeds; ++k) {
     print("flip-crossed (leaf tracking)", k + 1, on[k]);
-    print("flip-crossed (no leaf tracking)", k + 1, off[k]);
-    if (off[k].status == PlannerStatus::Solved) ++solvedOff;
     if (on[k].status != PlannerStatus::Solved) continue;
     SCOPED_TRACE("flip-crossed seed " + std::to_string(k + 1));
     expectSolutionValid(*problem, *on[k].path);
@@ -277,11 +277,25 @@ TEST(Mrrt, CrossedFoliationNeedsLeafTracking) {
     else
       std::cout << "seed " << k + 1 << " rejected by the checker: " << report.toString() << "\n";
   }
-  std::cout << "flip-crossed at " << cap << " iterations: leaf tracking on " << solvedOn << "/"
-            << seeds << ", off " << solvedOff << "/" << seeds << "\n";
-  EXPECT_EQ(solvedOff, 0);
+  std::cout << "flip-crossed at " << kCrossedCap << " iterations, leaf tracking on: " << solvedOn
+            << "/" << seeds << "\n";
   // A success rate, not a list of seeds: at most one of the four may miss the cap.
   EXPECT_GE(solvedOn, seeds - 1);
+}
+
+TEST(Mrrt, CrossedFoliationIsNotSolvedWithoutLeafTracking) {
+  // Every seed runs to the cap (about 15 s each on this machine's core).
+  const int seeds = 2;
+  const auto off = solveSeeds("flip-crossed", seeds, kCrossedCap,
+                              {{"goal_bias", 0.0}, {"leaf_tracking", false}});
+  int solvedOff = 0;
+  for (int k = 0; k < seeds; ++k) {
+    print("flip-crossed (no leaf tracking)", k + 1, off[k]);
+    if (off[k].status == PlannerStatus::Solved) ++solvedOff;
+  }
+  std::cout << "flip-crossed at " << kCrossedCap << " iterations, leaf tracking off: " << solvedOff
+            << "/" << seeds << "\n";
+  EXPECT_EQ(solvedOff, 0);
 }
 
 // stack (four exact placements in sequence, found through goal agreement) needs hundreds to

@@ -2,6 +2,8 @@
 // following the gripper, plain-word steps in the timeline, the graph panel following the
 // replay, and the project reopening on its latest run. One pick-place project is solved once
 // for the suite (the Solve button, the real planner) and copied for each test.
+#include <unistd.h>
+
 #include "afford/collision/collision.hpp"
 #include "afford/model/kinematics.hpp"
 #include "afford/render/camera.hpp"
@@ -15,7 +17,9 @@ namespace {
 class ReplayTest : public StudioTest {
  protected:
   static void SetUpTestSuite() {
-    solved_ = fs::path(testing::TempDir()) / "studio-replay-solved.afford";
+    // One file per process: ctest runs each test in a process of its own, two at a time.
+    solved_ = fs::path(testing::TempDir()) /
+              ("studio-replay-solved-" + std::to_string(::getpid()) + ".afford");
     fs::remove(solved_);
     afford::storage::writeProject(afford::exampleCell("pick-place"), afford::SolveSettings(),
                                   solved_.string(), false);

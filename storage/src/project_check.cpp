@@ -2,19 +2,12 @@
 #include <nlohmann/json.hpp>
 
 #include "afford/storage/cell_hash.hpp"
-#include "afford/storage/sha256.hpp"
 #include "afford/storage/project_database.hpp"
+#include "afford/storage/sha256.hpp"
 #include "project_database_impl.hpp"
 #include "schema.hpp"
 
 namespace afford::storage {
-
-using detail::BlobView;
-using detail::Connection;
-using detail::ReadTransaction;
-using detail::Statement;
-using detail::WriteTransaction;
-using namespace detail;  // column codecs and the writer's identity
 
 // ---------------------------------------------------------------------------------------------
 // Check

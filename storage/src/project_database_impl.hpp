@@ -15,8 +15,13 @@
 
 namespace afford::storage {
 
+// The files implementing ProjectDatabase use storage's private helpers unqualified.
+using detail::BlobView;
 using detail::Connection;
+using detail::ReadTransaction;
 using detail::Statement;
+using detail::WriteTransaction;
+using namespace detail;  // column codecs and the writer's identity
 
 struct ProjectDatabase::Impl {
   Impl(const std::filesystem::path& file, int flags, const OpenOptions& o, std::string uri = {})

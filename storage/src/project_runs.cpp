@@ -11,13 +11,6 @@
 
 namespace afford::storage {
 
-using detail::BlobView;
-using detail::Connection;
-using detail::ReadTransaction;
-using detail::Statement;
-using detail::WriteTransaction;
-using namespace detail;  // column codecs and the writer's identity
-
 namespace {
 
 void checkRunTrajectory(const RunTrajectory& t) {

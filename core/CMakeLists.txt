@@ -84,6 +84,7 @@ add_library(afford_core SHARED
   src/planning/plugin_validation.cpp
   src/planning/problem_builder.cpp
   src/planning/collision_filter.cpp
+  src/planning/portfolio.cpp
   src/planning/race.cpp
   src/planning/solve_settings.cpp
   src/planning/solve_pipeline.cpp

@@ -121,7 +121,8 @@ endforeach()
 
 add_custom_target(afford_plugin_fixtures)
 add_dependencies(afford_plugin_fixtures afford-test-straight ${_bad_plugin_targets})
-add_executable(afford_plugin_tests planning/plugin_test.cpp planning/planner_contract_test.cpp)
+add_executable(afford_plugin_tests planning/plugin_test.cpp planning/planner_contract_test.cpp
+  planning/portfolio_test.cpp)
 target_compile_definitions(afford_plugin_tests PRIVATE
   AFFORD_TEST_PLUGIN_DIR="${AFFORD_TEST_PLUGIN_DIR}"
   AFFORD_BUILD_PLUGIN_DIR="${AFFORD_PLUGIN_OUTPUT_DIRECTORY}")

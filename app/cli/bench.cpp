@@ -41,7 +41,7 @@ int runBench(const BenchOptions& o) {
   std::string capped;
   settings.threads = capRaceThreads(settings.threads, &capped);
   if (!capped.empty()) std::cerr << "afford: warning: " << capped << "\n";
-  const auto problem = problemOf(loaded.cell, o.acmSamples, o.firstSeed);
+  const auto problem = problemOf(loaded.cell, o.acmSamples, kCollisionMatrixSeed);
 
   std::ofstream csv;
   if (!o.csv.empty()) {

@@ -67,6 +67,8 @@ nlohmann::json runsJson(const std::vector<storage::RunSummary>& runs) {
     if (r.pathLength) j["path_length"] = *r.pathLength;
     if (r.optimizedLength) j["optimized_length"] = *r.optimizedLength;
     if (r.duration) j["duration"] = *r.duration;
+    if (!r.winningPlanner.empty() && r.winningSeed)
+      j["winner"] = {{"planner", r.winningPlanner}, {"seed", *r.winningSeed}};
     list.push_back(j);
   }
   return list;
@@ -80,7 +82,7 @@ void printRuns(const std::vector<storage::RunSummary>& runs) {
   std::cout << std::left << std::setw(5) << "id" << std::setw(17) << "status" << std::setw(10)
             << "planner" << std::setw(7) << "seed" << std::setw(26) << "started (UTC)" << std::right
             << std::setw(9) << "length" << std::setw(11) << "duration"
-            << "\n";
+            << "  won by (planner seed)\n";
   for (const auto& r : runs) {
     std::cout << std::left << std::setw(5) << r.id << std::setw(17) << storage::toString(r.status)
               << std::setw(10) << r.planner << std::setw(7) << r.seed << std::setw(26)
@@ -95,6 +97,8 @@ void printRuns(const std::vector<storage::RunSummary>& runs) {
       std::cout << std::setw(9) << *r.duration << " s";
     else
       std::cout << std::setw(11) << "-";
+    if (!r.winningPlanner.empty() && r.winningSeed)
+      std::cout << "  " << r.winningPlanner << " " << *r.winningSeed;
     std::cout << "\n";
   }
 }
@@ -284,7 +288,8 @@ int runCheck(const CheckOptions& o) {
     DiagnosticOptions options;
     options.seed = settings.seed;
     diagnosis = diagnoseCell(
-        cell, [&](const CellDescription& c) { return problemOf(c, o.acmSamples, settings.seed); },
+        cell,
+        [&](const CellDescription& c) { return problemOf(c, o.acmSamples, kCollisionMatrixSeed); },
         options);
   } catch (const std::exception& e) {
     findings.push_back({"cell", e.what()});

@@ -8,6 +8,7 @@
 #include "afford/graph/graph.hpp"
 #include "afford/planning/diagnostics.hpp"
 #include "afford/planning/path.hpp"
+#include "afford/planning/portfolio.hpp"
 #include "afford/planning/race.hpp"
 #include "afford/planning/segment_labels.hpp"
 #include "afford/planning/solve_pipeline.hpp"
@@ -63,7 +64,7 @@ nlohmann::json outcomeJson(const LoadedCell& loaded, const SolveSettings& settin
   j["source"] = loaded.source;
   j["planner"] = settings.planner;
   j["seed"] = settings.seed;
-  j["threads"] = settings.threads;
+  j["threads"] = out.race.planners.size();
   j["status"] = toString(out.status);
   j["solved"] = out.status == PlannerStatus::Solved;
   j["wall_time"] = out.race.elapsed;
@@ -78,10 +79,13 @@ nlohmann::json outcomeJson(const LoadedCell& loaded, const SolveSettings& settin
                      {"leaves", st.leaves},
                      {"e_distri", st.eDistribution},
                      {"e_foliation", st.eFoliation}};
-  if (settings.threads > 1) {
+  if (out.status == PlannerStatus::Solved)
+    j["winner"] = {{"planner", out.winningPlanner}, {"seed", out.winningSeed}};
+  if (out.race.planners.size() > 1) {
     nlohmann::json per = nlohmann::json::array();
     for (std::size_t i = 0; i < out.race.planners.size(); ++i)
-      per.push_back({{"seed", settings.seed + i},
+      per.push_back({{"planner", out.race.entrants[i].planner},
+                     {"seed", out.race.entrants[i].seed},
                      {"status", toString(out.race.statuses[i])},
                      {"time", out.race.planners[i]->statistics().time},
                      {"iterations", out.race.planners[i]->statistics().iterations}});
@@ -134,7 +138,13 @@ void printText(const nlohmann::json& j, const std::string& summary) {
   std::cout << "planner " << j["planner"].get<std::string>() << ", seed " << j["seed"];
   if (j["threads"].get<int>() > 1) std::cout << ", " << j["threads"] << " threads racing";
   std::cout << ": " << j["status"].get<std::string>() << " in "
-            << formatSeconds(j["wall_time"].get<double>()) << "\n";
+            << formatSeconds(j["wall_time"].get<double>());
+  if (j.contains("winner") && j["threads"].get<int>() > 1)
+    std::cout << ", won by " << j["winner"]["planner"].get<std::string>() << " with seed "
+              << j["winner"]["seed"] << " (replay: --planner "
+              << j["winner"]["planner"].get<std::string>() << " --seed " << j["winner"]["seed"]
+              << " --threads 1)";
+  std::cout << "\n";
   const auto& st = j["statistics"];
   std::cout << "  iterations " << st["iterations"] << ", nodes " << st["nodes"] << ", components "
             << st["connected_components"] << ", states reached " << st["states_reached"]
@@ -143,8 +153,8 @@ void printText(const nlohmann::json& j, const std::string& summary) {
             << "\n";
   if (j.contains("race")) {
     for (const auto& r : j["race"])
-      std::cout << "  seed " << r["seed"] << ": " << r["status"].get<std::string>() << " after "
-                << r["time"].get<double>() << " s\n";
+      std::cout << "  " << r["planner"].get<std::string>() << " seed " << r["seed"] << ": "
+                << r["status"].get<std::string>() << " after " << r["time"].get<double>() << " s\n";
   }
   if (j.contains("path")) {
     const auto& p = j["path"];
@@ -185,9 +195,9 @@ int runSolve(const SolveCommandOptions& o) {
   settings.threads = capRaceThreads(settings.threads, &capped);
   if (!capped.empty()) std::cerr << "afford: warning: " << capped << "\n";
   PluginRegistry& reg = plugins();
-  if (!reg.hasPlanner(settings.planner)) reg.createPlanner(settings.planner);  // lists the known
+  raceEntrants(reg, settings);  // unknown planners and misrouted parameters, before any work
   const ProblemFactory factory = [&](const CellDescription& cell) {
-    return problemOf(cell, o.acmSamples, settings.seed);
+    return problemOf(cell, o.acmSamples, kCollisionMatrixSeed);
   };
   // The task diagnostics run on the problem the planner gets; an Error refuses the solve
   // before a run is recorded.
@@ -327,10 +337,14 @@ void addSolveCommand(CLI::App& app) {
       "input or file, or an error diagnostic.");
   SolveSettings& s = solveOptions.settings;
   addCellInput(c, solveOptions.input, "to solve; the run is stored in it");
-  given.planner = c->add_option("--planner", s.planner, "Planner plugin (see 'afford plugins')")
+  given.planner = c->add_option("--planner", s.planner,
+                                "Planner plugin (see 'afford plugins'); 'auto' races every "
+                                "built-in planner, 'a,b' races the planners listed")
                       ->capture_default_str();
   given.params =
-      c->add_option("--param", s.plannerParameters, "Planner parameter KEY=VALUE (repeatable)");
+      c->add_option("--param", s.plannerParameters,
+                    "Planner parameter KEY=VALUE (repeatable); in a portfolio, KEY=VALUE goes "
+                    "to every planner declaring KEY, PLANNER.KEY=VALUE to that planner only");
   given.optimizer = c->add_option("--optimizer", s.optimizer, "Optimizer plugin, or 'none'")
                         ->capture_default_str();
   given.optimizerParams = c->add_option("--optimizer-param", s.optimizerParameters,

@@ -675,12 +675,13 @@ void TaskPanel::runDiagnostics() {
   diagnostics_.clear();
   try {
     // As `afford check` and Solve: the same problem (collision matrix of 2000 samples).
-    diagnostics_ =
-        diagnoseCell(
-            cell,
-            [&](const CellDescription& c) { return buildSolveProblem(c, 2000, settings.seed); },
-            options)
-            .diagnostics;
+    diagnostics_ = diagnoseCell(
+                       cell,
+                       [&](const CellDescription& c) {
+                         return buildSolveProblem(c, 2000, kCollisionMatrixSeed);
+                       },
+                       options)
+                       .diagnostics;
   } catch (const std::exception& e) {
     diagnostics_.push_back({Severity::Error, "diagnostics-failed", e.what(), {}, ""});
   }

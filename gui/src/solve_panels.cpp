@@ -52,7 +52,7 @@ void SolveWorker::run() {
   try {
     // Exactly what `afford solve FILE` does, on a connection of this thread.
     constexpr int kAcmSamples = 2000;  // the CLI's default
-    const auto problem = buildSolveProblem(cell_, kAcmSamples, settings_.seed);
+    const auto problem = buildSolveProblem(cell_, kAcmSamples, kCollisionMatrixSeed);
     auto db = storage::ProjectDatabase::open(path_);
     lastReport_.start();
     const storage::StoredSolve stored = storage::solveAndStore(

@@ -272,6 +272,7 @@ void ProjectDatabase::Impl::writePart(const CellPart& part, int position) {
     throw StorageError(path.string(), "cannot store " + who + ": " + e.what());
   }
   const std::string context = "storing " + who;
+  std::int64_t partId = 0;
   {
     Statement s(connection,
                 "INSERT INTO parts (position, prefix, kind, root_joint, base_pose, root_lower, "
@@ -285,8 +286,8 @@ void ProjectDatabase::Impl::writePart(const CellPart& part, int position) {
               BlobView{lower}, BlobView{upper}, part.source.urdfName, part.source.urdf,
               part.source.srdfName, part.source.srdf, part.source.baseDirectory);
     s.run();
+    partId = s.lastInsertId();
   }
-  const std::int64_t partId = sqlite3_last_insert_rowid(connection.handle());
   {
     Statement mesh(connection, "INSERT OR IGNORE INTO meshes (hash, size, bytes) VALUES (?, ?, ?)",
                    context);
@@ -312,7 +313,7 @@ void ProjectDatabase::Impl::writePart(const CellPart& part, int position) {
     const std::string pose = detail::encodePose(g.position);
     gripper.bindAll(partId, int(k), g.name, g.link, BlobView{pose}, g.clearance);
     gripper.run();
-    const std::int64_t id = sqlite3_last_insert_rowid(connection.handle());
+    const std::int64_t id = gripper.lastInsertId();
     for (std::size_t l = 0; l < g.disabledCollisionLinks.size(); ++l) {
       disabled.bindAll(id, int(l), g.disabledCollisionLinks[l]);
       disabled.run();
@@ -346,7 +347,7 @@ void ProjectDatabase::Impl::writePart(const CellPart& part, int position) {
     const ContactAnnotation& c = annotations.contacts[k];
     contact.bindAll(partId, int(k), c.name, c.link);
     contact.run();
-    const std::int64_t id = sqlite3_last_insert_rowid(connection.handle());
+    const std::int64_t id = contact.lastInsertId();
     for (std::size_t p = 0; p < c.points.size(); ++p) {
       point.bindAll(id, int(p), c.points[p].x(), c.points[p].y(), c.points[p].z());
       point.run();
@@ -535,8 +536,15 @@ void ProjectDatabase::Impl::writeCell(const CellDescription& cell) {
     }
   }
   writeTask(cell.task);
-  // Mesh bytes are shared by content: drop those no part refers to any more.
-  connection.execute("DELETE FROM meshes WHERE hash NOT IN (SELECT hash FROM part_meshes)",
+  dropUnreferencedMeshes(context);
+}
+
+void ProjectDatabase::Impl::dropUnreferencedMeshes(const std::string& context) {
+  // Mesh bytes are shared by content: drop those neither a part nor the command log refers to.
+  connection.execute(version >= 8 ? "DELETE FROM meshes WHERE hash NOT IN (SELECT hash FROM "
+                                    "part_meshes UNION SELECT hash FROM command_log_meshes)"
+                                  : "DELETE FROM meshes WHERE hash NOT IN (SELECT hash FROM "
+                                    "part_meshes)",
                      context);
 }
 
@@ -701,7 +709,8 @@ void ProjectDatabase::writeLocked(const std::function<void()>& body) {
 }
 
 void ProjectDatabase::saveProject(const CellDescription& cell, const SolveSettings& settings,
-                                  const std::vector<CommandLogEntry>& commandLog) {
+                                  const std::vector<CommandLogEntry>& commandLog,
+                                  const std::map<std::string, std::string>& logMeshes) {
   validate(settings);
   for (std::size_t k = 1; k < commandLog.size(); ++k)
     if (commandLog[k - 1].undone && !commandLog[k].undone)
@@ -718,7 +727,38 @@ void ProjectDatabase::saveProject(const CellDescription& cell, const SolveSettin
     s.bindAll(int(k), commandLog[k].command, commandLog[k].undone ? 1 : 0);
     s.run();
   }
+  impl_->connection.execute("DELETE FROM command_log_meshes", context);
+  Statement present(impl_->connection, "SELECT 1 FROM meshes WHERE hash = ?", context);
+  Statement bytes(impl_->connection, "INSERT INTO meshes (hash, size, bytes) VALUES (?, ?, ?)",
+                  context);
+  Statement listed(impl_->connection, "INSERT INTO command_log_meshes (hash) VALUES (?)", context);
+  for (const auto& [hash, data] : logMeshes) {
+    present.bind(1, hash);
+    const bool stored = present.step();
+    present.reset();
+    // Bytes already stored were checked when stored; new ones must match their key.
+    if (!stored) {
+      if (sha256Hex(data) != hash)
+        throw std::invalid_argument("saveProject: the command log's mesh bytes of " +
+                                    std::to_string(data.size()) + " bytes do not hash to " + hash);
+      bytes.bindAll(hash, std::int64_t(data.size()), BlobView{data});
+      bytes.run();
+    }
+    listed.bind(1, hash);
+    listed.run();
+  }
+  impl_->dropUnreferencedMeshes(context);
   tx.commit();
+}
+
+std::map<std::string, std::string> ProjectDatabase::loadCommandLogMeshes() const {
+  std::map<std::string, std::string> out;
+  if (impl_->version < 8) return out;
+  Statement s(impl_->connection,
+              "SELECT l.hash, m.bytes FROM command_log_meshes l JOIN meshes m ON m.hash = l.hash",
+              "loading the command log's meshes");
+  while (s.step()) out.emplace(s.text(0), s.blob(1));
+  return out;
 }
 
 std::vector<CommandLogEntry> ProjectDatabase::loadCommandLog() const {

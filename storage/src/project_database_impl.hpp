@@ -61,6 +61,8 @@ struct ProjectDatabase::Impl {
   void markInterruptedRuns();
   void writeCell(const CellDescription& cell);
   void writeTask(const TaskModel& task);
+  /// Deletes mesh bytes that neither a part nor (schema 8) the command log refers to.
+  void dropUnreferencedMeshes(const std::string& context);
   TaskModel readTask();
   void writePart(const CellPart& part, int position);
   void writeSettings(const SolveSettings& settings);

@@ -60,7 +60,7 @@ RunId ProjectDatabase::beginRun(const SolveSettings& settings, const std::string
             settings.timeLimit, settings.maxIterations, settings.threads, AFFORD_VERSION_STRING,
             utcNow(), hostName(), pid, processStartTime(pid), kSchemaVersion, cellHash);
   s.run();
-  const RunId id = sqlite3_last_insert_rowid(impl_->connection.handle());
+  const RunId id = s.lastInsertId();
   tx.commit();
   return id;
 }
@@ -93,12 +93,18 @@ void ProjectDatabase::completeRun(RunId run, const RunResult& result) {
                 "UPDATE runs SET status = ?, ended_at = ?, message = ?, time = ?, iterations = ?, "
                 "nodes = ?, connected_components = ?, states_reached = ?, leaves = ?, "
                 "e_distribution = ?, e_foliation = ?, path_length = ?, optimized_length = ?, "
-                "duration = ? WHERE id = ? AND status = 'running'",
+                "duration = ?, winning_planner = ?, winning_seed = ? "
+                "WHERE id = ? AND status = 'running'",
                 context);
+    const std::optional<std::string> winner =
+        result.winningPlanner.empty() ? std::nullopt : std::optional(result.winningPlanner);
+    std::optional<std::int64_t> winningSeed;
+    if (result.winningSeed) winningSeed = std::int64_t(*result.winningSeed);
     s.bindAll(toString(result.status), utcNow(), result.message, st.time, st.iterations,
               std::int64_t(st.nodes), std::int64_t(st.connectedComponents),
               std::int64_t(st.statesReached), std::int64_t(st.leaves), st.eDistribution,
-              st.eFoliation, st.pathLength, st.optimizedLength, st.duration, run);
+              st.eFoliation, st.pathLength, st.optimizedLength, st.duration, winner, winningSeed,
+              run);
     s.run();
   }
   {
@@ -175,7 +181,7 @@ std::int64_t ProjectDatabase::recordExport(const ExportRecord& r) {
   s.bindAll(r.run, r.postProcessor, r.robot, jsonStrings(r.parameters), jsonStrings(r.files),
             r.outputHash, AFFORD_VERSION_STRING, utcNow());
   s.run();
-  const std::int64_t id = sqlite3_last_insert_rowid(impl_->connection.handle());
+  const std::int64_t id = s.lastInsertId();
   tx.commit();
   return id;
 }
@@ -210,8 +216,8 @@ std::vector<RunSummary> ProjectDatabase::listRuns() const {
   Statement s(impl_->connection,
               "SELECT id, status, planner, optimizer, seed, started_at, ended_at, path_length, "
               "optimized_length, duration, "
-              "EXISTS (SELECT 1 FROM run_trajectories t WHERE t.run_id = runs.id), cell_hash "
-              "FROM runs ORDER BY id",
+              "EXISTS (SELECT 1 FROM run_trajectories t WHERE t.run_id = runs.id), cell_hash, "
+              "winning_planner, winning_seed FROM runs ORDER BY id",
               "listing the runs");
   std::vector<RunSummary> out;
   while (s.step()) {
@@ -231,6 +237,8 @@ std::vector<RunSummary> ProjectDatabase::listRuns() const {
     if (!s.isNull(9)) r.duration = s.real(9);
     r.hasTrajectory = s.integer(10) != 0;
     r.cellHash = s.text(11);
+    if (!s.isNull(12)) r.winningPlanner = s.text(12);
+    if (!s.isNull(13)) r.winningSeed = std::uint64_t(s.integer(13));
     out.push_back(std::move(r));
   }
   return out;
@@ -249,7 +257,8 @@ RunRecord ProjectDatabase::loadRun(RunId run) const {
                   "seed, time_limit, max_iterations, threads, afford_version, started_at, "
                   "ended_at, message, writer_host, writer_pid, time, iterations, nodes, "
                   "connected_components, states_reached, leaves, e_distribution, e_foliation, "
-                  "path_length, optimized_length, duration, cell_hash FROM runs WHERE id = ?",
+                  "path_length, optimized_length, duration, cell_hash, winning_planner, "
+                  "winning_seed FROM runs WHERE id = ?",
                   context);
       s.bind(1, run);
       if (!s.step()) throw StorageError(impl_->path.string(), "has no run " + std::to_string(run));
@@ -283,6 +292,8 @@ RunRecord ProjectDatabase::loadRun(RunId run) const {
       st.optimizedLength = s.real(24);
       st.duration = s.real(25);
       r.cellHash = s.text(26);
+      if (!s.isNull(27)) r.winningPlanner = s.text(27);
+      if (!s.isNull(28)) r.winningSeed = std::uint64_t(s.integer(28));
     }
     {
       Statement s(c,

@@ -300,11 +300,25 @@ CREATE TABLE exports (
 CREATE INDEX exports_by_run ON exports(run_id);
 )sql";
 
+// Version 8: which planner and seed produced a run's solution (a raced run — several threads,
+// or a planner portfolio such as 'auto' — is replayed exactly by solving with these on one
+// thread; NULL for runs begun before and for unsolved runs); and the meshes the command log
+// refers to by content hash: the log names a part's meshes by SHA-256 instead of carrying
+// their bytes in base64 in every entry, and their bytes are kept once in `meshes` for as long
+// as the log refers to them (also after the part is removed, for undo).
+const char* const kVersion8 = R"sql(
+ALTER TABLE runs ADD COLUMN winning_planner TEXT;
+ALTER TABLE runs ADD COLUMN winning_seed INTEGER;
+CREATE TABLE command_log_meshes (
+  hash TEXT PRIMARY KEY REFERENCES meshes(hash)
+);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5, kVersion6,
-                                                 kVersion7};
+  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5,
+                                                 kVersion6, kVersion7, kVersion8};
   return steps;
 }
 
@@ -328,6 +342,7 @@ std::vector<std::string> requiredTables(int version) {
           "state_rules", "state_rule_patterns", "task_settings"})
       tables.push_back(t);
   if (version >= 7) tables.push_back("exports");
+  if (version >= 8) tables.push_back("command_log_meshes");
   return tables;
 }
 

@@ -72,6 +72,10 @@ StoredSolve solveAndStore(ProjectDatabase& db, const PluginRegistry& registry,
   RunResult result;
   result.status = runStatusOf(out.status);
   result.statistics = out.statistics;
+  if (out.status == PlannerStatus::Solved) {
+    result.winningPlanner = out.winningPlanner;
+    result.winningSeed = out.winningSeed;
+  }
   if (out.trajectory)
     result.trajectory = recordTrajectory(*out.trajectory, *problem->model, problem->graph.get());
   try {

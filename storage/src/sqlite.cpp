@@ -112,6 +112,10 @@ void Statement::run() {
   reset();
 }
 
+std::int64_t Statement::lastInsertId() const {
+  return sqlite3_last_insert_rowid(connection_.handle());
+}
+
 void Statement::reset() {
   sqlite3_reset(statement_);
   sqlite3_clear_bindings(statement_);

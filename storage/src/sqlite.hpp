@@ -81,6 +81,8 @@ class Statement {
   /// Steps to completion (for statements without results) and resets.
   void run();
   void reset();
+  /// The rowid of the row the last INSERT on this statement's connection added.
+  std::int64_t lastInsertId() const;
 
   bool isNull(int column) const;
   std::int64_t integer(int column) const;

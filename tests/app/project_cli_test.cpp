@@ -115,6 +115,42 @@ TEST_F(ProjectCli, SolveStoresEveryRunAndLeavesEarlierOnesUntouched) {
   EXPECT_EQ(afford("check " + file).status, 0);
 }
 
+// A raced solve records which planner and seed won; solving with those on one thread gives
+// the same path (the stored trajectories are equal).
+TEST_F(ProjectCli, ARacedRunRecordsItsWinnerAndIsReplayedByIt) {
+  const std::string file = project("pick-place");
+  const CliRun raced = afford("solve " + file +
+                              " --planner auto --threads 3 --seed 5 --max-iterations 3000 "
+                              "--acm-samples 300 --json");
+  ASSERT_EQ(raced.status, 0) << raced.out;
+  const auto j = nlohmann::json::parse(raced.out);
+  ASSERT_TRUE(j.contains("winner")) << raced.out;
+  const std::string planner = j["winner"]["planner"];
+  const std::uint64_t seed = j["winner"]["seed"];
+  EXPECT_GE(seed, 5u);
+  EXPECT_LE(seed, 7u);
+  ASSERT_EQ(j["race"].size(), 3u);
+  const auto runs = runsOf(file);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0]["planner"], "auto");
+  EXPECT_EQ(runs[0]["winner"]["planner"], planner);
+  EXPECT_EQ(runs[0]["winner"]["seed"], seed);
+
+  const CliRun replay =
+      afford("solve " + file + " --planner " + planner + " --seed " + std::to_string(seed) +
+             " --threads 1 --max-iterations 3000 --acm-samples 300");
+  ASSERT_EQ(replay.status, 0) << replay.out;
+  const auto db = storage::ProjectDatabase::open(file);
+  const storage::RunRecord a = db.loadRun(1), b = db.loadRun(2);
+  ASSERT_TRUE(a.trajectory && b.trajectory);
+  ASSERT_EQ(a.trajectory->size(), b.trajectory->size());
+  for (std::size_t k = 0; k < a.trajectory->size(); ++k)
+    ASSERT_TRUE(a.trajectory->configurations[k].isApprox(b.trajectory->configurations[k], 1e-9))
+        << "sample " << k;
+  EXPECT_EQ(b.winningPlanner, planner);
+  EXPECT_EQ(b.winningSeed, std::optional<std::uint64_t>(seed));
+}
+
 TEST_F(ProjectCli, ExportWritesEachFormat) {
   const std::string file = project("pick-place");
   ASSERT_EQ(afford("solve " + file + " --acm-samples 300").status, 0);

@@ -68,6 +68,9 @@ void expectVersion1Data(const ProjectDatabase& db) {
   ASSERT_EQ(solved.statistics.transitions.size(), 1u);
   EXPECT_EQ(solved.statistics.transitions[0].successes, 2);
   EXPECT_FALSE(solved.trajectory.has_value());
+  // Runs completed before schema 8 did not record which planner and seed won.
+  EXPECT_TRUE(solved.winningPlanner.empty());
+  EXPECT_FALSE(solved.winningSeed.has_value());
   // Schema 1 recorded no writer: a run it left running cannot still be written.
   EXPECT_EQ(db.loadRun(2).status, RunStatus::Interrupted);
 }
@@ -161,6 +164,34 @@ TEST(StorageFiles, Version4FilesAreUpgradedWithAnEmptyExportListAndRecordExports
   record.outputHash = "xyz";
   EXPECT_THROW(db.recordExport(record), std::invalid_argument);
   EXPECT_EQ(db.listExports().size(), 1u);
+}
+
+TEST(StorageFiles, Version7FilesAreUpgradedAndRecordTheWinnerOfLaterRuns) {
+  TempFolder dir;
+  const auto file = dir / "v7.afford";
+  writeVersion1(file);
+  std::string upTo7;
+  for (int step = 0; step < 6; ++step) upTo7 += detail::migrations()[std::size_t(step)];
+  test::rawSql(file, upTo7 + "PRAGMA user_version = 7;");
+  auto db = ProjectDatabase::open(file);
+  EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
+  expectVersion1Data(db);
+  SolveSettings raced;
+  raced.planner = "auto";
+  raced.threads = 4;
+  raced.seed = 20;
+  const RunId run = db.beginRun(raced, std::string(64, 'b'));
+  RunResult result;
+  result.status = RunStatus::Solved;
+  result.trajectory = test::syntheticTrajectory(10, 0.0);
+  result.winningPlanner = "mrrt";
+  result.winningSeed = 23;
+  db.completeRun(run, result);
+  const RunRecord record = ProjectDatabase::open(file).loadRun(run);
+  EXPECT_EQ(record.settings, raced);
+  EXPECT_EQ(record.winningPlanner, "mrrt");
+  EXPECT_EQ(record.winningSeed, std::optional<std::uint64_t>(23));
+  EXPECT_TRUE(db.check().empty());
 }
 
 TEST(StorageFiles, Version3FilesAreUpgradedWithoutWeightsOrCommandLog) {

@@ -103,8 +103,11 @@ TEST(StorageRuns, LaterRunsLeaveEarlierOnesUntouched) {
     result.statistics.iterations = 100 * k;
     result.statistics.pathLength = 1.5 + k;
     result.statistics.transitions = {{"transit", 10 + k, 1, 2, 3, 4}, {"grasp", 5, 0, 0, 1, 4}};
-    if (result.status == RunStatus::Solved)
+    if (result.status == RunStatus::Solved) {
       result.trajectory = test::syntheticTrajectory(50 + std::size_t(k), double(k));
+      result.winningPlanner = k == 0 ? "mrrt" : "graph-search";
+      result.winningSeed = std::uint64_t(k) + (std::uint64_t(1) << 40);
+    }
     db.completeRun(run, result);
     for (const RunRecord& earlier : stored) {
       const RunRecord now = db.loadRun(earlier.id);
@@ -116,6 +119,8 @@ TEST(StorageRuns, LaterRunsLeaveEarlierOnesUntouched) {
     }
     stored.push_back(db.loadRun(run));
     test::expectSameStatistics(result.statistics, stored.back().statistics);
+    EXPECT_EQ(stored.back().winningPlanner, result.winningPlanner);
+    EXPECT_EQ(stored.back().winningSeed, result.winningSeed);
   }
   EXPECT_EQ(db.listRuns().size(), 4u);
   EXPECT_TRUE(db.check().empty());

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <sstream>
+#include <string_view>
 
+#include "afford/planning/portfolio.hpp"
 #include "plugin_validation.hpp"
 
 namespace afford {
@@ -107,11 +109,18 @@ void PluginRegistry::loadChecked(const std::filesystem::path& file, ModuleOrigin
       throw PluginError(file, std::string("declares '") + f.name + "', already loaded from " +
                                   it->info.file.string());
     }
+    if (f.kind == AFFORD_PLUGIN_PLANNER &&
+        (std::string_view(f.name) == kPortfolioAuto ||
+         std::string_view(f.name).find(',') != std::string_view::npos))
+      throw PluginError(file, std::string("declares planner '") + f.name +
+                                  "': 'auto' and names with commas are planner portfolios "
+                                  "(docs/planner.md); rename it");
     if (std::find_if(added.begin(), added.end(), clash) != added.end())
       throw PluginError(file, std::string("declares '") + f.name + "' twice");
     detail::probeFactory(f, file);
     Entry e;
-    e.info = {f.name, f.kind, f.version ? f.version : "", f.description ? f.description : "", file};
+    e.info = {f.name, f.kind, f.version ? f.version : "", f.description ? f.description : "",
+              file,   origin};
     e.factory = &f;
     e.module = module;
     e.origin = origin;

@@ -38,11 +38,27 @@ RaceResult raceSolve(const PluginRegistry& registry, const std::string& name,
     throw std::invalid_argument("--threads " + std::to_string(threads) + ": at most " +
                                 std::to_string(maxRaceThreads()) +
                                 " planners race on this machine (4 x its hardware threads)");
+  std::vector<RaceEntrant> entrants;
+  for (int i = 0; i < threads; ++i)
+    entrants.push_back({name, assignments, baseSeed + static_cast<std::uint64_t>(i)});
+  return raceSolve(registry, entrants, problem, stop, progress);
+}
+
+RaceResult raceSolve(const PluginRegistry& registry, const std::vector<RaceEntrant>& entrants,
+                     const std::shared_ptr<const Problem>& problem, const StopCondition& stop,
+                     const ProgressCallback& progress) {
+  const int threads = int(entrants.size());
+  if (threads < 1) throw std::invalid_argument("a race needs at least one planner");
+  if (threads > maxRaceThreads())
+    throw std::invalid_argument(std::to_string(threads) + " planners: at most " +
+                                std::to_string(maxRaceThreads()) +
+                                " race on this machine (4 x its hardware threads)");
   RaceResult out;
-  for (int i = 0; i < threads; ++i) {
-    auto p = registry.createPlanner(name);
-    for (const auto& a : assignments) p->editParameters().setFromAssignment(a);
-    p->setup(problem, baseSeed + static_cast<std::uint64_t>(i));
+  out.entrants = entrants;
+  for (const RaceEntrant& entrant : entrants) {
+    auto p = registry.createPlanner(entrant.planner);
+    for (const auto& a : entrant.assignments) p->editParameters().setFromAssignment(a);
+    p->setup(problem, entrant.seed);
     out.planners.push_back(std::move(p));
   }
   out.statuses.assign(threads, PlannerStatus::Cancelled);

@@ -11,8 +11,8 @@ SolveOutcome solveWithSettings(const PluginRegistry& registry,
                                const TimeParametrizationOptions& timing) {
   validate(settings);
   if (!problem) throw std::invalid_argument("solveWithSettings: the problem is null");
-  // Unknown names fail here, before any thread starts, with the registry's list of names.
-  if (!registry.hasPlanner(settings.planner)) registry.createPlanner(settings.planner);
+  // Unknown names and misrouted parameters fail here, before any thread starts.
+  const std::vector<RaceEntrant> entrants = raceEntrants(registry, settings);
   std::shared_ptr<Optimizer> optimizer;
   if (settings.optimizer != "none") {
     optimizer = registry.createOptimizer(settings.optimizer);
@@ -25,12 +25,12 @@ SolveOutcome solveWithSettings(const PluginRegistry& registry,
   if (settings.maxIterations >= 0) stop.maxIterations = settings.maxIterations;
   stop.cancel = cancel;
   SolveOutcome out;
-  out.race = raceSolve(registry, settings.planner, settings.plannerParameters, problem,
-                       settings.seed, settings.threads, stop, progress);
+  out.race = raceSolve(registry, entrants, problem, stop, progress);
   out.status = out.race.status;
   const int shown = std::max(out.race.winner, 0);
   out.statistics = out.race.planners.at(shown)->statistics();
-  out.winningSeed = settings.seed + static_cast<std::uint64_t>(shown);
+  out.winningPlanner = out.race.entrants.at(shown).planner;
+  out.winningSeed = out.race.entrants.at(shown).seed;
   if (out.race.winner < 0) return out;
 
   std::shared_ptr<const PathVector> path = out.race.planners[out.race.winner]->solution();

@@ -110,6 +110,7 @@ struct PluginInfo {
   std::string version;
   std::string description;
   std::filesystem::path file;
+  ModuleOrigin origin = ModuleOrigin::User;
 };
 
 class PluginRegistry {

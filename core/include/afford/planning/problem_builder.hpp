@@ -38,10 +38,16 @@ std::shared_ptr<const Problem> buildProblem(const CellDescription& cell,
 std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescription& description,
                                             const ProblemOptions& options = ProblemOptions());
 
+/// The seed of the sampled self-collision matrix of `afford solve`, `bench`, campaigns and the
+/// studio. The matrix is part of the problem, not of a solve: with one seed for every solve, a
+/// run's planner seed alone reproduces it (a raced run replayed from its winner's seed builds
+/// the same problem), and `afford bench`'s seed k is `afford solve --seed k`.
+inline constexpr std::uint64_t kCollisionMatrixSeed = 1;
+
 /// The Problem of a cell as `afford solve` and the studio build it: default import options,
 /// the collision matrix sampled with `acmSamples` samples and `seed` (0 samples: no matrix,
-/// enough for commands and panels that only need the graph). Throws what buildProblem throws
-/// for bad input.
+/// enough for commands and panels that only need the graph; solves pass
+/// kCollisionMatrixSeed). Throws what buildProblem throws for bad input.
 std::shared_ptr<const Problem> buildSolveProblem(const CellDescription& cell, int acmSamples,
                                                  std::uint64_t seed);
 

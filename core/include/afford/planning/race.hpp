@@ -1,6 +1,7 @@
 /// @file race.hpp
-/// N independently seeded planners race on one problem, each in its own thread; the first
-/// solution wins and the others are cancelled.
+/// N independently seeded planners (copies of one plugin, or the members of a portfolio, see
+/// portfolio.hpp) race on one problem, each in its own thread; the first solution wins and the
+/// others are cancelled.
 ///
 /// Thread safety: the problem is shared read-only; each planner lives in one thread.
 #pragma once
@@ -11,13 +12,16 @@
 
 #include "afford/planning/planner.hpp"
 #include "afford/planning/plugin.hpp"
+#include "afford/planning/portfolio.hpp"
 
 namespace afford {
 
 struct RaceResult {
   PlannerStatus status = PlannerStatus::IterationLimit;
-  /// Index of the winning planner (seed = baseSeed + winner), -1 when none solved.
+  /// Index of the winning planner (its plugin and seed: entrants[winner]), -1 when none solved.
   int winner = -1;
+  /// Per thread: the plugin, its assignments and its seed.
+  std::vector<RaceEntrant> entrants;
   /// The planners, one per thread, with their statistics and (the winner) solution.
   std::vector<std::shared_ptr<Planner>> planners;
   std::vector<PlannerStatus> statuses;
@@ -33,14 +37,18 @@ int maxRaceThreads();
 /// saying so when it was capped, else cleared.
 int capRaceThreads(int requested, std::string* message = nullptr);
 
-/// Creates `threads` planners `name` from the registry, applies the KEY=VALUE assignments,
-/// sets each up with seed baseSeed + i, and solves them concurrently under `stop` (plus a
-/// shared cancel flag raised by the first solution, or by stop.cancel). With threads == 1
-/// this is a plain solve. Throws std::invalid_argument for threads < 1 or above
-/// maxRaceThreads() (cap it with capRaceThreads), an unknown planner or a bad parameter;
-/// std::system_error naming the thread when the system refuses to start one (the threads
-/// already started are stopped and joined first). The progress callback, if any, receives
-/// thread 0's reports.
+/// Creates one planner per entrant from the registry, applies its KEY=VALUE assignments, sets
+/// it up with its seed, and solves them concurrently under `stop` (plus a shared cancel flag
+/// raised by the first solution, or by stop.cancel). With one entrant this is a plain solve.
+/// Throws std::invalid_argument for no entrant or more than maxRaceThreads() (cap them with
+/// capRaceThreads), an unknown planner or a bad parameter; std::system_error naming the
+/// thread when the system refuses to start one (the threads already started are stopped and
+/// joined first). The progress callback, if any, receives thread 0's reports.
+RaceResult raceSolve(const PluginRegistry& registry, const std::vector<RaceEntrant>& entrants,
+                     const std::shared_ptr<const Problem>& problem, const StopCondition& stop,
+                     const ProgressCallback& progress = {});
+
+/// `threads` copies of planner `name` with seeds baseSeed + i (the entrants above).
 RaceResult raceSolve(const PluginRegistry& registry, const std::string& name,
                      const std::vector<std::string>& assignments,
                      const std::shared_ptr<const Problem>& problem, std::uint64_t baseSeed,

@@ -1,8 +1,9 @@
 /// @file solve_pipeline.hpp
 /// DESIGN §4 steps 3–4 in one call, shared by the CLI and the studio: race the planner plugin
-/// (SolveSettings::threads independently seeded copies), optimize the winner's path with the
-/// optimizer plugin, flatten it and time-parametrize it. The statistics returned are the
-/// winner's (thread 0's when none solved) with the path lengths and the duration filled in.
+/// (SolveSettings::threads independently seeded copies, or a portfolio: portfolio.hpp), optimize
+/// the winner's path with the optimizer plugin, flatten it and time-parametrize it. The statistics
+/// returned are the winner's (thread 0's when none solved) with the path lengths and the duration
+/// filled in.
 ///
 /// Thread safety: reentrant; the problem and registry are shared read-only; `cancel` may be
 /// raised from another thread (a signal handler, a Cancel button).
@@ -27,6 +28,9 @@ struct SolveOutcome {
   /// Winner's statistics (thread 0's when unsolved), pathLength / optimizedLength / duration
   /// filled when solved.
   PlannerStatistics statistics;
+  /// The planner and seed that produced the solution (thread 0's when unsolved): solving with
+  /// them on one thread replays the run.
+  std::string winningPlanner;
   std::uint64_t winningSeed = 0;
   /// The optimized, flattened solution and its timing; null / empty when not solved.
   std::shared_ptr<const PathVector> path;

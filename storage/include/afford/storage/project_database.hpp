@@ -17,6 +17,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,7 +31,7 @@ namespace afford::storage {
 
 /// The schema version this build writes and the newest it reads (1 → 2 → 3 → 4 → 5 → 6 → 7, see
 /// docs/project-file.md).
-constexpr int kSchemaVersion = 7;
+constexpr int kSchemaVersion = 8;
 
 /// One entry of the editor's command log (schema 4): a JSON object naming a command and its
 /// parameters (the format is the editor's, see docs/editing.md; storage keeps it verbatim).
@@ -142,14 +143,19 @@ class ProjectDatabase {
   void writeLocked(const std::function<void()>& body);
 
   /// Replaces the cell (as saveCell), the solve settings (as saveSettings) and the command log
-  /// in one transaction: the editor's save, so that the log always describes the stored cell.
-  /// Throws std::invalid_argument for invalid settings or a log whose undone entries do not
-  /// all follow the others, StorageError as saveCell; the file then holds what it held.
+  /// with the mesh bytes it refers to by SHA-256 (hex, lower case → bytes) in one transaction:
+  /// the editor's save, so that the log always describes the stored cell. Mesh bytes are
+  /// stored once by content, shared with the parts' meshes. Throws std::invalid_argument for
+  /// invalid settings, a log whose undone entries do not all follow the others or mesh bytes
+  /// that do not hash to their key, StorageError as saveCell; the file then holds what it held.
   void saveProject(const CellDescription& cell, const SolveSettings& settings,
-                   const std::vector<CommandLogEntry>& commandLog);
+                   const std::vector<CommandLogEntry>& commandLog,
+                   const std::map<std::string, std::string>& logMeshes = {});
 
   /// The stored command log, in order (empty for files never edited by the editor).
   std::vector<CommandLogEntry> loadCommandLog() const;
+  /// The mesh bytes the stored command log refers to, by SHA-256 (empty before schema 8).
+  std::map<std::string, std::string> loadCommandLogMeshes() const;
 
   /// Replaces the stored solve settings (after validate(), which throws
   /// std::invalid_argument).

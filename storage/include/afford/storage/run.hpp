@@ -91,6 +91,10 @@ struct RunResult {
   PlannerStatistics statistics;          ///< with per-transition counts
   /// Required for Solved (the solution as it would be replayed); allowed for no other status.
   std::optional<RunTrajectory> trajectory;
+  /// Solved runs: the planner plugin and seed that found the solution (of a race or a
+  /// portfolio, the winner's); empty / absent when unknown.
+  std::string winningPlanner;
+  std::optional<std::uint64_t> winningSeed;
 };
 
 /// A run as listed (no per-transition counts, no trajectory).
@@ -108,6 +112,9 @@ struct RunSummary {
   bool hasTrajectory = false;
   /// cellHash of the cell the run solved (schema 6); empty for runs begun before.
   std::string cellHash;
+  /// The planner and seed that found the solution (RunRecord::winningPlanner).
+  std::string winningPlanner;
+  std::optional<std::uint64_t> winningSeed;
 };
 
 /// A run as stored, all of it.
@@ -127,6 +134,10 @@ struct RunRecord {
   /// Statistics as completed; all zero while running and for interrupted runs.
   PlannerStatistics statistics;
   std::optional<RunTrajectory> trajectory;
+  /// The planner and seed that found the solution (schema 8): solving with them on one thread
+  /// replays the run. Empty / absent for unsolved runs and runs completed before.
+  std::string winningPlanner;
+  std::optional<std::uint64_t> winningSeed;
 };
 
 }  // namespace afford::storage

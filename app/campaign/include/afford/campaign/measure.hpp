@@ -15,6 +15,7 @@
 #include "afford/campaign/result.hpp"
 #include "afford/cell/cell.hpp"
 #include "afford/planning/plugin.hpp"
+#include "afford/planning/problem_builder.hpp"
 #include "afford/planning/solve_pipeline.hpp"
 
 namespace afford::campaign {
@@ -36,7 +37,7 @@ Measurement measureSolve(const PluginRegistry& registry,
                          const ProgressCallback& progress = {});
 
 /// The seed every task samples its problem's self-collision matrix with.
-inline constexpr std::uint64_t kMatrixSeed = 1;
+inline constexpr std::uint64_t kMatrixSeed = kCollisionMatrixSeed;
 
 /// The cell of a campaign problem: the built-in example, the project's cell or the scene's.
 /// Throws ImportError / storage::StorageError / std::invalid_argument naming the file.

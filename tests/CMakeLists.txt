@@ -186,12 +186,13 @@ gtest_discover_tests(afford_storage_tests DISCOVERY_MODE PRE_TEST)
 # contact from face, handle suggestions, place and grasp; real project files in a temp folder.
 add_executable(afford_editor_tests
   editor/editor_test_support.cpp
+  editor/command_log_meshes_test.cpp
   editor/commands_test.cpp
   editor/geometry_test.cpp
   editor/task_test.cpp
 )
 target_link_libraries(afford_editor_tests PRIVATE afford::editor afford_test_support
-  GTest::gtest_main afford::warnings)
+  SQLite::SQLite3 GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_editor_tests DISCOVERY_MODE PRE_TEST)
 # studio: the main window on Qt's offscreen platform with the software (OSMesa) viewport; the
 # studio executables run as processes for the back-end choice at start and under an Xvfb the

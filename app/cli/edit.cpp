@@ -122,9 +122,14 @@ int printLog() {
   ed::Project::load(db);  // refuses a damaged log, naming the entry
   const auto log = db.loadCommandLog();
   if (o.json) {
+    // Meshes inline: the printed log replays in any project (`afford edit OTHER replay`).
+    const ed::MeshStore meshes = db.loadCommandLogMeshes();
     nlohmann::json out = nlohmann::json::array();
-    for (const auto& e : log)
-      out.push_back({{"entry", nlohmann::json::parse(e.command)}, {"undone", e.undone}});
+    for (const auto& e : log) {
+      nlohmann::json entry = nlohmann::json::parse(e.command);
+      ed::inlineMeshes(entry, meshes);
+      out.push_back({{"entry", std::move(entry)}, {"undone", e.undone}});
+    }
     std::cout << out.dump(2) << "\n";
     return 0;
   }
@@ -570,7 +575,7 @@ void addEditCommand(CLI::App& app) {
         });
       });
   proj->add_option("--tolerance", o.tolerance,
-                 "Largest move of the given values when projecting initial/goal");
+                   "Largest move of the given values when projecting initial/goal");
   proj->add_option("--error-threshold", o.errorThreshold, "Newton error threshold");
   proj->add_option("--max-iterations", o.projectionIterations, "Newton iteration cap");
 

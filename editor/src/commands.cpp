@@ -673,7 +673,7 @@ CommandPtr setSolveSettings(SolveSettings settings) {
   return std::make_unique<SetSolveSettings>(std::move(settings));
 }
 
-CommandPtr commandFromJson(const json& entry) {
+CommandPtr commandFromJson(const json& entry, const MeshStore* meshes) {
   if (!entry.is_object() || !entry.contains("command") || !entry.at("command").is_string())
     throw std::invalid_argument("command log: an entry without a 'command' name: " +
                                 entry.dump().substr(0, 200));
@@ -694,7 +694,7 @@ CommandPtr commandFromJson(const json& entry) {
     return v.get<double>();
   };
   if (type == "import-robot" || type == "import-object" || type == "import-environment")
-    return importPart(partFromJson(parameter(p, "part")));
+    return importPart(partFromJson(parameter(p, "part"), meshes));
   if (type == "remove") return removePart(text("prefix"));
   if (type == "rename") return renamePart(text("from"), text("to"));
   if (type == "set-pose") return setBasePose(text("prefix"), poseFromJson(parameter(p, "pose")));

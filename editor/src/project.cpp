@@ -1,6 +1,8 @@
 #include "afford/editor/project.hpp"
 
 #include <algorithm>
+#include <cassert>
+#include <map>
 #include <stdexcept>
 
 #include "afford/editor/commands.hpp"
@@ -31,7 +33,10 @@ bool ChangeSet::contains(ChangeKind kind) const {
 Project::Project() = default;
 
 Project::Project(ProjectState state) : state_(std::move(state)) {
-  if (!isEmpty(state_)) base_ = toJson(state_);
+  if (!isEmpty(state_)) {
+    base_ = toJson(state_);
+    storeMeshesByHash(*base_, meshes_);
+  }
 }
 
 Project Project::load(const storage::ProjectDatabase& db) {
@@ -39,6 +44,7 @@ Project Project::load(const storage::ProjectDatabase& db) {
   p.state_.cell = db.loadCell();
   p.state_.settings = db.loadSettings();
   std::vector<storage::CommandLogEntry> log = db.loadCommandLog();
+  p.meshes_ = db.loadCommandLogMeshes();
   // Every entry is read as a command now, so that a damaged log is refused when the project
   // opens (the file is damaged) rather than on some later undo.
   const auto damaged = [&](std::size_t k, const std::string& what) {
@@ -54,7 +60,9 @@ Project Project::load(const storage::ProjectDatabase& db) {
       if (!entry.contains("parameters")) throw damaged(0, "is a base snapshot without parameters");
       p.base_ = entry.at("parameters");
       try {
-        stateFromJson(*p.base_);
+        stateFromJson(*p.base_, &p.meshes_);
+        // Logs written before schema 8 carry the bytes inline: kept by hash from now on.
+        storeMeshesByHash(*p.base_, p.meshes_);
       } catch (const std::exception& e) {
         throw damaged(0, std::string("(the base snapshot) cannot be read: ") + e.what());
       }
@@ -62,12 +70,14 @@ Project Project::load(const storage::ProjectDatabase& db) {
     }
   } else if (!isEmpty(p.state_)) {
     p.base_ = toJson(p.state_);
+    storeMeshesByHash(*p.base_, p.meshes_);
   }
   for (std::size_t k = first; k < log.size(); ++k) {
     json entry = json::parse(log[k].command, nullptr, false);
     if (entry.is_discarded()) throw damaged(k, "is not JSON");
     try {
-      commandFromJson(entry);
+      commandFromJson(entry, &p.meshes_);
+      storeMeshesByHash(entry, p.meshes_);
     } catch (const std::exception& e) {
       throw damaged(k, std::string("is not a command: ") + e.what());
     }
@@ -79,7 +89,17 @@ Project Project::load(const storage::ProjectDatabase& db) {
 }
 
 void Project::save(storage::ProjectDatabase& db) {
-  db.saveProject(state_.cell, state_.settings, commandLog());
+  // Only the meshes the log still refers to (not those of a discarded redo branch).
+  std::map<std::string, bool> referenced;
+  if (base_) addMeshHashes(json{{"command", kBase}, {"parameters", *base_}}, referenced);
+  for (const Entry& e : entries_) addMeshHashes(e.logForm, referenced);
+  MeshStore logMeshes;
+  for (const auto& [hash, used] : referenced) {
+    const auto it = meshes_.find(hash);
+    assert(it != meshes_.end() && "every hash in the log was stored with its bytes");
+    logMeshes.emplace(hash, it->second);
+  }
+  db.saveProject(state_.cell, state_.settings, commandLog(), logMeshes);
   savedCursor_ = cursor_;
   savedKnown_ = true;
   mergeOpen_ = false;
@@ -95,7 +115,11 @@ std::vector<storage::CommandLogEntry> Project::commandLog() const {
 
 json Project::doneCommands() const {
   json out = json::array();
-  for (std::size_t k = 0; k < cursor_; ++k) out.push_back(entries_[k].logForm);
+  for (std::size_t k = 0; k < cursor_; ++k) {
+    json entry = entries_[k].logForm;
+    inlineMeshes(entry, meshes_);
+    out.push_back(std::move(entry));
+  }
   return out;
 }
 
@@ -105,11 +129,13 @@ void Project::execute(CommandPtr command) {
   Entry* previous = cursor_ > 0 && cursor_ == entries_.size() ? &entries_[cursor_ - 1] : nullptr;
   if (mergeOpen_ && previous && previous->live && previous->live->mergeWith(*command)) {
     previous->logForm = toJson(*previous->live);
+    storeMeshesByHash(previous->logForm, meshes_);
     if (savedCursor_ == cursor_) savedKnown_ = false;  // the saved entry changed
   } else {
     if (savedCursor_ > cursor_) savedKnown_ = false;  // the saved state was on the redo branch
     entries_.resize(cursor_);                         // a new edit discards the redo branch
     json logForm = toJson(*command);
+    storeMeshesByHash(logForm, meshes_);
     entries_.push_back({std::move(logForm), std::move(command)});
     cursor_ = entries_.size();
   }
@@ -118,7 +144,7 @@ void Project::execute(CommandPtr command) {
 }
 
 ProjectState Project::baseState() const {
-  return base_ ? stateFromJson(*base_) : ProjectState();
+  return base_ ? stateFromJson(*base_, &meshes_) : ProjectState();
 }
 
 void Project::undo() {
@@ -134,7 +160,7 @@ void Project::undo() {
     ProjectState rebuilt = baseState();
     std::vector<CommandPtr> live;
     for (std::size_t k = 0; k + 1 < cursor_; ++k) {
-      CommandPtr c = commandFromJson(entries_[k].logForm);
+      CommandPtr c = commandFromJson(entries_[k].logForm, &meshes_);
       try {
         c->apply(rebuilt);
       } catch (const std::exception& e) {
@@ -159,7 +185,7 @@ void Project::undo() {
 void Project::redo() {
   if (!canRedo()) throw std::logic_error("nothing to redo");
   Entry& next = entries_[cursor_];
-  if (!next.live) next.live = commandFromJson(next.logForm);
+  if (!next.live) next.live = commandFromJson(next.logForm, &meshes_);
   std::vector<Change> changes = next.live->apply(state_);
   ++cursor_;
   mergeOpen_ = false;
@@ -169,13 +195,13 @@ void Project::redo() {
 std::string Project::undoDescription() const {
   if (!canUndo()) return {};
   const Entry& e = entries_[cursor_ - 1];
-  return e.live ? e.live->description() : commandFromJson(e.logForm)->description();
+  return e.live ? e.live->description() : commandFromJson(e.logForm, &meshes_)->description();
 }
 
 std::string Project::redoDescription() const {
   if (!canRedo()) return {};
   const Entry& e = entries_[cursor_];
-  return e.live ? e.live->description() : commandFromJson(e.logForm)->description();
+  return e.live ? e.live->description() : commandFromJson(e.logForm, &meshes_)->description();
 }
 
 void Project::replay(const json& log) {
@@ -186,7 +212,7 @@ void Project::replay(const json& log) {
                                   " is a base snapshot, not a command");
     try {
       closeMerge();
-      execute(commandFromJson(log[k]));
+      execute(commandFromJson(log[k], &meshes_));
     } catch (const std::exception& e) {
       throw std::invalid_argument("replay: command log entry " + std::to_string(k) + " ('" +
                                   log[k].value("command", "") + "') failed: " + e.what());

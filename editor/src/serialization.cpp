@@ -1,5 +1,7 @@
 #include "afford/editor/serialization.hpp"
 
+#include "afford/storage/sha256.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -213,7 +215,89 @@ json toJson(const CellPart& part) {
   return out;
 }
 
-CellPart partFromJson(const json& j) {
+namespace {
+
+std::string meshBytesOf(const std::string& uri, const json& value, const MeshStore* meshes) {
+  if (value.is_string()) return base64Decode(value.get<std::string>());
+  if (!value.is_object() || !value.contains("sha256") || !value.at("sha256").is_string())
+    throw std::invalid_argument("mesh '" + uri +
+                                "' is neither base64 bytes nor {\"sha256\": HASH}");
+  const std::string hash = value.at("sha256").get<std::string>();
+  if (!meshes)
+    throw std::invalid_argument("mesh '" + uri + "' is given by its hash " + hash +
+                                " without the bytes (replay a log printed by `afford edit FILE "
+                                "log --json`, which carries them)");
+  const auto it = meshes->find(hash);
+  if (it == meshes->end())
+    throw std::invalid_argument("mesh '" + uri + "' refers to bytes " + hash +
+                                " that the project does not hold");
+  return it->second;
+}
+
+// The JSON objects of the parts an entry or a state carries: an import's part, the parts of a
+// base snapshot or of a state. Only these paths: the walk never recurses into other values.
+template <class Json>
+std::vector<Json*> partsIn(Json& value) {
+  std::vector<Json*> out;
+  if (!value.is_object()) return out;
+  Json* state = &value;
+  if (value.contains("command") && value.at("command").is_string()) {
+    const std::string type = value.at("command").template get<std::string>();
+    if (!value.contains("parameters") || !value.at("parameters").is_object()) return out;
+    Json& p = value.at("parameters");
+    if (type.starts_with("import-")) {
+      if (p.contains("part")) out.push_back(&p.at("part"));
+      return out;
+    }
+    if (type != "base") return out;
+    state = &p;
+  }
+  if (!state->contains("cell") || !state->at("cell").is_object()) return out;
+  Json& cell = state->at("cell");
+  if (!cell.contains("parts") || !cell.at("parts").is_array()) return out;
+  for (Json& part : cell.at("parts")) out.push_back(&part);
+  return out;
+}
+
+template <class Json>
+Json* meshesOf(Json& part) {
+  if (!part.is_object() || !part.contains("source") || !part.at("source").is_object())
+    return nullptr;
+  Json& source = part.at("source");
+  if (!source.contains("meshes") || !source.at("meshes").is_object()) return nullptr;
+  return &source.at("meshes");
+}
+
+}  // namespace
+
+void storeMeshesByHash(json& entryOrState, MeshStore& store) {
+  for (json* part : partsIn(entryOrState))
+    if (json* meshes = meshesOf(*part))
+      for (auto& [uri, value] : meshes->items()) {
+        if (!value.is_string()) continue;
+        std::string bytes = base64Decode(value.get<std::string>());
+        const std::string hash = storage::sha256Hex(bytes);
+        store.try_emplace(hash, std::move(bytes));
+        value = json{{"sha256", hash}};
+      }
+}
+
+void inlineMeshes(json& entryOrState, const MeshStore& store) {
+  for (json* part : partsIn(entryOrState))
+    if (json* meshes = meshesOf(*part))
+      for (auto& [uri, value] : meshes->items())
+        if (!value.is_string()) value = base64Encode(meshBytesOf(uri, value, &store));
+}
+
+void addMeshHashes(const json& entryOrState, std::map<std::string, bool>& hashes) {
+  for (const json* part : partsIn(entryOrState))
+    if (const json* meshes = meshesOf(*part))
+      for (const auto& [uri, value] : meshes->items())
+        if (value.is_object() && value.contains("sha256") && value.at("sha256").is_string())
+          hashes[value.at("sha256").get<std::string>()] = true;
+}
+
+CellPart partFromJson(const json& j, const MeshStore* meshStore) {
   CellPart p;
   p.prefix = textField(j, "prefix");
   p.kind = partKindFrom(textField(j, "kind"));
@@ -227,8 +311,8 @@ CellPart partFromJson(const json& j) {
   p.source.srdfName = textField(s, "srdfName");
   p.source.srdf = textField(s, "srdf");
   p.source.baseDirectory = textField(s, "baseDirectory");
-  for (const auto& [uri, bytes] : field(s, "meshes").items())
-    p.source.meshes[uri] = base64Decode(bytes.get<std::string>());
+  for (const auto& [uri, value] : field(s, "meshes").items())
+    p.source.meshes[uri] = meshBytesOf(uri, value, meshStore);
   const json& a = field(j, "annotations");
   if (!a.is_null()) {
     PartAnnotations annotations;
@@ -346,12 +430,12 @@ json toJson(const ProjectState& state) {
           {"settings", toJson(state.settings)}};
 }
 
-ProjectState stateFromJson(const json& j) {
+ProjectState stateFromJson(const json& j, const MeshStore* meshes) {
   ProjectState state;
   const json& c = field(j, "cell");
   state.cell.name = textField(c, "name");
   state.cell.summary = textField(c, "summary");
-  for (const json& p : field(c, "parts")) state.cell.parts.push_back(partFromJson(p));
+  for (const json& p : field(c, "parts")) state.cell.parts.push_back(partFromJson(p, meshes));
   state.cell.initialJointValues =
       valueMapFrom(field(c, "initialJointValues"), "initialJointValues");
   state.cell.goalJointValues = valueMapFrom(field(c, "goalJointValues"), "goalJointValues");

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "afford/editor/command.hpp"
+#include "afford/editor/serialization.hpp"
 
 namespace afford::editor {
 
@@ -127,8 +128,9 @@ CommandPtr setProjectionSettings(double tolerance, std::optional<double> errorTh
 
 // --- log --------------------------------------------------------------------------------------
 
-/// Recreates a command from its log form {"command": type, "parameters": {...}}. Throws
-/// std::invalid_argument naming the type or the parameter that is missing or malformed.
-CommandPtr commandFromJson(const nlohmann::json& entry);
+/// Recreates a command from its log form {"command": type, "parameters": {...}}; meshes given
+/// by hash are looked up in `meshes` (serialization.hpp). Throws std::invalid_argument naming
+/// the type or the parameter that is missing or malformed.
+CommandPtr commandFromJson(const nlohmann::json& entry, const MeshStore* meshes = nullptr);
 
 }  // namespace afford::editor

@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "afford/editor/command.hpp"
+#include "afford/editor/serialization.hpp"
 #include "afford/storage/project_database.hpp"
 
 namespace afford::editor {
@@ -77,9 +78,11 @@ class Project {
   /// Throws std::logic_error when there is nothing to undo / redo.
   void undo();
   void redo();
-  /// The history, oldest first: the log form of every entry and whether it is undone.
+  /// The history, oldest first: the log form of every entry (meshes by hash, as stored) and
+  /// whether it is undone.
   std::vector<storage::CommandLogEntry> commandLog() const;
-  /// The log entries not undone, as one JSON array (what replay takes).
+  /// The log entries not undone, as one JSON array (what replay takes), meshes inline so that
+  /// it replays in any project.
   nlohmann::json doneCommands() const;
   /// Executes each entry of `log` (a JSON array of {"command", "parameters"}) in order, as
   /// one execute each (never merged). Throws at the first entry that fails, naming its index;
@@ -103,6 +106,8 @@ class Project {
 
   ProjectState state_;
   std::optional<nlohmann::json> base_;  ///< snapshot the log starts from; none: empty project
+  /// The bytes of the meshes the log forms (base_, entries_) refer to by hash.
+  MeshStore meshes_;
   std::vector<Entry> entries_;
   std::size_t cursor_ = 0;  ///< entries_[0, cursor_) are applied
   bool mergeOpen_ = false;

@@ -28,6 +28,7 @@ struct SolveCommandOptions {
   bool json = false;
   bool noStore = false;
   bool noDiagnostics = false;
+  bool profile = false;
 };
 
 SolveCommandOptions solveOptions;
@@ -101,6 +102,10 @@ nlohmann::json outcomeJson(const LoadedCell& loaded, const SolveSettings& settin
                              {"collision_failures", t.collisionFailures},
                              {"successes", t.successes}});
   j["transitions"] = transitions;
+  nlohmann::json profile = nlohmann::json::array();
+  for (const ProfilePhase& p : st.profile)
+    profile.push_back({{"phase", p.name}, {"seconds", p.seconds}, {"calls", p.calls}});
+  j["profile"] = profile;
   if (out.path) {
     j["path"]["length"] = st.pathLength;
     if (settings.optimizer != "none") {
@@ -129,6 +134,40 @@ nlohmann::json outcomeJson(const LoadedCell& loaded, const SolveSettings& settin
     j["path"]["steps"] = distinctSteps(segmentLabels(*problem.graph, followed, ends));
   }
   return j;
+}
+
+// Where the winner's planning time went (`--profile`): per phase, its share of the planning
+// time, calls and time per call; the rest is the planner's own bookkeeping.
+void printProfile(const nlohmann::json& j) {
+  const double total = j["statistics"]["time"].get<double>();
+  const auto nodes = j["statistics"]["nodes"].get<std::size_t>();
+  if (j["profile"].empty()) {
+    std::cout << "profile: the planner measures no phases\n";
+    return;
+  }
+  std::cout << "profile (" << formatSeconds(total) << " of planning";
+  if (nodes > 0)
+    std::cout << ", " << std::setprecision(3) << 1e3 * total / double(nodes) << " ms per node over "
+              << nodes << " nodes";
+  std::cout << "):\n  " << std::left << std::setw(22) << "phase" << std::right << std::setw(11)
+            << "seconds" << std::setw(8) << "share" << std::setw(11) << "calls" << std::setw(14)
+            << "us per call"
+            << "\n";
+  double measured = 0.0;
+  auto row = [&](const std::string& name, double seconds, std::int64_t calls) {
+    std::cout << "  " << std::left << std::setw(22) << name << std::right << std::fixed
+              << std::setprecision(4) << std::setw(11) << seconds << std::setprecision(1)
+              << std::setw(7) << (total > 0 ? 100.0 * seconds / total : 0.0) << "%";
+    if (calls > 0)
+      std::cout << std::setw(11) << calls << std::setprecision(2) << std::setw(14)
+                << 1e6 * seconds / double(calls);
+    std::cout << std::defaultfloat << "\n";
+  };
+  for (const auto& p : j["profile"]) {
+    measured += p["seconds"].get<double>();
+    row(p["phase"].get<std::string>(), p["seconds"].get<double>(), p["calls"].get<std::int64_t>());
+  }
+  row("other (bookkeeping)", std::max(0.0, total - measured), 0);
 }
 
 void printText(const nlohmann::json& j, const std::string& summary) {
@@ -277,6 +316,7 @@ int runSolve(const SolveCommandOptions& o) {
     std::cout << j.dump(2) << "\n";
   else {
     printText(j, loaded.cell.summary);
+    if (o.profile) printProfile(j);
     for (const std::string& sentence :
          storage::explainOutcome(storage::runStatusOf(out.status), out.statistics))
       std::cout << sentence << "\n";
@@ -366,6 +406,9 @@ void addSolveCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   c->add_flag("--json", solveOptions.json, "Print JSON");
+  c->add_flag("--profile", solveOptions.profile,
+              "Print where the planning time went: projection, continuity certification, "
+              "collision, nearest neighbours (the JSON always has it)");
   c->add_flag("--no-store", solveOptions.noStore, "Do not record the run in the project");
   c->add_flag("--no-diagnostics", solveOptions.noDiagnostics,
               "Solve without running the task diagnostics first");

@@ -55,6 +55,23 @@ const char* toString(PlannerStatus status) {
   return "?";
 }
 
+int PhaseProfile::phase(const std::string& name) {
+  for (std::size_t k = 0; k < phases_.size(); ++k)
+    if (phases_[k].name == name) return int(k);
+  phases_.push_back({name, 0.0, 0});
+  return int(phases_.size()) - 1;
+}
+
+void PhaseProfile::add(int phase, double seconds, std::int64_t calls) {
+  ProfilePhase& p = phases_.at(std::size_t(phase));
+  p.seconds += seconds;
+  p.calls += calls;
+}
+
+void PhaseProfile::clear() {
+  for (ProfilePhase& p : phases_) p.seconds = 0.0, p.calls = 0;
+}
+
 void foliationEstimators(const std::vector<std::size_t>& nodesPerLeaf, double& eDistribution,
                          double& eFoliation) {
   eDistribution = eFoliation = 0.0;

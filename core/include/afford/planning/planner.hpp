@@ -111,6 +111,50 @@ struct TransitionStatistics {
   std::int64_t successes = 0;           ///< a node was added
 };
 
+/// One phase of a planner's work and the time it took (PlannerStatistics::profile).
+struct ProfilePhase {
+  std::string name;  ///< "projection", "continuity", "collision", "nearest-neighbours", …
+  double seconds = 0.0;
+  std::int64_t calls = 0;
+  bool operator==(const ProfilePhase&) const = default;
+};
+
+/// Accumulates the wall-clock time of a planner's phases, for `afford solve --profile`: where
+/// a node's time goes. A measurement costs two steady_clock reads (tens of ns), small beside
+/// the phases measured (projections, certified paths, collision checks: µs to ms).
+///
+/// Thread safety: one profile per planner (per thread).
+class PhaseProfile {
+ public:
+  /// The index of phase `name`, added (with zero time) the first time it is named.
+  int phase(const std::string& name);
+  void add(int phase, double seconds, std::int64_t calls = 1);
+  /// The phases in the order first named.
+  std::vector<ProfilePhase> phases() const { return phases_; }
+  void clear();
+
+  /// Adds the time from construction to destruction to one phase.
+  class Scope {
+   public:
+    Scope(PhaseProfile& profile, int phase)
+        : profile_(profile), phase_(phase), start_(std::chrono::steady_clock::now()) {}
+    ~Scope() {
+      profile_.add(
+          phase_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+   private:
+    PhaseProfile& profile_;
+    int phase_;
+    std::chrono::steady_clock::time_point start_;
+  };
+
+ private:
+  std::vector<ProfilePhase> phases_;
+};
+
 /// Everything a solve measured (seed 001 §7.2 for the foliation estimators).
 struct PlannerStatistics {
   double time = 0.0;
@@ -125,6 +169,9 @@ struct PlannerStatistics {
   double optimizedLength = 0.0;  ///< after optimization (0 when not optimized)
   double duration = 0.0;         ///< time-parametrized duration (cycle time), 0 when not timed
   std::vector<TransitionStatistics> transitions;
+  /// Where the planning time went, phase by phase, as the planner measured it (phases do not
+  /// overlap; the rest of `time` is the planner's own bookkeeping). Empty when it measures none.
+  std::vector<ProfilePhase> profile;
 };
 
 /// e_distri = Var(n_i / N_T) and e_foliation = N_f / N_T from the node count of each explored

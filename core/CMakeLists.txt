@@ -36,6 +36,7 @@ add_library(afford_core SHARED
   src/model/model.cpp
   src/model/configuration.cpp
   src/model/kinematics.cpp
+  src/model/center_of_mass.cpp
   src/model/builder.cpp
   src/model/contact_polygons.cpp
   # io
@@ -66,6 +67,7 @@ add_library(afford_core SHARED
   src/constraints/constraint.cpp
   src/constraints/solver.cpp
   src/constraints/continuity.cpp
+  src/constraints/balance.cpp
   # graph
   src/graph/graph.cpp
   src/graph/factory.cpp

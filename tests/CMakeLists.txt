@@ -15,6 +15,7 @@ add_executable(afford_core_tests
   core/statistics_test.cpp
   core/configuration_test.cpp
   core/kinematics_test.cpp
+  core/center_of_mass_test.cpp
 )
 target_link_libraries(afford_core_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_core_tests DISCOVERY_MODE PRE_TEST)
@@ -29,6 +30,7 @@ add_executable(afford_constraints_tests
   constraints/functions_test.cpp
   constraints/solver_test.cpp
   constraints/continuity_test.cpp
+  constraints/balance_test.cpp
 )
 target_link_libraries(afford_constraints_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_constraints_tests DISCOVERY_MODE PRE_TEST)

@@ -96,6 +96,11 @@ std::shared_ptr<const Model> allJointTypesModel() {
   mimic.multiplier = -0.7;
   mimic.offset = 0.1;
   arm.joints[5].mimic = mimic;
+  // Masses with off-origin centres, for the centre-of-mass tests.
+  for (std::size_t k = 0; k < arm.links.size(); ++k) {
+    arm.links[k].mass = 0.5 + 0.25 * static_cast<double>(k);
+    arm.links[k].centerOfMass = Vector3(0.05 * double(k), -0.03, 0.02 * double(k % 3));
+  }
 
   PartOptions armOptions;
   armOptions.rootJoint = JointType::Planar;
@@ -106,6 +111,8 @@ std::shared_ptr<const Model> allJointTypesModel() {
   RobotDescription box;
   box.name = "box";
   box.links.push_back(boxLink("base_link", Vector3(0.1, 0.2, 0.05)));
+  box.links.back().mass = 0.3;
+  box.links.back().centerOfMass = Vector3(0.01, 0.02, -0.01);
   PartOptions boxOptions;
   boxOptions.kind = PartKind::Object;
   boxOptions.rootJoint = JointType::Floating;

@@ -44,7 +44,7 @@ RobotDescription serialChain(const std::string& name, const std::vector<JointTyp
                              const std::vector<SE3>& origins, const std::vector<Vector3>& axes);
 
 /// A model exercising every joint type: a planar base, a revolute, a continuous and a
-/// prismatic joint, and a free-flying object; plus a mimic joint.
+/// prismatic joint, and a free-flying object; plus a mimic joint. Every link has a mass.
 std::shared_ptr<const Model> allJointTypesModel();
 
 /// Central finite differences of a frame's placement along each tangent direction, as the

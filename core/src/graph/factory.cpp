@@ -469,6 +469,15 @@ void Factory::addGraspTransitions(StateIndex s, StateIndex t, int g, int h) {
 }
 
 std::shared_ptr<const Graph> Factory::build() {
+  for (const ImplicitPtr& c : options_.commonConstraints.implicitConstraints)
+    if (c->hasParameter())
+      throw std::invalid_argument("common constraint '" + c->name() +
+                                  "' has Equality rows: a constraint of every state needs a "
+                                  "fixed target (EqualToZero or an inequality)");
+  if (!options_.commonConstraints.explicitConstraints.empty())
+    throw std::invalid_argument("common constraint '" +
+                                options_.commonConstraints.explicitConstraints.front()->name() +
+                                "' is explicit; give its implicit form");
   analyseParts();
   enumerate();
   // Grasp states.
@@ -484,6 +493,7 @@ std::shared_ptr<const Graph> Factory::build() {
     s.assignment = a;
     const ConstraintSet locks = jointLocks(s.name);
     s.constraints = ConstraintSet::merged(stateConstraints(a), locks);
+    s.constraints.merge(options_.commonConstraints);
     s.parametrization = ConstraintSet::merged(stateParametrization(a), locks);
     stateOfAssignment_[a] = static_cast<StateIndex>(states_.size());
     states_.push_back(std::move(s));

@@ -11,14 +11,15 @@
 #include <set>
 #include <sstream>
 
+#include "afford/constraints/balance.hpp"
 #include "afford/graph/rule_pattern.hpp"
-#include "afford/io/input_limits.hpp"
 #include "afford/graph/state_rules.hpp"
+#include "afford/io/input_limits.hpp"
 #include "afford/io/package_resolver.hpp"
 #include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
-#include "value_check.hpp"
 #include "afford/io/yaml_reader.hpp"
+#include "value_check.hpp"
 
 namespace afford {
 namespace fs = std::filesystem;
@@ -99,6 +100,8 @@ class SceneReader : YamlReader {
     if (const Node n = root["locked_joints"]) task.lockedJoints = readLocks(n, locks);
     if (const Node n = root["projection"]) readProjection(n, task);
     if (const Node n = root["state_rules"]) task.stateRules = readStateRules(n);
+    std::vector<SourceLocation> balanceAt;
+    if (const Node n = root["balance"]) task.balance = readBalance(n, balanceAt);
     if (const Node n = root["planner"]) scene.settings = readPlanner(n);
 
     // Embedded first, so that the check below builds the cell from the embedded bytes as a
@@ -106,7 +109,7 @@ class SceneReader : YamlReader {
     if (options_.embedMeshes)
       for (CellPart& part : scene.cell.parts)
         embedMeshes(part.source, importOptions_, &scene.warnings);
-    checkAgainstModel(scene, initial, goal, goalConfiguration, grasps, locks);
+    checkAgainstModel(scene, initial, goal, goalConfiguration, grasps, locks, balanceAt);
     for (const ValueEntry& e : initial) scene.cell.initialJointValues[e.joint] = e.values;
     for (const ValueEntry& e : goal) scene.cell.goalJointValues[e.joint] = e.values;
     for (const ValueEntry& e : goalConfiguration) task.goalConfiguration[e.joint] = e.values;
@@ -129,7 +132,8 @@ class SceneReader : YamlReader {
                                                            "goal_configuration",
                                                            "locked_joints",
                                                            "projection",
-                                                           "state_rules"};
+                                                           "state_rules",
+                                                           "balance"};
 
   Vector3 vector3(const Node& n, const std::string& path, const std::string& layout) const {
     const auto v = numbers(n, path, 3, layout);
@@ -666,6 +670,71 @@ class SceneReader : YamlReader {
     return out;
   }
 
+  /// One balance map or a list of them; `where` gets each entry's place for the model checks.
+  std::vector<BalanceConstraint> readBalance(const Node& n,
+                                             std::vector<SourceLocation>& where) const {
+    const char* what =
+        "a balance {robot: name, left_foot: prefix/joint, right_foot: prefix/joint, com_of: "
+        "[prefix/joint], com_mask: [x, y, z]} or a list of them";
+    std::vector<Node> entries;
+    std::vector<std::string> paths;
+    if (n.IsMap()) {
+      entries.push_back(n);
+      paths.push_back("balance");
+    } else {
+      requireList(n, "balance", what);
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        entries.push_back(n[i]);
+        paths.push_back("balance[" + std::to_string(i) + "]");
+      }
+    }
+    std::vector<BalanceConstraint> out;
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const Node& b = entries[i];
+      const std::string& p = paths[i];
+      requireMap(b, p, what);
+      checkKeys(b, p, {"robot", "left_foot", "right_foot", "com_of", "com_mask"});
+      BalanceConstraint balance;
+      for (auto [key, field] :
+           {std::pair{"robot", &balance.robot}, std::pair{"left_foot", &balance.leftFoot},
+            std::pair{"right_foot", &balance.rightFoot}}) {
+        if (!b[key])
+          fail(b, p,
+               std::string("missing '") + key + "' (" +
+                   (std::string(key) == "robot" ? "the robot's name"
+                                                : "the prefixed ankle joint or foot link") +
+                   ")");
+        *field = name(b[key], p + "." + key);
+      }
+      if (const Node c = b["com_of"]) {
+        if (c.IsSequence()) {
+          for (std::size_t k = 0; k < c.size(); ++k)
+            balance.comOf.push_back(name(c[k], p + ".com_of[" + std::to_string(k) + "]"));
+          if (balance.comOf.empty())
+            fail(c, p + ".com_of", "the list is empty; leave 'com_of' out for the whole robot");
+        } else {
+          balance.comOf.push_back(name(c, p + ".com_of"));
+        }
+      }
+      if (const Node m = b["com_mask"]) {
+        requireList(m, p + ".com_mask", "three booleans (x, y, z in the left foot frame)");
+        if (m.size() != 3)
+          fail(m, p + ".com_mask",
+               "expected three booleans (x, y, z), got " + std::to_string(m.size()));
+        for (std::size_t k = 0; k < 3; ++k)
+          balance.comMask[k] = boolean(m[k], p + ".com_mask[" + std::to_string(k) + "]");
+        if (!balance.comMask[0] && !balance.comMask[1] && !balance.comMask[2])
+          fail(m, p + ".com_mask", "the mask keeps no component; keep at least one");
+      }
+      for (const BalanceConstraint& other : out)
+        if (other.robot == balance.robot)
+          fail(b, p, "robot '" + balance.robot + "' is balanced twice; give one balance per robot");
+      where.push_back(at(b, p));
+      out.push_back(std::move(balance));
+    }
+    return out;
+  }
+
   void readProjection(const Node& n, TaskModel& task) const {
     requireMap(n, "projection", "a map {tolerance, error_threshold, max_iterations}");
     checkKeys(n, "projection", {"tolerance", "error_threshold", "max_iterations"});
@@ -723,7 +792,8 @@ class SceneReader : YamlReader {
                          const std::vector<ValueEntry>& goal,
                          const std::vector<ValueEntry>& goalConfiguration,
                          const std::vector<NamedEntry>& grasps,
-                         const std::vector<NamedEntry>& locks) const {
+                         const std::vector<NamedEntry>& locks,
+                         const std::vector<SourceLocation>& balanceAt) const {
     CellDescription bare = scene.cell;  // without values: they are checked here, with lines
     bare.initialJointValues.clear();
     bare.goalJointValues.clear();
@@ -747,6 +817,13 @@ class SceneReader : YamlReader {
         }
       }
     checkTaskNames(model, scene.cell, grasps, locks);
+    for (std::size_t i = 0; i < scene.cell.task.balance.size(); ++i) {
+      try {
+        balanceConstraints(model, scene.cell.task.balance[i], q);
+      } catch (const std::invalid_argument& error) {
+        throw ImportError(balanceAt[i], error.what());
+      }
+    }
     for (std::size_t i = 0; i < scene.cell.graphRules.size(); ++i) {
       const GraphRule& rule = scene.cell.graphRules[i];
       const auto matchesAny = [](const std::string& pattern, const auto& annotations) {

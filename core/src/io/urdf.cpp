@@ -506,7 +506,11 @@ RobotDescription parseUrdfString(const std::string& text, const std::string& sou
     if (!l) throw ImportError(ls.where, "urdfdom lost link '" + ls.name + "'");
     LinkDescription link;
     link.name = ls.name;
-    if (l->inertial) link.mass = l->inertial->mass;
+    if (l->inertial) {
+      link.mass = l->inertial->mass;
+      const urdf::Vector3& c = l->inertial->origin.position;
+      link.centerOfMass = Vector3(c.x, c.y, c.z);
+    }
     auto convert = [&](const auto& array, const std::vector<GeometryScan>& scans, bool collision,
                        std::vector<GeometryDescription>& out) {
       if (array.size() != scans.size())

@@ -356,6 +356,10 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
     const auto [joint, jointMlink] = attach.at(linkName);
     const FrameIndex body = addFrame(prefix + "/" + linkName, FrameType::Body, joint, jointMlink);
     part.bodies.push_back(body);
+    if (link.mass < 0.0 || !std::isfinite(link.mass))
+      fail(robot, "link '" + linkName + "' has mass " + std::to_string(link.mass) +
+                      "; give a mass >= 0 in its <inertial>");
+    if (link.mass > 0.0) m.inertials.push_back({body, link.mass, link.centerOfMass});
     auto addGeometry = [&](const GeometryDescription& g, std::size_t k, bool collision) {
       GeometryObject o;
       o.name =

@@ -115,6 +115,11 @@ std::string Model::describeQIndex(int i) const {
 }
 
 Data::Data(const Model& model)
-    : oMi(model.joints.size()), oMf(model.frames.size()), Jworld(6, model.nv) {}
+    : oMi(model.joints.size()),
+      oMf(model.frames.size()),
+      Jworld(6, model.nv),
+      subtreeMass(model.joints.size(), 0.0),
+      subtreeMoment(model.joints.size(), Vector3::Zero()),
+      Jcom(3, model.nv) {}
 
 }  // namespace afford

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "afford/constraints/balance.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/graph/grasp_state.hpp"
 #include "afford/model/configuration.hpp"
@@ -95,6 +96,20 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
     go.lockedJoints.push_back({lock.joint, lock.states});
   }
   go.stateRules = task.stateRules;
+  if (!task.balance.empty()) {
+    // The reference: the initial configuration with the locked joints at their values.
+    Vector reference = cell.initialConfiguration;
+    for (const LockedJoint& lock : task.lockedJoints)
+      if (lock.states.empty())
+        setJointConfiguration(model, model.jointIndex(lock.joint), lock.values, reference);
+    std::set<std::string> balanced;
+    for (const BalanceConstraint& b : task.balance) {
+      if (!balanced.insert(b.robot).second)
+        throw std::invalid_argument("cell '" + description.name + "': robot '" + b.robot +
+                                    "' is balanced twice; give one balance per robot");
+      go.commonConstraints.merge(balanceConstraints(model, b, reference));
+    }
+  }
   problem->graph = buildGraph(cell.model, go);
   const Graph& graph = *problem->graph;
 

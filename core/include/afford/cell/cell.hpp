@@ -6,6 +6,7 @@
 /// Thread safety: plain values; buildCell is reentrant.
 #pragma once
 
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -96,6 +97,24 @@ struct LockedJoint {
   friend bool operator==(const LockedJoint&, const LockedJoint&) = default;
 };
 
+/// Quasi-static balance of a legged robot in every state (HPP's createStaticStabilityConstraint
+/// after addPartialCom): both feet fixed in the world and the centre of mass fixed in the left
+/// foot's frame, each where the reference configuration puts it. The reference is the initial
+/// configuration (with the locked joints at their values), before its projection onto the
+/// initial state.
+struct BalanceConstraint {
+  std::string robot;      ///< the robot part's prefix, e.g. "romeo"
+  std::string leftFoot;   ///< prefixed joint (HPP names the ankle joint) or link name
+  std::string rightFoot;  ///< the same
+  /// Prefixed joints whose subtrees make the centre of mass (HPP's addPartialCom); empty:
+  /// every link of the robot.
+  std::vector<std::string> comOf;
+  /// Components of the centre of mass (x, y, z in the left foot frame) that are kept; HPP's
+  /// maskCom. (true, true, false) lets the robot crouch.
+  std::array<bool, 3> comMask{true, true, true};
+  friend bool operator==(const BalanceConstraint&, const BalanceConstraint&) = default;
+};
+
 /// What the task states beyond joint values: the graph states of the initial and goal
 /// configurations, a complete goal configuration, locked joints and the projection settings.
 /// Defaults state today's task (start and goal in the grasp-free state, nothing locked).
@@ -116,6 +135,8 @@ struct TaskModel {
   /// applies decides, and a state no rule applies to is left out. Empty: every state the
   /// pair rules allow.
   std::vector<StateRule> stateRules;
+  /// Legged robots balanced in every state (at most one per robot).
+  std::vector<BalanceConstraint> balance;
   /// Largest distance (Lie-group, over the joints the user gave) by which projecting the
   /// initial or the complete goal configuration onto its state may move it.
   double projectionTolerance = 1e-3;

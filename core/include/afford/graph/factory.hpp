@@ -43,6 +43,11 @@ struct GraphOptions {
     std::vector<std::string> states;
   };
   std::vector<JointLock> lockedJoints;
+  /// Constraints of every state (HPP's graph-wide constraints, e.g. the balance of a legged
+  /// robot, staticStability): added to each grasp state and so to its waypoint states and to
+  /// every transition. They must not have Equality rows (their target is fixed, not a leaf);
+  /// buildGraph throws std::invalid_argument naming one that has.
+  ConstraintSet commonConstraints;
   /// Rules over whole grasp states (TaskModel::stateRules); empty: all states the pair rules
   /// allow. Invalid patterns and rules with unequal list lengths throw std::invalid_argument.
   std::vector<StateRule> stateRules;

@@ -60,7 +60,8 @@ struct LinkDescription {
   std::string name;
   std::vector<GeometryDescription> visuals;
   std::vector<GeometryDescription> collisions;
-  double mass = 0.0;
+  double mass = 0.0;                       ///< URDF <inertial><mass>; 0 without an inertial
+  Vector3 centerOfMass = Vector3::Zero();  ///< URDF <inertial><origin xyz>, in the link frame
 };
 
 /// Joint limits. For revolute/prismatic, lower/upper are one value; for planar and floating

@@ -29,6 +29,7 @@ namespace afford {
 using Vector = Eigen::VectorXd;
 using Matrix = Eigen::MatrixXd;
 using Matrix6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+using Matrix3X = Eigen::Matrix<double, 3, Eigen::Dynamic>;
 
 using JointIndex = int;
 using FrameIndex = int;
@@ -83,9 +84,18 @@ struct GeometryObject {
   std::optional<Eigen::Vector4d> rgba;
 };
 
+/// The mass of a link with a URDF <inertial> (links without one, or with mass 0, have none).
+struct LinkInertial {
+  FrameIndex body = -1;  ///< the link's Body frame
+  double mass = 0.0;
+  Vector3 centerOfMass = Vector3::Zero();  ///< in the link frame
+};
+
 struct Model {
   std::vector<Joint> joints;  ///< joints[0] is the universe
   std::vector<Frame> frames;
+  /// Links with a positive mass, in frame order (see center_of_mass.hpp).
+  std::vector<LinkInertial> inertials;
   std::vector<Part> parts;
   std::vector<GeometryObject> collisionGeometries;
   std::vector<GeometryObject> visualGeometries;
@@ -129,6 +139,11 @@ struct Data {
   std::vector<SE3> oMi;  ///< world_M_joint, after forwardKinematics
   std::vector<SE3> oMf;  ///< world_M_frame, after updateFramePlacements
   Matrix6X Jworld;       ///< scratch
+  /// Per joint, the mass and first moment (world) of the selected links of its subtree: scratch
+  /// of centerOfMassJacobian.
+  std::vector<double> subtreeMass;
+  std::vector<Vector3> subtreeMoment;
+  Matrix3X Jcom;  ///< scratch of centre-of-mass functions
 };
 
 }  // namespace afford

@@ -7,12 +7,12 @@
 # (tests/io/hpp_examples_test.cpp says how).
 #
 # Remaining differences from HPP's script, and why:
-# - Quasi-static balance: HPP adds createStaticStabilityConstraint (both feet fixed, the
-#   centre of mass fixed relative to them) to every state. Afford has no centre-of-mass
-#   constraint yet, so the floating root and the twelve leg joints are locked at the script's
-#   standing configuration: both feet stay exactly where HPP's constraint keeps them, but the
-#   centre of mass is not held above them while the arms, trunk and head move (HPP would move
-#   the legs to compensate).
+# - Quasi-static balance: as HPP's script, both feet (the ankle joints) fixed and the centre of
+#   mass of the whole robot (addPartialCom on romeo/root_joint) fixed in the left ankle frame,
+#   in every state. HPP takes their reference from Romeo's half-sitting configuration with the
+#   placard moved; Afford from the initial configuration, the script's standing q_goal, so the
+#   feet stand where q_goal puts them (HPP's applyNodeConstraints moves q_init and q_goal onto
+#   the half-sitting feet; here they satisfy the balance as given).
 # - Hand joints: HPP locks every hand joint at leftHandOpen/rightHandOpen; the URDF makes the
 #   finger joints mimic LHand/RHand, so Afford locks LHand and RHand at 1.0 (their open value
 #   in the script) and the fingers follow the mimic relation (1.0 for the 1.06 HPP gives).
@@ -93,26 +93,18 @@ goal_configuration:
   placard: {xyz: [0.412075621240969, 0.020809907186176854, 1.056724788359247],
             quaternion: [0, 0, 0, 1]}
 
-# HPP: the hands (lockHands) in every state. Here also the root and the legs (see the header).
+# HPP: the hands (lockHands) in every state.
 locked_joints:
   - {joint: romeo/LHand, value: 1.0}
   - {joint: romeo/RHand, value: 1.0}
-  - {joint: romeo/root_joint, value: [-0.003429678026293006, 7.761615492429529e-05,
-                                      0.8333148411182841, -0.08000440760954532,
-                                      0.06905332841243099, -0.09070086400314036,
-                                      0.9902546570793265]}
-  - {joint: romeo/LHipYaw, value: 0.2097693637044623}
-  - {joint: romeo/LHipRoll, value: 0.19739743868699455}
-  - {joint: romeo/LHipPitch, value: -0.6079135018296973}
-  - {joint: romeo/LKneePitch, value: 0.8508704420155889}
-  - {joint: romeo/LAnklePitch, value: -0.39897628829947995}
-  - {joint: romeo/LAnkleRoll, value: -0.05274298289004072}
-  - {joint: romeo/RHipYaw, value: 0.20772797293264825}
-  - {joint: romeo/RHipRoll, value: 0.1846394290733244}
-  - {joint: romeo/RHipPitch, value: -0.49824886682709824}
-  - {joint: romeo/RKneePitch, value: 0.5042013065348324}
-  - {joint: romeo/RAnklePitch, value: -0.16158420369261683}
-  - {joint: romeo/RAnkleRoll, value: -0.039828502509861335}
+
+# createStaticStabilityConstraint('balance/', 'romeo', leftAnkle, rightAnkle, q) after
+# addPartialCom('romeo', ['romeo/root_joint']).
+balance:
+  robot: romeo
+  left_foot: romeo/LAnkleRoll
+  right_foot: romeo/RAnkleRoll
+  com_of: [romeo/root_joint]
 
 # The script's three rules, grippers (l_hand, r_hand) against handles; "" = holds nothing.
 state_rules:

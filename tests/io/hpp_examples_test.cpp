@@ -24,8 +24,11 @@
 
 #include <iostream>
 
+#include "afford/constraints/balance.hpp"
+#include "afford/constraints/continuity.hpp"
 #include "afford/graph/grasp_state.hpp"
 #include "afford/io/scene.hpp"
+#include "afford/planning/path.hpp"
 #include "afford/planning/problem_builder.hpp"
 #include "test_support.hpp"
 
@@ -96,9 +99,20 @@ TEST(HppExamples, RomeoPlacardHasHppsGraphAndStartsAndEndsHoldingThePlacard) {
   EXPECT_FALSE(g.findState("free").has_value());
   const StateIndex held = graspStateOf(g, {{"romeo/l_hand", "placard/low"}});
   EXPECT_EQ(g.state(held).name, "romeo/l_hand grasps placard/low");
-  EXPECT_EQ(g.stateOf(problem->initial, 1e-6, false), held);
+  // The balance is a constraint of every state; the hands are the only joints locked.
+  for (const State& s : g.states()) {
+    int balance = 0;
+    for (const ImplicitPtr& c : s.constraints.implicitConstraints)
+      balance += c->name().rfind("romeo/balance/", 0) == 0;
+    EXPECT_EQ(balance, 3) << s.name;
+  }
+  EXPECT_EQ(problem->lockedJointValues.size(), 2u);
+  // Projected with the script's threshold 2e-4: classified with that tolerance.
+  const double tolerance = problem->projection.errorThreshold;
+  EXPECT_EQ(problem->projection.errorThreshold, 2e-4);
+  EXPECT_EQ(g.stateOf(problem->initial, tolerance, false), held);
   ASSERT_EQ(problem->goalConfigurations.size(), 1u);
-  EXPECT_EQ(g.stateOf(problem->goalConfigurations[0], 1e-6, false), held);
+  EXPECT_EQ(g.stateOf(problem->goalConfigurations[0], tolerance, false), held);
   // Start and goal differ by the placard's half turn about the handle axis: two leaves of the
   // grasp's free rotation, joined only by passing the placard to the other hand.
   const Model& m = *problem->model;
@@ -107,6 +121,67 @@ TEST(HppExamples, RomeoPlacardHasHppsGraphAndStartsAndEndsHoldingThePlacard) {
              problem->goalConfigurations[0].segment(placard.idxQ + 3, 4))
                 .norm(),
             0.5);
+}
+
+// Every configuration of a constrained motion of Romeo holding the placard keeps the centre of
+// mass within 1 mm of its reference in the left ankle frame, and both feet within 1 mm of their
+// reference. The motion is the loop transition of the initial state towards arm, trunk and head
+// targets, projected progressively (with continuity certified) and sampled every 5 mm; the
+// mrrt solution of the whole problem is measured by `afford solve` (docs/examples) instead, as
+// it takes longer than a unit test may.
+TEST(HppExamples, RomeoPlacardMotionsKeepTheCentreOfMassAboveTheFeet) {
+  AFFORD_REQUIRE_SHARED_DATA(data);
+  const auto problem = exampleProblem(data, "romeo-placard.yaml");
+  const Graph& g = *problem->graph;
+  const Model& m = *problem->model;
+  const StateIndex held = graspStateOf(g, {{"romeo/l_hand", "placard/low"}});
+  const auto loop = g.findTransition("loop | " + g.state(held).name);
+  ASSERT_TRUE(loop.has_value());
+  // The reference the balance was built from: the cell's initial configuration as given.
+  const auto selection = std::make_shared<const MassSelection>(
+      MassSelection::ofSubtrees(m, {m.jointIndex("romeo/root_joint")}));
+  const JointIndex left = m.jointIndex("romeo/LAnkleRoll"),
+                   right = m.jointIndex("romeo/RAnkleRoll");
+  Data d(m);
+  forwardKinematics(m, d, problem->initial);
+  const SE3 left0 = d.oMi[left], right0 = d.oMi[right];
+  const Vector3 com0 = left0.actInv(centerOfMass(m, d, *selection));
+  const auto check = [&](const Vector& q, const std::string& where) {
+    forwardKinematics(m, d, q);
+    EXPECT_LT((d.oMi[left].actInv(centerOfMass(m, d, *selection)) - com0).norm(), 1e-3) << where;
+    EXPECT_LT((d.oMi[left].t - left0.t).norm(), 1e-3) << where;
+    EXPECT_LT((d.oMi[right].t - right0.t).norm(), 1e-3) << where;
+    EXPECT_LT(log3(left0.R.transpose() * d.oMi[left].R).norm(), 1e-3) << where;
+  };
+  check(problem->initial, "initial");
+  check(problem->goalConfigurations[0], "goal");
+
+  const Solver solver = g.pathSolver(*loop, &problem->initial, problem->projection);
+  SolverData sd(solver);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-0.25, 0.25);
+  int motions = 0;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    Vector target = problem->initial;
+    for (const char* joint : {"TrunkYaw", "RShoulderPitch", "RShoulderYaw", "RElbowRoll",
+                              "LShoulderPitch", "LElbowRoll", "NeckYaw", "HeadPitch"})
+      target[m.joints[m.jointIndex(std::string("romeo/") + joint)].idxQ] += u(rng);
+    if (!solver.solve(sd, target).converged()) continue;
+    ProjectorOptions po;
+    po.hessianBound = 10.0;
+    const ProjectedPath projected = projectProgressive(solver, sd, problem->initial, target, po);
+    const auto path = ConstrainedPath::fromProjection(solver, projected, *loop);
+    if (!path || path->length() < 0.05) continue;
+    ++motions;
+    const int samples = static_cast<int>(path->length() / 0.005) + 1;
+    Vector q;
+    for (int k = 0; k <= samples; ++k) {
+      const double t = path->length() * k / samples;
+      ASSERT_TRUE(path->eval(t, q));
+      check(q, "motion " + std::to_string(attempt) + " at t = " + std::to_string(t));
+    }
+  }
+  EXPECT_GE(motions, 3);
 }
 
 }  // namespace

@@ -364,7 +364,8 @@ void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
   connection.execute(
       "DELETE FROM task_grasps; DELETE FROM goal_configuration; "
       "DELETE FROM locked_joint_states; DELETE FROM locked_joints; "
-      "DELETE FROM state_rule_patterns; DELETE FROM state_rules;",
+      "DELETE FROM state_rule_patterns; DELETE FROM state_rules; "
+      "DELETE FROM balance_com_joints; DELETE FROM balance_constraints;",
       context);
   {
     Statement s(connection,
@@ -419,6 +420,29 @@ void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
       for (std::size_t i = 0; i < r.grippers.size(); ++i) {
         pattern.bindAll(int(k), int(i), r.grippers[i], r.handles[i]);
         pattern.run();
+      }
+    }
+  }
+  {
+    Statement balance(connection,
+                      "INSERT INTO balance_constraints (position, robot, left_foot, right_foot, "
+                      "com_mask) VALUES (?, ?, ?, ?, ?)",
+                      context);
+    Statement joint(connection,
+                    "INSERT INTO balance_com_joints (balance_position, position, joint) "
+                    "VALUES (?, ?, ?)",
+                    context);
+    for (std::size_t k = 0; k < task.balance.size(); ++k) {
+      const BalanceConstraint& b = task.balance[k];
+      const int mask = (b.comMask[0] ? 1 : 0) | (b.comMask[1] ? 2 : 0) | (b.comMask[2] ? 4 : 0);
+      if (mask == 0)
+        throw std::invalid_argument("balance of '" + b.robot +
+                                    "': the centre-of-mass mask keeps no component");
+      balance.bindAll(int(k), b.robot, b.leftFoot, b.rightFoot, mask);
+      balance.run();
+      for (std::size_t i = 0; i < b.comOf.size(); ++i) {
+        joint.bindAll(int(k), int(i), b.comOf[i]);
+        joint.run();
       }
     }
   }
@@ -480,6 +504,28 @@ TaskModel ProjectDatabase::Impl::readTask() {
       }
       patterns.reset();
       task.stateRules.push_back(std::move(r));
+    }
+  }
+  {
+    Statement balance(c,
+                      "SELECT position, robot, left_foot, right_foot, com_mask "
+                      "FROM balance_constraints ORDER BY position",
+                      context);
+    Statement joints(c,
+                     "SELECT joint FROM balance_com_joints WHERE balance_position = ? "
+                     "ORDER BY position",
+                     context);
+    while (balance.step()) {
+      BalanceConstraint b;
+      b.robot = balance.text(1);
+      b.leftFoot = balance.text(2);
+      b.rightFoot = balance.text(3);
+      const auto mask = balance.integer(4);
+      b.comMask = {(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0};
+      joints.bind(1, balance.integer(0));
+      while (joints.step()) b.comOf.push_back(joints.text(0));
+      joints.reset();
+      task.balance.push_back(std::move(b));
     }
   }
   Statement s(c,

@@ -300,11 +300,30 @@ CREATE TABLE exports (
 CREATE INDEX exports_by_run ON exports(run_id);
 )sql";
 
+// Version 8: the balance of legged robots (TaskModel::balance, HPP's static stability): per
+// robot, its feet and the centre-of-mass mask (bits x = 1, y = 2, z = 4), and the joints whose
+// subtrees make the centre of mass (none: the whole robot). Earlier files balanced no robot.
+const char* const kVersion8 = R"sql(
+CREATE TABLE balance_constraints (
+  position INTEGER PRIMARY KEY,
+  robot TEXT NOT NULL UNIQUE,
+  left_foot TEXT NOT NULL,
+  right_foot TEXT NOT NULL,
+  com_mask INTEGER NOT NULL CHECK (com_mask BETWEEN 1 AND 7)
+);
+CREATE TABLE balance_com_joints (
+  balance_position INTEGER NOT NULL REFERENCES balance_constraints(position) ON DELETE CASCADE,
+  position INTEGER NOT NULL,
+  joint TEXT NOT NULL,
+  PRIMARY KEY (balance_position, position)
+);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5, kVersion6,
-                                                 kVersion7};
+  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5,
+                                                 kVersion6, kVersion7, kVersion8};
   return steps;
 }
 
@@ -328,6 +347,8 @@ std::vector<std::string> requiredTables(int version) {
           "state_rules", "state_rule_patterns", "task_settings"})
       tables.push_back(t);
   if (version >= 7) tables.push_back("exports");
+  if (version >= 8)
+    for (const char* t : {"balance_constraints", "balance_com_joints"}) tables.push_back(t);
   return tables;
 }
 

@@ -405,5 +405,38 @@ TEST(StorageFiles, Version4FilesAreUpgradedWithTheDefaultTaskAndStoreTheTaskMode
   EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
 }
 
+// Version 8 added the balance of legged robots: a version-7 file opens with none, and a
+// balance survives a save and a reopen (a version-4 file, upgraded through every step, too).
+TEST(StorageFiles, Version7And4FilesAreUpgradedWithoutBalanceAndStoreIt) {
+  for (int version : {7, 4}) {
+    SCOPED_TRACE(version);
+    TempFolder dir;
+    const auto file = dir / ("v" + std::to_string(version) + ".afford");
+    writeVersion1(file);
+    std::string steps;
+    for (int k = 0; k + 1 < version; ++k) steps += detail::migrations()[std::size_t(k)];
+    test::rawSql(file, steps + "PRAGMA user_version = " + std::to_string(version) + ";");
+    auto db = ProjectDatabase::open(file);
+    EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
+    expectVersion1Data(db);
+    EXPECT_TRUE(db.check().empty());
+    CellDescription cell = db.loadCell();
+    EXPECT_TRUE(cell.task.balance.empty());
+    cell.task.balance = {{"romeo", "romeo/LAnkleRoll", "romeo/RAnkleRoll", {}, {true, true, true}},
+                         {"talos",
+                          "talos/leg_left_6_joint",
+                          "talos/leg_right_6_link",
+                          {"talos/root_joint", "box/root_joint"},
+                          {true, true, false}}};
+    db.saveCell(cell);
+    EXPECT_EQ(ProjectDatabase::open(file).loadCell().task.balance, cell.task.balance);
+    // A mask keeping nothing is refused, and the stored balance stays as it was.
+    CellDescription bad = cell;
+    bad.task.balance[0].comMask = {false, false, false};
+    EXPECT_THROW(db.saveCell(bad), std::invalid_argument);
+    EXPECT_EQ(ProjectDatabase::open(file).loadCell().task.balance, cell.task.balance);
+  }
+}
+
 }  // namespace
 }  // namespace afford::storage

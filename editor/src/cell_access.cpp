@@ -136,6 +136,11 @@ void renamePrefixInTask(TaskModel& task, const std::string& from, const std::str
     l.joint = renamePrefixIn(l.joint, from, to);
     for (std::string& state : l.states) state = renamePrefixIn(state, from, to);
   }
+  for (BalanceConstraint& b : task.balance) {
+    if (b.robot == from) b.robot = to;
+    for (std::string* name : {&b.leftFoot, &b.rightFoot}) *name = renamePrefixIn(*name, from, to);
+    for (std::string& joint : b.comOf) joint = renamePrefixIn(joint, from, to);
+  }
 }
 
 void removePrefixFromTask(TaskModel& task, const std::string& prefix) {
@@ -147,6 +152,7 @@ void removePrefixFromTask(TaskModel& task, const std::string& prefix) {
                 [&](const auto& e) { return mentionsPrefix(e.first, prefix); });
   std::erase_if(task.lockedJoints,
                 [&](const LockedJoint& l) { return mentionsPrefix(l.joint, prefix); });
+  std::erase_if(task.balance, [&](const BalanceConstraint& b) { return b.robot == prefix; });
 }
 
 std::vector<double> rootJointValues(const CellPart& part, const SE3& worldPose) {

@@ -147,6 +147,7 @@ std::vector<std::string> differences(const CellDescription& a, const CellDescrip
   compareValues(r, x.goalConfiguration, y.goalConfiguration, "task.goalConfiguration");
   r.expect(x.lockedJoints == y.lockedJoints, "task.lockedJoints");
   r.expect(x.stateRules == y.stateRules, "task.stateRules");
+  r.expect(x.balance == y.balance, "task.balance");
   r.expect(same(x.projectionTolerance, y.projectionTolerance) &&
                x.errorThreshold == y.errorThreshold &&
                x.maxProjectionIterations == y.maxProjectionIterations,

@@ -294,8 +294,16 @@ json taskToJson(const TaskModel& t) {
   json stateRules = json::array();
   for (const StateRule& r : t.stateRules)
     stateRules.push_back({{"grippers", r.grippers}, {"handles", r.handles}, {"allow", r.allow}});
+  json balance = json::array();
+  for (const BalanceConstraint& b : t.balance)
+    balance.push_back({{"robot", b.robot},
+                       {"leftFoot", b.leftFoot},
+                       {"rightFoot", b.rightFoot},
+                       {"comOf", b.comOf},
+                       {"comMask", b.comMask}});
   return {{"initialGrasps", grasps[0]},
           {"stateRules", stateRules},
+          {"balance", balance},
           {"goalGrasps", grasps[1]},
           {"goalConfiguration", valueMap(t.goalConfiguration)},
           {"lockedJoints", locks},
@@ -319,6 +327,13 @@ TaskModel taskFromJson(const json& j) {
     t.stateRules.push_back({field(r, "grippers").get<std::vector<std::string>>(),
                             field(r, "handles").get<std::vector<std::string>>(),
                             field(r, "allow").get<bool>()});
+  // Absent from documents written before balance existed: no robot is balanced.
+  if (j.contains("balance"))
+    for (const json& b : j.at("balance"))
+      t.balance.push_back({textField(b, "robot"), textField(b, "leftFoot"),
+                           textField(b, "rightFoot"),
+                           field(b, "comOf").get<std::vector<std::string>>(),
+                           field(b, "comMask").get<std::array<bool, 3>>()});
   t.projectionTolerance = numberField(j, "projectionTolerance");
   if (const json& v = field(j, "errorThreshold"); !v.is_null()) t.errorThreshold = v.get<double>();
   if (const json& v = field(j, "maxProjectionIterations"); !v.is_null())

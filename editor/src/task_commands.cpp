@@ -1,9 +1,10 @@
 // The task-model commands: grasps of the initial and goal states, the complete goal
-// configuration, locked joints and projection settings (CellDescription::task).
+// configuration, locked joints, balance and projection settings (CellDescription::task).
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "afford/constraints/balance.hpp"
 #include "afford/editor/commands.hpp"
 #include "afford/graph/factory.hpp"
 #include "afford/graph/grasp_state.hpp"
@@ -174,6 +175,62 @@ class SetStateRules : public SliceCommand {
   std::vector<StateRule> rules_;
 };
 
+json toJson(const BalanceConstraint& b) {
+  return {{"robot", b.robot},
+          {"leftFoot", b.leftFoot},
+          {"rightFoot", b.rightFoot},
+          {"comOf", b.comOf},
+          {"comMask", b.comMask}};
+}
+
+class SetBalance : public SliceCommand {
+ public:
+  explicit SetBalance(BalanceConstraint balance) : balance_(std::move(balance)) {}
+  std::string type() const override { return "set-balance"; }
+  json parameters() const override { return toJson(balance_); }
+  std::string description() const override { return "balance '" + balance_.robot + "'"; }
+
+ protected:
+  Slice compute(const ProjectState& state) const override {
+    const Cell cell = buildCell(state.cell, importOptions());
+    // Refuses unknown names, feet off the robot and a robot without inertials.
+    balanceConstraints(*cell.model, balance_, cell.initialConfiguration);
+    Slice s = capture(state);
+    auto& list = s.task.balance;
+    const auto same = [&](const BalanceConstraint& b) { return b.robot == balance_.robot; };
+    if (auto it = std::find_if(list.begin(), list.end(), same); it != list.end())
+      *it = balance_;
+    else
+      list.push_back(balance_);
+    return s;
+  }
+  std::vector<Change> changes() const override { return {{ChangeKind::Task, ""}}; }
+
+ private:
+  BalanceConstraint balance_;
+};
+
+class RemoveBalance : public SliceCommand {
+ public:
+  explicit RemoveBalance(std::string robot) : robot_(std::move(robot)) {}
+  std::string type() const override { return "remove-balance"; }
+  json parameters() const override { return {{"robot", robot_}}; }
+  std::string description() const override { return "stop balancing '" + robot_ + "'"; }
+
+ protected:
+  Slice compute(const ProjectState& state) const override {
+    Slice s = capture(state);
+    if (!std::erase_if(s.task.balance,
+                       [&](const BalanceConstraint& b) { return b.robot == robot_; }))
+      throw std::invalid_argument("remove-balance: robot '" + robot_ + "' is not balanced");
+    return s;
+  }
+  std::vector<Change> changes() const override { return {{ChangeKind::Task, ""}}; }
+
+ private:
+  std::string robot_;
+};
+
 class SetProjectionSettings : public SliceCommand {
  public:
   SetProjectionSettings(double tolerance, std::optional<double> threshold,
@@ -233,6 +290,12 @@ CommandPtr setProjectionSettings(double tolerance, std::optional<double> errorTh
                                  std::optional<int> maxIterations) {
   return std::make_unique<SetProjectionSettings>(tolerance, errorThreshold, maxIterations);
 }
+CommandPtr setBalance(BalanceConstraint balance) {
+  return std::make_unique<SetBalance>(std::move(balance));
+}
+CommandPtr removeBalance(std::string robot) {
+  return std::make_unique<RemoveBalance>(std::move(robot));
+}
 
 CommandPtr taskCommandFromJson(const std::string& type, const json& p) {
   if (type == "set-grasps") {
@@ -259,6 +322,13 @@ CommandPtr taskCommandFromJson(const std::string& type, const json& p) {
     return setStateRules(std::move(rules));
   }
   if (type == "unlock-joint") return unlockJoint(text(parameter(p, "joint"), "joint"));
+  if (type == "set-balance")
+    return setBalance({text(parameter(p, "robot"), "robot"),
+                       text(parameter(p, "leftFoot"), "leftFoot"),
+                       text(parameter(p, "rightFoot"), "rightFoot"),
+                       parameter(p, "comOf").get<std::vector<std::string>>(),
+                       parameter(p, "comMask").get<std::array<bool, 3>>()});
+  if (type == "remove-balance") return removeBalance(text(parameter(p, "robot"), "robot"));
   if (type == "set-projection") {
     const json& t = parameter(p, "errorThreshold");
     const json& i = parameter(p, "maxIterations");

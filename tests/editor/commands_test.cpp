@@ -132,6 +132,16 @@ std::vector<Case> everyCommand() {
          return setStateRules({{{"arm/gripper"}, {"box/side_.*"}, false}, {{""}, {""}, true}});
        }},
       {"set-projection", [] { return setProjectionSettings(0.02, 1e-6, 30); }},
+      // Any two links of a robot with inertials can be "feet": the command checks names and
+      // masses, not whether the robot can stand.
+      {"set-balance",
+       [] {
+         return setBalance({"arm",
+                            "arm/wrist_1_joint",
+                            "arm/wrist_2_link",
+                            {"arm/elbow_joint"},
+                            {true, true, false}});
+       }},
   };
 }
 
@@ -214,6 +224,16 @@ TEST(EditorCommands, RefusedCommandsChangeNothing) {
         return lockJoint({"arm/wrist_1_joint", {0.1}, {"no such state"}});
       },
       [] { return unlockJoint("arm/wrist_1_joint"); },  // not locked
+      [] {
+        return setBalance({"box", "box/base_link", "box/base_link", {}, {true, true, true}});
+      },
+      [] {
+        return setBalance({"arm", "arm/no_joint", "arm/wrist_2_link", {}, {true, true, true}});
+      },
+      [] {
+        return setBalance({"arm", "box/base_link", "arm/wrist_2_link", {}, {true, true, true}});
+      },                                    // a foot off the robot
+      [] { return removeBalance("arm"); },  // not balanced
       [] { return setProjectionSettings(-1.0, std::nullopt, std::nullopt); },
       [] {
         return setStateRules({{{"arm/gripper"}, {"("}, true}});

@@ -184,6 +184,49 @@ projection: {tolerance: 0.01, error_threshold: 1.0e-6, max_iterations: 25}
   EXPECT_EQ(t.maxProjectionIterations, 25);
 }
 
+TEST(SceneFile, BalanceKey) {
+  TempDir dir;
+  writePickPlaceModels(dir);
+  // The built-in arm has inertials; any two of its links can be named as feet.
+  const SceneFile scene = loadText(dir, std::string(kPickPlaceScene) + R"(
+balance:
+  - robot: arm
+    left_foot: arm/wrist_1_joint
+    right_foot: arm/wrist_2_link
+    com_of: arm/elbow_joint
+    com_mask: [true, true, false]
+)");
+  ASSERT_EQ(scene.cell.task.balance.size(), 1u);
+  EXPECT_EQ(scene.cell.task.balance[0], (BalanceConstraint{"arm",
+                                                           "arm/wrist_1_joint",
+                                                           "arm/wrist_2_link",
+                                                           {"arm/elbow_joint"},
+                                                           {true, true, false}}));
+}
+
+TEST(SceneFile, BalanceOfARobotWithoutInertialsNamesTheRobotAndWhatToAdd) {
+  TempDir dir;
+  dir.write("legs.urdf", R"(<robot name="legs">
+  <link name="pelvis"/><link name="left"/><link name="right"/>
+  <joint name="left_hip" type="revolute"><parent link="pelvis"/><child link="left"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="right_hip" type="revolute"><parent link="pelvis"/><child link="right"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>)");
+  const ImportError e = expectImportError([&] {
+    loadText(dir, R"(robots:
+  - name: legs
+    urdf: legs.urdf
+    root_joint: floating
+    bounds: {lower: [-1, -1, 0], upper: [1, 1, 2]}
+balance: {robot: legs, left_foot: legs/left_hip, right_foot: legs/right_hip}
+)");
+  });
+  EXPECT_EQ(e.line(), 6) << e.what();
+  EXPECT_NE(std::string(e.what()).find("'legs'"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("add <inertial> elements"), std::string::npos) << e.what();
+}
+
 TEST(SceneFile, DefaultsWithoutOptionalKeys) {
   TempDir dir;
   writePickPlaceModels(dir);
@@ -463,6 +506,28 @@ objects:
        7,
        "state_rules[0]",
        {"1 gripper patterns and 0 handle patterns"}},
+      {"UnknownBalanceKey",
+       arm + "balance:\n  robot: arm\n  left_fot: arm/wrist_1_joint\n",
+       8,
+       "balance.left_fot",
+       {"did you mean 'left_foot'?"}},
+      {"BalanceFootUnknown",
+       arm + "balance:\n  robot: arm\n  left_foot: arm/ankle\n  right_foot: arm/wrist_2_link\n",
+       7,
+       "balance",
+       {"balance of 'arm'", "left foot 'arm/ankle' is neither a joint nor a link"}},
+      {"BalanceOfAnObject",
+       arm + box.substr(1) +
+           "balance:\n  robot: box\n  left_foot: box/base_link\n  right_foot: box/base_link\n",
+       12,
+       "balance",
+       {"'box' is an object, not a robot"}},
+      {"BalanceMaskKeepsNothing",
+       arm + "balance:\n  robot: arm\n  left_foot: arm/wrist_1_joint\n  right_foot: "
+             "arm/wrist_2_link\n  com_mask: [false, false, false]\n",
+       10,
+       "balance.com_mask",
+       {"keeps no component"}},
       {"UnknownProjectionKey",
        arm + "projection: {tolerence: 1}\n",
        6,

@@ -1,5 +1,7 @@
 #include "test_support.hpp"
 
+#include "afford/io/urdf.hpp"
+
 #include <sys/wait.h>
 
 #include <array>
@@ -124,6 +126,24 @@ std::shared_ptr<const Model> allJointTypesModel() {
   b.add("box", box, nullptr, boxOptions);
   b.addOperationalFrame("arm/tool", "arm/link6",
                         SE3::fromRpy(Vector3(0.0, 0.0, 0.1), Vector3(0.3, 0.2, 0.1)));
+  return b.build();
+}
+
+std::shared_ptr<const Model> romeoModel(const std::filesystem::path& data,
+                                        RobotDescription* description) {
+  ImportOptions o;
+  o.packageRoots = {data};
+  o.useRosPackagePath = false;
+  o.loadVisualMeshes = false;
+  const RobotDescription romeo =
+      loadUrdfFile(data / "example-robot-data/robots/romeo_description/urdf/romeo.urdf", o);
+  if (description) *description = romeo;
+  PartOptions po;
+  po.rootJoint = JointType::Floating;
+  po.rootLower = Vector3(-1, -1, 0);
+  po.rootUpper = Vector3(1, 1, 2);
+  ModelBuilder b;
+  b.add("romeo", romeo, nullptr, po);
   return b.build();
 }
 

@@ -47,6 +47,12 @@ RobotDescription serialChain(const std::string& name, const std::vector<JointTyp
 /// prismatic joint, and a free-flying object; plus a mimic joint. Every link has a mass.
 std::shared_ptr<const Model> allJointTypesModel();
 
+/// Romeo (example-robot-data under `data`, ../shared/data) as the part "romeo" on a floating
+/// root bounded as in docs/examples/romeo-placard.yaml; `description` receives its URDF
+/// description when not null. Throws ImportError when the files are unreadable.
+std::shared_ptr<const Model> romeoModel(const std::filesystem::path& data,
+                                        RobotDescription* description = nullptr);
+
 /// Central finite differences of a frame's placement along each tangent direction, as the
 /// twist log6(M(q)^-1 M(q ⊕ h e_k)) / h in the frame's local axes (Local reference).
 Matrix6X finiteDifferenceLocalJacobian(const Model& model, FrameIndex frame, const Vector& q,

@@ -120,6 +120,12 @@ CommandPtr unlockJoint(std::string joint);
 /// refuses invalid patterns, unequal list lengths, rules that leave no state, and rules that
 /// exclude the task's initial or goal state.
 CommandPtr setStateRules(std::vector<StateRule> rules);
+/// Balances a legged robot in every state, replacing its balance if it has one
+/// ("set-balance", TaskModel::balance). Applying refuses an unknown robot, foot or
+/// centre-of-mass joint, a foot not on the robot, and a robot (or subtree) without inertials.
+CommandPtr setBalance(BalanceConstraint balance);
+/// Stops balancing a robot ("remove-balance"); refused when it is not balanced.
+CommandPtr removeBalance(std::string robot);
 /// Sets the projection tolerance, error threshold and iteration cap ("set-projection").
 /// Applying refuses a negative tolerance, a threshold <= 0 and a cap < 1.
 CommandPtr setProjectionSettings(double tolerance, std::optional<double> errorThreshold,

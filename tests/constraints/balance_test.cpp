@@ -5,7 +5,6 @@
 
 #include "afford/constraints/balance.hpp"
 #include "afford/constraints/solver.hpp"
-#include "afford/io/urdf.hpp"
 #include "constraints_support.hpp"
 
 namespace afford {
@@ -100,17 +99,7 @@ TEST(Balance, RefusesWhatCannotBeBalanced) {
 
 TEST(Balance, RomeoKeepsItsFeetAndCentreOfMassWhenItsArmsAndTrunkMove) {
   AFFORD_REQUIRE_SHARED_DATA(data);
-  ImportOptions o;
-  o.packageRoots = {data};
-  o.useRosPackagePath = false;
-  o.loadVisualMeshes = false;
-  const RobotDescription romeo =
-      loadUrdfFile(data / "example-robot-data/robots/romeo_description/urdf/romeo.urdf", o);
-  PartOptions po;
-  po.rootJoint = JointType::Floating;
-  ModelBuilder b;
-  b.add("romeo", romeo, nullptr, po);
-  const std::shared_ptr<const Model> model = b.build();
+  const std::shared_ptr<const Model> model = test::romeoModel(data);
   // Standing: knees bent, the pelvis at the height that puts the feet near the ground.
   Vector reference = model->neutralConfiguration();
   const auto set = [&](const std::string& joint, double v, Vector& q) {

@@ -3,7 +3,6 @@
 // subtree of a joint) against sums over the links, and Romeo's URDF.
 #include <gtest/gtest.h>
 
-#include "afford/io/urdf.hpp"
 #include "afford/model/center_of_mass.hpp"
 #include "test_support.hpp"
 
@@ -130,21 +129,10 @@ TEST(CenterOfMass, APartWithoutMassIsRefusedWithWhatToAdd) {
 
 TEST(CenterOfMass, RomeoFromItsUrdf) {
   AFFORD_REQUIRE_SHARED_DATA(data);
-  ImportOptions o;
-  o.packageRoots = {data};
-  o.useRosPackagePath = false;
-  o.loadVisualMeshes = false;
-  const RobotDescription romeo =
-      loadUrdfFile(data / "example-robot-data/robots/romeo_description/urdf/romeo.urdf", o);
+  RobotDescription romeo;
+  const auto model = test::romeoModel(data, &romeo);
   double urdfMass = 0.0;
   for (const LinkDescription& l : romeo.links) urdfMass += l.mass;
-  PartOptions po;
-  po.rootJoint = JointType::Floating;
-  po.rootLower = Vector3(-1, -1, 0);
-  po.rootUpper = Vector3(1, 1, 2);
-  ModelBuilder b;
-  b.add("romeo", romeo, nullptr, po);
-  const auto model = b.build();
   const MassSelection all = MassSelection::ofPart(*model, 0);
   EXPECT_NEAR(all.totalMass(), urdfMass, 1e-12);
   EXPECT_GT(all.totalMass(), 30.0);  // a 1.4 m humanoid

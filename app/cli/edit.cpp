@@ -46,6 +46,9 @@ struct EditOptions {
   std::vector<std::string> grasps, states;
   std::optional<double> tolerance, errorThreshold;
   std::optional<int> projectionIterations;
+  // balance
+  std::string leftFoot, rightFoot, comMask = "xyz";
+  std::vector<std::string> comOf;
 } o;
 
 /// "gripper=handle" pairs of set-grasps and set-state-rule (where the handle may be empty:
@@ -518,6 +521,38 @@ void addEditCommand(CLI::App& app) {
       ->add_option("joint", o.name)
       ->required();
 
+  auto* sb =
+      sub(edit, "set-balance",
+          "Balance a legged robot in every state: both feet fixed, the centre of mass "
+          "fixed relative to them (HPP's static stability)",
+          [] {
+            return applyOne([](const ed::Project&) {
+              BalanceConstraint b;
+              b.robot = o.name;
+              b.leftFoot = o.leftFoot;
+              b.rightFoot = o.rightFoot;
+              b.comOf = o.comOf;
+              if (o.comMask.empty() || o.comMask.find_first_not_of("xyz") != std::string::npos)
+                throw std::invalid_argument("--com-mask '" + o.comMask +
+                                            "': write the kept components, e.g. xyz or xy");
+              for (int k = 0; k < 3; ++k)
+                b.comMask[k] = o.comMask.find("xyz"[k]) != std::string::npos;
+              return ed::setBalance(std::move(b));
+            });
+          });
+  sb->add_option("robot", o.name, "The robot's name (part prefix)")->required();
+  sb->add_option("--left-foot", o.leftFoot, "Prefixed ankle joint or foot link")->required();
+  sb->add_option("--right-foot", o.rightFoot, "Prefixed ankle joint or foot link")->required();
+  sb->add_option("--com-of", o.comOf,
+                 "A joint whose subtree makes the centre of mass (repeatable; default: the "
+                 "whole robot)");
+  sb->add_option("--com-mask", o.comMask,
+                 "Components of the centre of mass kept in the left foot frame (default xyz)");
+  sub(edit, "remove-balance", "Stop balancing a robot",
+      [] { return applyOne([](const ed::Project&) { return ed::removeBalance(o.name); }); })
+      ->add_option("robot", o.name)
+      ->required();
+
   auto* ssr =
       sub(edit, "set-state-rule",
           "Add a rule over whole states (or replace rule --at N), HPP's semantics", [] {
@@ -570,7 +605,7 @@ void addEditCommand(CLI::App& app) {
         });
       });
   proj->add_option("--tolerance", o.tolerance,
-                 "Largest move of the given values when projecting initial/goal");
+                   "Largest move of the given values when projecting initial/goal");
   proj->add_option("--error-threshold", o.errorThreshold, "Newton error threshold");
   proj->add_option("--max-iterations", o.projectionIterations, "Newton iteration cap");
 

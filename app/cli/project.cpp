@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "afford/cell/examples.hpp"
+#include "afford/constraints/balance.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/graph/grasp_state.hpp"
 #include "afford/io/urdf.hpp"
@@ -140,6 +141,35 @@ nlohmann::json taskJson(const TaskModel& task, const Problem& problem) {
   for (const StateRule& r : task.stateRules)
     j["state_rules"].push_back(
         {{"grippers", r.grippers}, {"handles", r.handles}, {"allow", r.allow}});
+  j["balance"] = nlohmann::json::array();
+  for (const BalanceConstraint& b : task.balance) {
+    // The mass and the errors at both ends: what the projection left of the balance.
+    const ConstraintSet set = balanceConstraints(*problem.model, b, problem.initial);
+    const auto& com =
+        static_cast<const RelativeCenterOfMass&>(*set.implicitConstraints.front()->function());
+    const auto errorAt = [&](const Vector& q) {
+      Data data(*problem.model);
+      forwardKinematics(*problem.model, data, q);
+      double sum = 0.0;
+      for (const ImplicitPtr& c : problem.graph->state(0).constraints.implicitConstraints) {
+        if (c->name().rfind(b.robot + "/balance/", 0) != 0) continue;
+        Vector e;
+        c->error(*problem.model, data, q, c->neutralRightHandSide(), e);
+        sum += e.squaredNorm();
+      }
+      return std::sqrt(sum);
+    };
+    nlohmann::json entry = {{"robot", b.robot},
+                            {"left_foot", b.leftFoot},
+                            {"right_foot", b.rightFoot},
+                            {"com_of", b.comOf},
+                            {"com_mask", b.comMask},
+                            {"mass", com.selection().totalMass()},
+                            {"initial_error", errorAt(problem.initial)}};
+    if (!problem.goalConfigurations.empty())
+      entry["goal_error"] = errorAt(problem.goalConfigurations.front());
+    j["balance"].push_back(entry);
+  }
   j["projection"] = {{"tolerance", task.projectionTolerance},
                      {"error_threshold", task.errorThreshold ? nlohmann::json(*task.errorThreshold)
                                                              : nlohmann::json()},
@@ -171,6 +201,21 @@ void printTask(const nlohmann::json& t) {
     for (std::size_t k = 0; k < r["grippers"].size(); ++k)
       std::cout << " " << r["grippers"][k].get<std::string>() << "="
                 << r["handles"][k].get<std::string>();
+    std::cout << "\n";
+  }
+  for (const auto& b : t["balance"]) {
+    std::string mask;
+    for (int k = 0; k < 3; ++k)
+      if (b["com_mask"][k].get<bool>()) mask += "xyz"[k];
+    std::cout << "  balance " << b["robot"].get<std::string>() << ": feet "
+              << b["left_foot"].get<std::string>() << " and " << b["right_foot"].get<std::string>()
+              << " fixed, centre of mass (" << b["mass"].get<double>() << " kg, ";
+    if (b["com_of"].empty()) std::cout << "whole robot";
+    for (std::size_t k = 0; k < b["com_of"].size(); ++k)
+      std::cout << (k ? ", " : "subtree of ") << b["com_of"][k].get<std::string>();
+    std::cout << ") kept in " << mask << " of the left foot; error at the initial configuration "
+              << b["initial_error"].get<double>();
+    if (b.contains("goal_error")) std::cout << ", at the goal " << b["goal_error"].get<double>();
     std::cout << "\n";
   }
   const auto& p = t["projection"];

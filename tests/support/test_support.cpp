@@ -1,5 +1,7 @@
 #include "test_support.hpp"
 
+#include "afford/io/urdf.hpp"
+
 #include <sys/wait.h>
 
 #include <array>
@@ -96,6 +98,11 @@ std::shared_ptr<const Model> allJointTypesModel() {
   mimic.multiplier = -0.7;
   mimic.offset = 0.1;
   arm.joints[5].mimic = mimic;
+  // Masses with off-origin centres, for the centre-of-mass tests.
+  for (std::size_t k = 0; k < arm.links.size(); ++k) {
+    arm.links[k].mass = 0.5 + 0.25 * static_cast<double>(k);
+    arm.links[k].centerOfMass = Vector3(0.05 * double(k), -0.03, 0.02 * double(k % 3));
+  }
 
   PartOptions armOptions;
   armOptions.rootJoint = JointType::Planar;
@@ -106,6 +113,8 @@ std::shared_ptr<const Model> allJointTypesModel() {
   RobotDescription box;
   box.name = "box";
   box.links.push_back(boxLink("base_link", Vector3(0.1, 0.2, 0.05)));
+  box.links.back().mass = 0.3;
+  box.links.back().centerOfMass = Vector3(0.01, 0.02, -0.01);
   PartOptions boxOptions;
   boxOptions.kind = PartKind::Object;
   boxOptions.rootJoint = JointType::Floating;
@@ -117,6 +126,24 @@ std::shared_ptr<const Model> allJointTypesModel() {
   b.add("box", box, nullptr, boxOptions);
   b.addOperationalFrame("arm/tool", "arm/link6",
                         SE3::fromRpy(Vector3(0.0, 0.0, 0.1), Vector3(0.3, 0.2, 0.1)));
+  return b.build();
+}
+
+std::shared_ptr<const Model> romeoModel(const std::filesystem::path& data,
+                                        RobotDescription* description) {
+  ImportOptions o;
+  o.packageRoots = {data};
+  o.useRosPackagePath = false;
+  o.loadVisualMeshes = false;
+  const RobotDescription romeo =
+      loadUrdfFile(data / "example-robot-data/robots/romeo_description/urdf/romeo.urdf", o);
+  if (description) *description = romeo;
+  PartOptions po;
+  po.rootJoint = JointType::Floating;
+  po.rootLower = Vector3(-1, -1, 0);
+  po.rootUpper = Vector3(1, 1, 2);
+  ModelBuilder b;
+  b.add("romeo", romeo, nullptr, po);
   return b.build();
 }
 

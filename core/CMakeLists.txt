@@ -81,6 +81,7 @@ add_library(afford_core SHARED
   src/planning/nearest_neighbors.cpp
   src/planning/planner.cpp
   src/planning/plugin.cpp
+  src/planning/plugin_probe.cpp
   src/planning/plugin_validation.cpp
   src/planning/problem_builder.cpp
   src/planning/collision_filter.cpp

@@ -48,23 +48,27 @@ add_executable(afford_io_tests
   io/srdf_writer_test.cpp
   io/input_limits_test.cpp
   io/hpp_examples_test.cpp
+  io/value_check_test.cpp
 )
 target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
 
 # The command line, run as a real process.
 add_executable(afford_cli_tests app/cli_test.cpp app/project_cli_test.cpp app/edit_cli_test.cpp
-  app/diagnostics_cli_test.cpp app/storage_safety_cli_test.cpp app/campaign_cli_test.cpp)
+  app/diagnostics_cli_test.cpp app/storage_safety_cli_test.cpp app/campaign_cli_test.cpp
+  app/plugin_isolation_cli_test.cpp)
 target_compile_definitions(afford_cli_tests PRIVATE AFFORD_CLI="$<TARGET_FILE:afford>"
   AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  AFFORD_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
+  AFFORD_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins"
+  AFFORD_CRASHING_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/crashing-plugins")
 # edit_cli_test and diagnostics_cli_test read and write project files through afford::storage;
 # storage_safety_cli_test plants hostile content with raw SQL.
 find_package(SQLite3 REQUIRED)
 target_link_libraries(afford_cli_tests PRIVATE afford_test_support afford::storage
   nlohmann_json::nlohmann_json SQLite::SQLite3 afford::campaign
   GTest::gtest_main afford::warnings)
-# storage_safety_cli_test lists the refused fixture modules through `afford plugins`.
+# storage_safety_cli_test and plugin_isolation_cli_test list the refused fixture modules
+# through `afford plugins`.
 add_dependencies(afford_cli_tests afford afford_plugin_fixtures)
 gtest_discover_tests(afford_cli_tests DISCOVERY_MODE PRE_TEST)
 
@@ -119,11 +123,26 @@ foreach(k RANGE 1 11)
   list(APPEND _bad_plugin_targets afford-test-${_name})
 endforeach()
 
+# Modules that crash or hang while loading, in a folder of their own: every process that
+# loads tests/plugins would otherwise wait for the hanging one's probe timeout.
+set(AFFORD_CRASHING_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/crashing-plugins)
+set(_crashing_kinds segfault-constructor abort-entry hang-factory)
+foreach(k RANGE 1 3)
+  math(EXPR i "${k} - 1")
+  list(GET _crashing_kinds ${i} _name)
+  afford_add_test_plugin(afford-test-${_name} plugins/crashing_plugins.cpp)
+  set_target_properties(afford-test-${_name} PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${AFFORD_CRASHING_PLUGIN_DIR})
+  target_compile_definitions(afford-test-${_name} PRIVATE AFFORD_CRASHING_PLUGIN_KIND=${k})
+  list(APPEND _bad_plugin_targets afford-test-${_name})
+endforeach()
+
 add_custom_target(afford_plugin_fixtures)
 add_dependencies(afford_plugin_fixtures afford-test-straight ${_bad_plugin_targets})
 add_executable(afford_plugin_tests planning/plugin_test.cpp planning/planner_contract_test.cpp)
 target_compile_definitions(afford_plugin_tests PRIVATE
   AFFORD_TEST_PLUGIN_DIR="${AFFORD_TEST_PLUGIN_DIR}"
+  AFFORD_CRASHING_PLUGIN_DIR="${AFFORD_CRASHING_PLUGIN_DIR}"
   AFFORD_BUILD_PLUGIN_DIR="${AFFORD_PLUGIN_OUTPUT_DIRECTORY}")
 target_link_libraries(afford_plugin_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 add_dependencies(afford_plugin_tests afford-test-straight ${_bad_plugin_targets} ${AFFORD_PLUGINS})

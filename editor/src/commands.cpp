@@ -7,6 +7,7 @@
 #include "afford/editor/task_solvers.hpp"
 #include "afford/graph/factory.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/io/value_check.hpp"
 #include "cell_access.hpp"
 
 namespace afford::editor {
@@ -25,11 +26,14 @@ JointRole jointRoleFromString(const std::string& text) {
 
 namespace {
 
-void checkFinite(const SE3& pose, const std::string& what) {
-  if (!pose.R.allFinite() || !pose.t.allFinite())
-    throw std::invalid_argument(what + " is not finite");
-  if (!(pose.R * pose.R.transpose()).isIdentity(1e-9) || pose.R.determinant() < 0)
-    throw std::invalid_argument(what + " has a rotation that is not orthonormal");
+// The checks of afford/io/value_check.hpp, which imports and project loads apply too: a
+// command sets nothing a later load of the project would refuse.
+void refuseIf(const std::optional<std::string>& problem, const std::string& what) {
+  if (problem) throw std::invalid_argument(what + " " + *problem);
+}
+
+void checkPose(const SE3& pose, const std::string& what) {
+  refuseIf(io::poseProblem(pose), what);
 }
 
 void checkPrefix(const CellDescription& cell, const std::string& prefix, const char* what) {
@@ -68,7 +72,7 @@ class ImportPart : public Command {
  protected:
   std::vector<Change> doApply(ProjectState& state) override {
     checkPrefix(state.cell, part_.prefix, "part prefix");
-    checkFinite(part_.basePose, "the base pose of part '" + part_.prefix + "'");
+    checkPose(part_.basePose, "the base pose of part '" + part_.prefix + "'");
     // Parse it alone, as buildCell will in the whole cell (URDF, SRDF, embedded meshes).
     CellDescription alone;
     alone.parts.push_back(part_);
@@ -176,7 +180,7 @@ class SetBasePose : public SliceCommand {
  protected:
   Slice compute(const ProjectState& state) const override {
     const std::size_t i = partIndex(state.cell, prefix_);
-    checkFinite(pose_, "the pose of part '" + prefix_ + "'");
+    checkPose(pose_, "the pose of part '" + prefix_ + "'");
     Slice s = capture(state);
     s.headers[i].basePose = pose_;
     return s;
@@ -232,10 +236,8 @@ struct Kind<GripperAnnotation> {
   static void check(const RobotDescription& robot, const GripperAnnotation& g,
                     const std::string& who) {
     checkLink(robot, g.link, who);
-    checkFinite(g.position, who + " position");
-    if (!(g.clearance >= 0.0) || !std::isfinite(g.clearance))
-      throw std::invalid_argument(who + " clearance " + std::to_string(g.clearance) +
-                                  " (must be >= 0)");
+    checkPose(g.position, who + " position");
+    refuseIf(io::clearanceProblem(g.clearance), who + ":");
     for (const std::string& l : g.disabledCollisionLinks) checkLink(robot, l, who);
   }
 };
@@ -248,12 +250,9 @@ struct Kind<HandleAnnotation> {
   static void check(const RobotDescription& robot, const HandleAnnotation& h,
                     const std::string& who) {
     checkLink(robot, h.link, who);
-    checkFinite(h.position, who + " position");
-    if (!(h.clearance >= 0.0) || !std::isfinite(h.clearance))
-      throw std::invalid_argument(who + " clearance " + std::to_string(h.clearance) +
-                                  " (must be >= 0)");
-    if (!h.approachingDirection.allFinite() || h.approachingDirection.norm() < 1e-9)
-      throw std::invalid_argument(who + " approaching direction is zero or not finite");
+    checkPose(h.position, who + " position");
+    refuseIf(io::clearanceProblem(h.clearance), who + ":");
+    refuseIf(io::directionProblem(h.approachingDirection, "approaching direction"), who);
   }
 };
 template <>
@@ -265,19 +264,13 @@ struct Kind<ContactAnnotation> {
   static void check(const RobotDescription& robot, const ContactAnnotation& c,
                     const std::string& who) {
     checkLink(robot, c.link, who);
-    for (const Vector3& p : c.points)
-      if (!p.allFinite()) throw std::invalid_argument(who + " has a point that is not finite");
+    for (std::size_t k = 0; k < c.points.size(); ++k)
+      for (int axis = 0; axis < 3; ++axis)
+        refuseIf(io::finiteProblem(c.points[k][axis]), who + " point " + std::to_string(k));
     if (c.polygons.empty()) throw std::invalid_argument(who + " has no polygon");
-    for (const auto& polygon : c.polygons) {
-      if (polygon.size() < 3)
-        throw std::invalid_argument(who + " has a polygon of " + std::to_string(polygon.size()) +
-                                    " points (at least 3)");
-      for (int index : polygon)
-        if (index < 0 || std::size_t(index) >= c.points.size())
-          throw std::invalid_argument(who + " polygon index " + std::to_string(index) +
-                                      " is not one of its " + std::to_string(c.points.size()) +
-                                      " points");
-    }
+    for (std::size_t k = 0; k < c.polygons.size(); ++k)
+      refuseIf(io::polygonProblem(c.polygons[k], c.points.size()),
+               who + " polygon " + std::to_string(k) + ":");
   }
 };
 
@@ -428,7 +421,7 @@ class SetObjectPose : public SliceCommand {
  protected:
   Slice compute(const ProjectState& state) const override {
     const CellPart& part = state.cell.parts[partIndex(state.cell, prefix_)];
-    checkFinite(pose_, "the pose of object '" + prefix_ + "'");
+    checkPose(pose_, "the pose of object '" + prefix_ + "'");
     Slice s = capture(state);
     valuesOf(s, role_)[prefix_ + "/root_joint"] = rootJointValues(part, pose_);
     return s;
@@ -554,9 +547,7 @@ class SetGraphWeight : public SliceCommand {
         throw std::invalid_argument("graph weight '" + name_ + "' is not set");
       return s;
     }
-    if (!std::isfinite(*weight_) || *weight_ < 0.0)
-      throw std::invalid_argument("graph weight " + std::to_string(*weight_) + " of '" + name_ +
-                                  "' (must be finite and >= 0)");
+    refuseIf(io::weightProblem(*weight_), "graph weight of '" + name_ + "':");
     s.graphWeights[name_] = *weight_;
     // buildGraph refuses names it does not make: check against the graph of this cell.
     GraphOptions go;

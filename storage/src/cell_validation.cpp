@@ -1,48 +1,23 @@
 #include "cell_validation.hpp"
 
-#include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "afford/io/import_error.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/io/value_check.hpp"
 
 namespace afford::storage::detail {
 namespace {
 
-std::string number(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
+// Each check is the one an import applies (afford/io/value_check.hpp), its message prefixed
+// with where the value sits in the project.
+void expect(const std::optional<std::string>& problem, const std::string& what) {
+  if (problem) throw std::invalid_argument(what + " " + *problem);
 }
 
-void expectFinite(double v, const std::string& what) {
-  if (!std::isfinite(v)) throw std::invalid_argument(what + " is " + number(v) + ", not finite");
-}
-
-void expectFinite(const Vector3& v, const std::string& what) {
-  for (int k = 0; k < 3; ++k) expectFinite(v[k], what + " component " + std::to_string(k));
-}
-
-// The tolerance of a stored rotation: poses are stored as their 12 doubles, so a rotation
-// written by Afford is orthonormal to rounding.
-constexpr double kRotationTolerance = 1e-6;
-
-void expectPose(const SE3& pose, const std::string& what) {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) expectFinite(pose.R(r, c), what + " rotation entry");
-  expectFinite(pose.t, what + " translation");
-  const double error = (pose.R.transpose() * pose.R - Eigen::Matrix3d::Identity()).norm();
-  if (error > kRotationTolerance || pose.R.determinant() < 0.0)
-    throw std::invalid_argument(what + " has a rotation that is not one (|RᵀR − I| = " +
-                                number(error) + ", det " + number(pose.R.determinant()) + ")");
-}
-
-void expectClearance(double clearance, const std::string& what) {
-  expectFinite(clearance, what + " clearance");
-  if (clearance < 0.0)
-    throw std::invalid_argument(what + " has the negative clearance " + number(clearance));
+void expectName(const std::string& name, const std::string& what) {
+  if (const auto problem = io::nameProblem(name))
+    throw std::invalid_argument(what + " '" + io::printableName(name) + "' holds " + *problem);
 }
 
 // A part whose sources name mesh files but embeds none would have buildCell read them from the
@@ -71,44 +46,34 @@ void expectEmbeddedMeshes(const CellPart& part, const std::string& who) {
 }
 
 void validatePart(const CellPart& part) {
+  expectName(part.prefix, "a part name");
   const std::string who = "part '" + part.prefix + "'";
-  expectPose(part.basePose, who + " base pose");
+  expect(io::poseProblem(part.basePose), who + " base pose");
   expectEmbeddedMeshes(part, who);
-  for (int k = 0; k < 3; ++k) {
-    if (std::isnan(part.rootLower[k]) || std::isnan(part.rootUpper[k]))
-      throw std::invalid_argument(who + " has a NaN root bound");
-    if (part.rootLower[k] > part.rootUpper[k])
-      throw std::invalid_argument(who + " root bounds cross on axis " + std::to_string(k) + " (" +
-                                  number(part.rootLower[k]) + " > " + number(part.rootUpper[k]) +
-                                  ")");
-  }
+  expect(io::boundsProblem(part.rootLower, part.rootUpper), who + " root bounds:");
   if (!part.annotations) return;
   for (const GripperAnnotation& g : part.annotations->grippers) {
+    expectName(g.name, who + " gripper name");
     const std::string what = who + " gripper '" + g.name + "'";
-    expectPose(g.position, what);
-    expectClearance(g.clearance, what);
+    expect(io::poseProblem(g.position), what + " pose");
+    expect(io::clearanceProblem(g.clearance), what + ":");
   }
   for (const HandleAnnotation& h : part.annotations->handles) {
+    expectName(h.name, who + " handle name");
     const std::string what = who + " handle '" + h.name + "'";
-    expectPose(h.position, what);
-    expectClearance(h.clearance, what);
-    expectFinite(h.approachingDirection, what + " approaching direction");
-    if (h.approachingDirection.norm() == 0.0)
-      throw std::invalid_argument(what + " has a zero approaching direction");
+    expect(io::poseProblem(h.position), what + " pose");
+    expect(io::clearanceProblem(h.clearance), what + ":");
+    expect(io::directionProblem(h.approachingDirection, "approaching direction"), what);
   }
   for (const ContactAnnotation& c : part.annotations->contacts) {
+    expectName(c.name, who + " contact name");
     const std::string what = who + " contact '" + c.name + "'";
-    for (const Vector3& p : c.points) expectFinite(p, what + " point");
-    for (std::size_t k = 0; k < c.polygons.size(); ++k) {
-      const auto& polygon = c.polygons[k];
-      if (polygon.size() < 3)
-        throw std::invalid_argument(what + " polygon " + std::to_string(k) + " has " +
-                                    std::to_string(polygon.size()) + " vertices, not at least 3");
-      for (int v : polygon)
-        if (v < 0 || std::size_t(v) >= c.points.size())
-          throw std::invalid_argument(what + " polygon " + std::to_string(k) + " refers to point " +
-                                      std::to_string(v) + " of " + std::to_string(c.points.size()));
-    }
+    for (std::size_t k = 0; k < c.points.size(); ++k)
+      for (int axis = 0; axis < 3; ++axis)
+        expect(io::finiteProblem(c.points[k][axis]), what + " point " + std::to_string(k));
+    for (std::size_t k = 0; k < c.polygons.size(); ++k)
+      expect(io::polygonProblem(c.polygons[k], c.points.size()),
+             what + " polygon " + std::to_string(k) + ":");
   }
 }
 
@@ -118,12 +83,14 @@ void validateStoredCell(const CellDescription& cell) {
   for (const CellPart& part : cell.parts) validatePart(part);
   for (const auto& [role, values] :
        {std::pair{"initial", &cell.initialJointValues}, std::pair{"goal", &cell.goalJointValues}})
-    for (const auto& [joint, v] : *values)
-      for (double x : v) expectFinite(x, std::string(role) + " value of joint '" + joint + "'");
+    for (const auto& [joint, v] : *values) {
+      expectName(joint, std::string("a joint of the ") + role + " values");
+      for (double x : v)
+        expect(io::finiteProblem(x), std::string(role) + " value of joint '" + joint + "'");
+    }
   for (const auto& [name, weight] : cell.graphWeights) {
-    expectFinite(weight, "weight of '" + name + "'");
-    if (weight < 0.0)
-      throw std::invalid_argument("weight of '" + name + "' is negative (" + number(weight) + ")");
+    expectName(name, "a graph weight's name");
+    expect(io::weightProblem(weight), "graph weight of '" + name + "':");
   }
 }
 

@@ -446,7 +446,7 @@ objects:
        box + "    annotations:\n      contacts:\n        - {name: c, link: base_link, points: [[0, "
              "0, 0], [1, 0, 0], [0, 1, 0]], polygons: [[0, 1, 3]]}\n",
        9,
-       "objects[0] (box).annotations.contacts[0].polygons",
+       "objects[0] (box).annotations.contacts[0].polygons[0]",
        {"point index 3 is out of range"}},
       {"UnknownGripperOfAGrasp",
        arm + box.substr(1) + "goal_grasps:\n  - {gripper: arm/griper, handle: box/top}\n",

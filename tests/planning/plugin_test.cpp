@@ -1,6 +1,6 @@
 // The plugin registry against real modules: the straight-planner fixture and modules it must
 // refuse (wrong ABI, wrong Afford version, no entry point, duplicate name, lying tables,
-// a shadowed built-in name, files others can write).
+// a shadowed built-in name, files others can write, modules that crash or hang while loading).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -142,6 +142,75 @@ TEST(PluginRegistry, RefusesUserModulesOthersCanWrite) {
   PluginRegistry builtIn;
   EXPECT_EQ(builtIn.loadFolders({dir}, nullptr, ModuleOrigin::BuiltIn), 1u);
   fs::remove_all(dir);
+}
+
+// Modules that crash or hang while loading are refused in the probe's child process, each
+// naming how and where, and this process goes on loading the others.
+TEST(PluginRegistry, AModuleThatCrashesOrHangsWhileLoadingCostsOnlyItself) {
+  const std::filesystem::path crashing = AFFORD_CRASHING_PLUGIN_DIR;
+  PluginRegistry r;
+  ProbeSettings probe;
+  probe.timeout = std::chrono::milliseconds(500);
+  r.setProbeSettings(probe);
+  std::vector<std::string> errors;
+  EXPECT_EQ(r.loadFolders({crashing, kFixtures}, &errors), 1u);
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"afford-test-abort-entry.so",
+       "refused: crashed with SIGABRT (Aborted) while loading "
+       "(entry point)"},
+      {"afford-test-hang-factory.so",
+       "refused: did not finish loading within 0.5 s (hung in factory 'test-hang'); it was "
+       "killed (AFFORD_PLUGIN_PROBE_TIMEOUT sets the limit in seconds)"},
+      {"afford-test-segfault-constructor.so",
+       "refused: crashed with SIGSEGV (Segmentation fault) while loading (static constructors)"},
+  };
+  ASSERT_GE(r.refused().size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(r.refused()[k].file, crashing / expected[k].first);
+    EXPECT_EQ(r.refused()[k].reason,
+              "plugin " + (crashing / expected[k].first).string() + ": " + expected[k].second);
+  }
+  EXPECT_TRUE(r.hasPlanner("test-straight"));
+  EXPECT_FALSE(r.hasPlanner("test-crash") || r.hasPlanner("test-hang"));
+  EXPECT_EQ(r.createPlanner("test-straight")->specs().name, "test-straight");
+}
+
+// The probe's child reports the same refusal the registry gives when it loads the module
+// itself, and a built-in module may be probed too.
+TEST(PluginRegistry, TheProbeGivesTheRefusalOfTheModuleItself) {
+  PluginRegistry probed, unprobed;
+  ProbeSettings off;
+  off.userModules = false;
+  unprobed.setProbeSettings(off);
+  for (const char* file : {"afford-test-null-factory.so", "afford-test-short-table.so"})
+    EXPECT_EQ(refusal(probed, file), refusal(unprobed, file)) << file;
+  ProbeSettings all;
+  all.builtInModules = true;
+  PluginRegistry builtIn;
+  builtIn.setProbeSettings(all);
+  builtIn.loadModule(std::filesystem::path(AFFORD_BUILD_PLUGIN_DIR) / "afford-mrrt.so",
+                     ModuleOrigin::BuiltIn);
+  EXPECT_TRUE(builtIn.createPlanner("mrrt"));
+  ProbeSettings none;
+  none.timeout = std::chrono::milliseconds(0);
+  EXPECT_THROW(builtIn.setProbeSettings(none), std::invalid_argument);
+}
+
+TEST(PluginRegistry, TheProbeTimeoutComesFromTheEnvironment) {
+  ::setenv("AFFORD_PLUGIN_PROBE_TIMEOUT", "2.5", 1);
+  EXPECT_EQ(ProbeSettings::fromEnvironment().timeout, std::chrono::milliseconds(2500));
+  for (const char* bad : {"0", "-1", "soon", "1e9", "3s"}) {
+    ::setenv("AFFORD_PLUGIN_PROBE_TIMEOUT", bad, 1);
+    try {
+      ProbeSettings::fromEnvironment();
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos)
+          << e.what();
+    }
+  }
+  ::unsetenv("AFFORD_PLUGIN_PROBE_TIMEOUT");
+  EXPECT_EQ(ProbeSettings::fromEnvironment().timeout, ProbeSettings{}.timeout);
 }
 
 TEST(PluginRegistry, UnknownNameListsTheLoadedOnes) {

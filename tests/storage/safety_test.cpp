@@ -254,14 +254,17 @@ TEST(StorageSafety, StoredValuesAreCheckedAsAnImportChecksThem) {
        "base pose has a rotation that is not one"},
       {"UPDATE parts SET root_lower = x'000000000000f03f000000000000f03f000000000000f03f', "
        "root_upper = zeroblob(24) WHERE kind = 'object'",
-       "root bounds cross"},
-      {"UPDATE handles SET clearance = -1", "negative clearance"},
+       "root bounds: lower x = 1 is above upper x = 0"},
+      {"UPDATE handles SET clearance = -1", "clearance -1 is negative"},
       {"UPDATE handles SET approach_x = 0, approach_y = 0, approach_z = 0",
-       "zero approaching direction"},
+       "approaching direction is zero"},
       {"UPDATE contact_polygons SET vertices = x'63000000010000000200000000000000'",
-       "refers to point 99"},
-      {"UPDATE joint_values SET vals = " + nan, "not finite"},
+       "point index 99 is out of range"},
+      {"UPDATE joint_values SET vals = " + nan, "is nan, not a finite number"},
       {"INSERT INTO graph_weights VALUES ('transit', -2)", "is negative"},
+      {"UPDATE handles SET name = CAST(x'ff41' AS TEXT)", "a byte that is not UTF-8"},
+      {"UPDATE contact_polygons SET vertices = x'0000000001000000'",
+       "a polygon needs at least 3 point indices, got 2"},
       {"UPDATE solve_settings SET threads = 0", "solve settings"},
   };
   for (const auto& [sql, fragment] : damaged) {

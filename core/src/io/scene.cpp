@@ -12,12 +12,12 @@
 #include <sstream>
 
 #include "afford/graph/rule_pattern.hpp"
-#include "afford/io/input_limits.hpp"
 #include "afford/graph/state_rules.hpp"
+#include "afford/io/input_limits.hpp"
 #include "afford/io/package_resolver.hpp"
 #include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
-#include "value_check.hpp"
+#include "afford/io/value_check.hpp"
 #include "afford/io/yaml_reader.hpp"
 
 namespace afford {
@@ -232,12 +232,7 @@ class SceneReader : YamlReader {
         limit[k] = vector3(v, p, planar ? "x y [z]" : "x y z");
       }
     }
-    for (int axis = 0; axis < 3; ++axis)
-      if (limit[0][axis] > limit[1][axis])
-        fail(n, path,
-             std::string("lower ") + "xyz"[axis] + " = " + std::to_string(limit[0][axis]) +
-                 " is above upper " + "xyz"[axis] + " = " + std::to_string(limit[1][axis]) +
-                 "; swap them");
+    if (const auto problem = io::boundsProblem(limit[0], limit[1])) fail(n, path, *problem);
     part.rootLower = limit[0];
     part.rootUpper = limit[1];
   }
@@ -345,7 +340,7 @@ class SceneReader : YamlReader {
 
   double clearance(const Node& n, const std::string& path) const {
     const double c = number(n, path);
-    if (c < 0) fail(n, path, "clearance " + n.Scalar() + " is negative; give metres >= 0");
+    if (const auto problem = io::clearanceProblem(c)) fail(n, path, *problem);
     return c;
   }
 
@@ -428,7 +423,8 @@ class SceneReader : YamlReader {
         if (const Node v = h["mask_complement"]) a.maskComplement = mask(v, p + ".mask_complement");
         if (const Node v = h["approach"]) {
           const Vector3 d = vector3(v, p + ".approach", "x y z, in the handle frame");
-          if (!(d.norm() > 1e-12)) fail(v, p + ".approach", "the approach direction is zero");
+          if (const auto problem = io::directionProblem(d, "the approach direction"))
+            fail(v, p + ".approach", *problem);
           a.approachingDirection = d.normalized();
         }
       }
@@ -459,9 +455,6 @@ class SceneReader : YamlReader {
           for (std::size_t k = 0; k < v.size(); ++k) {
             const std::string pk = p + ".polygons[" + std::to_string(k) + "]";
             requireList(v[k], pk, "a list of point indices");
-            if (v[k].size() < 3)
-              fail(v[k], pk,
-                   "a polygon needs at least 3 point indices, got " + std::to_string(v[k].size()));
             std::vector<int> polygon;
             for (std::size_t j = 0; j < v[k].size(); ++j)
               polygon.push_back(integer<int>(v[k][j], pk + "[" + std::to_string(j) + "]"));
@@ -469,14 +462,10 @@ class SceneReader : YamlReader {
           }
         }
         // Checked after both keys are read: either may have changed the other's range.
-        const int count = static_cast<int>(a.points.size());
+        const Node polygons = c["polygons"];
         for (std::size_t k = 0; k < a.polygons.size(); ++k)
-          for (int index : a.polygons[k])
-            if (index < 0 || index >= count)
-              fail(c["polygons"] ? c["polygons"] : c, p + ".polygons",
-                   "point index " + std::to_string(index) + " is out of range (the contact has " +
-                       std::to_string(count) + " points, indices 0.." + std::to_string(count - 1) +
-                       ")");
+          if (const auto problem = io::polygonProblem(a.polygons[k], a.points.size()))
+            fail(polygons ? polygons[k] : c, p + ".polygons[" + std::to_string(k) + "]", *problem);
       }
     }
   }

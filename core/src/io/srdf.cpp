@@ -11,7 +11,7 @@
 #include <string_view>
 
 #include "afford/io/input_limits.hpp"
-#include "value_check.hpp"
+#include "afford/io/value_check.hpp"
 #include "xml_util.hpp"
 
 namespace afford {
@@ -92,6 +92,12 @@ class SrdfReader {
   std::vector<double> numbers(const XMLElement* e, const char* attr, std::size_t count) const {
     return xml::parseNumbers(required(e, attr), count, xml::at(file_, e),
                              std::string("attribute ") + attr);
+  }
+
+  double clearance(const XMLElement* e) const {
+    const double c = optionalNumber(e, "clearance", 0.0);
+    if (const auto problem = io::clearanceProblem(c)) fail(e, *problem);
+    return c;
   }
 
   double optionalNumber(const XMLElement* e, const char* attr, double fallback) const {
@@ -225,7 +231,7 @@ class SrdfReader {
   GripperAnnotation gripper(const XMLElement* e) const {
     GripperAnnotation g;
     g.name = required(e, "name");
-    g.clearance = optionalNumber(e, "clearance", 0.0);
+    g.clearance = clearance(e);
     g.position = position(e);
     g.link = link(e);
     for (const XMLElement* d = e->FirstChildElement("disable_collision"); d;
@@ -237,7 +243,7 @@ class SrdfReader {
   HandleAnnotation handle(const XMLElement* e) const {
     HandleAnnotation h;
     h.name = required(e, "name");
-    h.clearance = optionalNumber(e, "clearance", 0.0);
+    h.clearance = clearance(e);
     h.position = position(e);
     h.link = link(e);
     if (const XMLElement* m = onlyChild(e, "mask", false)) h.mask = mask(m);
@@ -245,7 +251,7 @@ class SrdfReader {
     if (const XMLElement* a = onlyChild(e, "approaching_direction", false)) {
       const auto v = xml::parseNumbers(text(a), 3, xml::at(file_, a), "approaching_direction");
       const Vector3 d(v[0], v[1], v[2]);
-      if (!(d.norm() > 1e-12)) fail(a, "approaching_direction is zero; give a direction");
+      if (const auto problem = io::directionProblem(d, "approaching_direction")) fail(a, *problem);
       h.approachingDirection = d.normalized();
     }
     return h;
@@ -266,7 +272,6 @@ class SrdfReader {
     const auto idx = xml::parseNumbers(text(s), xml::at(file_, s), "shape");
     if (c.points.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
       fail(p, "point list has " + std::to_string(c.points.size()) + " points, too many to index");
-    const int nPoints = static_cast<int>(c.points.size());
     std::size_t k = 0;
     while (k < idx.size()) {
       const double nd = idx[k];
@@ -283,12 +288,15 @@ class SrdfReader {
       std::vector<int> poly;
       for (std::size_t i = 0; i < n; ++i) {
         const double v = idx[k + 1 + i];
-        if (v != std::floor(v) || v < 0 || v >= nPoints)
+        // Checked as a double before the cast; polygonProblem then judges the index.
+        if (v != std::floor(v) || v < std::numeric_limits<int>::min() ||
+            v > std::numeric_limits<int>::max())
           fail(s, "shape: point index " + xml::formatNumber(v) +
-                      " is out of range (the contact has " + std::to_string(nPoints) +
-                      " points, indices 0.." + std::to_string(nPoints - 1) + ")");
+                      " is not a whole number; indices count the points from 0");
         poly.push_back(static_cast<int>(v));
       }
+      if (const auto problem = io::polygonProblem(poly, c.points.size()))
+        fail(s, "shape: " + *problem);
       c.polygons.push_back(std::move(poly));
       k += 1 + n;
     }

@@ -13,7 +13,7 @@
 
 #include "afford/io/input_limits.hpp"
 #include "afford/io/package_resolver.hpp"
-#include "value_check.hpp"
+#include "afford/io/value_check.hpp"
 #include "xml_util.hpp"
 
 namespace afford {

@@ -1,4 +1,4 @@
-#include "value_check.hpp"
+#include "afford/io/value_check.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -53,6 +53,77 @@ std::optional<std::string> quaternionProblem(double w, double x, double y, doubl
   if (std::abs(n - 1.0) <= kQuaternionNormTolerance) return std::nullopt;
   return "has norm " + xml::formatNumber(n) + "; a rotation quaternion must have norm 1 (within " +
          xml::formatNumber(kQuaternionNormTolerance) + ")";
+}
+
+std::optional<std::string> finiteProblem(double value) {
+  if (std::isfinite(value)) return std::nullopt;
+  return "is " + xml::formatNumber(value) + ", not a finite number";
+}
+
+std::optional<std::string> rotationProblem(const Matrix3& rotation) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (const auto problem = finiteProblem(rotation(r, c)))
+        return "has a rotation entry that " + *problem;
+  const double error = (rotation.transpose() * rotation - Matrix3::Identity()).norm();
+  const double determinant = rotation.determinant();
+  if (error <= kRotationMatrixTolerance && determinant > 0.0) return std::nullopt;
+  return "has a rotation that is not one (|RᵀR − I| = " + xml::formatNumber(error) + ", det " +
+         xml::formatNumber(determinant) + ")";
+}
+
+std::optional<std::string> poseProblem(const SE3& pose) {
+  for (int k = 0; k < 3; ++k)
+    if (const auto problem = finiteProblem(pose.t[k]))
+      return "has a translation component that " + *problem;
+  return rotationProblem(pose.R);
+}
+
+std::optional<std::string> clearanceProblem(double clearance) {
+  if (!std::isfinite(clearance))
+    return "the clearance " + xml::formatNumber(clearance) + " is not a finite number";
+  if (clearance < 0.0)
+    return "the clearance " + xml::formatNumber(clearance) + " is negative; give metres >= 0";
+  return std::nullopt;
+}
+
+std::optional<std::string> directionProblem(const Vector3& direction, const std::string& what) {
+  if (!direction.allFinite()) return what + " has a component that is not a finite number";
+  // Scaled first, as for quaternions: the squared norm of components near 1e308 overflows.
+  const double m = direction.cwiseAbs().maxCoeff();
+  if (!(m > 0.0) || m * (direction / m).norm() <= 1e-12) return what + " is zero; give a direction";
+  return std::nullopt;
+}
+
+std::optional<std::string> polygonProblem(const std::vector<int>& polygon, std::size_t pointCount) {
+  if (polygon.size() < 3)
+    return "a polygon needs at least 3 point indices, got " + std::to_string(polygon.size());
+  for (const int index : polygon)
+    if (index < 0 || static_cast<std::size_t>(index) >= pointCount)
+      return "point index " + std::to_string(index) + " is out of range (the contact has " +
+             std::to_string(pointCount) + " points" +
+             (pointCount ? ", indices 0.." + std::to_string(pointCount - 1) : std::string()) + ")";
+  return std::nullopt;
+}
+
+std::optional<std::string> boundsProblem(const Vector3& lower, const Vector3& upper) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::string name(1, "xyz"[axis]);
+    if (std::isnan(lower[axis]) || std::isnan(upper[axis]))
+      return "the bound on " + name + " is not a number";
+    if (lower[axis] > upper[axis])
+      return "lower " + name + " = " + xml::formatNumber(lower[axis]) + " is above upper " + name +
+             " = " + xml::formatNumber(upper[axis]) + "; swap them";
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> weightProblem(double weight) {
+  if (!std::isfinite(weight))
+    return "the weight " + xml::formatNumber(weight) + " is not a finite number";
+  if (weight < 0.0)
+    return "the weight " + xml::formatNumber(weight) + " is negative; give a weight >= 0";
+  return std::nullopt;
 }
 
 std::string printableName(std::string_view name) {

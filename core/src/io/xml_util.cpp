@@ -5,7 +5,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "value_check.hpp"
+#include "afford/io/value_check.hpp"
 
 namespace afford::xml {
 

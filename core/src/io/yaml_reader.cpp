@@ -7,7 +7,7 @@
 
 #include <yaml-cpp/depthguard.h>
 
-#include "value_check.hpp"
+#include "afford/io/value_check.hpp"
 
 namespace afford {
 using YAML::Node;

@@ -4,9 +4,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <sstream>
 
+#include "plugin_probe.hpp"
 #include "plugin_validation.hpp"
 
 namespace afford {
@@ -16,7 +18,25 @@ const char* version() {
 }
 
 PluginError::PluginError(std::filesystem::path file, const std::string& reason)
-    : std::runtime_error("plugin " + file.string() + ": " + reason), file_(std::move(file)) {}
+    : std::runtime_error("plugin " + file.string() + ": " + reason),
+      file_(std::move(file)),
+      reason_(reason) {}
+
+ProbeSettings ProbeSettings::fromEnvironment() {
+  ProbeSettings settings;
+  const char* env = std::getenv("AFFORD_PLUGIN_PROBE_TIMEOUT");
+  if (!env || !*env) return settings;
+  char* end = nullptr;
+  errno = 0;
+  const double s = std::strtod(env, &end);
+  if (errno != 0 || end == env || *end != '\0' || !(s > 0.0) || s > 86400.0)
+    throw std::invalid_argument(std::string("AFFORD_PLUGIN_PROBE_TIMEOUT is '") + env +
+                                "'; give the seconds a module may take to load, a number in "
+                                "(0, 86400]");
+  settings.timeout = std::max(std::chrono::milliseconds(1),
+                              std::chrono::milliseconds(static_cast<long long>(s * 1000.0)));
+  return settings;
+}
 
 struct PluginRegistry::Module {
   std::filesystem::path file;
@@ -33,8 +53,16 @@ struct PluginRegistry::Entry {
   ModuleOrigin origin = ModuleOrigin::User;
 };
 
-PluginRegistry::PluginRegistry() = default;
+PluginRegistry::PluginRegistry() : probe_(ProbeSettings::fromEnvironment()) {}
 PluginRegistry::~PluginRegistry() = default;
+
+void PluginRegistry::setProbeSettings(const ProbeSettings& settings) {
+  if (settings.timeout.count() <= 0)
+    throw std::invalid_argument("plugin probe timeout of " +
+                                std::to_string(settings.timeout.count()) +
+                                " ms; give a positive time");
+  probe_ = settings;
+}
 
 namespace {
 void addFolder(std::vector<std::filesystem::path>& out, const std::filesystem::path& p) {
@@ -74,27 +102,36 @@ void PluginRegistry::loadModule(const std::filesystem::path& file, ModuleOrigin 
   }
 }
 
-void PluginRegistry::loadChecked(const std::filesystem::path& file, ModuleOrigin origin) {
-  // Before dlopen: opening runs the module's constructors.
-  if (origin == ModuleOrigin::User) detail::checkUserModuleFile(file);
-  auto module = std::make_shared<Module>();
-  module->file = file;
+namespace {
+// Opens `file` into `handle` and returns its checked table, naming each step to `stage` first.
+const AffordPluginTable* openModule(const std::filesystem::path& file, void*& handle,
+                                    const detail::LoadStage& stage) {
+  stage("static constructors");
   // RTLD_LOCAL: a plugin's own symbols stay private; afford_core is shared by NEEDED.
-  module->handle = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
-  if (!module->handle) {
+  handle = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
     const char* err = dlerror();
     throw PluginError(file, std::string("cannot be opened: ") + (err ? err : "unknown error"));
   }
   dlerror();
-  void* symbol = dlsym(module->handle, AFFORD_PLUGIN_ENTRY_SYMBOL);
+  void* symbol = dlsym(handle, AFFORD_PLUGIN_ENTRY_SYMBOL);
   if (!symbol)
     throw PluginError(file, "has no symbol '" AFFORD_PLUGIN_ENTRY_SYMBOL
                             "': it is not an Afford plugin (see docs/plugins.md)");
-  const detail::ModuleImage image = detail::ModuleImage::of(module->handle, file);
+  const detail::ModuleImage image = detail::ModuleImage::of(handle, file);
   detail::checkEntrySymbol(image, symbol, file);
-  const auto entry = reinterpret_cast<AffordPluginEntry>(symbol);
-  const AffordPluginTable* table = entry();
+  stage("entry point");
+  const AffordPluginTable* table = reinterpret_cast<AffordPluginEntry>(symbol)();
   detail::checkPluginTable(image, table, file);
+  return table;
+}
+
+}  // namespace
+
+std::vector<PluginRegistry::Entry> PluginRegistry::newEntries(
+    const std::filesystem::path& file, ModuleOrigin origin, const AffordPluginTable* table,
+    const std::shared_ptr<Module>& module,
+    const std::function<void(const std::string&)>& stage) const {
   std::vector<Entry> added;
   for (std::uint32_t i = 0; i < table->count; ++i) {
     const AffordPluginFactory& f = table->factories[i];
@@ -109,6 +146,7 @@ void PluginRegistry::loadChecked(const std::filesystem::path& file, ModuleOrigin
     }
     if (std::find_if(added.begin(), added.end(), clash) != added.end())
       throw PluginError(file, std::string("declares '") + f.name + "' twice");
+    stage(std::string("factory '") + f.name + "'");
     detail::probeFactory(f, file);
     Entry e;
     e.info = {f.name, f.kind, f.version ? f.version : "", f.description ? f.description : "", file};
@@ -117,6 +155,28 @@ void PluginRegistry::loadChecked(const std::filesystem::path& file, ModuleOrigin
     e.origin = origin;
     added.push_back(std::move(e));
   }
+  return added;
+}
+
+void PluginRegistry::loadChecked(const std::filesystem::path& file, ModuleOrigin origin) {
+  // Before dlopen: opening runs the module's constructors.
+  if (origin == ModuleOrigin::User) detail::checkUserModuleFile(file);
+  const auto open = [&](const detail::LoadStage& stage) {
+    auto module = std::make_shared<Module>();
+    module->file = file;
+    const AffordPluginTable* table = openModule(file, module->handle, stage);
+    return std::pair{module, newEntries(file, origin, table, module, stage)};
+  };
+  // The child does all the parent does below, then closes the module so that its static
+  // destructors run too.
+  if (origin == ModuleOrigin::User ? probe_.userModules : probe_.builtInModules)
+    detail::probeInChild(file, probe_.timeout, [&](const detail::LoadStage& stage) {
+      auto opened = open(stage);
+      opened.second.clear();
+      stage("static destructors");
+      opened.first.reset();
+    });
+  auto [module, added] = open([](const std::string&) {});
   for (auto& e : added) entries_.push_back(std::move(e));
   modules_.push_back(std::move(module));
 }

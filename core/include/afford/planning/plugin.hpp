@@ -8,6 +8,13 @@
 /// return. Load only modules you trust, from the plugin path (never from a path stored in a
 /// project, which Afford never does).
 ///
+/// So that a module that crashes or hangs while loading costs only itself, a user module is
+/// first loaded in a forked child process (ProbeSettings): the child opens it, calls its entry,
+/// checks the table and calls each factory, then reports over a pipe. A module whose child dies
+/// from a signal ("crashed with SIGSEGV ... while loading (static constructors)"), exits without
+/// a verdict, or gives none within the timeout (it is then killed) is refused, and this process
+/// never opens it. Built-in modules skip the probe unless asked (they ship with Afford).
+///
 /// A module is refused, with a message naming its file, when it cannot be opened, lacks the
 /// symbol or it is not a function, was built for another ABI or Afford version, returns a
 /// table, factory array or string that does not lie in the module's own loaded data (a lying
@@ -26,11 +33,16 @@
 /// Writing a plugin: see docs/plugins.md and AFFORD_DEFINE_PLUGIN below.
 ///
 /// Thread safety: a PluginRegistry is filled by one thread, then may be queried by many.
-/// Objects it creates keep their module loaded until they are destroyed.
+/// Objects it creates keep their module loaded until they are destroyed. A probe forks the
+/// process; the child only opens the module and calls into it. Should another thread be inside
+/// dlopen at that instant, the child would wait for the loader's lock until the timeout and
+/// refuse the module: load plugins before starting threads that load libraries.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -84,9 +96,12 @@ class PluginError : public std::runtime_error {
  public:
   PluginError(std::filesystem::path file, const std::string& reason);
   const std::filesystem::path& file() const { return file_; }
+  /// The reason alone, without the file.
+  const std::string& reason() const { return reason_; }
 
  private:
   std::filesystem::path file_;
+  std::string reason_;
 };
 
 /// Bounds on what a module may declare (see the file comment).
@@ -104,6 +119,22 @@ struct RefusedModule {
   std::string reason;
 };
 
+/// Which modules are first loaded in a forked child process (see the file comment), and how
+/// long the child may take.
+struct ProbeSettings {
+  bool userModules = true;
+  /// Off by default: built-in modules ship with Afford, and a probe costs a fork and a second
+  /// load of the module (docs/plugins.md gives the measured cost).
+  bool builtInModules = false;
+  /// Longer than any honest module takes to load; a child still loading then is killed.
+  std::chrono::milliseconds timeout{10000};
+
+  /// The defaults, with the timeout from AFFORD_PLUGIN_PROBE_TIMEOUT (seconds, > 0) when set.
+  /// Throws std::invalid_argument naming the variable and its value when that is not a
+  /// positive number of seconds.
+  static ProbeSettings fromEnvironment();
+};
+
 struct PluginInfo {
   std::string name;
   AffordPluginKind kind = AFFORD_PLUGIN_PLANNER;
@@ -114,6 +145,7 @@ struct PluginInfo {
 
 class PluginRegistry {
  public:
+  /// Probes with ProbeSettings::fromEnvironment() (which may throw std::invalid_argument).
   PluginRegistry();
   ~PluginRegistry();
   PluginRegistry(const PluginRegistry&) = delete;
@@ -138,6 +170,11 @@ class PluginRegistry {
   /// of defaultSearchPath as ModuleOrigin::User.
   std::size_t loadDefault(std::vector<std::string>* errors = nullptr);
 
+  /// How later loads probe modules. Throws std::invalid_argument when the timeout is not
+  /// positive.
+  void setProbeSettings(const ProbeSettings& settings);
+  const ProbeSettings& probeSettings() const { return probe_; }
+
   /// Every module refused so far, in the order tried.
   const std::vector<RefusedModule>& refused() const { return refused_; }
 
@@ -156,9 +193,14 @@ class PluginRegistry {
   struct Module;
   struct Entry;
   void loadChecked(const std::filesystem::path& file, ModuleOrigin origin);
+  std::vector<Entry> newEntries(const std::filesystem::path& file, ModuleOrigin origin,
+                                const AffordPluginTable* table,
+                                const std::shared_ptr<Module>& module,
+                                const std::function<void(const std::string&)>& stage) const;
   std::vector<std::shared_ptr<Module>> modules_;
   std::vector<Entry> entries_;
   std::vector<RefusedModule> refused_;
+  ProbeSettings probe_;
 };
 
 }  // namespace afford

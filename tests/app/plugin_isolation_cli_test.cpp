@@ -67,5 +67,17 @@ TEST(PluginIsolationCli, SolveWarnsOfTheRefusedModulesAndSolves) {
         << r.out;
 }
 
+TEST(PluginIsolationCli, ABadProbeTimeoutIsNamedAndTheDefaultKept) {
+  const test::CliRun r = test::runCommand(std::string("AFFORD_PLUGIN_PROBE_TIMEOUT=soon ") +
+                                          AFFORD_CLI + " plugins 2>&1");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(contains(r.out,
+                       "afford: warning: AFFORD_PLUGIN_PROBE_TIMEOUT is 'soon'; give the "
+                       "seconds a module may take to load"))
+      << r.out;
+  EXPECT_TRUE(contains(r.out, "; using 10 s")) << r.out;
+  EXPECT_TRUE(contains(r.out, "mrrt")) << r.out;
+}
+
 }  // namespace
 }  // namespace afford

@@ -53,7 +53,7 @@ struct PluginRegistry::Entry {
   ModuleOrigin origin = ModuleOrigin::User;
 };
 
-PluginRegistry::PluginRegistry() : probe_(ProbeSettings::fromEnvironment()) {}
+PluginRegistry::PluginRegistry() = default;
 PluginRegistry::~PluginRegistry() = default;
 
 void PluginRegistry::setProbeSettings(const ProbeSettings& settings) {
@@ -203,6 +203,14 @@ std::size_t PluginRegistry::loadFolders(const std::vector<std::filesystem::path>
 }
 
 std::size_t PluginRegistry::loadDefault(std::vector<std::string>* errors) {
+  try {
+    probe_.timeout = ProbeSettings::fromEnvironment().timeout;
+  } catch (const std::invalid_argument& e) {
+    // A warning, not a refusal to load anything: the default limit still protects this process.
+    if (errors)
+      errors->push_back(std::string(e.what()) + "; using " + detail::secondsText(probe_.timeout) +
+                        " s");
+  }
   const auto builtIn = builtInSearchPath();
   std::size_t loaded = loadFolders(builtIn, errors, ModuleOrigin::BuiltIn);
   std::vector<std::filesystem::path> user;

@@ -82,12 +82,6 @@ std::string signalName(int sig) {
   return out;
 }
 
-std::string seconds(std::chrono::milliseconds t) {
-  std::ostringstream os;
-  os << static_cast<double>(t.count()) / 1000.0;
-  return os.str();
-}
-
 // What the parent learnt from the pipe.
 struct Report {
   std::string stage = "before loading";
@@ -176,6 +170,12 @@ class Pipe {
 
 }  // namespace
 
+std::string secondsText(std::chrono::milliseconds t) {
+  std::ostringstream os;
+  os << static_cast<double>(t.count()) / 1000.0;
+  return os.str();
+}
+
 void probeInChild(const std::filesystem::path& file, std::chrono::milliseconds timeout,
                   const std::function<void(const LoadStage&)>& load) {
   assert(timeout.count() > 0);
@@ -197,7 +197,7 @@ void probeInChild(const std::filesystem::path& file, std::chrono::milliseconds t
   if (!status) {
     killAndReap(pid);
     if (report.refusal) throw PluginError(file, *report.refusal);
-    throw PluginError(file, "refused: did not finish loading within " + seconds(timeout) +
+    throw PluginError(file, "refused: did not finish loading within " + secondsText(timeout) +
                                 " s (hung in " + report.stage +
                                 "); it was killed (AFFORD_PLUGIN_PROBE_TIMEOUT sets the limit in "
                                 "seconds)");

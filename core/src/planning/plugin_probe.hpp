@@ -25,4 +25,7 @@ using LoadStage = std::function<void(const std::string& stage)>;
 void probeInChild(const std::filesystem::path& file, std::chrono::milliseconds timeout,
                   const std::function<void(const LoadStage&)>& load);
 
+/// `t` in seconds as a message writes it ("0.5", "10").
+std::string secondsText(std::chrono::milliseconds t);
+
 }  // namespace afford::detail

@@ -145,7 +145,6 @@ struct PluginInfo {
 
 class PluginRegistry {
  public:
-  /// Probes with ProbeSettings::fromEnvironment() (which may throw std::invalid_argument).
   PluginRegistry();
   ~PluginRegistry();
   PluginRegistry(const PluginRegistry&) = delete;
@@ -167,7 +166,9 @@ class PluginRegistry {
                           std::vector<std::string>* errors = nullptr,
                           ModuleOrigin origin = ModuleOrigin::User);
   /// The built-in folders (builtInSearchPath) as ModuleOrigin::BuiltIn, then the other folders
-  /// of defaultSearchPath as ModuleOrigin::User.
+  /// of defaultSearchPath as ModuleOrigin::User. The probe timeout is first taken from
+  /// AFFORD_PLUGIN_PROBE_TIMEOUT when set; a value that is not a number of seconds in
+  /// (0, 86400] is reported in `errors` and the timeout kept.
   std::size_t loadDefault(std::vector<std::string>* errors = nullptr);
 
   /// How later loads probe modules. Throws std::invalid_argument when the timeout is not

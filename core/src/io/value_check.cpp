@@ -79,12 +79,18 @@ std::optional<std::string> poseProblem(const SE3& pose) {
   return rotationProblem(pose.R);
 }
 
-std::optional<std::string> clearanceProblem(double clearance) {
-  if (!std::isfinite(clearance))
-    return "the clearance " + xml::formatNumber(clearance) + " is not a finite number";
-  if (clearance < 0.0)
-    return "the clearance " + xml::formatNumber(clearance) + " is negative; give metres >= 0";
+namespace {
+// A quantity that must be finite and not negative; `unit` names what to give instead.
+std::optional<std::string> nonNegativeProblem(double value, const char* what, const char* unit) {
+  const std::string the = std::string("the ") + what + " " + xml::formatNumber(value);
+  if (!std::isfinite(value)) return the + " is not a finite number";
+  if (value < 0.0) return the + " is negative; give " + unit + " >= 0";
   return std::nullopt;
+}
+}  // namespace
+
+std::optional<std::string> clearanceProblem(double clearance) {
+  return nonNegativeProblem(clearance, "clearance", "metres");
 }
 
 std::optional<std::string> directionProblem(const Vector3& direction, const std::string& what) {
@@ -119,11 +125,7 @@ std::optional<std::string> boundsProblem(const Vector3& lower, const Vector3& up
 }
 
 std::optional<std::string> weightProblem(double weight) {
-  if (!std::isfinite(weight))
-    return "the weight " + xml::formatNumber(weight) + " is not a finite number";
-  if (weight < 0.0)
-    return "the weight " + xml::formatNumber(weight) + " is negative; give a weight >= 0";
-  return std::nullopt;
+  return nonNegativeProblem(weight, "weight", "a weight");
 }
 
 std::string printableName(std::string_view name) {

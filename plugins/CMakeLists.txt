@@ -18,6 +18,7 @@ set(AFFORD_PLUGINS "" CACHE INTERNAL "")
 # Each plugin folder is added below.
 add_subdirectory(shortcut)
 add_subdirectory(mrrt)
+add_subdirectory(graph-search)
 # Controller post-processors (docs/post-processors.md).
 add_subdirectory(joint-trajectory)
 add_subdirectory(urscript)

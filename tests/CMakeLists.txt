@@ -274,3 +274,15 @@ add_executable(afford_mrrt_lib_tests planning/mrrt_lib_test.cpp)
 target_link_libraries(afford_mrrt_lib_tests PRIVATE afford::mrrt_lib afford_test_support
   GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_mrrt_lib_tests DISCOVERY_MODE PRE_TEST)
+# graph-search: its pieces (lib) and the plugin, loaded from the build tree's plugin folder
+add_executable(afford_graph_search_lib_tests planning/graph_search_lib_test.cpp)
+target_link_libraries(afford_graph_search_lib_tests PRIVATE afford::graph_search_lib
+  afford_test_support GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_graph_search_lib_tests DISCOVERY_MODE PRE_TEST)
+add_executable(afford_graph_search_tests planning/graph_search_test.cpp)
+target_compile_definitions(afford_graph_search_tests PRIVATE
+  AFFORD_GRAPH_SEARCH_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-graph-search>")
+target_link_libraries(afford_graph_search_tests PRIVATE afford_test_support GTest::gtest_main
+  afford::warnings)
+add_dependencies(afford_graph_search_tests afford-graph-search)
+gtest_discover_tests(afford_graph_search_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)

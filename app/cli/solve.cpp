@@ -97,6 +97,10 @@ nlohmann::json outcomeJson(const LoadedCell& loaded, const SolveSettings& settin
                              {"collision_failures", t.collisionFailures},
                              {"successes", t.successes}});
   j["transitions"] = transitions;
+  nlohmann::json counters = nlohmann::json::array();
+  for (const auto& [name, value] : st.counters)
+    counters.push_back({{"name", name}, {"value", value}});
+  j["statistics"]["counters"] = counters;
   if (out.path) {
     j["path"]["length"] = st.pathLength;
     if (settings.optimizer != "none") {
@@ -141,6 +145,12 @@ void printText(const nlohmann::json& j, const std::string& summary) {
             << ", leaves " << st["leaves"] << ", e_distri " << std::setprecision(4)
             << st["e_distri"].get<double>() << ", e_foliation " << st["e_foliation"].get<double>()
             << "\n";
+  if (!st["counters"].empty()) {
+    std::cout << " ";
+    for (const auto& c : st["counters"])
+      std::cout << " " << c["name"].get<std::string>() << " " << c["value"].get<std::int64_t>();
+    std::cout << "\n";
+  }
   if (j.contains("race")) {
     for (const auto& r : j["race"])
       std::cout << "  seed " << r["seed"] << ": " << r["status"].get<std::string>() << " after "

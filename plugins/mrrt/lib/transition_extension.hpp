@@ -62,12 +62,19 @@ class TransitionExtender {
 
   const std::vector<TransitionStatistics>& statistics() const { return stats_; }
 
+  /// The certified continuous path from q0 towards q1 along `solver` (t's path constraints in
+  /// the leaf to follow), projected with the configured projector and t's Hessian bound;
+  /// `complete` when it reaches q1 (within 1e-6). Null with fewer than two samples. Not
+  /// validated, not counted in the statistics.
+  ConstrainedPath::Ptr projectPath(TransitionIndex t, const Solver& solver, const Vector& q0,
+                                   const Vector& q1, bool& complete);
+  /// Continuous validation of a motion along t with t's collision masks (and, for a level-set
+  /// motion, the strict head and the landing check of a release). Not counted.
+  bool validate(TransitionIndex t, const Path& path, PathValidationResult& result);
+
  private:
   void computeReverses();
   double hessianBound(TransitionIndex t, const Solver& solver);
-  ConstrainedPath::Ptr projectPath(TransitionIndex t, const Solver& solver, const Vector& q0,
-                                   const Vector& q1, bool& complete);
-  bool validate(TransitionIndex t, const Path& path, PathValidationResult& result);
 
   const Problem* problem_;
   const Graph* graph_;

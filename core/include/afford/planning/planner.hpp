@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "afford/constraints/solver.hpp"
@@ -125,6 +126,9 @@ struct PlannerStatistics {
   double optimizedLength = 0.0;  ///< after optimization (0 when not optimized)
   double duration = 0.0;         ///< time-parametrized duration (cycle time), 0 when not timed
   std::vector<TransitionStatistics> transitions;
+  /// The planner's own counts, by name, in the order it reports them (graph-search: sequences
+  /// tried, waypoint solves and their failures); empty for planners without any.
+  std::vector<std::pair<std::string, std::int64_t>> counters;
 };
 
 /// e_distri = Var(n_i / N_T) and e_foliation = N_f / N_T from the node count of each explored

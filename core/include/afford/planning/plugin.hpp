@@ -40,8 +40,8 @@
 #include "afford/planning/post_processor.hpp"
 
 /// Bumped whenever Planner, Optimizer, PostProcessor, Problem or the table below change
-/// incompatibly (2: post-processors).
-#define AFFORD_PLUGIN_ABI_VERSION 2u
+/// incompatibly (2: post-processors; 3: PlannerStatistics::counters).
+#define AFFORD_PLUGIN_ABI_VERSION 3u
 #define AFFORD_PLUGIN_ENTRY_SYMBOL "afford_plugin_entry"
 
 extern "C" {

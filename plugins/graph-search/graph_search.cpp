@@ -5,6 +5,7 @@
 /// bidirectional RRT (leg_planner). In the spirit of HPP's StatesPathFinder (hpp-manipulation);
 /// plugins/graph-search/README.md describes the algorithm as implemented and its parameters.
 #include <algorithm>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -71,6 +72,12 @@ class GraphSearch final : public Planner {
   PlannerStatus doSolve(const StopCondition& stop, const ProgressCallback& progress) override;
 
  private:
+  /// A sequence tried, and how many times.
+  struct Visited {
+    StateSequence sequence;
+    int visits = 0;
+    int attempts = 0;  ///< initial guesses drawn so far (restarts go on where they stopped)
+  };
   /// Everything one setup() to clear() keeps: made in doSetup, dropped in doClear.
   struct Search {
     Search(const std::shared_ptr<const Problem>& problem, std::uint64_t seed,
@@ -98,6 +105,7 @@ class GraphSearch final : public Planner {
     std::optional<SequenceFinder> finder;
     std::vector<GoalTarget> targets;
     std::set<std::vector<TransitionIndex>> tried;
+    std::vector<Visited> visited;
     std::vector<double> penalty;
     std::vector<char> excluded;
     std::vector<int> failures;
@@ -105,13 +113,25 @@ class GraphSearch final : public Planner {
     std::set<StateIndex> statesReached;
     std::int64_t iterations = 0;
     std::size_t nodes = 0;
-    std::int64_t sequencesTried = 0, waypointSolves = 0, waypointSolveFailures = 0,
-                 waypointRejections = 0, legsPlanned = 0, legFailures = 0;
+    std::int64_t sequencesTried = 0, sequenceVisits = 0, waypointSolves = 0,
+                 waypointSolveFailures = 0, waypointRejections = 0, legsPlanned = 0,
+                 legFailures = 0;
   };
 
+  /// The cost of trying v again: its transitions' costs with their leg-failure penalties, plus
+  /// sequence_penalty per visit; +inf when it uses an excluded transition.
+  double sequenceCost(const Visited& v) const {
+    const Search& s = *search_;
+    double c = s.settings.sequencePenalty * v.visits;
+    for (TransitionIndex t : v.sequence.transitions) {
+      if (s.excluded[t]) return std::numeric_limits<double>::infinity();
+      c += s.finder->baseCost(t) + s.penalty[t];
+    }
+    return c;
+  }
   /// Why a sequence attempt ended.
   enum class Attempt { Solved, Failed, Stopped };
-  Attempt trySequence(const StateSequence& seq, const GoalTarget& target,
+  Attempt trySequence(const StateSequence& seq, const GoalTarget& target, int& attempt,
                       const std::function<bool()>& shouldStop, const StopWatch& watch);
   bool validWaypoints(const StateSequence& seq, const std::vector<Vector>& qs);
   /// Whether the sequence ends in the target's state and can move the objects it moves.
@@ -187,29 +207,46 @@ PlannerStatus GraphSearch::doSolve(const StopCondition& stop, const ProgressCall
     s.statesReached.insert(*s0);
   }
   report(true);
-  bool anySequence = !s.tried.empty();
+  const auto acceptable = [&](const StateSequence& q) {
+    return std::any_of(s.targets.begin(), s.targets.end(),
+                       [&](const GoalTarget& t) { return reaches(q, t); });
+  };
   while (!shouldStop()) {
-    auto seq = s.finder->shortest(s.penalty, s.excluded, s.tried, [&](const StateSequence& q) {
-      return std::any_of(s.targets.begin(), s.targets.end(),
-                         [&](const GoalTarget& t) { return reaches(q, t); });
-    });
-    if (!seq) {
-      if (!anySequence) {
+    // The next sequence: the cheapest of the next one not yet tried (under the current
+    // transition penalties) and the ones tried, each of which costs sequence_penalty more per
+    // visit that failed; equal costs go to the new one.
+    const auto fresh = s.finder->shortest(s.penalty, s.excluded, s.tried, acceptable);
+    int revisit = -1;
+    double revisitCost = std::numeric_limits<double>::infinity();
+    for (std::size_t v = 0; v < s.visited.size(); ++v) {
+      const double c = sequenceCost(s.visited[v]);
+      if (c < revisitCost) revisitCost = c, revisit = static_cast<int>(v);
+    }
+    if (!fresh && revisit < 0) {
+      if (s.visited.empty() && s.tried.empty()) {
         // No sequence of the graph leads from the start's state to a goal state.
         finish(watch, nullptr);
         report(true);
         return PlannerStatus::InvalidGoal;
       }
-      // Every sequence was tried: a new round, with new random restarts.
-      s.tried.clear();
-      continue;
+      break;  // every sequence left uses an excluded transition
     }
-    anySequence = true;
-    s.tried.insert(seq->transitions);
-    ++s.sequencesTried;
+    Visited* visit = nullptr;
+    if (fresh && (revisit < 0 || fresh->cost <= revisitCost)) {
+      s.tried.insert(fresh->transitions);
+      s.visited.push_back({*fresh, 0, 0});
+      ++s.sequencesTried;
+      visit = &s.visited.back();
+    } else {
+      visit = &s.visited[revisit];
+    }
+    ++visit->visits;
+    ++s.sequenceVisits;
+    const StateSequence seq = visit->sequence;
+    int& attempts = visit->attempts;
     for (const GoalTarget& target : s.targets) {
-      if (!reaches(*seq, target)) continue;
-      const Attempt a = trySequence(*seq, target, shouldStop, watch);
+      if (!reaches(seq, target)) continue;
+      const Attempt a = trySequence(seq, target, attempts, shouldStop, watch);
       if (a == Attempt::Stopped) break;
       if (a == Attempt::Solved) {
         report(true);
@@ -223,7 +260,7 @@ PlannerStatus GraphSearch::doSolve(const StopCondition& stop, const ProgressCall
 }
 
 GraphSearch::Attempt GraphSearch::trySequence(const StateSequence& seq, const GoalTarget& target,
-                                              const std::function<bool()>& shouldStop,
+                                              int& attempt, const std::function<bool()>& shouldStop,
                                               const StopWatch& watch) {
   Search& s = *search_;
   const Problem& p = problem();
@@ -239,7 +276,6 @@ GraphSearch::Attempt GraphSearch::trySequence(const StateSequence& seq, const Go
     return Attempt::Failed;  // the goal state has no loop to reach the goal configuration in
   }
   const double threshold = p.projection.errorThreshold;
-  int attempt = 0;
   for (int solution = 0; solution < s.settings.waypointSolutions; ++solution) {
     std::vector<Vector> qs;
     bool found = n == 0;
@@ -345,6 +381,7 @@ void GraphSearch::finish(const StopWatch& watch, PathVector::Ptr path) {
   st.statesReached = s.statesReached.size();
   st.transitions = s.legStats;
   st.counters = {{"sequences_tried", s.sequencesTried},
+                 {"sequence_visits", s.sequenceVisits},
                  {"waypoint_solves", s.waypointSolves},
                  {"waypoint_solve_failures", s.waypointSolveFailures},
                  {"waypoint_rejections", s.waypointRejections},

@@ -14,13 +14,16 @@ const ParameterBindings<Settings>& settingsBindings() {
                  "whose waypoint solve chooses every intermediate leaf as well")
         .real(&S::failurePenalty, "failure_penalty", {0.0, 1e6},
               "cost added to a transition each time a leg along it fails (one hop costs 1)")
+        .real(&S::sequencePenalty, "sequence_penalty", {0.0, 1e6},
+              "cost added to a sequence each time it is tried without a solution: the next "
+              "sequence is the cheapest of the untried one and those tried (one hop costs 1)")
         .integer(&S::maxTransitionFailures, "max_transition_failures", {0, 1000000},
                  "leg failures after which a transition is left out of later sequences (0: "
                  "never)")
         .integer(&S::waypointSolutions, "waypoint_solutions", {1, 1000},
-                 "waypoint solutions tried per sequence before the next sequence")
+                 "waypoint solutions whose legs are planned per visit of a sequence")
         .integer(&S::restarts, "restarts", {1, 100000},
-                 "random restarts of the stacked Newton solve per waypoint solution")
+                 "initial guesses of the stacked Newton solve per waypoint solution and visit")
         .integer(&S::newtonIterations, "newton_iterations", {1, 100000},
                  "iteration cap of one stacked Newton solve")
         .integer(&S::legIterations, "leg_iterations", {1, 1e9},

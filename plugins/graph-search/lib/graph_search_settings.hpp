@@ -16,13 +16,14 @@ struct Settings {
   int maxSequenceLength = 40;
   bool levelSets = false;
   double failurePenalty = 1.0;
+  double sequencePenalty = 1.0;
   int maxTransitionFailures = 20;
   // Waypoint solve.
-  int waypointSolutions = 3;
-  int restarts = 20;
+  int waypointSolutions = 2;
+  int restarts = 6;
   int newtonIterations = 80;
   // Legs.
-  std::int64_t legIterations = 1500;
+  std::int64_t legIterations = 300;
   double range = 0.8;
   RestingObjects restingObjects = RestingObjects::Locked;
   ValidationMethod validation = ValidationMethod::Progressive;

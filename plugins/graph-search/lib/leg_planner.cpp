@@ -11,6 +11,8 @@ namespace {
 /// An extension shorter than this (Lie-group distance) adds no node (as mrrt's 1 mm).
 constexpr double kMinProgress = 1e-3;
 constexpr double kSameConfiguration = 1e-9;
+/// Steps of one connect (RRT-Connect) before it gives up.
+constexpr int kMaxConnectSteps = 50;
 
 void append(std::vector<Vector>& out, const std::vector<Vector>& samples) {
   for (const Vector& q : samples)
@@ -112,19 +114,30 @@ LegResult LegPlanner::plan(TransitionIndex t, const Vector& a, const Vector& b,
         certified = certified && s->certified;
         const Vector qNew = s->samples.back();
         const int added = grow->add({qNew, near.id, std::move(s->samples)});
-        // Connect `other` to the new node: one steer from its nearest node, kept as far as it
-        // is valid.
-        const Neighbor across = other->index.nearest(qNew);
-        const Vector qAcross = other->nodes[across.id].q;
-        if (auto c = steer(t, *solver, qAcross, qNew)) {
+        // Connect `other` to the new node (RRT-Connect's connect): steps of at most `range`
+        // from its nearest node, each kept as far as it is valid, until the node is reached or
+        // a step stops short.
+        int from = other->index.nearest(qNew).id;
+        for (int step = 0; step < kMaxConnectSteps; ++step) {
+          const Vector qFrom = other->nodes[from].q;
+          const double d = distance(model, qFrom, qNew, problem_->distanceWeights);
+          Vector towards = qNew;
+          const bool last = d <= settings_.range;
+          if (!last) {
+            towards = interpolate(model, qFrom, qNew, settings_.range / d);
+            if (!solver->solve(data, towards).converged()) break;
+          }
+          auto c = steer(t, *solver, qFrom, towards);
+          if (!c) break;
           certified = certified && c->certified;
           const bool reached = c->reached;
           const Vector qEnd = c->samples.back();
-          const int joined = other->add({qEnd, across.id, std::move(c->samples)});
-          if (reached) {
+          from = other->add({qEnd, from, std::move(c->samples)});
+          if (!reached) break;
+          if (last) {
             const bool fromStart = grow == &start;
-            std::vector<Vector> fromA = samplesFromRoot(start, fromStart ? added : joined);
-            std::vector<Vector> fromB = samplesFromRoot(goal, fromStart ? joined : added);
+            std::vector<Vector> fromA = samplesFromRoot(start, fromStart ? added : from);
+            std::vector<Vector> fromB = samplesFromRoot(goal, fromStart ? from : added);
             std::reverse(fromB.begin(), fromB.end());
             append(fromA, fromB);
             result.nodes = start.nodes.size() + goal.nodes.size();

@@ -85,6 +85,12 @@ LegResult LegPlanner::plan(TransitionIndex t, const Vector& a, const Vector& b,
     result.path = ConstrainedPath::create(solver, std::move(samples), certified, t,
                                           problem_->distanceWeights);
   };
+  // The direct path is the first iteration.
+  if (stop && stop()) {
+    result.stopped = true;
+    return result;
+  }
+  ++result.iterations;
   if (auto direct = steer(t, *solver, a, b); direct && direct->reached) {
     result.nodes = 2;
     certified = direct->certified;

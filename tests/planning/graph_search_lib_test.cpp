@@ -14,20 +14,14 @@
 #include "graph_search_settings.hpp"
 #include "leg_planner.hpp"
 #include "state_sequences.hpp"
+#include "test_support.hpp"
 #include "waypoint_solver.hpp"
 
 namespace afford::graph_search {
 namespace {
 
 std::shared_ptr<const Problem> exampleProblem(const std::string& name) {
-  static std::map<std::string, std::shared_ptr<const Problem>> cache;
-  auto& p = cache[name];
-  if (!p) {
-    ProblemOptions o;
-    o.acm.samples = 300;
-    p = buildProblem(exampleCell(name), ImportOptions(), o);
-  }
-  return p;
+  return test::cachedExampleProblem(name, 300);
 }
 
 StateIndex initialState(const Problem& p) {

@@ -15,19 +15,13 @@
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/problem_builder.hpp"
 #include "afford/planning/solution_checker.hpp"
+#include "test_support.hpp"
 
 namespace afford {
 namespace {
 
 std::shared_ptr<const Problem> exampleProblem(const std::string& name) {
-  static std::map<std::string, std::shared_ptr<const Problem>> cache;
-  auto& p = cache[name];
-  if (!p) {
-    ProblemOptions o;
-    o.acm.samples = 500;
-    p = buildProblem(exampleCell(name), ImportOptions(), o);
-  }
-  return p;
+  return test::cachedExampleProblem(name, 500);
 }
 
 PluginRegistry& registry() {

@@ -7,8 +7,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 #include <vector>
+
+#include "afford/cell/examples.hpp"
+#include "afford/planning/problem_builder.hpp"
 
 namespace afford::test {
 
@@ -169,6 +173,17 @@ void writeBoxStl(const std::filesystem::path& file, const Vector3& size) {
     const std::uint16_t attributes = 0;
     out.write(reinterpret_cast<const char*>(&attributes), 2);
   }
+}
+
+std::shared_ptr<const Problem> cachedExampleProblem(const std::string& name, int acmSamples) {
+  static std::map<std::pair<std::string, int>, std::shared_ptr<const Problem>> cache;
+  auto& p = cache[{name, acmSamples}];
+  if (!p) {
+    ProblemOptions o;
+    o.acm.samples = acmSamples;
+    p = buildProblem(exampleCell(name), ImportOptions(), o);
+  }
+  return p;
 }
 
 }  // namespace afford::test

@@ -12,6 +12,7 @@
 #include "afford/model/builder.hpp"
 #include "afford/model/configuration.hpp"
 #include "afford/model/kinematics.hpp"
+#include "afford/planning/planner.hpp"
 
 namespace afford::test {
 
@@ -55,5 +56,10 @@ Matrix6X finiteDifferenceLocalJacobian(const Model& model, FrameIndex frame, con
 /// Writes a binary STL of an axis-aligned box of `size` centred on the origin, 12 triangles
 /// wound counter-clockwise seen from outside (faces +x, -x, +y, -y, +z, -z, two each).
 void writeBoxStl(const std::filesystem::path& file, const Vector3& size);
+
+/// The Problem of a built-in example (buildProblem with default import options and a
+/// self-collision matrix of `acmSamples` samples), built once per name and sample count per
+/// process. Not thread-safe (tests call it from their main thread).
+std::shared_ptr<const Problem> cachedExampleProblem(const std::string& name, int acmSamples);
 
 }  // namespace afford::test

@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "afford/constraints/solver.hpp"
@@ -172,6 +173,9 @@ struct PlannerStatistics {
   /// Where the planning time went, phase by phase, as the planner measured it (phases do not
   /// overlap; the rest of `time` is the planner's own bookkeeping). Empty when it measures none.
   std::vector<ProfilePhase> profile;
+  /// The planner's own counts, by name, in the order it reports them (graph-search: sequences
+  /// tried, waypoint solves and their failures); empty for planners without any.
+  std::vector<std::pair<std::string, std::int64_t>> counters;
 };
 
 /// e_distri = Var(n_i / N_T) and e_foliation = N_f / N_T from the node count of each explored

@@ -52,7 +52,7 @@
 #include "afford/planning/post_processor.hpp"
 
 /// Bumped whenever Planner, Optimizer, PostProcessor, Problem or the table below change
-/// incompatibly (2: post-processors; 3: PlannerStatistics::profile).
+/// incompatibly (2: post-processors; 3: PlannerStatistics::profile and counters).
 #define AFFORD_PLUGIN_ABI_VERSION 3u
 #define AFFORD_PLUGIN_ENTRY_SYMBOL "afford_plugin_entry"
 

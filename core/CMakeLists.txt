@@ -35,6 +35,7 @@ add_library(afford_core SHARED
   src/math/statistics.cpp
   src/model/model.cpp
   src/model/configuration.cpp
+  src/model/finger_joints.cpp
   src/model/kinematics.cpp
   src/model/builder.cpp
   src/model/contact_polygons.cpp
@@ -89,6 +90,7 @@ add_library(afford_core SHARED
   src/planning/solve_pipeline.cpp
   src/planning/diagnostics.cpp
   src/planning/time_parametrization.cpp
+  src/planning/finger_motion.cpp
   src/planning/solution_checker.cpp
   src/planning/trajectory_export.cpp
   src/planning/post_processor.cpp

@@ -48,6 +48,7 @@ add_executable(afford_io_tests
   io/srdf_writer_test.cpp
   io/input_limits_test.cpp
   io/hpp_examples_test.cpp
+  io/finger_joints_test.cpp
 )
 target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
@@ -188,6 +189,7 @@ add_executable(afford_editor_tests
   editor/commands_test.cpp
   editor/geometry_test.cpp
   editor/task_test.cpp
+  editor/fingers_test.cpp
 )
 target_link_libraries(afford_editor_tests PRIVATE afford::editor afford_test_support
   GTest::gtest_main afford::warnings)

@@ -7,6 +7,7 @@
 #include "afford/editor/task_solvers.hpp"
 #include "afford/graph/factory.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/model/finger_joints.hpp"
 #include "cell_access.hpp"
 
 namespace afford::editor {
@@ -237,6 +238,7 @@ struct Kind<GripperAnnotation> {
       throw std::invalid_argument(who + " clearance " + std::to_string(g.clearance) +
                                   " (must be >= 0)");
     for (const std::string& l : g.disabledCollisionLinks) checkLink(robot, l, who);
+    for (const FingerJoint& f : g.fingers) checkFingerJoint(robot, f, who);
   }
 };
 template <>

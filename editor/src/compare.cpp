@@ -44,6 +44,12 @@ void compareGrippers(Report& r, const std::vector<GripperAnnotation>& a,
     r.expect(same(a[k].clearance, b[k].clearance), w + ".clearance");
     r.expect(a[k].disabledCollisionLinks == b[k].disabledCollisionLinks,
              w + ".disabledCollisionLinks");
+    r.expect(a[k].fingers.size() == b[k].fingers.size(), w + ".fingers (count)");
+    for (std::size_t f = 0; f < a[k].fingers.size() && f < b[k].fingers.size(); ++f) {
+      const FingerJoint &x = a[k].fingers[f], &y = b[k].fingers[f];
+      r.expect(x.joint == y.joint && same(x.open, y.open) && same(x.closed, y.closed),
+               w + ".fingers[" + std::to_string(f) + "]");
+    }
   }
 }
 

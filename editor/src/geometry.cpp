@@ -7,6 +7,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "afford/io/srdf.hpp"
+#include "afford/model/finger_joints.hpp"
 #include "cell_access.hpp"
 
 namespace afford::editor {
@@ -317,6 +319,15 @@ std::vector<HandleProposal> suggestHandles(const CellPart& part, const std::stri
     }
   }
   return out;
+}
+
+std::vector<FingerJoint> suggestFingers(const CellPart& part, const std::string& link) {
+  const RobotDescription robot = robotOf(part);
+  checkLink(robot, link, "part '" + part.prefix + "'");
+  const SemanticDescription semantics =
+      part.source.srdf.empty() ? SemanticDescription()
+                               : parseSrdfString(part.source.srdf, part.source.srdfName);
+  return fingerJointsOf(robot, semantics, link);
 }
 
 }  // namespace afford::editor

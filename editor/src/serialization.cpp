@@ -129,11 +129,20 @@ SE3 poseFromJson(const json& j) {
 }
 
 json toJson(const GripperAnnotation& g) {
-  return {{"name", g.name},
-          {"link", g.link},
-          {"position", toJson(g.position)},
-          {"clearance", number(g.clearance)},
-          {"disabledCollisionLinks", g.disabledCollisionLinks}};
+  json out = {{"name", g.name},
+              {"link", g.link},
+              {"position", toJson(g.position)},
+              {"clearance", number(g.clearance)},
+              {"disabledCollisionLinks", g.disabledCollisionLinks}};
+  // Written only when present: logs written before fingers existed read the same.
+  if (!g.fingers.empty()) {
+    json fingers = json::array();
+    for (const FingerJoint& f : g.fingers)
+      fingers.push_back(
+          {{"joint", f.joint}, {"open", number(f.open)}, {"closed", number(f.closed)}});
+    out["fingers"] = fingers;
+  }
+  return out;
 }
 
 GripperAnnotation gripperFromJson(const json& j) {
@@ -143,6 +152,10 @@ GripperAnnotation gripperFromJson(const json& j) {
   g.position = poseFromJson(field(j, "position"));
   g.clearance = numberField(j, "clearance");
   g.disabledCollisionLinks = field(j, "disabledCollisionLinks").get<std::vector<std::string>>();
+  if (j.contains("fingers"))
+    for (const json& f : field(j, "fingers"))
+      g.fingers.push_back(
+          {textField(f, "joint"), numberField(f, "open"), numberField(f, "closed")});
   return g;
 }
 

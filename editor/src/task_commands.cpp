@@ -7,6 +7,7 @@
 #include "afford/editor/commands.hpp"
 #include "afford/graph/factory.hpp"
 #include "afford/graph/grasp_state.hpp"
+#include "afford/io/srdf.hpp"
 #include "cell_access.hpp"
 
 namespace afford::editor {
@@ -123,6 +124,57 @@ class LockJoint : public SliceCommand {
   LockedJoint lock_;
 };
 
+class SetNamedState : public SliceCommand {
+ public:
+  SetNamedState(std::string prefix, std::string state, NamedStateRole role)
+      : prefix_(std::move(prefix)), state_(std::move(state)), role_(role) {}
+  std::string type() const override { return "set-state"; }
+  json parameters() const override {
+    return {{"prefix", prefix_}, {"state", state_}, {"role", toString(role_)}};
+  }
+  std::string description() const override {
+    return std::string("set ") + toString(role_) + " configuration of '" + prefix_ + "' to '" +
+           state_ + "'";
+  }
+
+ protected:
+  Slice compute(const ProjectState& state) const override {
+    const CellPart& part = state.cell.parts[partIndex(state.cell, prefix_)];
+    const SemanticDescription srdf = part.source.srdf.empty()
+                                         ? SemanticDescription()
+                                         : parseSrdfString(part.source.srdf, part.source.srdfName);
+    const GroupStateDescription* named = nullptr;
+    std::string names;
+    for (const GroupStateDescription& g : srdf.groupStates) {
+      if (g.name == state_) named = &g;
+      names += (names.empty() ? "" : ", ") + g.name;
+    }
+    if (!named)
+      throw std::invalid_argument(
+          "set-state: part '" + prefix_ + "' has no named configuration '" + state_ +
+          "' (its SRDF group_states: " + (names.empty() ? std::string("none") : names) + ")");
+    const Cell cell = buildCell(state.cell, importOptions());
+    Slice s = capture(state);
+    for (const auto& [local, values] : named->jointValues) {
+      const std::string joint = prefix_ + "/" + local;
+      const auto j = cell.model->findJoint(joint);
+      if (!j)
+        throw std::invalid_argument("set-state '" + state_ + "': joint '" + joint +
+                                    "' is not a moving joint of the cell (fixed, a mimic joint "
+                                    "or frozen in an environment)");
+      checkWithinLimits(*cell.model, *j, values, "set-state '" + state_ + "'");
+      if (role_ != NamedStateRole::Goal) s.initialJointValues[joint] = values;
+      if (role_ != NamedStateRole::Initial) s.goalJointValues[joint] = values;
+    }
+    return s;
+  }
+  std::vector<Change> changes() const override { return {{ChangeKind::Task, prefix_}}; }
+
+ private:
+  std::string prefix_, state_;
+  NamedStateRole role_;
+};
+
 class UnlockJoint : public SliceCommand {
  public:
   explicit UnlockJoint(std::string joint) : joint_(std::move(joint)) {}
@@ -223,6 +275,27 @@ CommandPtr setGoalConfiguration(std::map<std::string, std::vector<double>> value
 CommandPtr lockJoint(LockedJoint lock) {
   return std::make_unique<LockJoint>(std::move(lock));
 }
+const char* toString(NamedStateRole role) {
+  switch (role) {
+    case NamedStateRole::Initial:
+      return "initial";
+    case NamedStateRole::Goal:
+      return "goal";
+    case NamedStateRole::Home:
+      return "home";
+  }
+  return "?";
+}
+NamedStateRole namedStateRoleFromString(const std::string& text) {
+  for (NamedStateRole r : {NamedStateRole::Initial, NamedStateRole::Goal, NamedStateRole::Home})
+    if (text == toString(r)) return r;
+  throw std::invalid_argument("'" + text +
+                              "' is not a role of a named configuration (initial, "
+                              "goal or home)");
+}
+CommandPtr setNamedState(std::string prefix, std::string state, NamedStateRole role) {
+  return std::make_unique<SetNamedState>(std::move(prefix), std::move(state), role);
+}
 CommandPtr unlockJoint(std::string joint) {
   return std::make_unique<UnlockJoint>(std::move(joint));
 }
@@ -259,6 +332,10 @@ CommandPtr taskCommandFromJson(const std::string& type, const json& p) {
     return setStateRules(std::move(rules));
   }
   if (type == "unlock-joint") return unlockJoint(text(parameter(p, "joint"), "joint"));
+  if (type == "set-state")
+    return setNamedState(text(parameter(p, "prefix"), "prefix"),
+                         text(parameter(p, "state"), "state"),
+                         namedStateRoleFromString(text(parameter(p, "role"), "role")));
   if (type == "set-projection") {
     const json& t = parameter(p, "errorThreshold");
     const json& i = parameter(p, "maxIterations");

@@ -57,6 +57,16 @@ void addAnnotations(Fingerprint& f, const PartAnnotations& a) {
     f.number(g.clearance);
     f.integer(g.disabledCollisionLinks.size());
     for (const std::string& l : g.disabledCollisionLinks) f.text(l);
+    // Only when present, so that the hashes of cells stored before fingers existed stay.
+    if (!g.fingers.empty()) {
+      f.text("fingers");
+      f.integer(g.fingers.size());
+      for (const FingerJoint& finger : g.fingers) {
+        f.text(finger.joint);
+        f.number(finger.open);
+        f.number(finger.closed);
+      }
+    }
   }
   f.integer(a.handles.size());
   for (const HandleAnnotation& h : a.handles) {

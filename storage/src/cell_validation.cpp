@@ -87,6 +87,10 @@ void validatePart(const CellPart& part) {
     const std::string what = who + " gripper '" + g.name + "'";
     expectPose(g.position, what);
     expectClearance(g.clearance, what);
+    for (const FingerJoint& f : g.fingers)
+      if (!std::isfinite(f.open) || !std::isfinite(f.closed))
+        throw std::invalid_argument(what + " finger joint '" + f.joint +
+                                    "' has a value that is not finite");
   }
   for (const HandleAnnotation& h : part.annotations->handles) {
     const std::string what = who + " handle '" + h.name + "'";

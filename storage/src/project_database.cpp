@@ -307,6 +307,10 @@ void ProjectDatabase::Impl::writePart(const CellPart& part, int position) {
   Statement disabled(
       connection,
       "INSERT INTO gripper_disabled_links (gripper_id, position, link) VALUES (?, ?, ?)", context);
+  Statement finger(connection,
+                   "INSERT INTO gripper_fingers (gripper_id, position, joint, open, closed) "
+                   "VALUES (?, ?, ?, ?, ?)",
+                   context);
   for (std::size_t k = 0; k < annotations.grippers.size(); ++k) {
     const GripperAnnotation& g = annotations.grippers[k];
     const std::string pose = detail::encodePose(g.position);
@@ -316,6 +320,10 @@ void ProjectDatabase::Impl::writePart(const CellPart& part, int position) {
     for (std::size_t l = 0; l < g.disabledCollisionLinks.size(); ++l) {
       disabled.bindAll(id, int(l), g.disabledCollisionLinks[l]);
       disabled.run();
+    }
+    for (std::size_t f = 0; f < g.fingers.size(); ++f) {
+      finger.bindAll(id, int(f), g.fingers[f].joint, g.fingers[f].open, g.fingers[f].closed);
+      finger.run();
     }
   }
   Statement handle(connection,
@@ -594,6 +602,10 @@ CellDescription ProjectDatabase::loadCell() const {
                        "SELECT link FROM gripper_disabled_links WHERE gripper_id = ? "
                        "ORDER BY position",
                        context);
+    Statement fingers(c,
+                      "SELECT joint, open, closed FROM gripper_fingers WHERE gripper_id = ? "
+                      "ORDER BY position",
+                      context);
     Statement handles(c,
                       "SELECT name, link, pose, clearance, mask, mask_complement, approach_x, "
                       "approach_y, approach_z FROM handles WHERE part_id = ? ORDER BY position",
@@ -627,6 +639,10 @@ CellDescription ProjectDatabase::loadCell() const {
         disabled.bind(1, grippers.integer(0));
         while (disabled.step()) g.disabledCollisionLinks.push_back(disabled.text(0));
         disabled.reset();
+        fingers.bind(1, grippers.integer(0));
+        while (fingers.step())
+          g.fingers.push_back({fingers.text(0), fingers.real(1), fingers.real(2)});
+        fingers.reset();
         a.grippers.push_back(std::move(g));
       }
       grippers.reset();

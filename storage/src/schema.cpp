@@ -300,11 +300,25 @@ CREATE TABLE exports (
 CREATE INDEX exports_by_run ON exports(run_id);
 )sql";
 
+// Version 8: the finger joints of annotated grippers with their open and closed values
+// (GripperAnnotation::fingers). A file of version 7 has none: its grippers' fingers come from
+// nothing until they are edited (grippers of an SRDF the part keeps derive theirs again).
+const char* const kVersion8 = R"sql(
+CREATE TABLE gripper_fingers (
+  gripper_id INTEGER NOT NULL REFERENCES grippers(id) ON DELETE CASCADE,
+  position INTEGER NOT NULL,
+  joint TEXT NOT NULL,
+  open REAL NOT NULL,
+  closed REAL NOT NULL,
+  PRIMARY KEY (gripper_id, position)
+);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5, kVersion6,
-                                                 kVersion7};
+  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5,
+                                                 kVersion6, kVersion7, kVersion8};
   return steps;
 }
 
@@ -328,6 +342,7 @@ std::vector<std::string> requiredTables(int version) {
           "state_rules", "state_rule_patterns", "task_settings"})
       tables.push_back(t);
   if (version >= 7) tables.push_back("exports");
+  if (version >= 8) tables.push_back("gripper_fingers");
   return tables;
 }
 

@@ -90,6 +90,12 @@ std::vector<Case> everyCommand() {
            return g;
          }());
        }},
+      {"edit-gripper (fingers)",
+       [] {
+         GripperAnnotation g = annotationsOf(exampleCell("pick-place").parts[0]).grippers[0];
+         g.fingers = {{"left_finger_joint", 0.045, 0.02}};
+         return editGripper("arm", "gripper", g);
+       }},
       {"remove-gripper", [] { return removeGripper("arm", "gripper"); }},
       {"add-handle", [] { return addHandle("box", someHandle("extra", 0.01)); }},
       {"edit-handle", [] { return editHandle("box", "top", someHandle("top", 0.02)); }},
@@ -98,6 +104,8 @@ std::vector<Case> everyCommand() {
       {"edit-contact", [] { return editContact("box", "bottom", someContact("bottom")); }},
       {"remove-contact", [] { return removeContact("table", "top"); }},
       {"set-joint", [] { return setJointValues(JointRole::Initial, "arm/elbow_joint", {0.8}); }},
+      {"set-state", [] { return setNamedState("arm", "home", NamedStateRole::Goal); }},
+      {"set-state (home)", [] { return setNamedState("arm", "closed", NamedStateRole::Home); }},
       {"clear-joint", [] { return setJointValues(JointRole::Initial, "arm/elbow_joint", {}); }},
       {"set-goal-joint",
        [] { return setJointValues(JointRole::Goal, "arm/shoulder_pan_joint", {0.3}); }},
@@ -184,6 +192,18 @@ TEST(EditorCommands, RefusedCommandsChangeNothing) {
       [] { return addHandle("box", someHandle("top", 0)); },  // name taken
       [&] { return addContact("box", badPolygon); },
       [] { return removeGripper("arm", "nothing"); },
+      [] { return setNamedState("arm", "nowhere", NamedStateRole::Initial); },
+      [] { return setNamedState("nobody", "home", NamedStateRole::Initial); },
+      [] {  // a mimic joint is no finger
+        GripperAnnotation g = someGripper("g");
+        g.fingers = {{"right_finger_joint", 0.04, 0.0}};
+        return addGripper("arm", g);
+      },
+      [] {  // closed beyond the joint's limits
+        GripperAnnotation g = someGripper("g");
+        g.fingers = {{"left_finger_joint", 0.04, -0.01}};
+        return addGripper("arm", g);
+      },
       [] { return setJointValues(JointRole::Initial, "arm/no_joint", {1.0}); },
       [] {
         return setJointValues(JointRole::Initial, "arm/elbow_joint", {1.0, 2.0});

@@ -83,16 +83,14 @@ TEST(Place, APositionOffTheSupportIsRefusedNotMoved) {
     solvePlacement(project.cell(), r);
     ADD_FAILURE() << "a position 2 m off the table was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("off support 'table/top'"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("off support 'table/top'"), std::string::npos) << e.what();
   }
   r.support = "table/nothing";
   try {
     solvePlacement(project.cell(), r);
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("its contact surfaces: "), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("its contact surfaces: "), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("table/top"), std::string::npos) << e.what();
   }
 }
@@ -126,6 +124,39 @@ TEST(Grasp, TheGripperFrameIsOnTheHandle) {
   r.handle = "box/top";
   EXPECT_EQ(solveGrasp(test::pickPlace().cell, r).jointValues,
             solveGrasp(test::pickPlace().cell, r).jointValues);
+}
+
+// The arm's SRDF names "home" (the manipulator group) and "open"/"closed" (the hand): each
+// sets exactly its group's joints, as initial values, goal values or both.
+TEST(NamedState, SetsTheGroupStatesJointsInTheChosenRoles) {
+  Project project(test::pickPlace());
+  project.execute(setJointValues(JointRole::Initial, "arm/elbow_joint", {0.3}));
+  project.execute(setNamedState("arm", "home", NamedStateRole::Initial));
+  EXPECT_EQ(project.cell().initialJointValues.at("arm/elbow_joint"), std::vector<double>{1.0});
+  EXPECT_EQ(project.cell().initialJointValues.at("arm/wrist_2_joint"), std::vector<double>{2.14});
+  EXPECT_FALSE(project.cell().goalJointValues.count("arm/elbow_joint"));
+  project.execute(setNamedState("arm", "closed", NamedStateRole::Home));
+  EXPECT_EQ(project.cell().initialJointValues.at("arm/left_finger_joint"),
+            std::vector<double>{0.025});
+  EXPECT_EQ(project.cell().goalJointValues.at("arm/left_finger_joint"), std::vector<double>{0.025});
+  EXPECT_FALSE(project.cell().goalJointValues.count("arm/elbow_joint"));  // not in "closed"
+  project.undo();
+  EXPECT_EQ(project.cell().initialJointValues.at("arm/left_finger_joint"),
+            std::vector<double>{0.04});
+}
+
+TEST(NamedState, AnUnknownNameListsTheValidOnes) {
+  Project project(test::pickPlace());
+  try {
+    project.execute(setNamedState("arm", "ready", NamedStateRole::Goal));
+    FAIL() << "an unknown state is accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("(its SRDF group_states: home, open, closed)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(namedStateRoleFromString("start"), std::invalid_argument);
+  EXPECT_EQ(namedStateRoleFromString("home"), NamedStateRole::Home);
 }
 
 }  // namespace

@@ -118,7 +118,12 @@ class EventsTest : public ::testing::Test {
   void SetUp() override {
     ProblemOptions po;
     po.computeAcm = false;
-    problem_ = buildProblem(exampleCell("pick-place"), ImportOptions(), po);
+    // A gripper without finger joints: its dwells hold the whole configuration, two samples
+    // each (the fingers' motion in the dwells is trajectory_export_test's).
+    CellDescription cell = exampleCell("pick-place");
+    cell.parts[0].annotations = annotationsOf(cell.parts[0]);
+    for (GripperAnnotation& gripper : cell.parts[0].annotations->grippers) gripper.fingers.clear();
+    problem_ = buildProblem(cell, ImportOptions(), po);
     const Graph& g = *problem_->graph;
     for (const WaypointChain& c : g.chains())
       if (c.kind == TransitionKind::Grasp && c.edges.size() >= 3 && grasp_ < 0)

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -257,6 +258,62 @@ TEST(TrajectoryExportErrors, ReadNamesTheField) {
   std::ostringstream sink;
   EXPECT_THROW(writeTrajectoryJson(sink, bad), std::invalid_argument);
   EXPECT_THROW(writeTrajectoryCsv(sink, bad), std::invalid_argument);
+}
+
+// The arm's SRDF states its fingers (end_effector "hand", group_states "open" 0.04 and
+// "closed" 0.025): planning keeps them open, the exported trajectory closes them during each
+// grasp's dwell and opens them during each release's, on a monotone motion, and keeps them
+// still otherwise.
+TEST_F(TrajectoryExportTest, FingersAreOpenUntilAGraspClosedWhileHoldingAndMoveInTheDwells) {
+  const Model& model = *problem_->model;
+  ASSERT_EQ(model.grippers.size(), 1u);
+  ASSERT_EQ(model.grippers[0].fingers,
+            (std::vector<FingerJoint>{{"arm/left_finger_joint", 0.04, 0.025}}));
+  const TrajectoryExport data = exported();
+  const auto column =
+      std::find(data.coordinateNames.begin(), data.coordinateNames.end(), "arm/left_finger_joint") -
+      data.coordinateNames.begin();
+  ASSERT_LT(column, static_cast<long>(data.coordinateNames.size()));
+  ASSERT_GE(data.events.size(), 2u);
+  ASSERT_EQ(data.events.front().kind, GripperEvent::Kind::Close);
+  // The finger's value at every sample, and the value the events say it must have.
+  double expected = 0.04;  // open: nothing is held at the start
+  std::size_t e = 0, inside = 0;
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    const double t = data.times[k], value = data.configurations[k][column];
+    while (e < data.events.size() && t >= data.events[e].time + data.events[e].duration - 1e-9) {
+      expected = data.events[e].kind == GripperEvent::Kind::Close ? 0.025 : 0.04;
+      ++e;
+    }
+    const bool inDwell = e < data.events.size() && t > data.events[e].time + 1e-9;
+    if (inDwell) {
+      ++inside;
+      const double from = data.events[e].kind == GripperEvent::Kind::Close ? 0.04 : 0.025;
+      const double to = 0.065 - from;
+      EXPECT_GE((value - from) * (to - from), -1e-12) << "sample " << k << " at " << t;
+      EXPECT_LE(std::abs(value - from), std::abs(to - from) + 1e-12) << "sample " << k;
+      EXPECT_GE((value - data.configurations[k - 1][column]) * (to - from), -1e-12)
+          << "the finger turns back in the dwell at sample " << k;
+    } else {
+      EXPECT_NEAR(value, expected, 1e-12) << "sample " << k << " at t = " << t << " s";
+    }
+  }
+  EXPECT_GE(inside, data.events.size() * 5) << "each dwell has samples of the finger's motion";
+  // Only the finger moves inside a dwell: every other coordinate keeps its value.
+  for (std::size_t k = 1; k < data.size(); ++k) {
+    bool dwell = false;
+    for (const TrajectoryEventExport& ev : data.events)
+      dwell = dwell || (data.times[k - 1] >= ev.time - 1e-9 &&
+                        data.times[k] <= ev.time + ev.duration + 1e-9);
+    if (!dwell) continue;
+    for (std::size_t c = 0; c < data.coordinateNames.size(); ++c)
+      if (static_cast<long>(c) != column)
+        EXPECT_NEAR(data.configurations[k][c], data.configurations[k - 1][c], 1e-9)
+            << data.coordinateNames[c] << " moves in a dwell at sample " << k;
+  }
+  // The finger velocities respect the finger joint's limit (0.1 m/s in arm.urdf).
+  const Joint& finger = model.joints[model.jointIndex("arm/left_finger_joint")];
+  for (const Vector& v : trajectory_->velocities) EXPECT_LE(std::abs(v[finger.idxV]), 0.1 + 1e-9);
 }
 
 }  // namespace

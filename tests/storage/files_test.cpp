@@ -405,5 +405,32 @@ TEST(StorageFiles, Version4FilesAreUpgradedWithTheDefaultTaskAndStoreTheTaskMode
   EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
 }
 
+// A version-7 file had no finger joints: its annotated grippers open with none, and once
+// edited their fingers are stored and read back (the fingers an SRDF derives are not stored:
+// the SRDF is, and derives them again).
+TEST(StorageFiles, Version7FilesAreUpgradedAndStoreGripperFingers) {
+  TempFolder dir;
+  const auto file = dir / "v7.afford";
+  CellDescription cell = exampleCell("pick-place");
+  CellPart& arm = cell.parts[0];
+  arm.annotations = annotationsOf(arm);
+  ASSERT_EQ(arm.annotations->grippers.size(), 1u);
+  arm.annotations->grippers[0].fingers.clear();
+  ProjectDatabase::create(file).saveCell(cell);
+  test::rawSql(file, "DROP TABLE gripper_fingers; PRAGMA user_version = 7;");
+  auto db = ProjectDatabase::open(file);
+  EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
+  EXPECT_TRUE(db.check().empty());
+  CellDescription loaded = db.loadCell();
+  EXPECT_TRUE(loaded.parts[0].annotations->grippers[0].fingers.empty());
+  loaded.parts[0].annotations->grippers[0].fingers = {{"left_finger_joint", 0.045, 0.0125},
+                                                      {"wrist_3_joint", -0.5, 0.25}};
+  db.saveCell(loaded);
+  const CellDescription back = ProjectDatabase::open(file).loadCell();
+  EXPECT_EQ(back.parts[0].annotations->grippers[0].fingers,
+            loaded.parts[0].annotations->grippers[0].fingers);
+  EXPECT_NE(cellHash(back), cellHash(cell));  // fingers are part of what a run was solved on
+}
+
 }  // namespace
 }  // namespace afford::storage

@@ -9,6 +9,7 @@
 #include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
 #include "afford/model/builder.hpp"
+#include "afford/model/finger_joints.hpp"
 
 namespace afford {
 
@@ -61,6 +62,14 @@ PartAnnotations annotationsOf(const CellPart& part) {
   PartAnnotations out;
   if (part.source.srdf.empty()) return out;
   SemanticDescription s = parseSrdfString(part.source.srdf, part.source.srdfName);
+  if (part.kind == PartKind::Robot && !s.grippers.empty()) {
+    ImportOptions scan;  // only the kinematic tree is needed
+    scan.loadVisualMeshes = false;
+    if (!part.source.meshes.empty()) scan.embeddedMeshes = &part.source.meshes;
+    completeFingerJoints(
+        parseUrdfString(part.source.urdf, part.source.urdfName, part.source.baseDirectory, scan),
+        s);
+  }
   out.grippers = std::move(s.grippers);
   out.handles = std::move(s.handles);
   out.contacts = std::move(s.contacts);
@@ -76,8 +85,10 @@ Cell buildCell(const CellDescription& cell, const ImportOptions& options) {
                                                    part.source.baseDirectory, partOptions);
     SemanticDescription semantics;
     const bool hasSrdf = !part.source.srdf.empty() || part.annotations.has_value();
-    if (!part.source.srdf.empty())
+    if (!part.source.srdf.empty()) {
       semantics = parseSrdfString(part.source.srdf, part.source.srdfName);
+      if (part.kind == PartKind::Robot) completeFingerJoints(robot, semantics);
+    }
     if (part.annotations) {
       semantics.grippers = part.annotations->grippers;
       semantics.handles = part.annotations->handles;

@@ -8,6 +8,7 @@
 #include <assimp/Importer.hpp>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <system_error>
 
 #include "afford/io/input_limits.hpp"
@@ -67,6 +68,30 @@ void addMesh(const aiMesh& mesh, const Eigen::Matrix4d& T, const Vector3& scale,
   }
 }
 
+// The diffuse colour and opacity of a sub-mesh's material; none for assimp's default material
+// (what it gives meshes of formats without materials, such as STL) or a colour that is not
+// finite.
+std::optional<Eigen::Vector4d> materialColour(const aiScene& scene, const aiMesh& mesh) {
+  if (mesh.mMaterialIndex >= scene.mNumMaterials || !scene.mMaterials ||
+      !scene.mMaterials[mesh.mMaterialIndex])
+    return std::nullopt;
+  const aiMaterial& material = *scene.mMaterials[mesh.mMaterialIndex];
+  aiString name;
+  if (material.Get(AI_MATKEY_NAME, name) == AI_SUCCESS &&
+      std::string(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME)
+    return std::nullopt;
+  aiColor4D diffuse;
+  if (material.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) != AI_SUCCESS) return std::nullopt;
+  float opacity = 1.0f;
+  if (material.Get(AI_MATKEY_OPACITY, opacity) != AI_SUCCESS) opacity = 1.0f;
+  Eigen::Vector4d rgba(diffuse.r, diffuse.g, diffuse.b, std::min(diffuse.a, opacity));
+  if (!rgba.allFinite()) return std::nullopt;
+  // An opacity of 0 is how several exporters write "not set": drawn invisible it would hide
+  // the whole part.
+  if (rgba[3] <= 0.0) rgba[3] = 1.0;
+  return rgba.cwiseMax(0.0).cwiseMin(1.0);
+}
+
 // The node tree, walked with an explicit stack (its depth comes from the file).
 void flatten(const aiScene& scene, const Eigen::Matrix4d& post, const Vector3& scale, bool flip,
              Mesh& out, const std::function<void(const std::string&)>& refuse) {
@@ -89,7 +114,18 @@ void flatten(const aiScene& scene, const Eigen::Matrix4d& post, const Vector3& s
       if (node.mMeshes[k] >= scene.mNumMeshes || !scene.mMeshes[node.mMeshes[k]])
         refuse("has a node naming mesh " + std::to_string(node.mMeshes[k]) + " of " +
                std::to_string(scene.mNumMeshes));
-      addMesh(*scene.mMeshes[node.mMeshes[k]], post * M, scale, flip, out, refuse);
+      const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
+      const int first = static_cast<int>(out.triangles.size());
+      addMesh(mesh, post * M, scale, flip, out, refuse);
+      const int count = static_cast<int>(out.triangles.size()) - first;
+      if (count > 0)
+        if (const auto rgba = materialColour(scene, mesh)) {
+          if (!out.colours.empty() && out.colours.back().rgba == *rgba &&
+              out.colours.back().firstTriangle + out.colours.back().triangleCount == first)
+            out.colours.back().triangleCount += count;
+          else
+            out.colours.push_back({first, count, *rgba});
+        }
     }
     // Reversed so that children are visited in file order.
     for (unsigned c = node.mNumChildren; c-- > 0;)

@@ -12,13 +12,14 @@
 #include <sstream>
 
 #include "afford/graph/rule_pattern.hpp"
-#include "afford/io/input_limits.hpp"
 #include "afford/graph/state_rules.hpp"
+#include "afford/io/input_limits.hpp"
 #include "afford/io/package_resolver.hpp"
 #include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
-#include "value_check.hpp"
 #include "afford/io/yaml_reader.hpp"
+#include "afford/model/finger_joints.hpp"
+#include "value_check.hpp"
 
 namespace afford {
 namespace fs = std::filesystem;
@@ -299,6 +300,7 @@ class SceneReader : YamlReader {
       if (!part.source.srdf.empty()) {
         srdf = parseSrdfString(part.source.srdf, part.source.srdfName);
         warnings.insert(warnings.end(), srdf.warnings.begin(), srdf.warnings.end());
+        if (part.kind == PartKind::Robot) completeFingerJoints(robot, srdf);
       }
       PartAnnotations annotations{srdf.grippers, srdf.handles, srdf.contacts};
       readAnnotations(a, path + ".annotations", robot, annotations);
@@ -349,6 +351,30 @@ class SceneReader : YamlReader {
     return c;
   }
 
+  /// A gripper's finger joints: a list of {joint, open, closed} (checkFingerJoint).
+  std::vector<FingerJoint> fingers(const Node& n, const std::string& path,
+                                   const RobotDescription& robot) const {
+    requireList(n, path, "a list of finger joints {joint: name, open: value, closed: value}");
+    std::vector<FingerJoint> out;
+    for (std::size_t k = 0; k < n.size(); ++k) {
+      const Node f = n[k];
+      const std::string p = path + "[" + std::to_string(k) + "]";
+      requireMap(f, p, "a finger joint {joint: name, open: value, closed: value}");
+      checkKeys(f, p, {"joint", "open", "closed"});
+      for (const char* key : {"joint", "open", "closed"})
+        if (!f[key]) fail(f, p, std::string("missing '") + key + "'");
+      FingerJoint finger{text(f["joint"], p + ".joint"), number(f["open"], p + ".open"),
+                         number(f["closed"], p + ".closed")};
+      try {
+        checkFingerJoint(robot, finger, "finger");
+      } catch (const std::invalid_argument& e) {
+        fail(f, p, e.what());
+      }
+      out.push_back(std::move(finger));
+    }
+    return out;
+  }
+
   /// The entry named by `n["name"]` in `list`, or a new one appended; `created` says which.
   template <class Annotation>
   Annotation& entry(const Node& n, const std::string& path, std::vector<Annotation>& list,
@@ -397,7 +423,7 @@ class SceneReader : YamlReader {
         const std::string p = path + ".grippers[" + std::to_string(i) + "]";
         bool created = false;
         GripperAnnotation& a = entry(g, p, out.grippers, created);
-        checkKeys(g, p, {"name", "link", "pose", "clearance", "disabled_collisions"});
+        checkKeys(g, p, {"name", "link", "pose", "clearance", "disabled_collisions", "fingers"});
         if (created && !g["link"]) fail(g, p, "new gripper '" + a.name + "' needs a 'link'");
         if (const Node v = g["link"]) a.link = link(v, p + ".link", robot);
         if (const Node v = g["pose"]) a.position = pose(v, p + ".pose");
@@ -409,6 +435,7 @@ class SceneReader : YamlReader {
             a.disabledCollisionLinks.push_back(
                 link(v[k], p + ".disabled_collisions[" + std::to_string(k) + "]", robot));
         }
+        if (const Node v = g["fingers"]) a.fingers = fingers(v, p + ".fingers", robot);
       }
     }
     if (const Node list = n["handles"]) {

@@ -37,9 +37,9 @@ class SrdfReader {
       fail(robot, "the SRDF has " + std::to_string(elements) +
                       " elements below <robot>, above the limit of " +
                       limitText(inputLimits().maxSrdfElements, "AFFORD_MAX_SRDF_ELEMENTS"));
-    static const std::set<std::string> ignored = {"virtual_joint",     "end_effector",
-                                                  "passive_joint",     "disable_default_collisions",
-                                                  "enable_collisions", "link_sphere_approximation"};
+    static const std::set<std::string> ignored = {"virtual_joint", "passive_joint",
+                                                  "disable_default_collisions", "enable_collisions",
+                                                  "link_sphere_approximation"};
     for (const XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string tag = e->Name();
       if (tag == "disable_collisions") {
@@ -52,6 +52,13 @@ class SrdfReader {
         s.groups.push_back(group(e));
       } else if (tag == "group_state") {
         s.groupStates.push_back(groupState(e));
+      } else if (tag == "end_effector") {
+        EndEffectorDescription ee;
+        ee.name = required(e, "name");
+        ee.parentLink = required(e, "parent_link");
+        ee.group = required(e, "group");
+        if (const char* g = e->Attribute("parent_group")) ee.parentGroup = g;
+        s.endEffectors.push_back(std::move(ee));
       } else if (tag == "gripper") {
         s.grippers.push_back(gripper(e));
       } else if (tag == "handle") {
@@ -231,6 +238,14 @@ class SrdfReader {
     for (const XMLElement* d = e->FirstChildElement("disable_collision"); d;
          d = d->NextSiblingElement("disable_collision"))
       g.disabledCollisionLinks.push_back(required(d, "link"));
+    for (const XMLElement* f = e->FirstChildElement("finger"); f;
+         f = f->NextSiblingElement("finger")) {
+      FingerJoint finger;
+      finger.joint = required(f, "joint");
+      finger.open = numbers(f, "open", 1)[0];
+      finger.closed = numbers(f, "closed", 1)[0];
+      g.fingers.push_back(std::move(finger));
+    }
     return g;
   }
 

@@ -73,6 +73,12 @@ void writeStandard(XMLElement* robot, const SemanticDescription& s) {
     for (const auto& [joint, values] : gs.jointValues)
       child(e, "joint", "name", joint)->SetAttribute("value", numbers(values).c_str());
   }
+  for (const EndEffectorDescription& ee : s.endEffectors) {
+    XMLElement* e = child(robot, "end_effector", "name", ee.name);
+    e->SetAttribute("parent_link", ee.parentLink.c_str());
+    e->SetAttribute("group", ee.group.c_str());
+    if (!ee.parentGroup.empty()) e->SetAttribute("parent_group", ee.parentGroup.c_str());
+  }
   for (const DisabledCollision& d : s.disabledCollisions) {
     XMLElement* e = child(robot, "disable_collisions", "link1", d.link1);
     e->SetAttribute("link2", d.link2.c_str());
@@ -89,6 +95,11 @@ void writeAnnotations(XMLElement* robot, const std::vector<GripperAnnotation>& g
     textChild(e, "position", positionText(g.position));
     child(e, "link", "name", g.link);
     for (const std::string& l : g.disabledCollisionLinks) child(e, "disable_collision", "link", l);
+    for (const FingerJoint& f : g.fingers) {
+      XMLElement* fe = child(e, "finger", "joint", f.joint);
+      fe->SetAttribute("open", xml::formatNumber(f.open).c_str());
+      fe->SetAttribute("closed", xml::formatNumber(f.closed).c_str());
+    }
   }
   for (const HandleAnnotation& h : handles) {
     XMLElement* e = child(robot, "handle", "name", h.name);

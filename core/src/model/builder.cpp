@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "afford/model/finger_joints.hpp"
+
 namespace afford {
 namespace {
 
@@ -410,6 +412,14 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
       a.name = prefix + "/" + g.name;
       a.link = linkOf("gripper '" + g.name + "'", g.link);
       for (auto& l : a.disabledCollisionLinks) l = linkOf("gripper '" + g.name + "'", l);
+      for (FingerJoint& f : a.fingers) {
+        checkFingerJoint(robot, f, src + ": gripper '" + g.name + "'");
+        f.joint = prefix + "/" + f.joint;
+        if (!m.jointByName.count(f.joint))
+          throw std::invalid_argument(src + ": gripper '" + g.name + "' finger joint '" + f.joint +
+                                      "' is frozen in an environment; add the model " +
+                                      "as a robot to move its fingers");
+      }
       const Frame& lf = m.frames[m.frameIndex(a.link)];
       addFrame(a.name, FrameType::Operational, lf.parentJoint, lf.placement * g.position);
       m.grippers.push_back(a);

@@ -64,6 +64,17 @@ bool lockedIn(const LockedJoint& lock, const State& state) {
 
 }  // namespace
 
+std::vector<LockedJoint> planningLocks(const Model& model, const TaskModel& task) {
+  std::vector<LockedJoint> out = task.lockedJoints;
+  for (const GripperAnnotation& g : model.grippers)
+    for (const FingerJoint& f : g.fingers) {
+      const bool given = std::any_of(out.begin(), out.end(),
+                                     [&](const LockedJoint& l) { return l.joint == f.joint; });
+      if (!given) out.push_back({f.joint, {f.open}, {}});
+    }
+  return out;
+}
+
 std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescription& description,
                                             const ProblemOptions& options) {
   auto problem = std::make_shared<Problem>();
@@ -86,7 +97,8 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
   go.rules.insert(go.rules.end(), description.graphRules.begin(), description.graphRules.end());
   // The cell's weights override options of the same name: they are what the user set.
   for (const auto& [name, weight] : description.graphWeights) go.weights[name] = weight;
-  for (const LockedJoint& lock : task.lockedJoints) {
+  const std::vector<LockedJoint> locks = planningLocks(model, task);
+  for (const LockedJoint& lock : locks) {
     if (!model.findJoint(lock.joint))
       throw std::invalid_argument("cell '" + description.name + "': locked joint '" + lock.joint +
                                   "' is not a joint of the model");
@@ -129,7 +141,7 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
 
   std::set<std::string> givenInitial;
   for (const auto& [joint, values] : description.initialJointValues) givenInitial.insert(joint);
-  for (const LockedJoint& lock : task.lockedJoints) {
+  for (const LockedJoint& lock : locks) {
     if (lockedIn(lock, graph.state(initialState))) {
       setJointConfiguration(model, model.jointIndex(lock.joint), lock.values, problem->initial);
       givenInitial.insert(lock.joint);

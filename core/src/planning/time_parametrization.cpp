@@ -8,6 +8,7 @@
 #include "afford/graph/graph.hpp"
 #include "afford/model/configuration.hpp"
 #include "afford/planning/path.hpp"
+#include "finger_motion.hpp"
 
 // TOPP-lite (see docs/post-processing.md). Per run of samples between two stops, with path
 // parameter s, sample spacing Δs_k, tangent q'_k and curvature q''_k by finite differences on
@@ -178,6 +179,9 @@ void checkOptions(const TimeParametrizationOptions& o) {
   positive(o.maxParameterAcceleration, "maxParameterAcceleration");
   if (!(o.gripperCloseDuration >= 0) || !(o.gripperOpenDuration >= 0))
     throw std::invalid_argument("time parametrization: gripper durations must be >= 0");
+  if (o.fingerSamples < 1)
+    throw std::invalid_argument("time parametrization: finger samples " +
+                                std::to_string(o.fingerSamples) + " (must be >= 1)");
 }
 
 }  // namespace
@@ -235,13 +239,18 @@ Trajectory timeParametrize(const PathVector& input, const Graph* graph,
         const std::size_t ng = std::max(a.size(), b.size());
         a.resize(ng, -1);
         b.resize(ng, -1);
+        // A dwell lasts at least as long as the gripper's fingers take within their limits.
+        const auto dwell = [&](std::size_t g, double configured) {
+          return std::max(configured,
+                          detail::fingerMotionDuration(model, static_cast<int>(g), vmax, amax));
+        };
         for (std::size_t g = 0; g < ng; ++g)
           if (a[g] != b[g] && a[g] >= 0)
-            events.push_back(
-                {0.0, o.gripperOpenDuration, static_cast<int>(g), a[g], GripperEvent::Kind::Open});
+            events.push_back({0.0, dwell(g, o.gripperOpenDuration), static_cast<int>(g), a[g],
+                              GripperEvent::Kind::Open});
         for (std::size_t g = 0; g < ng; ++g)
           if (a[g] != b[g] && b[g] >= 0)
-            events.push_back({0.0, o.gripperCloseDuration, static_cast<int>(g), b[g],
+            events.push_back({0.0, dwell(g, o.gripperCloseDuration), static_cast<int>(g), b[g],
                               GripperEvent::Kind::Close});
         stop = stop || !events.empty();
       }
@@ -329,6 +338,12 @@ Trajectory timeParametrize(const PathVector& input, const Graph* graph,
       out.events[m].time += out.events[p].duration;
   }
   out.duration = out.times.empty() ? 0.0 : out.times.back();
+
+  std::vector<std::vector<int>> held(out.size());
+  if (graph)
+    for (std::size_t k = 0; k < out.size(); ++k)
+      if (out.transitions[k] >= 0) held[k] = heldGrasps(*graph, out.transitions[k]);
+  detail::driveFingers(model, held, eventSample, o.fingerSamples, out);
   return out;
 }
 

@@ -162,8 +162,9 @@ Cell buildCell(const CellDescription& cell, const ImportOptions& options);
 void embedMeshes(ModelSource& source, const ImportOptions& options,
                  std::vector<std::string>* warnings = nullptr);
 
-/// The part's annotations: `annotations` when set, else those of its SRDF (empty without one).
-/// Throws ImportError for a malformed SRDF.
+/// The part's annotations: `annotations` when set, else those of its SRDF (empty without one),
+/// a robot's grippers with the finger joints completeFingerJoints derives, as buildCell uses
+/// them. Throws ImportError for a malformed SRDF or URDF.
 PartAnnotations annotationsOf(const CellPart& part);
 
 /// Throws std::invalid_argument starting with `what` when `values` (layout as above) put a

@@ -2,9 +2,10 @@
 /// SRDF import with HPP's manipulation annotations into a SemanticDescription (see
 /// docs/import-formats.md).
 ///
-/// Standard tags read: disable_collisions, group (link, joint, chain, group), group_state.
-/// HPP tags read: gripper, handle, contact. Standard tags Afford does not model
-/// (virtual_joint, end_effector, passive_joint, disable_default_collisions,
+/// Standard tags read: disable_collisions, group (link, joint, chain, group), group_state,
+/// end_effector. HPP tags read: gripper, handle, contact; Afford's extension: `<finger joint
+/// open closed>` inside a gripper. Standard tags Afford does not model
+/// (virtual_joint, passive_joint, disable_default_collisions,
 /// enable_collisions, link_sphere_approximation) are skipped silently; any other tag is
 /// skipped with a warning in SemanticDescription::warnings.
 ///

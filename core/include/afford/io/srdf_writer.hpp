@@ -5,9 +5,10 @@
 /// quaternions are normalized by the parser as they already are).
 ///
 /// Written, in this order under `<robot name>`: `<group>` (children `<link>`, `<joint>`,
-/// `<chain>`, `<group>`), `<group_state>` (`<joint name value>`), `<disable_collisions link1
-/// link2 [reason]>`, then `<gripper name clearance>` (`<position>`, `<link>`,
-/// `<disable_collision link>`), `<handle name clearance>` (`<position>`, `<link>`, `<mask>`,
+/// `<chain>`, `<group>`), `<group_state>` (`<joint name value>`), `<end_effector name
+/// parent_link group [parent_group]>`, `<disable_collisions link1 link2 [reason]>`, then
+/// `<gripper name clearance>` (`<position>`, `<link>`, `<disable_collision link>`, `<finger
+/// joint open closed>`), `<handle name clearance>` (`<position>`, `<link>`, `<mask>`,
 /// `<mask_complement>` when set, `<approaching_direction>` when not the default +x) and
 /// `<contact name>` (`<link>`, `<point>`, `<shape>`). Positions use the text form
 /// `x y z qw qx qy qz` (quaternion w first), which every HPP version reads.

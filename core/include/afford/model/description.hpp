@@ -22,11 +22,23 @@ enum class JointType { Fixed, Revolute, Continuous, Prismatic, Planar, Floating 
 /// "revolute", "continuous", ... (URDF spelling).
 const char* toString(JointType type);
 
+/// The material colour of a run of a mesh's triangles: the diffuse colour (and opacity) of the
+/// file's material for one of its sub-meshes (COLLADA, OBJ with its MTL, glTF, PLY ...).
+struct MeshColour {
+  int firstTriangle = 0;
+  int triangleCount = 0;
+  Eigen::Vector4d rgba = Eigen::Vector4d::Ones();  ///< each in [0, 1]
+  friend bool operator==(const MeshColour&, const MeshColour&) = default;
+};
+
 /// A triangle mesh in metres, in the frame of the file it was read from (after unit and
 /// up-axis conversion and the URDF `scale`).
 struct Mesh {
   std::vector<Vector3> vertices;
   std::vector<Eigen::Vector3i> triangles;
+  /// The file's material colours, in triangle order without overlap; empty when the file
+  /// states none (STL, a mesh without materials): the URDF's colour applies then.
+  std::vector<MeshColour> colours;
   /// Absolute path (or other identity) of the file it came from.
   std::string source;
 };
@@ -108,6 +120,16 @@ struct RobotDescription {
 // ---------------------------------------------------------------------------------------------
 // SRDF semantics, with HPP's manipulation annotations.
 
+/// A finger joint of a gripper with the values it takes open and closed (rad or m). While
+/// planning it is locked at `open`; the time parametrization drives it to `closed` during the
+/// dwell of each grasp and back at each release (docs/post-processing.md).
+struct FingerJoint {
+  std::string joint;  ///< one-coordinate (revolute or prismatic), not a mimic joint
+  double open = 0.0;
+  double closed = 0.0;
+  friend bool operator==(const FingerJoint&, const FingerJoint&) = default;
+};
+
 /// A frame on a robot (or object) that can hold a handle; its x-axis is the approach direction.
 struct GripperAnnotation {
   std::string name;
@@ -116,6 +138,9 @@ struct GripperAnnotation {
   double clearance = 0.0;
   /// Links allowed to touch the grasped object (HPP `<disable_collision link=...>`).
   std::vector<std::string> disabledCollisionLinks;
+  /// The joints that open and close it (Afford's `<finger>` SRDF child; else derived from the
+  /// SRDF `end_effector` and the kinematic tree, see fingerJointsOf).
+  std::vector<FingerJoint> fingers;
 };
 
 /// DoF order: translations x y z, rotations x y z. true = constrained.
@@ -162,11 +187,21 @@ struct GroupStateDescription {
   std::vector<std::pair<std::string, std::vector<double>>> jointValues;
 };
 
+/// An SRDF `<end_effector>`: the group of links and joints that make a hand, attached to
+/// `parentLink`.
+struct EndEffectorDescription {
+  std::string name;
+  std::string parentLink;
+  std::string group;
+  std::string parentGroup;  ///< empty when not given
+};
+
 struct SemanticDescription {
   std::string robotName;
   std::string sourcePath;
   std::vector<GroupDescription> groups;
   std::vector<GroupStateDescription> groupStates;
+  std::vector<EndEffectorDescription> endEffectors;
   std::vector<DisabledCollision> disabledCollisions;
   std::vector<GripperAnnotation> grippers;
   std::vector<HandleAnnotation> handles;

@@ -29,6 +29,12 @@ struct ProblemOptions {
   bool goalConfigurationFromInitial = false;
 };
 
+/// The joints a problem locks: the task's locked joints, then every gripper's finger joints
+/// (GripperAnnotation::fingers) that the task does not lock, at their open value in every
+/// state. The planner's path keeps the fingers open; the time parametrization closes them at
+/// each grasp (time_parametrization.hpp).
+std::vector<LockedJoint> planningLocks(const Model& model, const TaskModel& task);
+
 /// Throws what buildCell, buildGraph and the collision model throw for bad input.
 std::shared_ptr<const Problem> buildProblem(const CellDescription& cell,
                                             const ImportOptions& importOptions = ImportOptions(),

@@ -43,6 +43,11 @@ struct TimeParametrizationOptions {
   /// opens).
   double gripperCloseDuration = 0.5;
   double gripperOpenDuration = 0.5;
+  /// Samples over each finger motion of a dwell (GripperAnnotation::fingers): the fingers move
+  /// on a quintic profile while the rest of the configuration is held; a dwell is lengthened
+  /// when the fingers need longer within their velocity and acceleration limits. 1: the
+  /// fingers jump at the dwell's end.
+  int fingerSamples = 10;
   /// Check-and-repair passes before the global slow-down that enforces the guarantee.
   int repairIterations = 30;
 };
@@ -57,8 +62,10 @@ struct GripperEvent {
 };
 const char* toString(GripperEvent::Kind kind);
 
-/// A sampled trajectory. Samples are ordered by time (non-decreasing; strictly increasing
-/// except that a dwell adds a second sample of the same configuration later in time).
+/// A sampled trajectory. Samples are ordered by time (strictly increasing but where a dwell of
+/// zero duration repeats a sample). Inside a dwell only the finger joints of the acting
+/// gripper move (TimeParametrizationOptions::fingerSamples); every finger joint is at its
+/// closed value while its gripper holds and at its open value elsewhere.
 struct Trajectory {
   std::vector<double> times;
   std::vector<Vector> configurations;  ///< size nq each

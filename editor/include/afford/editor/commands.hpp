@@ -114,6 +114,17 @@ CommandPtr setGoalConfiguration(std::map<std::string, std::vector<double>> value
 /// lock of that joint ("lock-joint"). Applying refuses an unknown joint, a value outside the
 /// joint's limits and a state name the graph does not have.
 CommandPtr lockJoint(LockedJoint lock);
+/// Where a named configuration goes: the initial values, the goal values, or both (home: the
+/// robot starts there and comes back to it).
+enum class NamedStateRole { Initial, Goal, Home };
+const char* toString(NamedStateRole role);
+/// "initial", "goal" or "home"; throws std::invalid_argument naming the text otherwise.
+NamedStateRole namedStateRoleFromString(const std::string& text);
+/// Sets the joints of an SRDF `group_state` of part `prefix` as initial values, goal values or
+/// both ("set-state"): the values are read from the part's SRDF when applied. Applying refuses
+/// an unknown part, a state the SRDF does not have (the message lists the part's states), a
+/// joint of the state the cell does not move and a value outside its joint's limits.
+CommandPtr setNamedState(std::string prefix, std::string state, NamedStateRole role);
 /// Removes the lock of a joint ("unlock-joint"); refused when the joint is not locked.
 CommandPtr unlockJoint(std::string joint);
 /// Replaces the rules over whole states ("set-state-rules", TaskModel::stateRules). Applying

@@ -61,4 +61,11 @@ struct HandleProposal {
 std::vector<HandleProposal> suggestHandles(const CellPart& part, const std::string& link,
                                            const HandleSuggestionOptions& options = {});
 
+/// The finger joints of a gripper on `link` of the part as its URDF and SRDF state them
+/// (fingerJointsOf in model/finger_joints.hpp: the joints below the hand body, narrowed by an
+/// SRDF end_effector, open and closed values from its group_states or the joint limits), for
+/// the end-effector helper to propose. Throws std::invalid_argument for an unknown link and
+/// what the URDF and SRDF parsers throw.
+std::vector<FingerJoint> suggestFingers(const CellPart& part, const std::string& link);
+
 }  // namespace afford::editor

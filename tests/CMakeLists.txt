@@ -159,6 +159,7 @@ add_executable(afford_render_tests
   render/picking_test.cpp
   render/overlay_test.cpp
   render/gizmo_test.cpp
+  render/mesh_colours_test.cpp
 )
 target_link_libraries(afford_render_tests PRIVATE afford::render afford::editor afford_test_support
   ZLIB::ZLIB GTest::gtest_main afford::warnings)

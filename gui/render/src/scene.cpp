@@ -60,13 +60,20 @@ osg::ref_ptr<osg::Drawable> primitive(osg::Shape* shape, const osg::Vec4& colour
 }
 
 // Flat shading: every triangle gets its own three vertices with the face normal, so that
-// faceted CAD meshes look faceted and no vertex normals need to be guessed.
-osg::ref_ptr<osg::Drawable> meshGeometry(const Mesh& mesh, const osg::Vec4& colour) {
+// faceted CAD meshes look faceted and no vertex normals need to be guessed. The file's
+// material colours (Mesh::colours) colour their triangles; `colour` the others.
+osg::ref_ptr<osg::Drawable> meshGeometry(const Mesh& mesh, const osg::Vec4& colour,
+                                         bool materialColours) {
   osg::ref_ptr<osg::Vec3Array> vertices = new osg::Vec3Array;
   osg::ref_ptr<osg::Vec3Array> normals = new osg::Vec3Array;
+  osg::ref_ptr<osg::Vec4Array> colours = new osg::Vec4Array;
   vertices->reserve(3 * mesh.triangles.size());
   normals->reserve(3 * mesh.triangles.size());
-  for (const Eigen::Vector3i& t : mesh.triangles) {
+  const bool perVertex = materialColours && !mesh.colours.empty();
+  if (perVertex) colours->reserve(3 * mesh.triangles.size());
+  std::size_t range = 0;
+  for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
+    const Eigen::Vector3i& t = mesh.triangles[k];
     const Vector3& a = mesh.vertices.at(t[0]);
     const Vector3& b = mesh.vertices.at(t[1]);
     const Vector3& c = mesh.vertices.at(t[2]);
@@ -78,12 +85,24 @@ osg::ref_ptr<osg::Drawable> meshGeometry(const Mesh& mesh, const osg::Vec4& colo
       vertices->push_back(toOsg(*p));
       normals->push_back(toOsg(n));
     }
+    if (!perVertex) continue;
+    while (range < mesh.colours.size() &&
+           int(k) >= mesh.colours[range].firstTriangle + mesh.colours[range].triangleCount)
+      ++range;
+    const bool coloured =
+        range < mesh.colours.size() && int(k) >= mesh.colours[range].firstTriangle;
+    const osg::Vec4 rgba = coloured ? toOsg(Colour(mesh.colours[range].rgba)) : colour;
+    colours->insert(colours->end(), 3, rgba);
   }
   osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
   g->setVertexArray(vertices.get());
   g->setNormalArray(normals.get(), osg::Array::BIND_PER_VERTEX);
-  osg::ref_ptr<osg::Vec4Array> colours = new osg::Vec4Array(1, &colour);
-  g->setColorArray(colours.get(), osg::Array::BIND_OVERALL);
+  if (!perVertex) {
+    colours->push_back(colour);
+    g->setColorArray(colours.get(), osg::Array::BIND_OVERALL);
+  } else {
+    g->setColorArray(colours.get(), osg::Array::BIND_PER_VERTEX);
+  }
   g->addPrimitiveSet(new osg::DrawArrays(GL_TRIANGLES, 0, GLsizei(vertices->size())));
   return g;
 }
@@ -167,9 +186,9 @@ void addContactPolygon(osg::Geode& geode, const std::vector<Vector3>& points,
 const osg::Vec4 kSelectionGlow(0.32f, 0.26f, 0.04f, 1.0f);
 
 // A geometry (visual or collision) as a transform, body_M_geometry, over one drawable; null
-// for a mesh that was not loaded.
+// for a mesh that was not loaded. `materialColours`: a mesh's own colours where it has them.
 osg::ref_ptr<osg::MatrixTransform> shapeNode(const Model& m, const GeometryObject& g,
-                                             const osg::Vec4& c) {
+                                             const osg::Vec4& c, bool materialColours) {
   const Frame& body = m.frames.at(g.body);
   osg::ref_ptr<osg::Drawable> drawable;
   if (const auto* box = std::get_if<Box>(&g.shape)) {
@@ -182,7 +201,7 @@ osg::ref_ptr<osg::MatrixTransform> shapeNode(const Model& m, const GeometryObjec
     drawable = primitive(new osg::Sphere(osg::Vec3(), float(sphere->radius)), c);
   } else if (const auto* mesh = std::get_if<MeshShape>(&g.shape)) {
     if (!mesh->mesh) return nullptr;
-    drawable = meshGeometry(*mesh->mesh, c);
+    drawable = meshGeometry(*mesh->mesh, c, materialColours);
   }
   assert(drawable);
   osg::ref_ptr<osg::MatrixTransform> placed = new osg::MatrixTransform;
@@ -300,12 +319,15 @@ Scene::Scene(std::shared_ptr<const Model> model, const Vector& q, const SceneOpt
           break;
       }
     }
-    osg::ref_ptr<osg::MatrixTransform> placed = shapeNode(m, g, toOsg(colour));
+    osg::ref_ptr<osg::MatrixTransform> placed = shapeNode(m, g, toOsg(colour), true);
     if (!placed) {
       ++skippedGeometries_;
       continue;
     }
-    if (colour[3] < 1.0) makeTranslucent(placed->getChild(0)->getOrCreateStateSet());
+    bool translucent = colour[3] < 1.0;
+    if (const auto* mesh = std::get_if<MeshShape>(&g.shape); mesh && mesh->mesh)
+      for (const MeshColour& c : mesh->mesh->colours) translucent = translucent || c.rgba[3] < 1.0;
+    if (translucent) makeTranslucent(placed->getChild(0)->getOrCreateStateSet());
     nodeFor(g.body).visuals->addChild(placed.get());
   }
 
@@ -398,7 +420,7 @@ void Scene::buildCollision() {
   const Model& m = *model_;
   const osg::Vec4 colour = toOsg(options_.collisionColour);
   for (const GeometryObject& g : m.collisionGeometries) {
-    osg::ref_ptr<osg::MatrixTransform> placed = shapeNode(m, g, colour);
+    osg::ref_ptr<osg::MatrixTransform> placed = shapeNode(m, g, colour, false);
     if (!placed) continue;  // the builder requires collision meshes: never happens
     BodyNode& node = nodeFor(g.body);
     if (!node.collision) {

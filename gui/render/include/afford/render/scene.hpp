@@ -46,7 +46,9 @@ struct AxisAlignedBox {
 };
 
 struct SceneOptions {
-  /// Colour of visual geometry without a URDF colour, by the kind of its part.
+  /// Colour of visual geometry, by the kind of its part, where neither the mesh file's
+  /// materials (Mesh::colours) nor the URDF give one. A mesh's material colours win over
+  /// the URDF `<material>` colour, which colours primitives and the triangles the file does not.
   Colour robotColour{0.85, 0.55, 0.25, 1.0};
   Colour objectColour{0.25, 0.50, 0.85, 1.0};
   Colour environmentColour{0.62, 0.60, 0.56, 1.0};

@@ -54,6 +54,7 @@ add_library(afford_gui STATIC
   src/studio_document.cpp
   src/viewport.cpp
   src/inspector.cpp
+  src/task_panel.cpp
   src/graph_panel.cpp
   src/solve_panels.cpp
   src/import_dialog.cpp

@@ -33,6 +33,9 @@ struct EditOptions {
   std::uint64_t seed = 1;
   bool goal = false, clear = false, json = false;
   std::vector<std::string> touching;
+  std::vector<std::string> fingers;  // --finger JOINT OPEN CLOSED, repeated
+  bool noFingers = false;
+  std::string role = "initial";  // set-state --as
   std::vector<std::string> packagePaths;
   // set-planner: only the given fields change.
   std::optional<std::string> planner, optimizer;
@@ -108,6 +111,35 @@ const CellPart& partOf(const ed::Project& project, const std::string& prefix) {
   for (const CellPart& p : project.cell().parts)
     if (p.prefix == prefix) return p;
   throw std::invalid_argument("project '" + o.file + "' has no part '" + prefix + "'");
+}
+
+/// The --finger triples (JOINT OPEN CLOSED).
+std::vector<FingerJoint> fingersOf(const std::vector<std::string>& words) {
+  std::vector<FingerJoint> out;
+  for (std::size_t k = 0; k + 2 < words.size(); k += 3) {
+    FingerJoint f{words[k], 0.0, 0.0};
+    using Field = std::pair<const std::string*, double*>;
+    for (auto [text, value] : {Field{&words[k + 1], &f.open}, Field{&words[k + 2], &f.closed}}) {
+      std::size_t used = 0;
+      try {
+        *value = std::stod(*text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != text->size() || !std::isfinite(*value))
+        throw std::invalid_argument("--finger " + words[k] + ": '" + *text +
+                                    "' is not a number; write --finger JOINT OPEN CLOSED");
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+void fingerOptions(CLI::App* app) {
+  app->add_option("--finger", o.fingers,
+                  "Finger joint with its open and closed values: JOINT OPEN CLOSED (repeatable)")
+      ->expected(3)
+      ->take_all();
 }
 
 std::string shortJson(const nlohmann::json& j) {
@@ -231,13 +263,16 @@ void addEditCommand(CLI::App& app) {
   si->add_option("--summary", o.text);
 
   auto* ag = sub(edit, "add-gripper", "Add a gripper frame on a link (x: approach)", [] {
-    return applyOne([](const ed::Project&) {
+    return applyOne([](const ed::Project& project) {
       GripperAnnotation g;
       g.name = o.name;
       g.link = o.link;
       g.position = poseOf(o.xyz, o.rpy);
       g.clearance = o.clearance;
       g.disabledCollisionLinks = o.touching;
+      g.fingers = o.fingers.empty() && !o.noFingers
+                      ? ed::suggestFingers(partOf(project, o.prefix), o.link)
+                      : fingersOf(o.fingers);
       return ed::addGripper(o.prefix, g);
     });
   });
@@ -247,6 +282,28 @@ void addEditCommand(CLI::App& app) {
   poseOptions(ag);
   ag->add_option("--clearance", o.clearance);
   ag->add_option("--touch", o.touching, "Links allowed to touch the held object");
+  fingerOptions(ag);
+  ag->add_flag("--no-fingers", o.noFingers,
+               "No finger joints (without --finger they come from the SRDF and the URDF)");
+
+  auto* sf = sub(edit, "set-fingers", "Set a gripper's finger joints with open/closed values", [] {
+    return applyOne([](const ed::Project& project) {
+      const PartAnnotations annotations = annotationsOf(partOf(project, o.prefix));
+      for (GripperAnnotation g : annotations.grippers)
+        if (g.name == o.name) {
+          g.fingers = fingersOf(o.fingers);
+          return ed::editGripper(o.prefix, o.name, std::move(g));
+        }
+      std::string names;
+      for (const GripperAnnotation& g : annotations.grippers)
+        names += (names.empty() ? "" : ", ") + g.name;
+      throw std::invalid_argument("part '" + o.prefix + "' has no gripper '" + o.name +
+                                  "' (its grippers: " + (names.empty() ? "none" : names) + ")");
+    });
+  });
+  sf->add_option("prefix", o.prefix)->required();
+  sf->add_option("gripper", o.name, "The gripper's name in its part")->required();
+  fingerOptions(sf);
 
   auto* ah = sub(edit, "add-handle", "Add a handle frame on a link", [] {
     return applyOne([](const ed::Project&) {
@@ -513,6 +570,17 @@ void addEditCommand(CLI::App& app) {
   lj->add_option("joint", o.name, "Prefixed joint name")->required();
   lj->add_option("values", o.values, "Value(s) in the joint's layout")->required();
   lj->add_option("--state", o.states, "Lock only in this graph state (repeatable)");
+  auto* ss =
+      sub(edit, "set-state",
+          "Set a robot's SRDF group_state as its initial, goal or home configuration", [] {
+            return applyOne([](const ed::Project&) {
+              return ed::setNamedState(o.prefix, o.name, ed::namedStateRoleFromString(o.role));
+            });
+          });
+  ss->add_option("prefix", o.prefix, "The part (robot) prefix")->required();
+  ss->add_option("state", o.name, "The SRDF group_state's name")->required();
+  ss->add_option("--as", o.role, "initial, goal or home (both: start there, come back)")
+      ->default_val("initial");
   sub(edit, "unlock-joint", "Remove a joint's lock",
       [] { return applyOne([](const ed::Project&) { return ed::unlockJoint(o.name); }); })
       ->add_option("joint", o.name)
@@ -570,7 +638,7 @@ void addEditCommand(CLI::App& app) {
         });
       });
   proj->add_option("--tolerance", o.tolerance,
-                 "Largest move of the given values when projecting initial/goal");
+                   "Largest move of the given values when projecting initial/goal");
   proj->add_option("--error-threshold", o.errorThreshold, "Newton error threshold");
   proj->add_option("--max-iterations", o.projectionIterations, "Newton iteration cap");
 

@@ -15,6 +15,7 @@
 #include "afford/io/urdf.hpp"
 #include "afford/model/builder.hpp"
 #include "afford/model/configuration.hpp"
+#include "afford/model/finger_joints.hpp"
 #include "afford/model/kinematics.hpp"
 #include "commands.hpp"
 
@@ -89,10 +90,11 @@ Cell loadCell(const InspectOptions& o, std::string& title) {
   if (o.urdf.empty()) throw std::invalid_argument("give a URDF file or --example NAME");
   const std::optional<std::filesystem::path> srdf =
       o.srdf.empty() ? std::nullopt : std::optional<std::filesystem::path>(o.srdf);
-  const PartDescription part = loadPart(o.urdf, srdf, io);
+  PartDescription part = loadPart(o.urdf, srdf, io);
   PartOptions po;
   po.rootJoint = parseRoot(o.root);
   po.kind = parseKind(o.kind);
+  if (po.kind == PartKind::Robot) completeFingerJoints(part.robot, part.semantics);
   ModelBuilder b;
   const std::string prefix = part.robot.name.empty() ? "model" : part.robot.name;
   b.add(prefix, part.robot, srdf ? &part.semantics : nullptr, po);
@@ -152,8 +154,19 @@ int runInspect(const InspectOptions& o) {
                             {"position", {p.x(), p.y(), p.z()}}});
     }
   }
-  for (const auto& g : model.grippers)
-    j["grippers"].push_back({{"name", g.name}, {"link", g.link}, {"clearance", g.clearance}});
+  for (const auto& g : model.grippers) {
+    nlohmann::json fingers = nlohmann::json::array();
+    for (const FingerJoint& f : g.fingers)
+      fingers.push_back({{"joint", f.joint}, {"open", f.open}, {"closed", f.closed}});
+    j["grippers"].push_back(
+        {{"name", g.name}, {"link", g.link}, {"clearance", g.clearance}, {"fingers", fingers}});
+  }
+  // SRDF group_states: what `afford edit FILE set-state` and the studio's Task panel offer.
+  for (const GroupStateDescription& s : model.groupStates) {
+    nlohmann::json values = nlohmann::json::object();
+    for (const auto& [joint, v] : s.jointValues) values[joint] = v;
+    j["named_configurations"].push_back({{"name", s.name}, {"group", s.group}, {"joints", values}});
+  }
   for (const auto& h : model.handles)
     j["handles"].push_back({{"name", h.name},
                             {"link", h.link},
@@ -270,9 +283,14 @@ int runInspect(const InspectOptions& o) {
               << " collision\n";
   }
   std::cout << "\nAnnotations\n";
-  for (const auto& g : j.value("grippers", nlohmann::json::array()))
+  for (const auto& g : j.value("grippers", nlohmann::json::array())) {
     std::cout << "  gripper  " << g["name"].get<std::string>() << " on "
-              << g["link"].get<std::string>() << ", clearance " << number(g["clearance"]) << "\n";
+              << g["link"].get<std::string>() << ", clearance " << number(g["clearance"]);
+    for (const auto& f : g["fingers"])
+      std::cout << ", finger " << f["joint"].get<std::string>() << " open " << number(f["open"])
+                << " closed " << number(f["closed"]);
+    std::cout << "\n";
+  }
   for (const auto& h : j.value("handles", nlohmann::json::array()))
     std::cout << "  handle   " << h["name"].get<std::string>() << " on "
               << h["link"].get<std::string>() << ", clearance " << number(h["clearance"])
@@ -281,6 +299,13 @@ int runInspect(const InspectOptions& o) {
     std::cout << "  contact  " << c["name"].get<std::string>() << " on "
               << c["link"].get<std::string>() << ", " << c["polygons"].get<int>()
               << " polygon(s)\n";
+  if (j.contains("named_configurations")) {
+    std::cout << "\nNamed configurations (SRDF group_state; afford edit FILE set-state)\n";
+    for (const auto& n : j["named_configurations"])
+      std::cout << "  " << std::left << std::setw(24) << n["name"].get<std::string>() << std::right
+                << "group " << n["group"].get<std::string>() << ", " << n["joints"].size()
+                << " joint(s)\n";
+  }
   std::cout << "\nCollision\n  " << ng << " geometries (";
   bool first = true;
   for (const auto& [k, v] : shapes)

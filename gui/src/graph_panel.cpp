@@ -20,6 +20,7 @@
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QWheelEvent>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -37,8 +38,8 @@ const QColor kState(250, 250, 252), kStateOn(255, 214, 120), kEdge(150, 150, 158
     kCurrent(20, 90, 230);
 // Point sizes of the names, whatever the zoom.
 constexpr double kStateFont = 8.0, kTransitionFont = 7.0;
-// Transition names are shown from this scale on (below it they overlap).
-constexpr double kTransitionNamesFrom = 0.75;
+// Pixels kept free between two names on screen.
+constexpr double kLabelGap = 2.0;
 
 // Red when every try failed, through orange to green when every try added a node.
 QColor successColour(const TransitionStatistics& t) {
@@ -352,6 +353,7 @@ void GraphPanel::layout() {
   stateItems_.clear();
   transitionItems_.clear();
   transitionLabels_.clear();
+  stateLabels_.clear();
   statisticsOf_.assign(graph.transitions().size(), {});
   onPath_.assign(graph.transitions().size(), 0);
   highlighted_ = 0;
@@ -378,9 +380,10 @@ void GraphPanel::layout() {
     auto* box = scene_->addRect(c.x() - w / 2, c.y() - h / 2, w, h, QPen(kEdge), QBrush(kState));
     box->setToolTip(QString::fromStdString(graph.state(s).name));
     box->setZValue(1);
-    fixedSizeLabel(*scene_, QString::fromStdString(graph.state(s).name), kStateFont, c,
-                   QColor(20, 20, 30))
-        ->setZValue(3);
+    QGraphicsItem* label = fixedSizeLabel(*scene_, QString::fromStdString(graph.state(s).name),
+                                          kStateFont, c, QColor(20, 20, 30));
+    label->setZValue(3);
+    stateLabels_.push_back({label, graph.state(s).isWaypoint() ? 1 : 0});
     stateItems_.at(std::size_t(s)) = box;
     for (Agedge_t* e = agfstout(gv.graph, n); e; e = agnxtout(gv.graph, e)) {
       if (!ED_spl(e) || ED_spl(e)->size == 0) continue;
@@ -431,8 +434,23 @@ void GraphPanel::zoomBy(double factor) {
 }
 
 void GraphPanel::updateLabelVisibility() {
-  const bool show = zoom() >= kTransitionNamesFrom;
-  for (QGraphicsItem* l : transitionLabels_) l->setVisible(show);
+  // Names keep their size on screen, so at a small zoom they would cover each other: each is
+  // shown only where it overlaps no name shown before it. Grasp states come first, then
+  // waypoint states, then transitions; a hidden name is still the box's or edge's tooltip.
+  std::vector<QRectF> shown;
+  auto place = [&](QGraphicsItem* label) {
+    const QPointF centre = view_->mapFromScene(label->pos());
+    const QRectF r = label->boundingRect().translated(centre);  // pixels: it ignores zoom
+    const QRectF padded = r.adjusted(-kLabelGap, -kLabelGap, kLabelGap, kLabelGap);
+    const bool free = std::none_of(shown.begin(), shown.end(),
+                                   [&](const QRectF& o) { return o.intersects(padded); });
+    label->setVisible(free);
+    if (free) shown.push_back(r);
+  };
+  for (const int rank : {0, 1})
+    for (const auto& [label, labelRank] : stateLabels_)
+      if (labelRank == rank) place(label);
+  for (QGraphicsItem* l : transitionLabels_) place(l);
 }
 
 TransitionIndex GraphPanel::transitionNear(QPoint position) const {

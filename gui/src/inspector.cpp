@@ -223,6 +223,86 @@ void Inspector::addApproachChoice(
   form_->addRow(tr("approach"), box);
 }
 
+void Inspector::addFingerFields(const std::string& prefix, const std::string& link,
+                                const std::function<GripperAnnotation()>& current,
+                                const std::function<bool(GripperAnnotation)>& put) {
+  const CellPart* part = findPart(document_->cell(), prefix);
+  const Model& model = *document_->model();
+  const GripperAnnotation now = current();
+  for (std::size_t k = 0; k < now.fingers.size(); ++k) {
+    const std::string joint = now.fingers[k].joint;
+    const auto index = model.findJoint(prefix + "/" + joint);
+    double lower = -10.0, upper = 10.0;
+    if (index) {
+      const Joint& j = model.joints[*index];
+      lower = std::max(lower, model.lowerPositionLimit[j.idxQ]);
+      upper = std::min(upper, model.upperPositionLimit[j.idxQ]);
+    }
+    for (const bool open : {true, false}) {
+      auto get = [current, k, open] {
+        const GripperAnnotation g = current();
+        if (k >= g.fingers.size()) return 0.0;
+        return open ? g.fingers[k].open : g.fingers[k].closed;
+      };
+      QDoubleSpinBox* box =
+          addNumber(QString("gripper.finger.%1.%2")
+                        .arg(QString::fromStdString(joint), open ? "open" : "closed"),
+                    QString::fromStdString(joint) + (open ? tr(" open") : tr(" closed")), lower,
+                    upper, 4, get, [current, put, k, open](double v) {
+                      GripperAnnotation g = current();
+                      if (k >= g.fingers.size()) return;
+                      (open ? g.fingers[k].open : g.fingers[k].closed) = v;
+                      put(g);
+                    });
+      box->setToolTip(open ? tr("The finger joint's value while the gripper holds nothing "
+                                "(planning keeps it there)")
+                           : tr("The value the gripper closes to on a grasp (the exported "
+                                "trajectory drives it there while it holds)"));
+    }
+  }
+  // Joints that can be fingers: revolute or prismatic, mimicking none, of this part.
+  std::vector<std::string> candidates;
+  for (const Joint& j : model.joints)
+    if (j.part >= 0 && model.parts[j.part].prefix == prefix && j.nq == 1 &&
+        j.type != JointType::Continuous) {
+      const std::string local = j.name.substr(prefix.size() + 1);
+      if (std::none_of(now.fingers.begin(), now.fingers.end(),
+                       [&](const FingerJoint& f) { return f.joint == local; }))
+        candidates.push_back(local);
+    }
+  if (!candidates.empty()) {
+    QComboBox* choice = addChoice("gripper.fingerJoint", tr("finger joint"), candidates);
+    addButton("addFingerButton", tr("Add this finger joint"), [this, choice, current, put, prefix] {
+      const std::string local = choice->currentText().toStdString();
+      const Model& m = *document_->model();
+      const Joint& j = m.joints[m.jointIndex(prefix + "/" + local)];
+      GripperAnnotation g = current();
+      // Open at the upper limit, closed at the lower one: the user adjusts both.
+      g.fingers.push_back({local, m.upperPositionLimit[j.idxQ], m.lowerPositionLimit[j.idxQ]});
+      if (put(g)) QTimer::singleShot(0, this, [this] { rebuild(); });  // rows change
+    });
+  }
+  if (part) {
+    const CellPart partCopy = *part;
+    addButton("fingersFromSrdfButton", tr("Fingers from the SRDF and URDF"),
+              [this, partCopy, link, current, put] {
+                try {
+                  GripperAnnotation g = current();
+                  g.fingers = editor::suggestFingers(partCopy, link);
+                  if (put(g)) QTimer::singleShot(0, this, [this] { rebuild(); });
+                } catch (const std::exception& e) {
+                  if (onError) onError(e);
+                }
+              });
+  }
+  if (!now.fingers.empty())
+    addButton("clearFingersButton", tr("No finger joints"), [this, current, put] {
+      GripperAnnotation g = current();
+      g.fingers.clear();
+      if (put(g)) QTimer::singleShot(0, this, [this] { rebuild(); });  // rows change
+    });
+}
+
 void Inspector::addPartFields(const CellPart& part) {
   const Model& model = *document_->model();
   form_->addRow("kind", new QLabel(toString(part.kind)));
@@ -382,6 +462,11 @@ void Inspector::addLinkFields(const CellPart& part, const std::string& frame) {
     g.name = gripperName;
     g.link = link;
     g.clearance = 0.01;
+    try {
+      if (part.kind == PartKind::Robot) g.fingers = editor::suggestFingers(part, link);
+    } catch (const std::exception& e) {
+      if (onError) onError(e);
+    }
     if (applyEdit(editor::addGripper(prefix, g)))
       select({Selection::Kind::Gripper, prefix, gripperName});
   });
@@ -510,7 +595,12 @@ void Inspector::populate() {
             std::visit([&](auto& x) { x.clearance = v; }, a);
             put(a);
           });
-      if (!handle) addApproachChoice(key, current, put);
+      if (!handle) {
+        addApproachChoice(key, current, put);
+        addFingerFields(
+            prefix, link, [current] { return std::get<GripperAnnotation>(current()); },
+            [put](GripperAnnotation g) { return put(std::move(g)); });
+      }
       if (handle) {
         static const char* dofs[6] = {"x", "y", "z", "rx", "ry", "rz"};
         auto* row = new QWidget;
@@ -591,132 +681,6 @@ void Inspector::populate() {
     case Selection::Kind::None:
       break;
   }
-}
-
-TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent) {
-  list_ = new QTreeWidget;
-  list_->setObjectName("taskList");
-  list_->setHeaderLabels({tr("joint"), tr("initial"), tr("goal")});
-  list_->setRootIsDecorated(false);
-  summary_ = new QLabel;
-  summary_->setObjectName("diagnosticsSummary");
-  summary_->setWordWrap(true);
-  diagnosticsList_ = new QTreeWidget;
-  diagnosticsList_->setObjectName("diagnosticsList");
-  diagnosticsList_->setHeaderLabels({tr("diagnostic"), tr("message")});
-  diagnosticsList_->setRootIsDecorated(false);
-  diagnosticsList_->setWordWrap(true);
-  detail_ = new QLabel;
-  detail_->setObjectName("diagnosticDetail");
-  detail_->setWordWrap(true);
-  detail_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  connect(diagnosticsList_, &QTreeWidget::itemClicked, this, [this](QTreeWidgetItem* item) {
-    detail_->setText(item->toolTip(0));
-    emit subjectsActivated(item->data(0, Qt::UserRole).toStringList());
-  });
-  timer_ = new QTimer(this);
-  timer_->setSingleShot(true);
-  timer_->setInterval(300);
-  connect(timer_, &QTimer::timeout, this, &TaskPanel::runDiagnostics);
-  auto* split = new QSplitter(Qt::Vertical);
-  split->addWidget(list_);
-  auto* diagnosticsBox = new QWidget;
-  auto* v = new QVBoxLayout(diagnosticsBox);
-  v->setContentsMargins(0, 0, 0, 0);
-  v->addWidget(summary_);
-  v->addWidget(diagnosticsList_, 1);
-  v->addWidget(detail_);
-  split->addWidget(diagnosticsBox);
-  split->setStretchFactor(1, 2);
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(split);
-}
-
-void TaskPanel::setDocument(StudioDocument* document) {
-  document_ = document;
-  diagnostics_.clear();
-  diagnosedRevision_.reset();
-  diagnosticsList_->setProperty("diagnosedRevision", QVariant());
-  diagnosticsList_->clear();
-  summary_->clear();
-  refresh();
-}
-
-void TaskPanel::refresh() {
-  list_->clear();
-  if (!document_) return;
-  const CellDescription& cell = document_->cell();
-  auto text = [](const std::vector<double>& v) {
-    QStringList parts;
-    for (double x : v) parts << number(x);
-    return parts.join(' ');
-  };
-  std::map<std::string, std::pair<QString, QString>> rows;
-  for (const auto& [joint, values] : cell.initialJointValues) rows[joint].first = text(values);
-  for (const auto& [joint, values] : cell.goalJointValues) rows[joint].second = text(values);
-  for (const auto& [joint, texts] : rows)
-    new QTreeWidgetItem(list_, {QString::fromStdString(joint), texts.first,
-                                texts.second.isEmpty() ? tr("free") : texts.second});
-  list_->header()->resizeSections(QHeaderView::ResizeToContents);
-  if (!diagnosedRevision_ || document_->project().revision() != *diagnosedRevision_) {
-    summary_->setText(tr("Checking the task..."));
-    timer_->start();  // restarted by every edit: one run when they pause
-  }
-}
-
-void TaskPanel::runDiagnostics() {
-  timer_->stop();
-  if (!document_) return;
-  const CellDescription cell = document_->cell();
-  const SolveSettings settings = document_->settings();
-  DiagnosticOptions options;
-  options.seed = settings.seed;
-  diagnostics_.clear();
-  try {
-    // As `afford check` and Solve: the same problem (collision matrix of 2000 samples).
-    diagnostics_ =
-        diagnoseCell(
-            cell,
-            [&](const CellDescription& c) { return buildSolveProblem(c, 2000, settings.seed); },
-            options)
-            .diagnostics;
-  } catch (const std::exception& e) {
-    diagnostics_.push_back({Severity::Error, "diagnostics-failed", e.what(), {}, ""});
-  }
-  diagnosedRevision_ = document_->project().revision();
-  // For tests and accessibility tools: which revision the list describes.
-  diagnosticsList_->setProperty("diagnosedRevision", qulonglong(*diagnosedRevision_));
-  diagnosticsList_->clear();
-  detail_->clear();
-  int counts[3] = {0, 0, 0};
-  for (const Diagnostic& d : diagnostics_) {
-    ++counts[int(d.severity)];
-    auto* item = new QTreeWidgetItem(
-        diagnosticsList_, {QString::fromStdString(d.code), QString::fromStdString(d.message)});
-    const QStyle::StandardPixmap icon =
-        d.severity == Severity::Error     ? QStyle::SP_MessageBoxCritical
-        : d.severity == Severity::Warning ? QStyle::SP_MessageBoxWarning
-                                          : QStyle::SP_MessageBoxInformation;
-    item->setIcon(0, style()->standardIcon(icon));
-    QStringList subjects;
-    for (const std::string& subject : d.subjects) subjects << QString::fromStdString(subject);
-    item->setData(0, Qt::UserRole, subjects);
-    item->setData(0, Qt::UserRole + 1, QString(toString(d.severity)));
-    const QString tip =
-        QString::fromStdString(d.message) +
-        (d.fix.empty() ? QString() : "\n" + tr("Fix: ") + QString::fromStdString(d.fix));
-    item->setToolTip(0, tip);
-    item->setToolTip(1, tip);
-  }
-  diagnosticsList_->resizeColumnToContents(0);
-  summary_->setText(diagnostics_.empty()
-                        ? tr("No finding: the task is ready to solve.")
-                        : tr("%1 error(s), %2 warning(s), %3 info — click one to see the "
-                             "object concerned.")
-                              .arg(counts[0])
-                              .arg(counts[1])
-                              .arg(counts[2]));
 }
 
 }  // namespace afford::gui

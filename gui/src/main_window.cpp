@@ -129,6 +129,10 @@ void MainWindow::buildDocks() {
   dock(inspector_, tr("Inspector"), Qt::LeftDockWidgetArea);
   task_ = new TaskPanel;
   task_->setObjectName("taskPanel");
+  task_->onError = [this](const std::exception& e) {
+    statusBar()->showMessage(tr("Edit refused: %1").arg(QString::fromStdString(e.what())));
+    showError(tr("Edit refused"), e);
+  };
   connect(task_, &TaskPanel::subjectsActivated, this, &MainWindow::focusSubjects);
   auto* taskDock = dock(task_, tr("Task"), Qt::RightDockWidgetArea);
   solve_ = new SolvePanel;

@@ -84,6 +84,11 @@ class Inspector : public QWidget {
       const QString& key,
       const std::function<std::variant<HandleAnnotation, GripperAnnotation>()>& current,
       const std::function<bool(std::variant<HandleAnnotation, GripperAnnotation>)>& put);
+  /// A gripper's finger joints: open and closed values per joint, a joint to add, and the
+  /// fingers the part's SRDF and URDF give (editor::suggestFingers).
+  void addFingerFields(const std::string& prefix, const std::string& link,
+                       const std::function<GripperAnnotation()>& current,
+                       const std::function<bool(GripperAnnotation)>& put);
   /// A number field; without `set`, an input read by a button (not refreshed).
   QDoubleSpinBox* addNumber(const QString& key, const QString& label, double minimum,
                             double maximum, int decimals, const std::function<double()>& get,
@@ -109,13 +114,17 @@ class Inspector : public QWidget {
   std::vector<editor::HandleProposal> proposals_;
 };
 
-/// The task: initial and goal values of the joints the cell lists, and the task diagnostics
-/// (core's diagnoseCell, as `afford check` runs it), recomputed 300 ms after the edits pause.
+/// The task: initial and goal values of the joints the cell lists, the parts' named
+/// configurations (SRDF group_states, "arm/home") applied as initial, goal or home values
+/// (editor::setNamedState), and the task diagnostics (core's diagnoseCell, as `afford check`
+/// runs it), recomputed 300 ms after the edits pause.
 class TaskPanel : public QWidget {
   Q_OBJECT
  public:
   explicit TaskPanel(QWidget* parent = nullptr);
   void setDocument(StudioDocument* document);
+  /// Reports an edit the document refused (the document is unchanged).
+  std::function<void(const std::exception&)> onError;
   /// Rereads the joint values and schedules the diagnostics.
   void refresh();
   /// Recomputes the diagnostics now (the timer's work) and shows them.
@@ -131,8 +140,12 @@ class TaskPanel : public QWidget {
   void subjectsActivated(const QStringList& subjects);
 
  private:
+  /// Refills the named configurations from the document's model.
+  void refreshNamedStates();
   StudioDocument* document_ = nullptr;
   QTreeWidget* list_ = nullptr;
+  QComboBox* namedState_ = nullptr;
+  QComboBox* namedRole_ = nullptr;
   QTreeWidget* diagnosticsList_ = nullptr;
   QLabel* summary_ = nullptr;
   QLabel* detail_ = nullptr;  ///< the clicked diagnostic's message and fix
@@ -142,12 +155,12 @@ class TaskPanel : public QWidget {
 };
 
 /// The constraint graph laid out by Graphviz (dot) in a view with zoom (wheel, +/-), pan (drag)
-/// and fit; state names at a readable size whatever the zoom, transition names once zoomed
-/// in. A run's transitions are coloured by its statistics (successes over tries, width by
-/// tries) and those of its path drawn thick; during replay the state and transition being
-/// followed are outlined in blue. A click on a transition shows its statistics and selects it
-/// in the Weights tab (its chain's row) and its deciding rule in the Rules tab. The graph's
-/// weights and rules are edited here (setGraphWeight, setGraphRules).
+/// and fit; state and transition names at a readable size whatever the zoom, each shown where
+/// it covers no other name (more of them as one zooms in). A run's transitions are coloured by its
+/// statistics (successes over tries, width by tries) and those of its path drawn thick; during
+/// replay the state and transition being followed are outlined in blue. A click on a transition
+/// shows its statistics and selects it in the Weights tab (its chain's row) and its deciding rule
+/// in the Rules tab. The graph's weights and rules are edited here (setGraphWeight, setGraphRules).
 class GraphPanel : public QWidget {
   Q_OBJECT
  public:
@@ -191,7 +204,7 @@ class GraphPanel : public QWidget {
   void appendRule(const GraphRule& rule);
   /// Pens of every edge and state from the run's statistics, its path and the current one.
   void applyStyles();
-  /// Transition names shown only when zoomed in enough to read them without overlap.
+  /// Shows the names that overlap no other shown name on screen (states before transitions).
   void updateLabelVisibility();
   void zoomBy(double factor);
   /// The transition whose edge passes within a few pixels of view point `position`, or -1.
@@ -208,6 +221,8 @@ class GraphPanel : public QWidget {
   std::vector<QGraphicsItem*> stateItems_;
   std::vector<std::vector<QGraphicsItem*>> transitionItems_;
   std::vector<QGraphicsItem*> transitionLabels_;
+  /// State names with their rank for the overlap test (0: grasp states, 1: waypoints).
+  std::vector<std::pair<QGraphicsItem*, int>> stateLabels_;
   /// Of the run shown, per transition (tries 0 when none or not tried).
   std::vector<TransitionStatistics> statisticsOf_;
   std::vector<char> onPath_;

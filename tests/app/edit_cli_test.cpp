@@ -129,5 +129,49 @@ TEST_F(EditCli, AFailingCommandLeavesTheFileAsItWas) {
   EXPECT_EQ(suggestions.status, 0) << suggestions.out;
 }
 
+// A gripper added by the command line takes the SRDF's fingers; set-fingers replaces them;
+// set-state applies a group_state; bad names and values exit 2 naming what is valid.
+TEST_F(EditCli, FingersAndNamedConfigurations) {
+  buildPickPlace();
+  edit("add-gripper arm second hand_link --xyz 0 0 0.1");
+  auto gripper = [&](const std::string& name) {
+    for (const GripperAnnotation& g : open().loadCell().parts[0].annotations->grippers)
+      if (g.name == name) return g;
+    return GripperAnnotation();
+  };
+  EXPECT_EQ(gripper("second").fingers,
+            (std::vector<FingerJoint>{{"left_finger_joint", 0.04, 0.025}}));
+  edit("set-fingers arm second --finger left_finger_joint 0.05 0.02");
+  EXPECT_EQ(gripper("second").fingers,
+            (std::vector<FingerJoint>{{"left_finger_joint", 0.05, 0.02}}));
+  edit("undo");
+  EXPECT_EQ(gripper("second").fingers,
+            (std::vector<FingerJoint>{{"left_finger_joint", 0.04, 0.025}}));
+  const CliRun mimic =
+      afford("edit " + file_ + " set-fingers arm second --finger right_finger_joint 0.04 0");
+  EXPECT_EQ(mimic.status, 2) << mimic.out;
+  EXPECT_NE(mimic.out.find("mimics none"), std::string::npos) << mimic.out;
+  const CliRun word =
+      afford("edit " + file_ + " set-fingers arm second --finger left_finger_joint wide 0");
+  EXPECT_EQ(word.status, 2) << word.out;
+  EXPECT_NE(word.out.find("'wide' is not a number"), std::string::npos) << word.out;
+
+  edit("set-state arm home --as goal");
+  EXPECT_EQ(open().loadCell().goalJointValues.at("arm/wrist_2_joint"), std::vector<double>{2.14});
+  const CliRun unknown = afford("edit " + file_ + " set-state arm ready");
+  EXPECT_EQ(unknown.status, 2) << unknown.out;
+  EXPECT_NE(unknown.out.find("home, open, closed"), std::string::npos) << unknown.out;
+  const CliRun role = afford("edit " + file_ + " set-state arm home --as start");
+  EXPECT_EQ(role.status, 2) << role.out;
+  // afford inspect lists the named configurations and the fingers.
+  const CliRun inspect = afford("inspect --example pick-place --acm-samples 10");
+  EXPECT_EQ(inspect.status, 0) << inspect.out;
+  EXPECT_NE(inspect.out.find("Named configurations"), std::string::npos) << inspect.out;
+  EXPECT_NE(inspect.out.find("arm/closed"), std::string::npos) << inspect.out;
+  EXPECT_NE(inspect.out.find("finger arm/left_finger_joint open 0.04 closed 0.025"),
+            std::string::npos)
+      << inspect.out;
+}
+
 }  // namespace
 }  // namespace afford

@@ -307,9 +307,10 @@ TEST_F(TrajectoryExportTest, FingersAreOpenUntilAGraspClosedWhileHoldingAndMoveI
                         data.times[k] <= ev.time + ev.duration + 1e-9);
     if (!dwell) continue;
     for (std::size_t c = 0; c < data.coordinateNames.size(); ++c)
-      if (static_cast<long>(c) != column)
+      if (static_cast<long>(c) != column) {
         EXPECT_NEAR(data.configurations[k][c], data.configurations[k - 1][c], 1e-9)
             << data.coordinateNames[c] << " moves in a dwell at sample " << k;
+      }
   }
   // The finger velocities respect the finger joint's limit (0.1 m/s in arm.urdf).
   const Joint& finger = model.joints[model.jointIndex("arm/left_finger_joint")];

@@ -69,6 +69,52 @@ TEST_F(GraphPanelTest, ZoomPanAndFitKeepStateNamesReadable) {
   EXPECT_NEAR(panel->zoom(), fitted, 1e-6 * fitted);
 }
 
+// The on-screen rectangles of the names shown (their backgrounds), by text.
+std::vector<std::pair<QString, QRectF>> shownNames(QGraphicsView* view) {
+  std::vector<std::pair<QString, QRectF>> out;
+  for (QGraphicsItem* item : view->scene()->items())
+    if (auto* text = dynamic_cast<QGraphicsSimpleTextItem*>(item);
+        text && text->isVisible() && text->parentItem() && text->parentItem()->isVisible()) {
+      QGraphicsItem* background = text->parentItem();
+      const QTransform device = background->deviceTransform(view->viewportTransform());
+      out.emplace_back(text->text(), device.mapRect(background->boundingRect()));
+    }
+  return out;
+}
+
+void expectNoOverlap(const std::vector<std::pair<QString, QRectF>>& names) {
+  for (std::size_t a = 0; a < names.size(); ++a)
+    for (std::size_t b = a + 1; b < names.size(); ++b)
+      EXPECT_FALSE(names[a].second.intersects(names[b].second))
+          << names[a].first.toStdString() << " overlaps " << names[b].first.toStdString();
+}
+
+TEST_F(GraphPanelTest, NamesShownAtTheFittedZoomDoNotOverlapAndEveryGraspStateIsNamed) {
+  const auto window = openWindow({}, QSize(1280, 960));
+  ASSERT_TRUE(window);
+  GraphPanel* panel = panelOf(*window);
+  ASSERT_NE(panel, nullptr);
+  QGraphicsView* view = viewOf(panel);
+  const afford::Graph& g = *window->document()->graphProblem()->graph;
+  const auto fitted = shownNames(view);
+  expectNoOverlap(fitted);
+  std::set<QString> names;
+  for (const auto& [text, rect] : fitted) names.insert(text);
+  int graspStates = 0;
+  for (const afford::State& s : g.states())
+    if (!s.isWaypoint()) {
+      ++graspStates;
+      EXPECT_TRUE(names.count(QString::fromStdString(s.name))) << s.name << " is not named";
+    }
+  EXPECT_GT(graspStates, 1);
+  // Zoomed in, more names fit, still without overlap.
+  for (int k = 0; k < 4; ++k) panel->findChild<QPushButton*>("graphZoomIn")->click();
+  settle();
+  const auto zoomed = shownNames(view);
+  EXPECT_GT(zoomed.size(), fitted.size());
+  expectNoOverlap(zoomed);
+}
+
 TEST_F(GraphPanelTest, AClickOnATransitionShowsItsStatisticsAndSelectsItsWeightAndRule) {
   const auto window = openWindow({}, QSize(1280, 960));
   ASSERT_TRUE(window);

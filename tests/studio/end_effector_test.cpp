@@ -1,0 +1,106 @@
+// The end-effector helper in the inspector (a gripper added on a chosen link takes the finger
+// joints of the part's SRDF; the approach axis and the open/closed values are edited, each an
+// undoable command) and the Task panel's named configurations (SRDF group_states applied as
+// initial, goal or home values).
+#include "studio_fixture.hpp"
+
+namespace {
+
+const afford::GripperAnnotation* gripperNamed(const afford::CellDescription& cell,
+                                              const std::string& prefix, const std::string& name,
+                                              afford::PartAnnotations& keep) {
+  for (const afford::CellPart& p : cell.parts)
+    if (p.prefix == prefix) {
+      keep = afford::annotationsOf(p);
+      for (const afford::GripperAnnotation& g : keep.grippers)
+        if (g.name == name) return &g;
+    }
+  return nullptr;
+}
+
+TEST_F(StudioTest, TheEndEffectorHelperAddsAGripperWithTheSrdfFingersAndEditsThem) {
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
+  ASSERT_TRUE(select(w, kLink, "arm", "arm/hand_link"));
+  field<QPushButton>(w, "addGripperButton")->click();
+  settle();
+  afford::PartAnnotations keep;
+  const afford::GripperAnnotation* g =
+      gripperNamed(w.document()->cell(), "arm", "hand_link_gripper", keep);
+  ASSERT_NE(g, nullptr);
+  // arm.srdf: end_effector "hand", group_states "open" (0.04) and "closed" (0.025).
+  EXPECT_EQ(g->fingers, (std::vector<afford::FingerJoint>{{"left_finger_joint", 0.04, 0.025}}));
+  // The new gripper is selected: its approach along the link's +z, its closed value 0.02.
+  auto* approach = field<QComboBox>(w, "gripper.approach");
+  ASSERT_NE(approach, nullptr);
+  approach->setCurrentIndex(4);  // link +z
+  settle();
+  g = gripperNamed(w.document()->cell(), "arm", "hand_link_gripper", keep);
+  EXPECT_TRUE(g->position.R.col(0).isApprox(afford::Vector3::UnitZ(), 1e-12));
+  auto* closed = field<QDoubleSpinBox>(w, "gripper.finger.left_finger_joint.closed");
+  ASSERT_NE(closed, nullptr);
+  EXPECT_DOUBLE_EQ(closed->value(), 0.025);
+  EXPECT_DOUBLE_EQ(closed->maximum(), 0.05);  // the joint's limits bound the field
+  closed->setValue(0.02);
+  settle();
+  g = gripperNamed(w.document()->cell(), "arm", "hand_link_gripper", keep);
+  EXPECT_DOUBLE_EQ(g->fingers.at(0).closed, 0.02);
+  keepScreenshot(w.grab().toImage(), "end-effector-helper.png");
+  // No fingers, then the SRDF's again.
+  field<QPushButton>(w, "clearFingersButton")->click();
+  settle();
+  EXPECT_TRUE(
+      gripperNamed(w.document()->cell(), "arm", "hand_link_gripper", keep)->fingers.empty());
+  settle();  // the rows are rebuilt after the click
+  EXPECT_EQ(field<QDoubleSpinBox>(w, "gripper.finger.left_finger_joint.closed"), nullptr);
+  field<QPushButton>(w, "fingersFromSrdfButton")->click();
+  settle();
+  EXPECT_EQ(gripperNamed(w.document()->cell(), "arm", "hand_link_gripper", keep)->fingers,
+            (std::vector<afford::FingerJoint>{{"left_finger_joint", 0.04, 0.025}}));
+  // Every step was one command: undone, the project is as opened.
+  for (int k = 0; k < 5; ++k) w.document()->undo();
+  EXPECT_EQ(gripperNamed(w.document()->cell(), "arm", "hand_link_gripper", keep), nullptr);
+  EXPECT_FALSE(w.document()->isModified());
+}
+
+TEST_F(StudioTest, TheTaskPanelAppliesANamedConfigurationAsGoalOrHome) {
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
+  ASSERT_TRUE(w.raisePanel("task"));
+  settle();
+  auto* choice = field<QComboBox>(w, "namedStateChoice");
+  auto* role = field<QComboBox>(w, "namedStateRole");
+  ASSERT_NE(choice, nullptr);
+  ASSERT_NE(role, nullptr);
+  QStringList names;
+  for (int k = 0; k < choice->count(); ++k) names << choice->itemText(k);
+  EXPECT_EQ(names, (QStringList{"arm/home", "arm/open", "arm/closed"}));
+  choice->setCurrentText("arm/home");
+  role->setCurrentIndex(1);  // goal
+  field<QPushButton>(w, "namedStateButton")->click();
+  settle();
+  const afford::CellDescription& cell = w.document()->cell();
+  ASSERT_TRUE(cell.goalJointValues.count("arm/wrist_2_joint"));
+  EXPECT_EQ(cell.goalJointValues.at("arm/wrist_2_joint"), std::vector<double>{2.14});
+  EXPECT_FALSE(cell.goalJointValues.count("arm/left_finger_joint"));  // not in "home"
+  // The task list shows it as a goal value.
+  auto* list = field<QTreeWidget>(w, "taskList");
+  bool shown = false;
+  for (int r = 0; r < list->topLevelItemCount(); ++r)
+    shown = shown || (list->topLevelItem(r)->text(0) == "arm/wrist_2_joint" &&
+                      list->topLevelItem(r)->text(2) == "2.14");
+  EXPECT_TRUE(shown);
+  choice->setCurrentText("arm/closed");
+  role->setCurrentIndex(2);  // home: initial and goal
+  field<QPushButton>(w, "namedStateButton")->click();
+  settle();
+  EXPECT_EQ(cell.initialJointValues.at("arm/left_finger_joint"), std::vector<double>{0.025});
+  EXPECT_EQ(cell.goalJointValues.at("arm/left_finger_joint"), std::vector<double>{0.025});
+  w.document()->undo();
+  w.document()->undo();
+  EXPECT_FALSE(w.document()->isModified());
+}
+
+}  // namespace

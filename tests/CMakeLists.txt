@@ -51,6 +51,7 @@ add_executable(afford_io_tests
   io/input_limits_test.cpp
   io/hpp_examples_test.cpp
   io/value_check_test.cpp
+  io/finger_joints_test.cpp
 )
 target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
@@ -180,6 +181,7 @@ add_executable(afford_render_tests
   render/picking_test.cpp
   render/overlay_test.cpp
   render/gizmo_test.cpp
+  render/mesh_colours_test.cpp
 )
 target_link_libraries(afford_render_tests PRIVATE afford::render afford::editor afford_test_support
   ZLIB::ZLIB GTest::gtest_main afford::warnings)
@@ -211,6 +213,7 @@ add_executable(afford_editor_tests
   editor/commands_test.cpp
   editor/geometry_test.cpp
   editor/task_test.cpp
+  editor/fingers_test.cpp
 )
 target_link_libraries(afford_editor_tests PRIVATE afford::editor afford_test_support
   SQLite::SQLite3 GTest::gtest_main afford::warnings)
@@ -223,7 +226,7 @@ gtest_discover_tests(afford_editor_tests DISCOVERY_MODE PRE_TEST)
 # studio-screenshots).
 add_executable(afford_studio_tests studio/studio_test.cpp studio/backends_test.cpp
   studio/replay_test.cpp studio/graph_panel_test.cpp studio/command_line_test.cpp
-  studio/panels_test.cpp studio/export_program_test.cpp)
+  studio/panels_test.cpp studio/export_program_test.cpp studio/end_effector_test.cpp)
 # backends_test keeps the two back-ends' pictures and their difference in the build tree.
 target_compile_definitions(afford_studio_tests PRIVATE
   AFFORD_STUDIO="$<TARGET_FILE:afford-studio>"

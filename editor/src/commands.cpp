@@ -8,6 +8,7 @@
 #include "afford/graph/factory.hpp"
 #include "afford/io/urdf.hpp"
 #include "afford/io/value_check.hpp"
+#include "afford/model/finger_joints.hpp"
 #include "cell_access.hpp"
 
 namespace afford::editor {
@@ -239,6 +240,7 @@ struct Kind<GripperAnnotation> {
     checkPose(g.position, who + " position");
     refuseIf(io::clearanceProblem(g.clearance), who + ":");
     for (const std::string& l : g.disabledCollisionLinks) checkLink(robot, l, who);
+    for (const FingerJoint& f : g.fingers) checkFingerJoint(robot, f, who);
   }
 };
 template <>

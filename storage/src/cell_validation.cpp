@@ -1,5 +1,6 @@
 #include "cell_validation.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "afford/io/import_error.hpp"
@@ -57,6 +58,10 @@ void validatePart(const CellPart& part) {
     const std::string what = who + " gripper '" + g.name + "'";
     expect(io::poseProblem(g.position), what + " pose");
     expect(io::clearanceProblem(g.clearance), what + ":");
+    for (const FingerJoint& f : g.fingers)
+      if (!std::isfinite(f.open) || !std::isfinite(f.closed))
+        throw std::invalid_argument(what + " finger joint '" + f.joint +
+                                    "' has a value that is not finite");
   }
   for (const HandleAnnotation& h : part.annotations->handles) {
     expectName(h.name, who + " handle name");

@@ -333,11 +333,26 @@ CREATE TABLE balance_com_joints (
 );
 )sql";
 
+// Version 10: the finger joints of annotated grippers with their open and closed values
+// (GripperAnnotation::fingers). A file of version 9 or older has none: its grippers' fingers come from
+// nothing until they are edited (grippers of an SRDF the part keeps derive theirs again).
+const char* const kVersion10 = R"sql(
+CREATE TABLE gripper_fingers (
+  gripper_id INTEGER NOT NULL REFERENCES grippers(id) ON DELETE CASCADE,
+  position INTEGER NOT NULL,
+  joint TEXT NOT NULL,
+  open REAL NOT NULL,
+  closed REAL NOT NULL,
+  PRIMARY KEY (gripper_id, position)
+);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
   static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5,
-                                                 kVersion6, kVersion7, kVersion8, kVersion9};
+                                                 kVersion6, kVersion7, kVersion8, kVersion9,
+                                                 kVersion10};
   return steps;
 }
 
@@ -364,6 +379,7 @@ std::vector<std::string> requiredTables(int version) {
   if (version >= 8) tables.push_back("command_log_meshes");
   if (version >= 9)
     for (const char* t : {"balance_constraints", "balance_com_joints"}) tables.push_back(t);
+  if (version >= 10) tables.push_back("gripper_fingers");
   return tables;
 }
 

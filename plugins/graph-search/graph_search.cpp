@@ -87,7 +87,8 @@ class GraphSearch final : public Planner {
           settings(settingsBindings().read(parameters)),
           extender(*problem, seed, extenderSettings(settings)),
           legs(*problem, extender, settings),
-          rng(seed) {
+          rng(seed),
+          waypointPhase(extender.profile().phase("waypoint-solve")) {
       const std::size_t nt = graph.transitions().size();
       penalty.assign(nt, 0.0);
       excluded.assign(nt, 0);
@@ -102,6 +103,9 @@ class GraphSearch final : public Planner {
     mrrt::TransitionExtender extender;
     LegPlanner legs;
     std::mt19937_64 rng;
+    /// The stacked waypoint solves, beside the extender's phases (legs: projection,
+    /// continuity, collision).
+    int waypointPhase;
     std::optional<SequenceFinder> finder;
     std::vector<GoalTarget> targets;
     std::set<std::vector<TransitionIndex>> tried;
@@ -283,8 +287,10 @@ GraphSearch::Attempt GraphSearch::trySequence(const StateSequence& seq, const Go
       qs = waypoints->initialGuess(attempt++, s.rng);
       ++s.waypointSolves;
       ++s.iterations;
-      const WaypointSolveResult r =
-          waypoints->solve(qs, threshold, s.settings.newtonIterations, shouldStop);
+      const WaypointSolveResult r = [&] {
+        const PhaseProfile::Scope timed(s.extender.profile(), s.waypointPhase);
+        return waypoints->solve(qs, threshold, s.settings.newtonIterations, shouldStop);
+      }();
       if (r.stopped) return Attempt::Stopped;
       if (!r.converged) {
         ++s.waypointSolveFailures;
@@ -380,6 +386,7 @@ void GraphSearch::finish(const StopWatch& watch, PathVector::Ptr path) {
   st.nodes = s.nodes;
   st.statesReached = s.statesReached.size();
   st.transitions = s.legStats;
+  st.profile = s.extender.profile().phases();
   st.counters = {{"sequences_tried", s.sequencesTried},
                  {"sequence_visits", s.sequenceVisits},
                  {"waypoint_solves", s.waypointSolves},

@@ -132,7 +132,8 @@ class MRRT final : public Planner {
           agreement(graph, problem->model),
           tracker(graph, problem->model),
           goals(*problem),
-          rng(seed) {}
+          rng(seed),
+          nearestPhase(extender.profile().phase("nearest-neighbours")) {}
 
     void generateGoal();
     void iterate(const StopCondition& stop);
@@ -162,6 +163,7 @@ class MRRT final : public Planner {
     std::mt19937_64 rng;
     int goalCount = 0;
     bool initialConnectionsPending = false;
+    int nearestPhase;
   };
 
   void finish(const StopWatch& watch, std::int64_t iterations, PathVector::Ptr path) {
@@ -176,6 +178,7 @@ class MRRT final : public Planner {
     st.leaves = s.roadmap.leaves().size();
     foliationEstimators(s.roadmap.nodesPerLeaf(), st.eDistribution, st.eFoliation);
     st.transitions = s.extender.statistics();
+    st.profile = s.extender.profile().phases();
     if (path) {
       st.pathLength = path->length();
       setSolution(path);
@@ -269,7 +272,10 @@ void MRRT::Search::iterate(const StopCondition& stop) {
         return (leaf < 0 || roadmap.node(n).leaf == leaf) &&
                (level <= 0 || agreement.score(n) == level);
       };
-    const Neighbor near = roadmap.nearest(r, target, keep);
+    const Neighbor near = [&] {
+      const PhaseProfile::Scope timed(extender.profile(), nearestPhase);
+      return roadmap.nearest(r, target, keep);
+    }();
     if (near.id < 0) continue;
     if (near.distance > settings.range)
       target = interpolate(m, roadmap.node(near.id).q, target, settings.range / near.distance);

@@ -135,7 +135,9 @@ TEST_F(EditCli, FingersAndNamedConfigurations) {
   buildPickPlace();
   edit("add-gripper arm second hand_link --xyz 0 0 0.1");
   auto gripper = [&](const std::string& name) {
-    for (const GripperAnnotation& g : open().loadCell().parts[0].annotations->grippers)
+    // A named cell: a range-for over a temporary's member would dangle (C++20).
+    const CellDescription cell = open().loadCell();
+    for (const GripperAnnotation& g : cell.parts.at(0).annotations.value().grippers)
       if (g.name == name) return g;
     return GripperAnnotation();
   };

@@ -1,4 +1,4 @@
-// The transition-probability sweep of seed 001 §7.3: the mrrt planner on a grid of
+// The transition-probability sweep of the KTH thesis §7.3: the mrrt planner on a grid of
 // P(NH→H) × P(H→NH), p in {0.1, 0.3, 0.5, 0.7, 0.9} for both (25 cells).
 //
 // Mapping onto the constraint graph's selection weights (GraphOptions::weights, by name; the
@@ -13,7 +13,7 @@
 // number of seeds: at least kMinSeeds, at most kMaxSeeds, as many as the ~3 minute budget
 // allows (shared equally between the benchmarks). Each solve is capped at kMaxIterations
 // iterations or kSolveTimeLimit seconds. Per cell: success ratio, and over all seeds (solved
-// or not) mean nodes, mean e_distri and mean e_foliation (PlannerStatistics, seed 001 §7.2).
+// or not) mean nodes, mean e_distri and mean e_foliation (PlannerStatistics, the KTH thesis §7.2).
 //
 // Outputs: Google Benchmark's table (one benchmark per example, Iterations(1)), the grid as
 // CSV in build/bench/sweep_<example>.csv, a printed table, and an SVG heat map (success ratio
@@ -51,7 +51,7 @@ using Clock = std::chrono::steady_clock;
 
 const std::vector<double> kProbabilities = {0.1, 0.3, 0.5, 0.7, 0.9};
 constexpr int kMinSeeds = 3;
-constexpr int kMaxSeeds = 20;  // seed 001 ran twenty seeds per cell
+constexpr int kMaxSeeds = 20;  // the KTH thesis ran twenty seeds per cell
 constexpr std::int64_t kMaxIterations = 2000;
 constexpr double kSolveTimeLimit = 10.0;  // seconds
 constexpr double kTotalBudget = 175.0;    // seconds, whole executable

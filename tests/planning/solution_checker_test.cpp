@@ -34,7 +34,14 @@ class SolutionCheckerTest : public ::testing::Test {
   static void SetUpTestSuite() {
     ProblemOptions o;
     o.acm.samples = 1000;
-    problem_ = buildProblem(exampleCell("pick-place"), ImportOptions(), o);
+    // The arm's gripper without finger joints: its fingers are not locked while planning, so
+    // the hand-made paths may move them (as the checker must handle for such grippers).
+    CellDescription cell = exampleCell("pick-place");
+    for (CellPart& part : cell.parts) {
+      part.annotations = annotationsOf(part);
+      for (GripperAnnotation& g : part.annotations->grippers) g.fingers.clear();
+    }
+    problem_ = buildProblem(cell, ImportOptions(), o);
     buildGoodSolution();
   }
   static void TearDownTestSuite() {

@@ -152,8 +152,11 @@ TEST(TaskModel, JointsLockedInChosenStatesAreFreeElsewhere) {
       hasConstraintOn(graph.state(*graph.findState("free")).constraints, m, "arm/wrist_3_joint"));
   EXPECT_FALSE(hasConstraintOn(graph.transition(*graph.findTransition("loop | f")).pathConstraints,
                                m, "arm/wrist_3_joint"));
-  // Not locked in the initial (free) or goal (free) state: its value is the cell's own.
-  EXPECT_TRUE(problem->lockedJointValues.empty());
+  // Not locked in the initial (free) or goal (free) state: its value is the cell's own (only
+  // the gripper's fingers are locked everywhere, open while planning).
+  EXPECT_EQ(problem->lockedJointValues.count("arm/wrist_3_joint"), 0u);
+  for (const auto& [joint, values] : problem->lockedJointValues)
+    EXPECT_EQ(joint, "arm/left_finger_joint");
 }
 
 TEST(TaskModel, BadLocksAndSettingsAreRefusedNamingTheValue) {

@@ -99,12 +99,13 @@ TEST_F(ReplayTest, TheCarriedBoxIsNotRedWhileEveryPairCheckSaysItTouchesTheFinge
     ADD_FAILURE() << model.frames[std::size_t(b)].name << " is drawn colliding at " << t << " s";
 
   // The same configuration with every active pair checked: the box and the gripper holding it
-  // are in contact (what made them red).
+  // are in contact (what made them red) — the closed fingers touch the box's faces, so contacts
+  // of depth 0 count here.
   afford::CollisionModel every(w.document()->model());
   afford::CollisionData cdata(every);
   afford::Data data(*w.document()->model());
   afford::render::CollidingPairsOptions touching;
-  touching.touchTolerance = 1e-6;
+  touching.touchTolerance = 0.0;
   const auto pairs =
       afford::render::collidingPairs(every, cdata, data, w.scene()->configuration(), touching);
   bool boxAndArm = false;

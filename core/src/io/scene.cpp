@@ -21,7 +21,6 @@
 #include "afford/io/value_check.hpp"
 #include "afford/io/yaml_reader.hpp"
 #include "afford/model/finger_joints.hpp"
-#include "value_check.hpp"
 
 namespace afford {
 namespace fs = std::filesystem;

@@ -43,7 +43,11 @@ TransitionExtender::TransitionExtender(const Problem& problem, std::uint64_t see
       vdata_(std::make_unique<ValidationData>(*validation_)),
       filters_(std::make_unique<CollisionFilters>(*graph_, *problem.collision)),
       landingData_(std::make_unique<CollisionData>(*problem.collision)),
-      landingKinematics_(std::make_unique<Data>(*model_)) {
+      landingKinematics_(std::make_unique<Data>(*model_)),
+      projectionPhase_(profile_.phase("projection")),
+      continuityPhase_(profile_.phase("continuity")),
+      hessianPhase_(profile_.phase("hessian-bound")),
+      collisionPhase_(profile_.phase("collision")) {
   request_.method = settings.validation;
   request_.tolerance = settings.tolerance;
   const int nt = static_cast<int>(graph_->transitions().size());
@@ -92,6 +96,7 @@ void TransitionExtender::computeReverses() {
 
 bool TransitionExtender::validConfiguration(const Vector& q, StateIndex state) {
   ConfigurationValidationResult result;
+  const PhaseProfile::Scope timed(profile_, collisionPhase_);
   return validateConfiguration(*validation_, *vdata_, q, result, 1e-9, &filters_->state(state));
 }
 
@@ -106,6 +111,7 @@ double TransitionExtender::hessianBound(TransitionIndex t, const Solver& solver)
   const auto key = std::make_pair(static_cast<int>(t), locked);
   if (const auto it = hessian_.find(key); it != hessian_.end()) return it->second;
   if (settings_.hessianSamples <= 0) return hessian_[key] = settings_.hessianBound;
+  const PhaseProfile::Scope timed(profile_, hessianPhase_);
   SolverData data(solver);
   std::uint64_t salt = static_cast<std::uint64_t>(t);
   for (int j : locked) salt = salt * 1000003ull + static_cast<std::uint64_t>(j);
@@ -118,10 +124,11 @@ double TransitionExtender::hessianBound(TransitionIndex t, const Solver& solver)
 ConstrainedPath::Ptr TransitionExtender::projectPath(TransitionIndex t, const Solver& solver,
                                                      const Vector& q0, const Vector& q1,
                                                      bool& complete) {
-  SolverData data(solver);
   ProjectorOptions o;
   o.hessianBound = hessianBound(t, solver);
   o.maxSamples = 2000;
+  const PhaseProfile::Scope timed(profile_, continuityPhase_);
+  SolverData data(solver);
   const ProjectedPath pp = settings_.projector == Projector::Dichotomy
                                ? projectDichotomy(solver, data, q0, q1, o)
                                : projectProgressive(solver, data, q0, q1, o);
@@ -133,6 +140,7 @@ ConstrainedPath::Ptr TransitionExtender::projectPath(TransitionIndex t, const So
 
 bool TransitionExtender::validate(TransitionIndex t, const Path& path,
                                   PathValidationResult& result) {
+  const PhaseProfile::Scope timed(profile_, collisionPhase_);
   PathValidationRequest request = request_;
   request.ignoredPairs = &masks_[t];
   if (!validatePath(*validation_, *vdata_, path, request, result)) return false;
@@ -179,8 +187,13 @@ std::optional<Extension> TransitionExtender::extend(const Vector& qNear, Transit
                                                     const Solver& targetSolver, Vector& q) {
   TransitionStatistics& st = stats_[t];
   ++st.tries;
-  SolverData tdata(targetSolver);
-  if (!targetSolver.solve(tdata, q).converged() || !withinBounds(*model_, q, 1e-9)) {
+  bool projected = false;
+  {
+    const PhaseProfile::Scope timed(profile_, projectionPhase_);
+    SolverData tdata(targetSolver);
+    projected = targetSolver.solve(tdata, q).converged() && withinBounds(*model_, q, 1e-9);
+  }
+  if (!projected) {
     ++st.projectionFailures;
     return std::nullopt;
   }

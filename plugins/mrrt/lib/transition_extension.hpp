@@ -61,6 +61,11 @@ class TransitionExtender {
   PathPtr backward(const PathPtr& forward) const;
 
   const std::vector<TransitionStatistics>& statistics() const { return stats_; }
+  /// Where the extender's time went: target projection, continuity certification (the
+  /// projected path), the Hessian bound estimates, collision validation. The planner may add
+  /// its own phases that do not overlap these (nearest neighbours).
+  PhaseProfile& profile() { return profile_; }
+  const PhaseProfile& profile() const { return profile_; }
 
   /// The certified continuous path from q0 towards q1 along `solver` (t's path constraints in
   /// the leaf to follow), projected with the configured projector and t's Hessian bound;
@@ -93,6 +98,8 @@ class TransitionExtender {
   CollisionResult landingResult_;
   std::map<std::pair<int, std::vector<int>>, double> hessian_;
   std::vector<TransitionStatistics> stats_;
+  PhaseProfile profile_;
+  int projectionPhase_, continuityPhase_, hessianPhase_, collisionPhase_;
   std::vector<TransitionIndex> reverse_, prefix_;
 };
 

@@ -1,5 +1,5 @@
 /// @file continuity.hpp
-/// Continuity of constrained paths (seed 000, "Continuity in constrained motion planning").
+/// Continuity of constrained paths (Mirabel 2017, "Continuity in constrained motion planning").
 ///
 /// Theorem (Mirabel, PhD 2017): if the constraint is not singular at q, the Newton–Raphson
 /// iteration function is continuous on the ball of radius σ(q)/M around q, where σ(q) is the

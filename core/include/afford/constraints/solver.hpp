@@ -1,5 +1,5 @@
 /// @file solver.hpp
-/// Newton–Raphson projection onto a constraint set (Algorithm 4.1 of seed 001, with the
+/// Newton–Raphson projection onto a constraint set (Algorithm 4.1 of the KTH thesis, with the
 /// Moore–Penrose pseudo-inverse), with explicit constraints substituted in dependency order so
 /// that Newton runs only on the remaining free variables.
 ///

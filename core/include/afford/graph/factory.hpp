@@ -1,5 +1,5 @@
 /// @file factory.hpp
-/// Generates the constraint graph of a Model from its annotations (seed 000, "Constraint graph
+/// Generates the constraint graph of a Model from its annotations (Mirabel 2017, "Constraint graph
 /// generation"): every gripper (on robots and on objects, e.g. magnets) × handle combination
 /// allowed by the rules, with placements on the cell's contact surfaces. See docs/graph.md for
 /// the states, waypoints, level sets and names it produces.

@@ -1,5 +1,5 @@
 /// @file graph.hpp
-/// The constraint graph (seed 000, "Constraint graph"; seed 001 §5–6): states are sets of
+/// The constraint graph (Mirabel 2017, "Constraint graph"; KTH thesis §5–6): states are sets of
 /// configurations given by validation constraints (which grasps hold, which objects are placed
 /// or locked), transitions are sets of motions given by parametrization constraints (which leaf
 /// parameters stay constant along the motion). Grasps and releases pass through waypoint states

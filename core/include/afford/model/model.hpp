@@ -1,5 +1,5 @@
 /// @file model.hpp
-/// The kinematic model of a whole cell (the composite robot of seed 000): one tree of joints
+/// The kinematic model of a whole cell (the composite robot of Mirabel 2017): one tree of joints
 /// that joins every robot, every movable object and the fixed environment, with named frames
 /// and bodies. Model (immutable after building, shared by threads as shared_ptr<const Model>)
 /// is separate from Data (per-thread scratch), as in Pinocchio.

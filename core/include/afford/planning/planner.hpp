@@ -156,7 +156,7 @@ class PhaseProfile {
   std::vector<ProfilePhase> phases_;
 };
 
-/// Everything a solve measured (seed 001 §7.2 for the foliation estimators).
+/// Everything a solve measured (the KTH thesis §7.2 for the foliation estimators).
 struct PlannerStatistics {
   double time = 0.0;
   std::int64_t iterations = 0;
@@ -179,7 +179,7 @@ struct PlannerStatistics {
 };
 
 /// e_distri = Var(n_i / N_T) and e_foliation = N_f / N_T from the node count of each explored
-/// leaf (seed 001, eq. 7.1 and 7.2). Both 0 when there is no node.
+/// leaf (the KTH thesis, eq. 7.1 and 7.2). Both 0 when there is no node.
 void foliationEstimators(const std::vector<std::size_t>& nodesPerLeaf, double& eDistribution,
                          double& eFoliation);
 

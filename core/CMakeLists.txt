@@ -54,6 +54,7 @@ add_library(afford_core SHARED
   src/io/srdf_writer.cpp
   src/io/yaml_reader.cpp
   src/io/scene.cpp
+  src/io/scene_checks.cpp
   # collision
   src/collision/collision.cpp
   src/collision/allowed_collision_matrix.cpp

@@ -52,6 +52,15 @@ void writeVersion1(const std::filesystem::path& file) {
                          "INSERT INTO run_transitions VALUES (1, 0, 'transit', 5, 1, 1, 1, 2);");
 }
 
+/// The version-1 file of writeVersion1, upgraded by hand through the migrations to `version`
+/// (what an Afford of that schema would have left).
+void writeVersion(const std::filesystem::path& file, int version) {
+  writeVersion1(file);
+  std::string steps;
+  for (int k = 0; k + 1 < version; ++k) steps += detail::migrations()[std::size_t(k)];
+  test::rawSql(file, steps + "PRAGMA user_version = " + std::to_string(version) + ";");
+}
+
 void expectVersion1Data(const ProjectDatabase& db) {
   const CellDescription cell = db.loadCell();
   EXPECT_EQ(cell.name, "old cell");
@@ -100,8 +109,7 @@ TEST(StorageFiles, Version1FilesAreUpgradedAndKeepTheirData) {
 TEST(StorageFiles, Version2FilesAreUpgradedAndTheirDeadWritersRunsInterrupted) {
   TempFolder dir;
   const auto file = dir / "v2.afford";
-  writeVersion1(file);
-  test::rawSql(file, std::string(detail::migrations()[0]) + "PRAGMA user_version = 2;");
+  writeVersion(file, 2);
   // A process that existed and is gone, on this host; and this process.
   const pid_t child = fork();
   ASSERT_GE(child, 0);
@@ -134,9 +142,7 @@ TEST(StorageFiles, Version2FilesAreUpgradedAndTheirDeadWritersRunsInterrupted) {
 TEST(StorageFiles, Version4FilesAreUpgradedWithAnEmptyExportListAndRecordExports) {
   TempFolder dir;
   const auto file = dir / "v4.afford";
-  writeVersion1(file);
-  test::rawSql(file, std::string(detail::migrations()[0]) + detail::migrations()[1] +
-                         detail::migrations()[2] + "PRAGMA user_version = 4;");
+  writeVersion(file, 4);
   auto db = ProjectDatabase::open(file);
   EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
   expectVersion1Data(db);
@@ -169,10 +175,7 @@ TEST(StorageFiles, Version4FilesAreUpgradedWithAnEmptyExportListAndRecordExports
 TEST(StorageFiles, Version7FilesAreUpgradedAndRecordTheWinnerOfLaterRuns) {
   TempFolder dir;
   const auto file = dir / "v7.afford";
-  writeVersion1(file);
-  std::string upTo7;
-  for (int step = 0; step < 6; ++step) upTo7 += detail::migrations()[std::size_t(step)];
-  test::rawSql(file, upTo7 + "PRAGMA user_version = 7;");
+  writeVersion(file, 7);
   auto db = ProjectDatabase::open(file);
   EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
   expectVersion1Data(db);
@@ -197,9 +200,7 @@ TEST(StorageFiles, Version7FilesAreUpgradedAndRecordTheWinnerOfLaterRuns) {
 TEST(StorageFiles, Version3FilesAreUpgradedWithoutWeightsOrCommandLog) {
   TempFolder dir;
   const auto file = dir / "v3.afford";
-  writeVersion1(file);
-  test::rawSql(file, std::string(detail::migrations()[0]) + detail::migrations()[1] +
-                         "PRAGMA user_version = 3;");
+  writeVersion(file, 3);
   auto db = ProjectDatabase::open(file);
   EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
   expectVersion1Data(db);
@@ -406,9 +407,7 @@ TEST(StorageFiles, ReadersDoNotWaitForAWriterAndWritersTimeOut) {
 TEST(StorageFiles, Version4FilesAreUpgradedWithTheDefaultTaskAndStoreTheTaskModel) {
   TempFolder dir;
   const auto file = dir / "v4.afford";
-  writeVersion1(file);
-  test::rawSql(file, std::string(detail::migrations()[0]) + detail::migrations()[1] +
-                         detail::migrations()[2] + "PRAGMA user_version = 4;");
+  writeVersion(file, 4);
   auto db = ProjectDatabase::open(file);
   EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
   expectVersion1Data(db);
@@ -443,10 +442,7 @@ TEST(StorageFiles, Version7And4FilesAreUpgradedWithoutBalanceAndStoreIt) {
     SCOPED_TRACE(version);
     TempFolder dir;
     const auto file = dir / ("v" + std::to_string(version) + ".afford");
-    writeVersion1(file);
-    std::string steps;
-    for (int k = 0; k + 1 < version; ++k) steps += detail::migrations()[std::size_t(k)];
-    test::rawSql(file, steps + "PRAGMA user_version = " + std::to_string(version) + ";");
+    writeVersion(file, version);
     auto db = ProjectDatabase::open(file);
     EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
     expectVersion1Data(db);

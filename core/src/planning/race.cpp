@@ -28,22 +28,6 @@ int capRaceThreads(int requested, std::string* message) {
   return capped;
 }
 
-RaceResult raceSolve(const PluginRegistry& registry, const std::string& name,
-                     const std::vector<std::string>& assignments,
-                     const std::shared_ptr<const Problem>& problem, std::uint64_t baseSeed,
-                     int threads, const StopCondition& stop, const ProgressCallback& progress) {
-  if (threads < 1)
-    throw std::invalid_argument("--threads " + std::to_string(threads) + ": need at least 1");
-  if (threads > maxRaceThreads())
-    throw std::invalid_argument("--threads " + std::to_string(threads) + ": at most " +
-                                std::to_string(maxRaceThreads()) +
-                                " planners race on this machine (4 x its hardware threads)");
-  std::vector<RaceEntrant> entrants;
-  for (int i = 0; i < threads; ++i)
-    entrants.push_back({name, assignments, baseSeed + static_cast<std::uint64_t>(i)});
-  return raceSolve(registry, entrants, problem, stop, progress);
-}
-
 RaceResult raceSolve(const PluginRegistry& registry, const std::vector<RaceEntrant>& entrants,
                      const std::shared_ptr<const Problem>& problem, const StopCondition& stop,
                      const ProgressCallback& progress) {

@@ -48,10 +48,4 @@ RaceResult raceSolve(const PluginRegistry& registry, const std::vector<RaceEntra
                      const std::shared_ptr<const Problem>& problem, const StopCondition& stop,
                      const ProgressCallback& progress = {});
 
-/// `threads` copies of planner `name` with seeds baseSeed + i (the entrants above).
-RaceResult raceSolve(const PluginRegistry& registry, const std::string& name,
-                     const std::vector<std::string>& assignments,
-                     const std::shared_ptr<const Problem>& problem, std::uint64_t baseSeed,
-                     int threads, const StopCondition& stop, const ProgressCallback& progress = {});
-
 }  // namespace afford

@@ -222,8 +222,8 @@ gtest_discover_tests(afford_editor_tests DISCOVERY_MODE PRE_TEST)
 # studio executables run as processes for the back-end choice at start and under an Xvfb the
 # tests start themselves (skipped, saying why, where Xvfb is missing or cannot start): the
 # OpenGL back-end's pictures are compared with the software back-end's (backends_test.cpp).
-# AFFORD_WRITE_SCREENSHOTS=1 writes docs/images/studio/ (target
-# studio-screenshots).
+# AFFORD_WRITE_SCREENSHOTS=1 writes docs/images/studio/ (target studio-screenshots: the whole
+# suite, so a test that keeps a screenshot cannot be left out of a list).
 add_executable(afford_studio_tests studio/studio_test.cpp studio/backends_test.cpp
   studio/replay_test.cpp studio/graph_panel_test.cpp studio/command_line_test.cpp
   studio/panels_test.cpp studio/export_program_test.cpp studio/end_effector_test.cpp)
@@ -241,7 +241,7 @@ gtest_discover_tests(afford_studio_tests DISCOVERY_MODE PRE_TEST)
 add_custom_target(studio-screenshots
   COMMAND ${CMAKE_COMMAND} -E env AFFORD_WRITE_SCREENSHOTS=1
     AFFORD_SCREENSHOT_DIR=${PROJECT_SOURCE_DIR}/docs/images/studio
-    $<TARGET_FILE:afford_studio_tests> --gtest_filter=StudioTest.Opens*:StudioTest.Selecting*:StudioTest.Solve*:StudioTest.Importing*EmptyProject:StudioTest.Adding*:StudioTest.Poses*:StudioTest.AContact*:StudioTest.Diagnostics*:StudioTest.TwoRuns*:StudioTest.CollidingPairs*:StudioTest.DraggingTheGizmoArrow*:ReplayTest.TheTimelineNames*:GraphPanelTest.ZoomPan*
+    $<TARGET_FILE:afford_studio_tests>
   DEPENDS afford_studio_tests
   COMMENT "Writing docs/images/studio/*.png"
   VERBATIM)

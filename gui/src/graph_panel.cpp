@@ -14,6 +14,7 @@
 #include <QMouseEvent>
 #include <QPainterPathStroker>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QSplitter>
 #include <QTabWidget>
 #include <QTableWidget>
@@ -132,6 +133,11 @@ GraphPanel::GraphPanel(QWidget* parent) : QWidget(parent) {
   view_->setObjectName("graphView");
   view_->setRenderHint(QPainter::Antialiasing);
   view_->setDragMode(QGraphicsView::ScrollHandDrag);
+  // Which names are whole in the view changes as it pans.
+  connect(view_->horizontalScrollBar(), &QScrollBar::valueChanged, this,
+          [this] { updateLabelVisibility(); });
+  connect(view_->verticalScrollBar(), &QScrollBar::valueChanged, this,
+          [this] { updateLabelVisibility(); });
   view->onWheel = [this](double factor) { zoomBy(factor); };
   view->onClick = [this](QPoint at) {
     const TransitionIndex t = transitionNear(at);
@@ -418,7 +424,53 @@ void GraphPanel::layout() {
 
 void GraphPanel::fitGraph() {
   fitted_ = true;
-  if (!scene_->items().isEmpty()) view_->fitInView(scene_->sceneRect(), Qt::KeepAspectRatio);
+  if (scene_->items().isEmpty()) return;
+  // The grasp states' names keep their size on screen, so the scale that fits the graph's
+  // rectangle would leave the names of the outer states cut at the view's edges. Each of those
+  // names is a scene point with a fixed half-extent in pixels; the scene rectangle's corners
+  // are points of zero extent. The extent on screen at scale k, max(k·x + w) − min(k·x − w),
+  // grows with k, so the largest k that fits both axes is found by bisection.
+  struct Extent {
+    QPointF at;
+    QSizeF half;
+  };
+  std::vector<Extent> extents;
+  const QRectF rect = scene_->sceneRect();
+  for (const QPointF& corner : {rect.topLeft(), rect.bottomRight()})
+    extents.push_back({corner, QSizeF(0, 0)});
+  for (const auto& [label, rank] : stateLabels_)
+    if (rank == 0) extents.push_back({label->pos(), label->boundingRect().size() / 2});
+  const QSizeF room = QSizeF(view_->viewport()->size()) - QSizeF(4, 4);
+  auto screenBox = [&](double k) {
+    QRectF box;
+    for (const Extent& e : extents) {
+      const QRectF r(k * e.at.x() - e.half.width(), k * e.at.y() - e.half.height(),
+                     2 * e.half.width(), 2 * e.half.height());
+      box = box.isNull() ? r : box.united(r);
+    }
+    return box;
+  };
+  auto fits = [&](double k) {
+    const QRectF box = screenBox(k);
+    return box.width() <= room.width() && box.height() <= room.height();
+  };
+  double low = 1e-4, high = 8.0;
+  if (!fits(low)) {
+    high = low;  // names wider than the view: the smallest scale, the centre in view
+  } else if (fits(high)) {
+    low = high;
+  } else {
+    for (int i = 0; i < 60; ++i) {
+      const double mid = std::sqrt(low * high);
+      (fits(mid) ? low : high) = mid;
+    }
+  }
+  // The view's scrollable area takes in the names too, or a view that shows all of its scene
+  // would centre the graph's rectangle instead of what is drawn.
+  const QRectF box = screenBox(low);
+  view_->setSceneRect(QRectF(box.topLeft() / low, box.bottomRight() / low).united(rect));
+  view_->setTransform(QTransform::fromScale(low, low));
+  view_->centerOn(box.center() / low);
   updateLabelVisibility();
 }
 
@@ -437,20 +489,24 @@ void GraphPanel::updateLabelVisibility() {
   // Names keep their size on screen, so at a small zoom they would cover each other: each is
   // shown only where it overlaps no name shown before it. Grasp states come first, then
   // waypoint states, then transitions; a hidden name is still the box's or edge's tooltip.
+  // Grasp states' names are kept whole in view by the fit; the others are shown only whole,
+  // never cut at the view's edge.
   std::vector<QRectF> shown;
-  auto place = [&](QGraphicsItem* label) {
+  const QRectF viewport(QPointF(0, 0), QSizeF(view_->viewport()->size()));
+  auto place = [&](QGraphicsItem* label, bool mayBeCut) {
     const QPointF centre = view_->mapFromScene(label->pos());
     const QRectF r = label->boundingRect().translated(centre);  // pixels: it ignores zoom
     const QRectF padded = r.adjusted(-kLabelGap, -kLabelGap, kLabelGap, kLabelGap);
-    const bool free = std::none_of(shown.begin(), shown.end(),
+    const bool free = (mayBeCut || viewport.contains(r)) &&
+                      std::none_of(shown.begin(), shown.end(),
                                    [&](const QRectF& o) { return o.intersects(padded); });
     label->setVisible(free);
     if (free) shown.push_back(r);
   };
   for (const int rank : {0, 1})
     for (const auto& [label, labelRank] : stateLabels_)
-      if (labelRank == rank) place(label);
-  for (QGraphicsItem* l : transitionLabels_) place(l);
+      if (labelRank == rank) place(label, rank == 0);
+  for (QGraphicsItem* l : transitionLabels_) place(l, false);
 }
 
 TransitionIndex GraphPanel::transitionNear(QPoint position) const {

@@ -107,6 +107,13 @@ TEST_F(GraphPanelTest, NamesShownAtTheFittedZoomDoNotOverlapAndEveryGraspStateIs
       EXPECT_TRUE(names.count(QString::fromStdString(s.name))) << s.name << " is not named";
     }
   EXPECT_GT(graspStates, 1);
+  // ... and every name shown is whole inside the view, not cut at its edges.
+  const QRectF viewport(QPointF(0, 0), QSizeF(view->viewport()->size()));
+  for (const auto& [text, rect] : fitted)
+    EXPECT_TRUE(viewport.contains(rect))
+        << text.toStdString() << " at " << rect.x() << "," << rect.y() << " " << rect.width() << "x"
+        << rect.height() << " leaves the " << viewport.width() << "x" << viewport.height()
+        << " view";
   // Zoomed in, more names fit, still without overlap.
   for (int k = 0; k < 4; ++k) panel->findChild<QPushButton*>("graphZoomIn")->click();
   settle();

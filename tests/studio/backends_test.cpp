@@ -132,6 +132,7 @@ TEST_P(ViewportBackends, OpenGlAndSoftwareDrawTheSamePicture) {
   }
   ASSERT_TRUE(
       sideBySide.save(QString::fromStdString((images_ / (scene + "-side-by-side.png")).string())));
+  keepScreenshot(sideBySide, "backends-" + scene + ".png");
   std::printf("%s: %dx%d, mean |difference| %.3f levels, max %d, %.3f %% of pixels over %d\n",
               scene.c_str(), a.width(), a.height(), d.meanAbsolute, d.maxAbsolute,
               100.0 * d.fractionOver, kTolerance);

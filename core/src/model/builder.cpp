@@ -355,7 +355,9 @@ ModelBuilder& ModelBuilder::add(const std::string& prefix, const RobotDescriptio
   // Bodies and their geometry, in traversal order.
   for (const std::string& linkName : order) {
     const LinkDescription& link = *links.at(linkName);
-    const auto [joint, jointMlink] = attach.at(linkName);
+    // Not a structured binding: clang before 16 cannot capture one in the lambda below.
+    const JointIndex joint = attach.at(linkName).first;
+    const SE3 jointMlink = attach.at(linkName).second;
     const FrameIndex body = addFrame(prefix + "/" + linkName, FrameType::Body, joint, jointMlink);
     part.bodies.push_back(body);
     if (link.mass < 0.0 || !std::isfinite(link.mass))

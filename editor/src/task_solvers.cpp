@@ -11,6 +11,7 @@
 #include "afford/constraints/solver.hpp"
 #include "afford/model/configuration.hpp"
 #include "afford/model/kinematics.hpp"
+#include "afford/planning/problem_builder.hpp"
 #include "cell_access.hpp"
 
 namespace afford::editor {
@@ -155,7 +156,7 @@ PlacementResult solvePlacement(const CellDescription& cell, const PlaceRequest& 
   // pulls the centroid inside the support polygon.
   ConstraintSet set = placement(model, objectContactName, {r.support});
   lockAllBut(model, {root}, set);
-  Solver solver(built.model, set);
+  Solver solver(built.model, set, projectionOptions(cell.task));
   solver.setRightHandSideFromConfiguration(q);
   SolverData sd(solver);
   const SolverResult result = solver.solve(sd, q);
@@ -223,7 +224,7 @@ GraspResult solveGrasp(const CellDescription& cell, const GraspRequest& r) {
 
   ConstraintSet set = grasp(model, r.gripper, r.handle, /*implicit=*/true);
   lockAllBut(model, chain, set);
-  Solver solver(built.model, set);
+  Solver solver(built.model, set, projectionOptions(cell.task));
   solver.setRightHandSideFromConfiguration(built.initialConfiguration);
   SolverData sd(solver);
 

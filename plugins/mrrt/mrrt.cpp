@@ -390,7 +390,7 @@ void MRRT::Search::connectNode(int n) {
     if (tr.isLevelSet()) continue;
     const Vector qn = roadmap.node(n).q;
     const int leafN = roadmap.node(n).leaf;
-    const Solver pathSolver = graph.pathSolver(t, &qn, SolverOptions(), settings.restingObjects);
+    const Solver pathSolver = graph.pathSolver(t, &qn, std::nullopt, settings.restingObjects);
     SolverData pdata(pathSolver);
     const NeighborFilter compatible = [&](int m) {
       return roadmap.node(m).state == tr.to && (tr.to != s || roadmap.node(m).leaf == leafN);

@@ -183,5 +183,44 @@ TEST(TaskModel, BadLocksAndSettingsAreRefusedNamingTheValue) {
   EXPECT_EQ(problem->projection.maxIterations, 40);
 }
 
+// The task's Newton setting reaches every solver the graph makes, so a planner that asks the
+// graph for its solvers cannot forget it; a setting a caller gives still wins.
+TEST(TaskModel, TheProjectionSettingReachesEverySolverOfTheGraph) {
+  CellDescription cell = exampleCell("flip");
+  cell.task.errorThreshold = 3e-7;
+  cell.task.maxProjectionIterations = 17;
+  const auto problem = problemOf(cell);
+  const Graph& graph = *problem->graph;
+  auto expectTaskSetting = [](const Solver& solver, const std::string& what) {
+    EXPECT_EQ(solver.options().errorThreshold, 3e-7) << what;
+    EXPECT_EQ(solver.options().maxIterations, 17) << what;
+  };
+  EXPECT_EQ(graph.projection().errorThreshold, 3e-7);
+  for (StateIndex s = 0; s < StateIndex(graph.states().size()); ++s)
+    expectTaskSetting(graph.stateSolver(s), "state " + graph.state(s).name);
+  int levelSets = 0;
+  for (TransitionIndex t = 0; t < TransitionIndex(graph.transitions().size()); ++t) {
+    const std::string name = graph.transition(t).name;
+    expectTaskSetting(graph.pathSolver(t), "path of " + name);
+    expectTaskSetting(graph.pathSolver(t, &problem->initial, std::nullopt, RestingObjects::Locked),
+                      "locked path of " + name);
+    expectTaskSetting(graph.targetSolver(t, &problem->initial), "target of " + name);
+    if (graph.transition(t).levelSet) {
+      ++levelSets;
+      expectTaskSetting(graph.levelSetSolver(t, problem->initial, problem->initial),
+                        "level set of " + name);
+    }
+  }
+  EXPECT_GT(levelSets, 0) << "flip has level-set transitions: the test needs one";
+  SolverOptions mine;
+  mine.maxIterations = 3;
+  EXPECT_EQ(graph.pathSolver(0, nullptr, mine).options().maxIterations, 3);
+
+  // The defaults when the task says nothing.
+  const auto plain = problemOf(exampleCell("flip"));
+  EXPECT_EQ(plain->graph->projection().maxIterations, SolverOptions().maxIterations);
+  EXPECT_EQ(plain->graph->pathSolver(0).options().errorThreshold, SolverOptions().errorThreshold);
+}
+
 }  // namespace
 }  // namespace afford

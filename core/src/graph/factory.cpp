@@ -526,7 +526,8 @@ std::shared_ptr<const Graph> Factory::build() {
       throw std::invalid_argument("graph weight for '" + name +
                                   "': no transition or chain has this name");
   return std::make_shared<const Graph>(modelPtr_, std::move(states_), std::move(transitions_),
-                                       std::move(chains_), std::move(warnings_));
+                                       std::move(chains_), std::move(warnings_),
+                                       options_.projection);
 }
 
 }  // namespace

@@ -51,12 +51,13 @@ std::vector<std::string> constraintNames(const ConstraintSet& set) {
 
 Graph::Graph(std::shared_ptr<const Model> model, std::vector<State> states,
              std::vector<Transition> transitions, std::vector<WaypointChain> chains,
-             std::vector<std::string> warnings)
+             std::vector<std::string> warnings, SolverOptions projection)
     : model_(std::move(model)),
       states_(std::move(states)),
       transitions_(std::move(transitions)),
       chains_(std::move(chains)),
-      warnings_(std::move(warnings)) {
+      warnings_(std::move(warnings)),
+      projection_(projection) {
   if (!model_) throw std::invalid_argument("constraint graph: null model");
   const int ns = static_cast<int>(states_.size());
   const int nt = static_cast<int>(transitions_.size());
@@ -108,7 +109,7 @@ Graph::Graph(std::shared_ptr<const Model> model, std::vector<State> states,
   });
   for (int rank = 0; rank < ns; ++rank) states_[priority_[rank]].priority = rank;
   stateSolvers_.reserve(ns);
-  for (const State& s : states_) stateSolvers_.emplace_back(model_, s.constraints);
+  for (const State& s : states_) stateSolvers_.emplace_back(model_, s.constraints, projection_);
 }
 
 std::optional<StateIndex> Graph::findState(const std::string& name) const {
@@ -160,14 +161,18 @@ Solver solverFrom(const std::shared_ptr<const Model>& model, const ConstraintSet
 }
 }  // namespace
 
-Solver Graph::pathSolver(TransitionIndex t, const Vector* qStart, const SolverOptions& options,
+Solver Graph::pathSolver(TransitionIndex t, const Vector* qStart,
+                         const std::optional<SolverOptions>& options,
                          RestingObjects resting) const {
-  return solverFrom(model_, transitions_.at(t).pathConstraints, qStart, options, resting);
+  return solverFrom(model_, transitions_.at(t).pathConstraints, qStart,
+                    options.value_or(projection_), resting);
 }
 
-Solver Graph::targetSolver(TransitionIndex t, const Vector* qStart, const SolverOptions& options,
+Solver Graph::targetSolver(TransitionIndex t, const Vector* qStart,
+                           const std::optional<SolverOptions>& options,
                            RestingObjects resting) const {
-  return solverFrom(model_, transitions_.at(t).targetConstraints, qStart, options, resting);
+  return solverFrom(model_, transitions_.at(t).targetConstraints, qStart,
+                    options.value_or(projection_), resting);
 }
 
 std::vector<Vector> Graph::leafOf(const ConstraintSet& set, const Vector& q) const {
@@ -179,7 +184,7 @@ std::vector<Vector> Graph::leafOf(const ConstraintSet& set, const Vector& q) con
 }
 
 Solver Graph::levelSetSolver(TransitionIndex t, const Vector& qSource, const Vector& qLeaf,
-                             const SolverOptions& options) const {
+                             const std::optional<SolverOptions>& options) const {
   const Transition& tr = transitions_.at(t);
   if (!tr.levelSet)
     throw std::invalid_argument("transition '" + tr.name + "' is not a level-set transition");
@@ -188,7 +193,7 @@ Solver Graph::levelSetSolver(TransitionIndex t, const Vector& qSource, const Vec
 
 Solver Graph::levelSetSolver(TransitionIndex t, const Vector& qSource,
                              const std::vector<Vector>& targetLeafRhs,
-                             const SolverOptions& options) const {
+                             const std::optional<SolverOptions>& options) const {
   const Transition& tr = transitions_.at(t);
   if (!tr.levelSet)
     throw std::invalid_argument("transition '" + tr.name + "' is not a level-set transition");
@@ -198,7 +203,7 @@ Solver Graph::levelSetSolver(TransitionIndex t, const Vector& qSource,
                                 "': " + std::to_string(targetLeafRhs.size()) + " target rhs for " +
                                 std::to_string(leaf.size()) + " target-leaf constraints");
   Solver solver(model_, ConstraintSet::merged(tr.targetConstraints, tr.levelSet->targetLeaf),
-                options);
+                options.value_or(projection_));
   solver.setRightHandSideFromConfiguration(qSource);
   for (std::size_t i = 0; i < leaf.size(); ++i)
     solver.setRightHandSide(leaf[i]->name(), targetLeafRhs[i]);

@@ -621,7 +621,7 @@ class Diagnoser {
     ConstraintSet constraints = grasp(model_, gripper.name, handle.name, true);
     for (JointIndex j : model_.parts[object].joints)
       if (model_.joints[j].nq > 0) constraints.merge(lockedJoint(model_, model_.joints[j].name));
-    SolverOptions so;
+    SolverOptions so = problem_.projection;
     so.maxIterations = o_.reachabilityIterations;
     Solver solver(problem_.model, constraints, so);
     solver.setRightHandSideFromConfiguration(q0);

@@ -76,6 +76,24 @@ std::vector<LockedJoint> planningLocks(const Model& model, const TaskModel& task
   return out;
 }
 
+SolverOptions projectionOptions(const TaskModel& task) {
+  SolverOptions options;
+  if (task.errorThreshold) {
+    if (!(*task.errorThreshold > 0.0))
+      throw std::invalid_argument("error threshold " + number(*task.errorThreshold) +
+                                  " (must be > 0)");
+    options.errorThreshold = *task.errorThreshold;
+  }
+  if (task.maxProjectionIterations) {
+    if (*task.maxProjectionIterations < 1)
+      throw std::invalid_argument("projection iteration cap " +
+                                  std::to_string(*task.maxProjectionIterations) +
+                                  " (must be >= 1)");
+    options.maxIterations = *task.maxProjectionIterations;
+  }
+  return options;
+}
+
 std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescription& description,
                                             const ProblemOptions& options) {
   auto problem = std::make_shared<Problem>();
@@ -122,22 +140,11 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
       go.commonConstraints.merge(balanceConstraints(model, b, reference));
     }
   }
+  problem->projection = projectionOptions(task);
+  go.projection = problem->projection;
   problem->graph = buildGraph(cell.model, go);
   const Graph& graph = *problem->graph;
 
-  if (task.errorThreshold) {
-    if (!(*task.errorThreshold > 0.0))
-      throw std::invalid_argument("error threshold " + number(*task.errorThreshold) +
-                                  " (must be > 0)");
-    problem->projection.errorThreshold = *task.errorThreshold;
-  }
-  if (task.maxProjectionIterations) {
-    if (*task.maxProjectionIterations < 1)
-      throw std::invalid_argument("projection iteration cap " +
-                                  std::to_string(*task.maxProjectionIterations) +
-                                  " (must be >= 1)");
-    problem->projection.maxIterations = *task.maxProjectionIterations;
-  }
   if (!(task.projectionTolerance >= 0.0))
     throw std::invalid_argument("projection tolerance " + number(task.projectionTolerance) +
                                 " (must be >= 0)");

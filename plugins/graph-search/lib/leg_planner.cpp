@@ -78,7 +78,7 @@ LegResult LegPlanner::plan(TransitionIndex t, const Vector& a, const Vector& b,
   const Graph& graph = *problem_->graph;
   const Model& model = *problem_->model;
   const auto solver = std::make_shared<const Solver>(
-      graph.pathSolver(t, &a, SolverOptions(), settings_.restingObjects));
+      graph.pathSolver(t, &a, std::nullopt, settings_.restingObjects));
   LegResult result;
   bool certified = true;
   auto finish = [&](std::vector<Vector> samples) {

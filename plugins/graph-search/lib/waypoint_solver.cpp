@@ -204,7 +204,7 @@ std::vector<Vector> WaypointProblem::initialGuess(int attempt, std::mt19937_64& 
   // converges.
   auto project = [&](int i, const Vector& neighbour, const ConstraintSet& constraints,
                      const Vector& leaf) {
-    Solver solver(problem_->model, constraints);
+    Solver solver(problem_->model, constraints, problem_->projection);
     solver.setRightHandSideFromConfiguration(leaf);
     SolverData data(solver);
     const Vector first = guess(i, neighbour);

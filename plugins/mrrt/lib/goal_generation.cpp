@@ -27,7 +27,8 @@ std::optional<GoalConfiguration> GoalGenerator::generate(
         freeStates_[std::uniform_int_distribution<std::size_t>(0, freeStates_.size() - 1)(rng)];
     Vector q = randomConfiguration(m, rng);
     applyGoalJointValues(p, q);
-    Solver solver(p.model, ConstraintSet::merged(graph.state(s).constraints, locks_));
+    Solver solver(p.model, ConstraintSet::merged(graph.state(s).constraints, locks_),
+                  graph.projection());
     solver.setRightHandSideFromConfiguration(q);
     SolverData data(solver);
     if (!solver.solve(data, q).converged()) continue;

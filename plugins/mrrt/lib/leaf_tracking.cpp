@@ -25,7 +25,7 @@ void LeafTracker::update(TransitionIndex t, const Roadmap& roadmap) {
   const auto& leaves = roadmap.leaves();
   if (targets.groupOfLeaf.size() >= leaves.size()) return;
   const Transition& tr = graph_->transition(t);
-  const Solver condition(model_, tr.levelSet->condition);
+  const Solver condition(model_, tr.levelSet->condition, graph_->projection());
   SolverData cdata(condition);
   for (int l = static_cast<int>(targets.groupOfLeaf.size()); l < static_cast<int>(leaves.size());
        ++l) {
@@ -90,7 +90,7 @@ void LeafTracker::seedTarget(TransitionIndex t, const ContactPlacement* placemen
   }
   for (const auto& c : graph_->transition(t).targetConstraints.explicitConstraints) ik.add(c);
   ik.merge(lockedJoint(*model_, joint.name));
-  Solver solver(model_, ik);
+  Solver solver(model_, ik, graph_->projection());
   solver.setRightHandSideFromConfiguration(qNear);
   solver.setRightHandSide(joint.name, pose);
   SolverData data(solver);

@@ -198,8 +198,7 @@ std::optional<Extension> TransitionExtender::extend(const Vector& qNear, Transit
     return std::nullopt;
   }
   const Transition& tr = graph_->transition(t);
-  const Solver pathSolver =
-      graph_->pathSolver(t, &qNear, SolverOptions(), settings_.restingObjects);
+  const Solver pathSolver = graph_->pathSolver(t, &qNear, std::nullopt, settings_.restingObjects);
   bool complete = false;
   ConstrainedPath::Ptr path = projectPath(t, pathSolver, qNear, q, complete);
   if (!path) {
@@ -250,7 +249,7 @@ std::optional<Extension> TransitionExtender::extend(const Vector& qNear, Transit
 
 ConstrainedPath::Ptr TransitionExtender::connect(TransitionIndex label, const Vector& qa,
                                                  const Vector& qb) {
-  const Solver solver = graph_->pathSolver(label, &qa, SolverOptions(), settings_.restingObjects);
+  const Solver solver = graph_->pathSolver(label, &qa, std::nullopt, settings_.restingObjects);
   bool complete = false;
   ConstrainedPath::Ptr path = projectPath(label, solver, qa, qb, complete);
   ++stats_[label].tries;

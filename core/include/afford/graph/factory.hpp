@@ -54,6 +54,8 @@ struct GraphOptions {
   /// Level-set transitions for the crossed foliation (grasps with a free grasp parameter, and
   /// releases onto a support).
   bool levelSets = true;
+  /// The Newton setting of every solver the graph makes (Graph::projection).
+  SolverOptions projection;
 };
 
 /// Graph rules compiled once, to decide many (gripper, handle) pairs.

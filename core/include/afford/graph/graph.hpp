@@ -136,10 +136,13 @@ struct WaypointChain {
 class Graph {
  public:
   /// Checks indices and precomputes one Solver per state (for stateOf). Normally called by
-  /// buildGraph. Throws std::invalid_argument for inconsistent indices or duplicate names.
+  /// buildGraph. `projection` is the Newton setting of every solver the graph makes (the
+  /// problem's error threshold and iteration cap, HPP's setErrorThreshold and
+  /// setMaxIterProjection). Throws std::invalid_argument for inconsistent indices or duplicate
+  /// names.
   Graph(std::shared_ptr<const Model> model, std::vector<State> states,
         std::vector<Transition> transitions, std::vector<WaypointChain> chains,
-        std::vector<std::string> warnings = {});
+        std::vector<std::string> warnings = {}, SolverOptions projection = SolverOptions());
 
   const Model& model() const { return *model_; }
   const std::shared_ptr<const Model>& modelPtr() const { return model_; }
@@ -147,6 +150,8 @@ class Graph {
   const std::vector<Transition>& transitions() const { return transitions_; }
   const std::vector<WaypointChain>& chains() const { return chains_; }
   const State& state(StateIndex i) const { return states_.at(i); }
+  /// The Newton setting of the solvers below when a call gives none: the problem's.
+  const SolverOptions& projection() const { return projection_; }
   const Transition& transition(TransitionIndex i) const { return transitions_.at(i); }
   const WaypointChain& chain(ChainIndex i) const { return chains_.at(i); }
   /// Findings of the factory (e.g. an object with several contact annotations).
@@ -183,8 +188,10 @@ class Graph {
   /// RestingObjects::Locked (and qStart), objects resting on a support that does not move are
   /// locked at their pose in qStart instead (lockRestingObjects): the same solutions near
   /// qStart, found with six fewer unknowns per object; what planners use for motions.
+  /// Every solver factory below takes its Newton setting from `options`, or from projection()
+  /// when none is given: a planner need not pass the problem's settings on to reach them.
   Solver pathSolver(TransitionIndex t, const Vector* qStart = nullptr,
-                    const SolverOptions& options = SolverOptions(),
+                    const std::optional<SolverOptions>& options = std::nullopt,
                     RestingObjects resting = RestingObjects::Constrained) const;
   /// A solver on the transition's targetConstraints (Algorithm 6.1's extendSet), rhs from
   /// `qStart` when given: projecting onto it gives an end reachable from qStart. `resting` as
@@ -192,18 +199,18 @@ class Graph {
   /// polygon with the same placement parameter (x, y, θ are measured in a frame shared by the
   /// polygons of one link).
   Solver targetSolver(TransitionIndex t, const Vector* qStart = nullptr,
-                      const SolverOptions& options = SolverOptions(),
+                      const std::optional<SolverOptions>& options = std::nullopt,
                       RestingObjects resting = RestingObjects::Constrained) const;
   /// Level-set transitions: a solver on targetConstraints ∪ levelSet.targetLeaf, with every rhs
   /// from qSource (the source leaf) and the targetLeaf rhs from qLeaf (a reached configuration
   /// that names the target leaf). Throws std::invalid_argument when t is not a level set.
   Solver levelSetSolver(TransitionIndex t, const Vector& qSource, const Vector& qLeaf,
-                        const SolverOptions& options = SolverOptions()) const;
+                        const std::optional<SolverOptions>& options = std::nullopt) const;
   /// Same with the target leaf given as rhs values, one per levelSet.targetLeaf implicit
   /// constraint (in order, as returned by leafOf).
   Solver levelSetSolver(TransitionIndex t, const Vector& qSource,
                         const std::vector<Vector>& targetLeafRhs,
-                        const SolverOptions& options = SolverOptions()) const;
+                        const std::optional<SolverOptions>& options = std::nullopt) const;
   /// The rhs of every implicit constraint of `set` at q (the leaf of q), in order.
   std::vector<Vector> leafOf(const ConstraintSet& set, const Vector& q) const;
 
@@ -213,6 +220,7 @@ class Graph {
   std::vector<Transition> transitions_;
   std::vector<WaypointChain> chains_;
   std::vector<std::string> warnings_;
+  SolverOptions projection_;
   std::vector<std::vector<TransitionIndex>> outgoing_;
   std::vector<StateIndex> priority_;
   std::vector<Solver> stateSolvers_;

@@ -35,6 +35,11 @@ struct ProblemOptions {
 /// each grasp (time_parametrization.hpp).
 std::vector<LockedJoint> planningLocks(const Model& model, const TaskModel& task);
 
+/// The Newton setting of a problem's projections: the solver's defaults with the task's error
+/// threshold and iteration cap where it gives them (Problem::projection, Graph::projection).
+/// Throws std::invalid_argument naming the value for a threshold <= 0 or a cap < 1.
+SolverOptions projectionOptions(const TaskModel& task);
+
 /// Throws what buildCell, buildGraph and the collision model throw for bad input.
 std::shared_ptr<const Problem> buildProblem(const CellDescription& cell,
                                             const ImportOptions& importOptions = ImportOptions(),

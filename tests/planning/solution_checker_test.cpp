@@ -181,6 +181,35 @@ TEST_F(SolutionCheckerTest, AcceptsAHandMadePickAndPlace) {
   EXPECT_GT(report.samples, 100u);
 }
 
+// An optimizer's shortcut inside one motion cuts it into pieces with one label: still valid.
+// A piece cut out of a motion and labelled as the whole is not (it starts inside the motion).
+TEST_F(SolutionCheckerTest, AMotionCutIntoPiecesWithOneLabelIsOneMotion) {
+  ASSERT_EQ(good_.size(), 9u);
+  std::vector<PathPtr> cut;
+  for (const PathPtr& segment : good_) {
+    const double l = segment->length();
+    for (double a : {0.0, 0.25, 0.5})
+      cut.push_back(segment->extract(a * l, (a == 0.5 ? 1.0 : a + 0.25) * l));
+  }
+  const SolutionReport report = checkSolution(*problem_, *path(cut));
+  EXPECT_TRUE(report.valid()) << report.toString();
+  EXPECT_EQ(report.segments, 27u);
+
+  // A motion stopped half way: its last piece ends outside the target state.
+  const double l1 = good_[1]->length();
+  const std::vector<PathPtr> halfWay = {good_[0], good_[1]->extract(0.0, 0.25 * l1),
+                                        good_[1]->extract(0.25 * l1, 0.5 * l1)};
+  SolutionCheckOptions o;
+  o.checkGoal = false;
+  const SolutionReport stopped = checkSolution(*problem_, *path(halfWay), o);
+  ASSERT_EQ(stopped.count(ViolationKind::EndNotInState), 1u) << stopped.toString();
+  for (const Violation& v : stopped.violations) {
+    if (v.kind == ViolationKind::EndNotInState) {
+      EXPECT_EQ(v.segment, 2) << stopped.toString();
+    }
+  }
+}
+
 TEST_F(SolutionCheckerTest, ATeleportingObjectIsRejected) {
   // The approach starts with the box 5 cm away from where the transit left it (the path is
   // built with a loose join tolerance, as a buggy planner could).

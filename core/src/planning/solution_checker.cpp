@@ -197,7 +197,8 @@ class Checker {
     checkEnds(path);
     for (std::size_t k = 0; k < path.numSegments(); ++k) {
       const PathPtr& previous = k > 0 ? path.segment(k - 1) : nullptr;
-      checkSegment(static_cast<int>(k), *path.segment(k), previous.get());
+      const PathPtr& next = k + 1 < path.numSegments() ? path.segment(k + 1) : nullptr;
+      checkSegment(static_cast<int>(k), *path.segment(k), previous.get(), next.get());
     }
   }
 
@@ -266,7 +267,10 @@ class Checker {
     out_.add(ViolationKind::GoalNotReached, -1, path.length(), "the end is not a goal:" + why);
   }
 
-  void checkSegment(int k, const Path& segment, const Path* previous) {
+  // Consecutive segments with one label are one motion of that transition cut into pieces (an
+  // optimizer's shortcut inside it): only the first starts in the source state and only the
+  // last ends in the target state; the joins between them lie in the containing state.
+  void checkSegment(int k, const Path& segment, const Path* previous, const Path* next) {
     SegmentContext c;
     c.index = k;
     c.qStart = segment.initial();
@@ -281,6 +285,8 @@ class Checker {
     }
 
     const int t = segment.transition();
+    const bool continues = t >= 0 && previous && previous->transition() == t;
+    const bool continued = t >= 0 && next && next->transition() == t;
     if (t < 0 || t >= static_cast<int>(graph_.transitions().size())) {
       out_.add(ViolationKind::Unlabelled, k, 0.0,
                t < 0 ? "no transition label"
@@ -289,7 +295,7 @@ class Checker {
       c.transition = &graph_.transition(t);
       const Transition& tr = *c.transition;
       const std::string name = "transition '" + tr.name + "'";
-      if (!graph_.contains(tr.from, c.qStart, o_.stateTolerance))
+      if (!continues && !graph_.contains(tr.from, c.qStart, o_.stateTolerance))
         out_.add(ViolationKind::StartNotInState, k, 0.0,
                  name + ": the start is not in its source state " + stateName(tr.from));
       if (tr.containingState != tr.from &&
@@ -297,10 +303,14 @@ class Checker {
         out_.add(
             ViolationKind::StartNotInState, k, 0.0,
             name + ": the start is not in its containing state " + stateName(tr.containingState));
-      if (!graph_.contains(tr.to, qEnd, o_.stateTolerance))
+      if (continues && !graph_.contains(tr.containingState, c.qStart, o_.stateTolerance))
+        out_.add(ViolationKind::StartNotInState, k, 0.0,
+                 name + ": the start (inside the motion) is not in its containing state " +
+                     stateName(tr.containingState));
+      if (!continued && !graph_.contains(tr.to, qEnd, o_.stateTolerance))
         out_.add(ViolationKind::EndNotInState, k, segment.length(),
                  name + ": the end is not in its target state " + stateName(tr.to));
-      if (previous && previous->transition() >= 0 &&
+      if (!continues && previous && previous->transition() >= 0 &&
           previous->transition() < static_cast<int>(graph_.transitions().size())) {
         const Transition& before = graph_.transition(previous->transition());
         // States are sets of configurations: a join may pass from one state to another that
@@ -320,7 +330,7 @@ class Checker {
     }
 
     sampleSegment(c, segment);
-    if (c.transition) checkRelease(c, qEnd, segment.length());
+    if (c.transition && !continued) checkRelease(c, qEnd, segment.length());
   }
 
   void prepareGraspsAndObjects(SegmentContext& c) {

@@ -10,6 +10,11 @@
 // continuously, and replaces [t1, t2] when the new piece is valid and shorter by at least
 // `min_improvement`. Unlabelled segments (label -1) and run boundaries are never crossed, so
 // grasp and release events stay where they are.
+//
+// Before the shortcuts, manipulation steps that achieve nothing are removed (revisits.hpp): a
+// detour from a grasp state back to the same leaf of its loop transition (an object put down
+// where it was taken, taken again by the same grasp) is replaced by one direct piece of that
+// loop when one is valid, with its grasps and releases.
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +27,8 @@
 #include "afford/planning/path.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/validation.hpp"
+#include "direct_piece.hpp"
+#include "revisits.hpp"
 
 namespace afford {
 namespace {
@@ -46,6 +53,7 @@ struct ShortcutSettings {
   double chordStep = 0.05;
   int hessianSamples = 50;
   double radiusFactor = 0.9;
+  int revisitAttempts = 16;
 };
 
 const ParameterBindings<ShortcutSettings>& shortcutBindings() {
@@ -65,7 +73,10 @@ const ParameterBindings<ShortcutSettings>& shortcutBindings() {
         .integer(&S::hessianSamples, "hessian_samples", {1, 1e5},
                  "samples of the Hessian-bound estimate per transition")
         .real(&S::radiusFactor, "radius_factor", {1e-3, 1.0},
-              "continuity radius factor lambda of the progressive projector");
+              "continuity radius factor lambda of the progressive projector")
+        .integer(&S::revisitAttempts, "revisit_attempts", {0, 1e4},
+                 "pairs of configurations tried per detour that returns to a grasp state's leaf "
+                 "(grasps and releases that achieve nothing); 0 keeps every detour");
     return p;
   }();
   return b;
@@ -93,21 +104,20 @@ class ShortcutOptimizer : public Optimizer {
     const double minGain = settings.minImprovement;
     const std::int64_t iterations = settings.iterations;
 
-    ValidationModel vmodel(problem.collision);
-    ValidationData vdata(vmodel);
-    PathValidationRequest request;
-    request.tolerance = settings.validationTolerance;
-    request.chordStep = settings.chordStep;
-    // Pairs the transition keeps fixed (objects resting on their support, a held object in
-    // its gripper) are not checked.
-    const CollisionFilters filters(graph, *problem.collision);
-
-    std::vector<Run> runs = splitRuns(graph, *flat, leafTol);
-    std::mt19937_64 rng(seed);
-    std::map<int, double> hessian;  // per transition
+    DirectPieceSettings pieceSettings;
+    pieceSettings.validationTolerance = settings.validationTolerance;
+    pieceSettings.chordStep = settings.chordStep;
+    pieceSettings.hessianSamples = settings.hessianSamples;
+    pieceSettings.radiusFactor = settings.radiusFactor;
+    DirectPieces pieces(problem, pieceSettings, seed);
     StopWatch watch(stop);
+    const PathVector::Ptr direct =
+        removeRevisits(problem, flat, pieces, settings.revisitAttempts, leafTol, watch);
+    bool improved = direct != flat;
+
+    std::vector<Run> runs = splitRuns(graph, *direct, leafTol);
+    std::mt19937_64 rng(seed);
     PlannerStatus why;
-    bool improved = false;
     for (std::int64_t it = 0; it < iterations && !watch.shouldStop(it, why); ++it) {
       // A run, with probability proportional to its length.
       std::vector<double> lengths(runs.size());
@@ -124,50 +134,16 @@ class ShortcutOptimizer : public Optimizer {
 
       SolverData sdata(*run.solver);
       Vector q1, q2;
-      if (!pv->eval(t1, q1, &vdata.workspace) || !pv->eval(t2, q2, &vdata.workspace)) continue;
+      if (!pv->eval(t1, q1, &pieces.workspace()) || !pv->eval(t2, q2, &pieces.workspace()))
+        continue;
       if (run.solver->errorNorm(sdata, q1) > leafTol || run.solver->errorNorm(sdata, q2) > leafTol)
         continue;
-      auto direct = ConstrainedPath::create(run.solver, {q1, q2}, false, run.transition,
-                                            problem.distanceWeights, &vdata.workspace);
-      if (!direct) continue;
-      auto h = hessian.find(run.transition);
-      if (h == hessian.end()) {
-        std::mt19937_64 hrng(seed ^ (0x9e3779b97f4a7c15ull * (run.transition + 1)));
-        HessianBoundOptions ho;
-        ho.samples = settings.hessianSamples;
-        h = hessian.emplace(run.transition, estimateHessianBound(*run.solver, sdata, hrng, ho))
-                .first;
-      }
-      ProjectorOptions po;
-      po.hessianBound = h->second;
-      po.radiusFactor = settings.radiusFactor;
-      const CertifyResult cert = certify(*direct, sdata, po);
-      if (cert.status != ProjectionStatus::Complete || !cert.path) continue;
-      const ConstrainedPath::Ptr piece = cert.path;
-      if (distance(*problem.model, piece->end(), q2) > 1e-6) continue;
-      if (piece->length() > (t2 - t1) - minGain) continue;
-      PathValidationResult vr;
-      request.ignoredPairs = &filters.transition(run.transition);
-      if (!validatePath(vmodel, vdata, *piece, request, vr)) continue;
-
-      std::vector<PathPtr> segments;
-      if (t1 > 0) {
-        auto pre = pv->extract(0.0, t1);
-        if (!pre) continue;
-        append(segments, pre);
-      }
-      segments.push_back(piece);
-      if (t2 < pv->length()) {
-        auto post = pv->extract(t2, pv->length());
-        if (!post) continue;
-        append(segments, post);
-      }
-      try {
-        PathVector::create(segments, 1e-6);  // joins
-      } catch (const std::invalid_argument&) {
-        continue;
-      }
-      run.segments = std::move(segments);
+      const ConstrainedPath::Ptr piece =
+          pieces.connect(run.solver, run.transition, q1, q2, (t2 - t1) - minGain);
+      if (!piece) continue;
+      auto segments = splice(*pv, t1, t2, piece);
+      if (!segments) continue;
+      run.segments = std::move(*segments);
       improved = true;
     }
     if (!improved) return path;
@@ -178,14 +154,6 @@ class ShortcutOptimizer : public Optimizer {
   }
 
  private:
-  // Appends the leaf segments of p (a PathVector from extract) except zero-length ones.
-  // Flattened by the core (no dynamic_cast across the module boundary).
-  static void append(std::vector<PathPtr>& out, const PathPtr& p) {
-    const PathVector::Ptr flat = PathVector::create({p}, 1e-6)->flatten();
-    for (const PathPtr& s : flat->segments())
-      if (s->length() > 0) out.push_back(s);
-  }
-
   static std::vector<Run> splitRuns(const Graph& graph, const PathVector& flat, double tol) {
     std::vector<Run> runs;
     const int nt = static_cast<int>(graph.transitions().size());
@@ -206,7 +174,7 @@ class ShortcutOptimizer : public Optimizer {
       r.segments.push_back(seg);
       if (label >= 0 && label < nt) {
         auto solver = std::make_shared<Solver>(
-            graph.pathSolver(label, &seg->initial(), SolverOptions(), RestingObjects::Locked));
+            graph.pathSolver(label, &seg->initial(), std::nullopt, RestingObjects::Locked));
         SolverData d(*solver);
         // A segment that does not stay in its own leaf is kept as it is.
         if (solver->errorNorm(d, seg->initial()) <= tol && solver->errorNorm(d, seg->end()) <= tol)

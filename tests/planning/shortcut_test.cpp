@@ -12,6 +12,8 @@
 #include "afford/planning/path.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/problem_builder.hpp"
+#include "afford/planning/solution_checker.hpp"
+#include "afford/planning/time_parametrization.hpp"
 #include "afford/planning/validation.hpp"
 #include "grasp_ik.hpp"
 
@@ -252,6 +254,97 @@ TEST_F(ShortcutTest, ZigZagTransferGetsShorterKeepsTheGraspAndLeavesUnlabelledPi
   SolverData sd(solver);
   for (const Vector& x : samples(*a)) EXPECT_LT(solver.errorNorm(sd, x), 1e-6);
   EXPECT_EQ(a->length(), b->length());
+}
+
+// The grasp states a path stays in, in order (segment ends classified among grasp states; a
+// repeat collapsed), read independently of the optimizer.
+std::vector<StateIndex> graspStateSequence(const Graph& g, const PathVector& p) {
+  std::vector<StateIndex> out;
+  const PathVector::Ptr flat = p.flatten();
+  auto add = [&](const Vector& q) {
+    const auto s = g.stateOf(q, 1e-6, false);
+    EXPECT_TRUE(s.has_value()) << "a segment end in no grasp state";
+    if (s && (out.empty() || out.back() != *s)) out.push_back(*s);
+  };
+  add(flat->segments().front()->initial());
+  for (const PathPtr& seg : flat->segments()) add(seg->end());
+  return out;
+}
+
+// `flat` run backwards, each segment labelled with the transition that makes the same motion
+// the other way (from its `to` to its `from` in the same containing state), as a planner
+// labels the pieces it reverses.
+PathVector::Ptr reversedWithReverseLabels(const Graph& g, const PathVector& flat) {
+  std::vector<PathPtr> out;
+  const auto& ts = g.transitions();
+  for (auto it = flat.segments().rbegin(); it != flat.segments().rend(); ++it) {
+    const auto* cp = dynamic_cast<const ConstrainedPath*>(it->get());
+    EXPECT_NE(cp, nullptr) << "a segment that is not a constrained path";
+    if (!cp) return nullptr;
+    const Transition& t = g.transition((*it)->transition());
+    int reverse = -1;
+    for (int r = 0; r < int(ts.size()) && reverse < 0; ++r)
+      if (!ts[r].isLevelSet() && ts[r].from == t.to && ts[r].to == t.from &&
+          ts[r].containingState == t.containingState)
+        reverse = r;
+    EXPECT_GE(reverse, 0) << "no reverse of " << t.name;
+    if (reverse < 0) return nullptr;
+    std::vector<Vector> w(cp->waypoints().rbegin(), cp->waypoints().rend());
+    out.push_back(ConstrainedPath::create(cp->sharedSolver(), std::move(w), cp->certified(),
+                                          reverse, cp->weights()));
+  }
+  return PathVector::create(std::move(out), 1e-6);
+}
+
+// A pick-and-place solution followed by its own reverse and by itself again: the box goes to
+// the goal, comes back to where it started and goes to the goal again. The detour back is two
+// grasps and two releases that achieve nothing; the optimizer drops them, and what remains is
+// a valid solution with one grasp and one release.
+TEST_F(ShortcutTest, GraspsAndReleasesThatAchieveNothingAreRemoved) {
+  // Without level-set transitions, every motion of the graph has a reverse.
+  ProblemOptions o;
+  o.acm.samples = 300;
+  o.graph.levelSets = false;
+  const auto problem = buildProblem(exampleCell("pick-place"), ImportOptions(), o);
+  PluginRegistry planners;
+  planners.loadModule(std::filesystem::path(AFFORD_MRRT_PLUGIN_DIR) / "afford-mrrt.so");
+  auto planner = planners.createPlanner("mrrt");
+  planner->setup(problem, 7);
+  StopCondition stop;
+  stop.maxIterations = 3000;
+  stop.timeLimit = 60.0;  // a cap only: the iteration count decides
+  ASSERT_EQ(planner->solve(stop), PlannerStatus::Solved);
+  const PathVector::Ptr solution = planner->solution()->flatten();
+  const PathVector::Ptr there = optimize(*problem, solution, 1)->flatten();
+  const std::size_t steps = graspStateSequence(*problem->graph, *there).size();
+  ASSERT_GE(steps, 3u) << "a pick and place goes through a grasp state and back";
+
+  std::vector<PathPtr> detour = there->segments();
+  const PathVector::Ptr back = reversedWithReverseLabels(*problem->graph, *there);
+  ASSERT_TRUE(back);
+  detour.insert(detour.end(), back->segments().begin(), back->segments().end());
+  detour.insert(detour.end(), there->segments().begin(), there->segments().end());
+  const PathVector::Ptr long_way = PathVector::create(detour, 1e-6);
+  ASSERT_EQ(graspStateSequence(*problem->graph, *long_way).size(), 3 * steps - 2);
+  const SolutionReport longReport = checkSolution(*problem, *long_way);
+  ASSERT_TRUE(longReport.valid()) << longReport.toString();
+
+  auto opt = registry_->createOptimizer("shortcut");
+  opt->editParameters().set("iterations", std::int64_t{1});
+  const auto optimized = opt->optimize(*problem, long_way, 1, StopCondition());
+  EXPECT_EQ(graspStateSequence(*problem->graph, *optimized).size(), steps);
+  const SolutionReport report = checkSolution(*problem, *optimized);
+  EXPECT_TRUE(report.valid()) << report.toString();
+  EXPECT_LT(optimized->length(), long_way->length());
+  const Trajectory before = timeParametrize(*long_way, problem->graph.get());
+  const Trajectory after = timeParametrize(*optimized, problem->graph.get());
+  EXPECT_EQ(after.events.size(), before.events.size() / 3)
+      << "one grasp and one release of the three of each";
+
+  // revisit_attempts = 0 keeps every detour.
+  opt->editParameters().set("revisit_attempts", std::int64_t{0});
+  const auto kept = opt->optimize(*problem, long_way, 1, StopCondition());
+  EXPECT_EQ(graspStateSequence(*problem->graph, *kept).size(), 3 * steps - 2);
 }
 
 }  // namespace

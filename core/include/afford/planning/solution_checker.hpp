@@ -11,7 +11,9 @@
 ///    start is in the transition's `from` state and in its `containingState`, its end in its
 ///    `to` state (Graph::contains, stateTolerance); segment k + 1 starts where segment k ends
 ///    (configurationTolerance) and follows a transition leaving the state segment k entered
-///    (transition(k + 1).from == transition(k).to).
+///    (transition(k + 1).from == transition(k).to). Consecutive segments with one label are
+///    one motion cut into pieces: only the first starts in `from`, only the last ends in `to`
+///    (and is checked as a release), the joins between them lie in the containing state.
 ///  - Every sample (t = 0, step, 2 step, …, and the segment's end): finite with unit rotations,
 ///    within joint bounds (boundTolerance), collision-free (a fresh checkCollision query on
 ///    Problem::collision, margins included, every active pair collected) but for the tolerated

@@ -9,9 +9,11 @@ add_library(afford_storage STATIC
   src/schema.cpp
   src/run.cpp
   src/project_database.cpp
+  src/project_cell.cpp
   src/project_runs.cpp
   src/project_check.cpp
   src/column_codecs.cpp
+  src/table_codecs.cpp
   src/writer_identity.cpp
   src/replay.cpp
   src/program_export.cpp

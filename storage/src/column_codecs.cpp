@@ -1,10 +1,11 @@
 #include "column_codecs.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "schema.hpp"
-#include "sqlite.hpp"
 
 namespace afford::storage::detail {
 
@@ -28,19 +29,6 @@ PartKind partKindFromString(const std::string& text) {
   throw std::invalid_argument("part kind '" + text + "'");
 }
 
-int maskBits(const DofMask& mask) {
-  int bits = 0;
-  for (int i = 0; i < 6; ++i)
-    if (mask[i]) bits |= 1 << i;
-  return bits;
-}
-
-DofMask maskFromBits(std::int64_t bits) {
-  DofMask mask;
-  for (int i = 0; i < 6; ++i) mask[i] = (bits >> i) & 1;
-  return mask;
-}
-
 std::string jsonStrings(const std::vector<std::string>& values) {
   return nlohmann::json(values).dump();
 }
@@ -62,7 +50,6 @@ std::string encodeSamples(const std::vector<Vector>& samples) {
   return out;
 }
 
-/// Splits a flat array of doubles into `count` vectors of `width`.
 std::vector<Vector> decodeSamples(std::string_view bytes, std::size_t count, std::size_t width,
                                   const char* what) {
   const std::vector<double> flat = decodeDoubles(bytes);
@@ -74,6 +61,126 @@ std::vector<Vector> decodeSamples(std::string_view bytes, std::size_t count, std
   for (std::size_t k = 0; k < count; ++k)
     out[k] = Eigen::Map<const Vector>(flat.data() + k * width, Eigen::Index(width));
   return out;
+}
+
+void bindValue(Statement& s, std::string_view parameter, const std::string& value) {
+  s.bind(parameter, value);
+}
+void readValue(const Statement& s, std::string_view column, std::string& value) {
+  value = s.text(column);
+}
+
+void bindValue(Statement& s, std::string_view parameter, double value) {
+  s.bind(parameter, value);
+}
+void readValue(const Statement& s, std::string_view column, double& value) {
+  value = s.real(column);
+}
+
+void bindValue(Statement& s, std::string_view parameter, bool value) {
+  s.bind(parameter, std::int64_t(value ? 1 : 0));
+}
+void readValue(const Statement& s, std::string_view column, bool& value) {
+  value = s.integer(column) != 0;
+}
+
+void bindValue(Statement& s, std::string_view parameter, int value) {
+  s.bind(parameter, std::int64_t(value));
+}
+void readValue(const Statement& s, std::string_view column, int& value) {
+  value = int(std::clamp<std::int64_t>(s.integer(column), std::numeric_limits<int>::min(),
+                                       std::numeric_limits<int>::max()));
+}
+
+void bindValue(Statement& s, std::string_view parameter, std::int64_t value) {
+  s.bind(parameter, value);
+}
+void readValue(const Statement& s, std::string_view column, std::int64_t& value) {
+  value = s.integer(column);
+}
+
+void bindValue(Statement& s, std::string_view parameter, std::uint64_t value) {
+  s.bind(parameter, std::int64_t(value));
+}
+void readValue(const Statement& s, std::string_view column, std::uint64_t& value) {
+  value = std::uint64_t(s.integer(column));
+}
+
+void bindValue(Statement& s, std::string_view parameter, const std::vector<std::string>& value) {
+  s.bind(parameter, jsonStrings(value));
+}
+void readValue(const Statement& s, std::string_view column, std::vector<std::string>& value) {
+  value = stringsFromJson(s.text(column));
+}
+
+void bindValue(Statement& s, std::string_view parameter, const std::vector<double>& value) {
+  const std::string bytes = encodeDoubles(value);
+  s.bind(parameter, BlobView{bytes});
+}
+void readValue(const Statement& s, std::string_view column, std::vector<double>& value) {
+  value = decodeDoubles(s.blob(column));
+}
+
+void bindValue(Statement& s, std::string_view parameter, const std::vector<int>& value) {
+  const std::string bytes = encodeInt32s(value);
+  s.bind(parameter, BlobView{bytes});
+}
+void readValue(const Statement& s, std::string_view column, std::vector<int>& value) {
+  value = decodeInt32s(s.blob(column));
+}
+
+void bindValue(Statement& s, std::string_view parameter, const SE3& value) {
+  const std::string bytes = encodePose(value);
+  s.bind(parameter, BlobView{bytes});
+}
+void readValue(const Statement& s, std::string_view column, SE3& value) {
+  value = decodePose(s.blob(column));
+}
+
+void bindValue(Statement& s, std::string_view parameter, const Vector3& value) {
+  const std::string bytes = encodeVector3(value);
+  s.bind(parameter, BlobView{bytes});
+}
+void readValue(const Statement& s, std::string_view column, Vector3& value) {
+  value = decodeVector3(s.blob(column));
+}
+
+void bindValue(Statement& s, std::string_view parameter, PartKind value) {
+  s.bind(parameter, toString(value));
+}
+void readValue(const Statement& s, std::string_view column, PartKind& value) {
+  value = partKindFromString(s.text(column));
+}
+
+void bindValue(Statement& s, std::string_view parameter, JointType value) {
+  s.bind(parameter, toString(value));
+}
+void readValue(const Statement& s, std::string_view column, JointType& value) {
+  value = jointTypeFromString(s.text(column));
+}
+
+void bindValue(Statement& s, std::string_view parameter, RunStatus value) {
+  s.bind(parameter, toString(value));
+}
+void readValue(const Statement& s, std::string_view column, RunStatus& value) {
+  const std::string text = s.text(column);
+  const auto status = runStatusFromString(text);
+  if (!status) throw std::invalid_argument("status '" + text + "'");
+  value = *status;
+}
+
+void bindValue(Statement& s, std::string_view parameter, GripperEvent::Kind value) {
+  s.bind(parameter, toString(value));
+}
+void readValue(const Statement& s, std::string_view column, GripperEvent::Kind& value) {
+  value = s.text(column) == "open" ? GripperEvent::Kind::Open : GripperEvent::Kind::Close;
+}
+
+void bindValue(Statement& s, std::string_view parameter, const Bytes& value) {
+  s.bind(parameter, BlobView{value.bytes});
+}
+void readValue(const Statement& s, std::string_view column, Bytes& value) {
+  value.bytes = s.blob(column);
 }
 
 }  // namespace afford::storage::detail

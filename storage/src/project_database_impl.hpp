@@ -1,7 +1,8 @@
 /// @file project_database_impl.hpp
 /// ProjectDatabase's state (one SQLite connection and what was learnt opening it), shared by
-/// the files that implement ProjectDatabase: project_database.cpp (opening, migrations, cell,
-/// task, settings, command log), project_runs.cpp (runs and exports) and project_check.cpp.
+/// the files that implement ProjectDatabase: project_database.cpp (opening, migrations,
+/// settings, command log), project_cell.cpp (cell and task), project_runs.cpp (runs and
+/// exports) and project_check.cpp.
 #pragma once
 
 #include <filesystem>
@@ -40,12 +41,12 @@ struct ProjectDatabase::Impl {
   }
   std::int64_t pragmaInteger(const char* pragma) {
     Statement s(connection, std::string("PRAGMA ") + pragma, "reading the header");
-    return s.step() ? s.integer(0) : 0;
+    return s.step() ? s.integer(pragma) : 0;
   }
   bool hasTable(const std::string& table) {
-    Statement s(connection, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?",
+    Statement s(connection, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = :name",
                 "reading the schema");
-    s.bind(1, table);
+    s.bind(":name", table);
     return s.step();
   }
   void setConnectionPragmas() {

@@ -36,18 +36,10 @@ bool replaceContent(const std::string& source, const std::string& target) {
   detail::Connection from(source, SQLITE_OPEN_READONLY, kReplaceBusyTimeoutMs);
   // Reading the header recovers or checkpoints the target's journal as its own, and tells a
   // file that is no database.
-  const int probe =
-      sqlite3_exec(to.handle(), "SELECT count(*) FROM sqlite_schema", nullptr, nullptr, nullptr);
+  const int probe = to.tryExecute("SELECT count(*) FROM sqlite_schema");
   if ((probe & 0xff) == SQLITE_NOTADB || (probe & 0xff) == SQLITE_CORRUPT) return false;
   to.check(probe, "reading the project to replace");
-  sqlite3_backup* backup = sqlite3_backup_init(to.handle(), "main", from.handle(), "main");
-  if (!backup) throw to.error(sqlite3_extended_errcode(to.handle()), "replacing the project");
-  int rc = SQLITE_OK;
-  do {
-    rc = sqlite3_backup_step(backup, -1);
-    if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED) sqlite3_sleep(20);
-  } while (rc == SQLITE_BUSY || rc == SQLITE_LOCKED);
-  sqlite3_backup_finish(backup);
+  const int rc = to.backupFrom(from);
   if (rc == SQLITE_DONE) return true;
   // A page size the target's WAL mode cannot change, or a damaged target.
   if ((rc & 0xff) == SQLITE_READONLY || (rc & 0xff) == SQLITE_CORRUPT ||

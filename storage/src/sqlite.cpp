@@ -1,6 +1,7 @@
 #include "sqlite.hpp"
 
 #include <cassert>
+#include <stdexcept>
 
 namespace afford::storage::detail {
 
@@ -56,15 +57,53 @@ void Connection::check(int rc, std::string_view context) const {
 }
 
 void Connection::execute(std::string_view sql, std::string_view context) {
+  check(tryExecute(sql), context);
+}
+
+int Connection::tryExecute(std::string_view sql) {
   const std::string text(sql);
-  check(sqlite3_exec(db_, text.c_str(), nullptr, nullptr, nullptr), context);
+  return sqlite3_exec(db_, text.c_str(), nullptr, nullptr, nullptr);
+}
+
+bool Connection::inTransaction() const {
+  return sqlite3_get_autocommit(db_) == 0;
+}
+
+int Connection::backupFrom(const Connection& source) {
+  sqlite3_backup* backup = sqlite3_backup_init(db_, "main", source.db_, "main");
+  if (!backup) return sqlite3_extended_errcode(db_);
+  int rc = SQLITE_OK;
+  do {
+    rc = sqlite3_backup_step(backup, -1);
+    if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED) sqlite3_sleep(20);
+  } while (rc == SQLITE_BUSY || rc == SQLITE_LOCKED);
+  sqlite3_backup_finish(backup);
+  return rc;
 }
 
 Statement::Statement(Connection& connection, std::string_view sql, std::string_view context)
     : connection_(connection), context_(context) {
   const int rc =
-      sqlite3_prepare_v2(connection_.handle(), sql.data(), int(sql.size()), &statement_, nullptr);
+      sqlite3_prepare_v2(connection_.db_, sql.data(), int(sql.size()), &statement_, nullptr);
   connection_.check(rc, context_);
+  const int count = sqlite3_column_count(statement_);
+  columnNames_.reserve(std::size_t(count));
+  for (int k = 0; k < count; ++k) columnNames_.emplace_back(sqlite3_column_name(statement_, k));
+}
+
+int Statement::parameterIndex(std::string_view name) const {
+  const int index = sqlite3_bind_parameter_index(statement_, std::string(name).c_str());
+  if (index == 0)
+    throw std::logic_error("no parameter '" + std::string(name) + "' in \"" +
+                           sqlite3_sql(statement_) + "\"");
+  return index;
+}
+
+int Statement::columnIndex(std::string_view name) const {
+  for (std::size_t k = 0; k < columnNames_.size(); ++k)
+    if (columnNames_[k] == name) return int(k);
+  throw std::logic_error("no result column '" + std::string(name) + "' in \"" +
+                         sqlite3_sql(statement_) + "\"");
 }
 
 Statement::~Statement() {
@@ -113,7 +152,7 @@ void Statement::run() {
 }
 
 std::int64_t Statement::lastInsertId() const {
-  return sqlite3_last_insert_rowid(connection_.handle());
+  return sqlite3_last_insert_rowid(connection_.db_);
 }
 
 void Statement::reset() {
@@ -121,30 +160,30 @@ void Statement::reset() {
   sqlite3_clear_bindings(statement_);
 }
 
-bool Statement::isNull(int column) const {
-  return sqlite3_column_type(statement_, column) == SQLITE_NULL;
+bool Statement::isNull(std::string_view name) const {
+  return sqlite3_column_type(statement_, columnIndex(name)) == SQLITE_NULL;
 }
-std::int64_t Statement::integer(int column) const {
-  return sqlite3_column_int64(statement_, column);
+std::int64_t Statement::integer(std::string_view name) const {
+  return sqlite3_column_int64(statement_, columnIndex(name));
 }
-double Statement::real(int column) const {
-  return sqlite3_column_double(statement_, column);
+double Statement::real(std::string_view name) const {
+  return sqlite3_column_double(statement_, columnIndex(name));
 }
-std::string Statement::text(int column) const {
+std::string Statement::text(std::string_view name) const {
+  const int column = columnIndex(name);
   const auto* p = sqlite3_column_text(statement_, column);
   const int n = sqlite3_column_bytes(statement_, column);
   return p ? std::string(reinterpret_cast<const char*>(p), std::size_t(n)) : std::string();
 }
-std::string Statement::blob(int column) const {
+std::string Statement::blob(std::string_view name) const {
+  const int column = columnIndex(name);
   const void* p = sqlite3_column_blob(statement_, column);
   const int n = sqlite3_column_bytes(statement_, column);
   return p ? std::string(static_cast<const char*>(p), std::size_t(n)) : std::string();
 }
 
 WriteTransaction::WriteTransaction(Connection& connection, std::string_view context)
-    : connection_(connection),
-      context_(context),
-      nested_(sqlite3_get_autocommit(connection.handle()) == 0) {
+    : connection_(connection), context_(context), nested_(connection.inTransaction()) {
   // Inside an outer transaction (ProjectDatabase::writeLocked) the lock is already held: a
   // savepoint lets this part fail alone while the outer one decides.
   connection_.execute(nested_ ? "SAVEPOINT afford_write" : "BEGIN IMMEDIATE", context_);
@@ -152,9 +191,7 @@ WriteTransaction::WriteTransaction(Connection& connection, std::string_view cont
 
 WriteTransaction::~WriteTransaction() {
   if (!open_) return;
-  sqlite3_exec(connection_.handle(),
-               nested_ ? "ROLLBACK TO afford_write; RELEASE afford_write" : "ROLLBACK", nullptr,
-               nullptr, nullptr);
+  connection_.tryExecute(nested_ ? "ROLLBACK TO afford_write; RELEASE afford_write" : "ROLLBACK");
 }
 
 void WriteTransaction::commit() {
@@ -164,12 +201,12 @@ void WriteTransaction::commit() {
 }
 
 ReadTransaction::ReadTransaction(Connection& connection, std::string_view context)
-    : connection_(connection), nested_(sqlite3_get_autocommit(connection.handle()) == 0) {
+    : connection_(connection), nested_(connection.inTransaction()) {
   if (!nested_) connection_.execute("BEGIN", context);
 }
 
 ReadTransaction::~ReadTransaction() {
-  if (!nested_) sqlite3_exec(connection_.handle(), "COMMIT", nullptr, nullptr, nullptr);
+  if (!nested_) connection_.tryExecute("COMMIT");
 }
 
 }  // namespace afford::storage::detail

@@ -1,6 +1,7 @@
 // A thin RAII layer over the SQLite C API for the project database: a connection that turns
-// every SQLite error into a StorageError naming the file, prepared statements, and write
-// transactions that roll back unless committed. Private to afford::storage.
+// every SQLite error into a StorageError naming the file, prepared statements whose results
+// are read by column name, and write transactions that roll back unless committed. The raw
+// sqlite3 handles stay inside this layer. Private to afford::storage.
 #pragma once
 
 #include <sqlite3.h>
@@ -9,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "afford/storage/storage_error.hpp"
 
@@ -29,18 +31,28 @@ class Connection {
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
 
-  sqlite3* handle() const { return db_; }
   const std::string& path() const { return path_; }
   int busyTimeoutMs() const { return busyTimeoutMs_; }
 
   /// Runs one or more statements without results.
   void execute(std::string_view sql, std::string_view context);
+  /// Runs `sql` as execute() does but returns SQLite's result code instead of throwing: for
+  /// steps whose failure is an expected outcome (a lock another writer holds, a file that is
+  /// no database).
+  int tryExecute(std::string_view sql);
+  /// Whether a transaction is open on this connection (SQLite's autocommit mode is off).
+  bool inTransaction() const;
+  /// Copies every page of `source` into this connection's main database (SQLite's online
+  /// backup), waiting while either side is busy or locked. Returns the final result code:
+  /// SQLITE_DONE when the copy is complete.
+  int backupFrom(const Connection& source);
   /// Throws the StorageError matching `rc` unless it is SQLITE_OK, SQLITE_ROW or SQLITE_DONE.
   void check(int rc, std::string_view context) const;
   /// The StorageError for result code `rc`.
   StorageError error(int rc, std::string_view context) const;
 
  private:
+  friend class Statement;
   std::string path_;
   sqlite3* db_ = nullptr;
   int busyTimeoutMs_;
@@ -75,6 +87,13 @@ class Statement {
     (bind(++index, args), ...);
     return *this;
   }
+  /// Binds the named parameter `name` (":column"). Precondition: the SQL has it
+  /// (std::logic_error naming it and the statement otherwise).
+  template <typename T>
+  Statement& bind(std::string_view name, const T& value) {
+    return bind(parameterIndex(name), value);
+  }
+  Statement& bindNull(std::string_view name) { return bindNull(parameterIndex(name)); }
 
   /// Steps once: true when a row is available.
   bool step();
@@ -84,16 +103,29 @@ class Statement {
   /// The rowid of the row the last INSERT on this statement's connection added.
   std::int64_t lastInsertId() const;
 
-  bool isNull(int column) const;
-  std::int64_t integer(int column) const;
-  double real(int column) const;
-  std::string text(int column) const;
-  std::string blob(int column) const;
+  // Results are read by the name of the result column (the table's column name, or the alias
+  // given with AS), never by position, so that a reader cannot drift from the column list it
+  // selected. Precondition: the statement selects `column` (std::logic_error otherwise).
+  bool isNull(std::string_view column) const;
+  std::int64_t integer(std::string_view column) const;
+  double real(std::string_view column) const;
+  std::string text(std::string_view column) const;
+  std::string blob(std::string_view column) const;
+  // A literal 0 would otherwise convert to a null string_view.
+  bool isNull(int) const = delete;
+  std::int64_t integer(int) const = delete;
+  double real(int) const = delete;
+  std::string text(int) const = delete;
+  std::string blob(int) const = delete;
 
  private:
+  int parameterIndex(std::string_view name) const;
+  int columnIndex(std::string_view name) const;
+
   Connection& connection_;
   sqlite3_stmt* statement_ = nullptr;
   std::string context_;
+  std::vector<std::string> columnNames_;
 };
 
 /// BEGIN IMMEDIATE (the write lock is taken at once, waiting up to the busy timeout), rolled

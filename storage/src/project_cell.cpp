@@ -1,6 +1,12 @@
 // ProjectDatabase: the cell (parts with their sources, meshes and annotations, joint values,
 // graph rules and weights) and the task model, written and read through the table codecs.
+#include <atomic>
+#include <optional>
+#include <set>
+
+#include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/model/finger_joints.hpp"
 #include "afford/storage/cell_hash.hpp"
 #include "afford/storage/sha256.hpp"
 #include "cell_validation.hpp"
@@ -9,28 +15,94 @@
 
 namespace afford::storage {
 
-void ProjectDatabase::Impl::writePart(const CellPart& part, int position) {
+namespace {
+
+std::atomic<std::size_t> storedUrdfParses{0};
+
+/// A part's URDF parsed as buildCell parses it on another machine: meshes from the embedded
+/// bytes only, never from the file system (a collision mesh whose bytes are missing throws).
+RobotDescription parseStoredUrdf(const CellPart& part) {
+  ++storedUrdfParses;
+  ImportOptions options;
+  options.useRosPackagePath = false;
+  options.loadVisualMeshes = false;
+  options.embeddedMeshes = &part.source.meshes;
+  return parseUrdfString(part.source.urdf, part.source.urdfName, part.source.baseDirectory,
+                         options);
+}
+
+/// annotationsOf(part), taking the kinematic tree the finger joints are derived from from
+/// `robot` (called only then) instead of parsing the URDF again.
+template <typename Robot>
+PartAnnotations annotationsToStore(const CellPart& part, Robot robot) {
+  if (part.annotations) return *part.annotations;
+  PartAnnotations out;
+  if (part.source.srdf.empty()) return out;
+  SemanticDescription s = parseSrdfString(part.source.srdf, part.source.srdfName);
+  if (part.kind == PartKind::Robot && !s.grippers.empty()) completeFingerJoints(robot(), s);
+  out.grippers = std::move(s.grippers);
+  out.handles = std::move(s.handles);
+  out.contacts = std::move(s.contacts);
+  return out;
+}
+
+/// What the check of a part's URDF depends on: its text and its mesh bytes by URI (hashes).
+std::string sourceKey(const std::string& urdf, const std::map<std::string, std::string>& hashes) {
+  std::string key = urdf;
+  for (const auto& [uri, hash] : hashes) key += '\n' + uri + '\n' + hash;
+  return key;
+}
+
+}  // namespace
+
+std::size_t detail::storedUrdfParseCount() {
+  return storedUrdfParses.load();
+}
+
+std::set<std::string> ProjectDatabase::Impl::checkedSources() {
+  const char* context = "reading the stored parts";
+  std::set<std::string> out;
+  Statement parts(connection, "SELECT id, urdf FROM parts", context);
+  Statement meshes(connection,
+                   kPartMeshColumns.selectFrom("part_meshes", "WHERE part_id = :part_id"), context);
+  while (parts.step()) {
+    std::map<std::string, std::string> hashes;
+    meshes.bind(":part_id", parts.integer("id"));
+    while (meshes.step()) {
+      const PartMesh m = kPartMeshColumns.read(meshes);
+      hashes[m.uri] = m.hash;
+    }
+    meshes.reset();
+    out.insert(sourceKey(parts.text("urdf"), hashes));
+  }
+  return out;
+}
+
+void ProjectDatabase::Impl::writePart(const CellPart& part, int position,
+                                      const std::set<std::string>& checked) {
   const std::string who = "part '" + part.prefix + "' (" + part.source.urdfName + ")";
-  // Every collision mesh must come from the embedded bytes: parse the URDF as buildCell will on
-  // another machine, never looking at the file system.
+  std::map<std::string, std::string> hashes;
+  for (const auto& [uri, bytes] : part.source.meshes) hashes[uri] = sha256Hex(bytes);
+  // Every collision mesh must come from the embedded bytes. Sources stored before were
+  // checked then, and the check depends on nothing else: their URDF is parsed only when the
+  // SRDF's grippers need the kinematic tree for their finger joints.
+  std::optional<RobotDescription> robot;
+  auto parsed = [&]() -> const RobotDescription& {
+    if (!robot) robot = parseStoredUrdf(part);
+    return *robot;
+  };
+  PartAnnotations annotations;
   try {
-    ImportOptions check;
-    check.useRosPackagePath = false;
-    check.loadVisualMeshes = false;
-    check.embeddedMeshes = &part.source.meshes;
-    parseUrdfString(part.source.urdf, part.source.urdfName, part.source.baseDirectory, check);
+    if (!checked.count(sourceKey(part.source.urdf, hashes))) parsed();
   } catch (const std::exception& e) {
     throw StorageError(path.string(), "cannot store " + who + ": " + e.what() +
                                           " (meshes must be embedded: call embedMeshes)");
   }
-  PartAnnotations annotations;
   try {
-    annotations = annotationsOf(part);
+    annotations = annotationsToStore(part, parsed);
   } catch (const std::exception& e) {
     throw StorageError(path.string(), "cannot store " + who + ": " + e.what());
   }
-  std::map<std::string, std::string> hashes;
-  for (const auto& [uri, bytes] : part.source.meshes) hashes[uri] = sha256Hex(bytes);
   const std::string context = "storing " + who;
   std::int64_t partId = 0;
   {
@@ -291,6 +363,7 @@ TaskModel ProjectDatabase::Impl::readTask() {
 
 void ProjectDatabase::Impl::writeCell(const CellDescription& cell) {
   const char* context = "saving the cell";
+  const std::set<std::string> checked = checkedSources();
   connection.execute("DELETE FROM parts; DELETE FROM joint_values; DELETE FROM graph_rules;",
                      context);
   {
@@ -301,7 +374,7 @@ void ProjectDatabase::Impl::writeCell(const CellDescription& cell) {
     kCellColumns.bind(s, cell);
     s.run();
   }
-  for (std::size_t k = 0; k < cell.parts.size(); ++k) writePart(cell.parts[k], int(k));
+  for (std::size_t k = 0; k < cell.parts.size(); ++k) writePart(cell.parts[k], int(k), checked);
   {
     Statement s(connection, kJointValueColumns.insertInto("joint_values", {"role"}), context);
     for (const auto& [role, values] :

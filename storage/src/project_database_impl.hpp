@@ -5,7 +5,9 @@
 /// exports) and project_check.cpp.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include "afford/storage/project_database.hpp"
@@ -15,6 +17,12 @@
 #include "writer_identity.hpp"
 
 namespace afford::storage {
+
+namespace detail {
+/// How many times saving has parsed a part's URDF (with its embedded meshes) in this process:
+/// what the tests count to show a save parses each part's sources at most once.
+std::size_t storedUrdfParseCount();
+}  // namespace detail
 
 // The files implementing ProjectDatabase use storage's private helpers unqualified.
 using detail::BlobView;
@@ -65,7 +73,11 @@ struct ProjectDatabase::Impl {
   /// Deletes mesh bytes that neither a part nor (schema 8) the command log refers to.
   void dropUnreferencedMeshes(const std::string& context);
   TaskModel readTask();
-  void writePart(const CellPart& part, int position);
+  /// The URDF text and mesh bytes of every stored part: they were checked when stored.
+  std::set<std::string> checkedSources();
+  /// Stores the part at `position`; its URDF is parsed (once) unless its sources are in
+  /// `checked` and its annotations do not need the kinematic tree.
+  void writePart(const CellPart& part, int position, const std::set<std::string>& checked);
   void writeSettings(const SolveSettings& settings);
 };
 

@@ -1,6 +1,7 @@
 // Cells in the project file: every built-in example round-trips field by field and builds the
 // same problem; meshes are stored once by content and reloaded cells build without the files;
-// a save that fails half-way leaves the file as it was; saving the cell leaves runs alone.
+// a save that fails half-way leaves the file as it was; saving the cell leaves runs alone;
+// saving parses each part's URDF at most once, and not at all when it was stored before.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "afford/io/urdf.hpp"
 #include "afford/planning/problem_builder.hpp"
 #include "afford/storage/cell_hash.hpp"
+#include "project_database_impl.hpp"
 #include "storage_test_support.hpp"
 
 namespace afford::storage {
@@ -188,6 +190,56 @@ TEST(StorageCell, SavingTheCellLeavesRunsAndSettingsAlone) {
   SolveSettings bad;
   bad.threads = 0;
   EXPECT_THROW(db.saveSettings(bad), std::invalid_argument);
+}
+
+/// The URDF parses saving `cell` takes.
+std::size_t parsesSaving(ProjectDatabase& db, const CellDescription& cell) {
+  const std::size_t before = detail::storedUrdfParseCount();
+  db.saveCell(cell);
+  return detail::storedUrdfParseCount() - before;
+}
+
+TEST(StorageCell, SavingParsesEachPartsUrdfAtMostOnce) {
+  TempFolder dir;
+  auto db = ProjectDatabase::create(dir / "parses.afford");
+  const CellDescription cell = exampleCell("pick-place");
+  // The arm's grippers come from its SRDF with finger joints derived from its kinematic tree:
+  // that tree and the check of its sources are one parse, not two.
+  std::size_t derived = 0;
+  for (const CellPart& part : cell.parts)
+    if (part.kind == PartKind::Robot && !part.annotations && !annotationsOf(part).grippers.empty())
+      ++derived;
+  ASSERT_GT(derived, 0u);
+  EXPECT_EQ(parsesSaving(db, cell), cell.parts.size());
+  const CellDescription loaded = db.loadCell();
+  test::expectSameCell(cell, loaded);
+  EXPECT_EQ(cellHash(loaded), cellHash(cell));
+  // Loaded parts carry their annotations and their sources are stored: nothing to parse.
+  EXPECT_EQ(parsesSaving(db, loaded), 0u);
+  test::expectSameCell(cell, db.loadCell());
+  // As built again, only the parts whose finger joints need the tree are parsed.
+  EXPECT_EQ(parsesSaving(db, cell), derived);
+  test::expectSameCell(cell, db.loadCell());
+}
+
+TEST(StorageCell, SourcesChangedSinceTheyWereStoredAreCheckedAgain) {
+  TempFolder dir;
+  auto db = ProjectDatabase::create(dir / "changed.afford");
+  const CellDescription cell = meshCell(dir);
+  EXPECT_EQ(parsesSaving(db, cell), 2u);
+  EXPECT_EQ(parsesSaving(db, cell), 0u);
+  // The same URDF with other mesh bytes, then another URDF with the same bytes: each is
+  // parsed again, and refused when its collision mesh does not load.
+  CellDescription otherBytes = cell;
+  otherBytes.parts[1].source.meshes.begin()->second = "not an STL file";
+  EXPECT_THROW(db.saveCell(otherBytes), StorageError);
+  CellDescription otherUrdf = cell;
+  otherUrdf.parts[1].source.urdf = test::meshUrdf("right", "elsewhere.stl");
+  EXPECT_THROW(db.saveCell(otherUrdf), StorageError);
+  CellDescription renamedRobot = cell;
+  renamedRobot.parts[1].source.urdf = test::meshUrdf("right-renamed", "cube.stl");
+  EXPECT_EQ(parsesSaving(db, renamedRobot), 1u);
+  test::expectSameCell(renamedRobot, db.loadCell());
 }
 
 }  // namespace

@@ -117,9 +117,12 @@ class ProjectDatabase {
   /// Mesh bytes are stored once per SHA-256, shared by every part and by earlier cells; bytes
   /// no part refers to any more are deleted. Annotations are stored as rows: annotationsOf
   /// the part (its own when set, else its SRDF's), so they load back set and equivalent.
-  /// Throws StorageError naming the part when its meshes are not embedded, its URDF or SRDF
-  /// cannot be parsed, or its prefix repeats another's; the file then holds exactly what it
-  /// held before.
+  /// Each part's URDF is parsed at most once (the check, whose kinematic tree also gives the
+  /// finger joints of grippers from its SRDF), and not at all when its URDF text and mesh
+  /// bytes are those of a part already stored (they were checked then) and its annotations do
+  /// not need the tree. Throws StorageError naming the part when its meshes are not embedded,
+  /// its URDF or SRDF cannot be parsed, or its prefix repeats another's; the file then holds
+  /// exactly what it held before.
   void saveCell(const CellDescription& cell);
 
   /// The stored cell. Parts come back with `annotations` always set (annotationsOf of the

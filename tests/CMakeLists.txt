@@ -193,6 +193,7 @@ add_executable(afford_storage_tests
   storage/storage_test_support.cpp
   storage/sha256_test.cpp
   storage/cell_test.cpp
+  storage/cell_hash_test.cpp
   storage/table_columns_test.cpp
   storage/runs_test.cpp
   storage/files_test.cpp

@@ -94,6 +94,87 @@ void addAnnotations(Fingerprint& f, const PartAnnotations& a) {
   }
 }
 
+void addGrasps(Fingerprint& f, const std::vector<HeldHandle>& grasps) {
+  f.integer(grasps.size());
+  for (const HeldHandle& g : grasps) {
+    f.text(g.gripper);
+    f.text(g.handle);
+  }
+}
+
+void addJointValues(Fingerprint& f, const std::map<std::string, std::vector<double>>& values) {
+  f.integer(values.size());
+  for (const auto& [joint, v] : values) {
+    f.text(joint);
+    f.numbers(v);
+  }
+}
+
+void addNames(Fingerprint& f, const std::vector<std::string>& names) {
+  f.integer(names.size());
+  for (const std::string& n : names) f.text(n);
+}
+
+// Each field of the task goes in, under its own tag, only when it differs from the default
+// task, so that the hash of a cell with the default task is the hash it had before the task
+// model existed (runs stored then stay current) and no two tasks give the same stream.
+void addTask(Fingerprint& f, const TaskModel& task) {
+  const TaskModel none;
+  if (!task.initialGrasps.empty()) {
+    f.text("initial grasps");
+    addGrasps(f, task.initialGrasps);
+  }
+  if (!task.goalGrasps.empty()) {
+    f.text("goal grasps");
+    addGrasps(f, task.goalGrasps);
+  }
+  if (!task.goalConfiguration.empty()) {
+    f.text("goal configuration");
+    addJointValues(f, task.goalConfiguration);
+  }
+  if (!task.lockedJoints.empty()) {
+    f.text("locked joints");
+    f.integer(task.lockedJoints.size());
+    for (const LockedJoint& l : task.lockedJoints) {
+      f.text(l.joint);
+      f.numbers(l.values);
+      addNames(f, l.states);
+    }
+  }
+  if (!task.stateRules.empty()) {
+    f.text("state rules");
+    f.integer(task.stateRules.size());
+    for (const StateRule& r : task.stateRules) {
+      addNames(f, r.grippers);
+      addNames(f, r.handles);
+      f.integer(r.allow);
+    }
+  }
+  if (!task.balance.empty()) {
+    f.text("balance");
+    f.integer(task.balance.size());
+    for (const BalanceConstraint& b : task.balance) {
+      f.text(b.robot);
+      f.text(b.leftFoot);
+      f.text(b.rightFoot);
+      addNames(f, b.comOf);
+      for (bool kept : b.comMask) f.integer(kept);
+    }
+  }
+  if (task.projectionTolerance != none.projectionTolerance) {
+    f.text("projection tolerance");
+    f.number(task.projectionTolerance);
+  }
+  if (task.errorThreshold) {
+    f.text("error threshold");
+    f.number(*task.errorThreshold);
+  }
+  if (task.maxProjectionIterations) {
+    f.text("projection iterations");
+    f.integer(std::uint64_t(std::int64_t(*task.maxProjectionIterations)));
+  }
+}
+
 }  // namespace
 
 std::string cellHash(const CellDescription& cell) {
@@ -116,13 +197,8 @@ std::string cellHash(const CellDescription& cell) {
     }
     addAnnotations(f, annotationsOf(part));
   }
-  for (const auto* values : {&cell.initialJointValues, &cell.goalJointValues}) {
-    f.integer(values->size());
-    for (const auto& [joint, v] : *values) {
-      f.text(joint);
-      f.numbers(v);
-    }
-  }
+  for (const auto* values : {&cell.initialJointValues, &cell.goalJointValues})
+    addJointValues(f, *values);
   f.integer(cell.graphRules.size());
   for (const GraphRule& r : cell.graphRules) {
     f.text(r.grippers);
@@ -134,6 +210,7 @@ std::string cellHash(const CellDescription& cell) {
     f.text(name);
     f.number(weight);
   }
+  addTask(f, cell.task);
   return f.hex();
 }
 

@@ -48,6 +48,11 @@ class Fingerprint {
   Sha256 sha_;
 };
 
+void addNames(Fingerprint& f, const std::vector<std::string>& names) {
+  f.integer(names.size());
+  for (const std::string& n : names) f.text(n);
+}
+
 void addAnnotations(Fingerprint& f, const PartAnnotations& a) {
   f.integer(a.grippers.size());
   for (const GripperAnnotation& g : a.grippers) {
@@ -55,8 +60,7 @@ void addAnnotations(Fingerprint& f, const PartAnnotations& a) {
     f.text(g.link);
     f.pose(g.position);
     f.number(g.clearance);
-    f.integer(g.disabledCollisionLinks.size());
-    for (const std::string& l : g.disabledCollisionLinks) f.text(l);
+    addNames(f, g.disabledCollisionLinks);
     // Only when present, so that the hashes of cells stored before fingers existed stay.
     if (!g.fingers.empty()) {
       f.text("fingers");
@@ -108,11 +112,6 @@ void addJointValues(Fingerprint& f, const std::map<std::string, std::vector<doub
     f.text(joint);
     f.numbers(v);
   }
-}
-
-void addNames(Fingerprint& f, const std::vector<std::string>& names) {
-  f.integer(names.size());
-  for (const std::string& n : names) f.text(n);
 }
 
 // Each field of the task goes in, under its own tag, only when it differs from the default

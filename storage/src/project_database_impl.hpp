@@ -1,10 +1,13 @@
 /// @file project_database_impl.hpp
 /// ProjectDatabase's state (one SQLite connection and what was learnt opening it), shared by
-/// the files that implement ProjectDatabase: project_database.cpp (opening, migrations, cell,
-/// task, settings, command log), project_runs.cpp (runs and exports) and project_check.cpp.
+/// the files that implement ProjectDatabase: project_database.cpp (opening, migrations,
+/// settings, command log), project_cell.cpp (cell and task), project_runs.cpp (runs and
+/// exports) and project_check.cpp.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include "afford/storage/project_database.hpp"
@@ -14,6 +17,12 @@
 #include "writer_identity.hpp"
 
 namespace afford::storage {
+
+namespace detail {
+/// How many times saving has parsed a part's URDF (with its embedded meshes) in this process:
+/// what the tests count to show a save parses each part's sources at most once.
+std::size_t storedUrdfParseCount();
+}  // namespace detail
 
 // The files implementing ProjectDatabase use storage's private helpers unqualified.
 using detail::BlobView;
@@ -40,12 +49,12 @@ struct ProjectDatabase::Impl {
   }
   std::int64_t pragmaInteger(const char* pragma) {
     Statement s(connection, std::string("PRAGMA ") + pragma, "reading the header");
-    return s.step() ? s.integer(0) : 0;
+    return s.step() ? s.integer(pragma) : 0;
   }
   bool hasTable(const std::string& table) {
-    Statement s(connection, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?",
+    Statement s(connection, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = :name",
                 "reading the schema");
-    s.bind(1, table);
+    s.bind(":name", table);
     return s.step();
   }
   void setConnectionPragmas() {
@@ -64,7 +73,11 @@ struct ProjectDatabase::Impl {
   /// Deletes mesh bytes that neither a part nor (schema 8) the command log refers to.
   void dropUnreferencedMeshes(const std::string& context);
   TaskModel readTask();
-  void writePart(const CellPart& part, int position);
+  /// The URDF text and mesh bytes of every stored part: they were checked when stored.
+  std::set<std::string> checkedSources();
+  /// Stores the part at `position`; its URDF is parsed (once) unless its sources are in
+  /// `checked` and its annotations do not need the kinematic tree.
+  void writePart(const CellPart& part, int position, const std::set<std::string>& checked);
   void writeSettings(const SolveSettings& settings);
 };
 

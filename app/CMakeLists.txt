@@ -1,3 +1,4 @@
+add_subdirectory(session)
 add_subdirectory(campaign)
 
 # afford — the headless command line (no Qt).
@@ -22,7 +23,7 @@ add_executable(afford
 )
 # The plugins are found beside the executable (../lib/afford/plugins).
 add_dependencies(afford ${AFFORD_PLUGINS})
-target_link_libraries(afford PRIVATE afford::core afford::storage afford::campaign afford::editor afford::render CLI11::CLI11 nlohmann_json::nlohmann_json afford::warnings)
+target_link_libraries(afford PRIVATE afford::core afford::storage afford::session afford::campaign afford::editor afford::render CLI11::CLI11 nlohmann_json::nlohmann_json afford::warnings)
 
 # afford-studio — the graphical workbench (Qt). One source, two executables that differ only in
 # the viewport back-end they link (gui/CMakeLists.txt): afford-studio draws with OpenGL and,

@@ -102,6 +102,8 @@ add_library(afford_core SHARED
   src/planning/robot_trajectory.cpp
   src/planning/program_steps.cpp
   src/planning/segment_labels.cpp
+  src/planning/trajectory_sampling.cpp
+  src/planning/outcome_explanation.cpp
 )
 add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -65,7 +65,7 @@ add_library(afford_gui STATIC
 add_library(afford::gui ALIAS afford_gui)
 set_target_properties(afford_gui PROPERTIES AUTOMOC ON)
 target_include_directories(afford_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(afford_gui PUBLIC afford::render_scene afford::editor afford::storage Qt6::Widgets
+target_link_libraries(afford_gui PUBLIC afford::render_scene afford::editor afford::session Qt6::Widgets
   PRIVATE PkgConfig::GVC afford::warnings)
 
 # Object libraries: their createViewport() must be in the executable whatever the link order.

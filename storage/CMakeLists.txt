@@ -1,6 +1,6 @@
-# afford::storage — the SQLite project database (docs/project-file.md), and what the CLI and
-# the studio both do with it: replay and export of runs, a solve stored as a run, writing a
-# new project. Links core and SQLite, never Qt.
+# afford::storage — the SQLite project database (docs/project-file.md) and what reads it back
+# for the CLI and the studio: replay and export forms of runs, writing a new project. Links
+# core and SQLite, never Qt; runs no planner or post-processor plugin (app/session does).
 find_package(SQLite3 REQUIRED)
 
 add_library(afford_storage STATIC
@@ -14,8 +14,6 @@ add_library(afford_storage STATIC
   src/column_codecs.cpp
   src/writer_identity.cpp
   src/replay.cpp
-  src/program_export.cpp
-  src/solve_run.cpp
   src/project_writer.cpp
   src/cell_hash.cpp
   src/cell_validation.cpp

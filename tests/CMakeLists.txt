@@ -101,6 +101,7 @@ add_executable(afford_planning_tests
   planning/solution_checker_test.cpp
   planning/task_model_test.cpp
   planning/segment_labels_test.cpp
+  planning/trajectory_sampling_test.cpp
 )
 target_link_libraries(afford_planning_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_planning_tests DISCOVERY_MODE PRE_TEST)
@@ -143,7 +144,7 @@ endforeach()
 add_custom_target(afford_plugin_fixtures)
 add_dependencies(afford_plugin_fixtures afford-test-straight ${_bad_plugin_targets})
 add_executable(afford_plugin_tests planning/plugin_test.cpp planning/planner_contract_test.cpp
-  planning/portfolio_test.cpp)
+  planning/portfolio_test.cpp planning/outcome_explanation_test.cpp)
 target_compile_definitions(afford_plugin_tests PRIVATE
   AFFORD_TEST_PLUGIN_DIR="${AFFORD_TEST_PLUGIN_DIR}"
   AFFORD_CRASHING_PLUGIN_DIR="${AFFORD_CRASHING_PLUGIN_DIR}"
@@ -276,7 +277,7 @@ target_compile_definitions(afford_postprocess_tests PRIVATE
   AFFORD_EXAMPLE_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-example-csv>"
   AFFORD_BUILD_PLUGIN_DIR="${AFFORD_PLUGIN_OUTPUT_DIRECTORY}"
   AFFORD_CLI="$<TARGET_FILE:afford>")
-target_link_libraries(afford_postprocess_tests PRIVATE afford::storage afford_test_support yaml-cpp
+target_link_libraries(afford_postprocess_tests PRIVATE afford::session afford_test_support yaml-cpp
   nlohmann_json::nlohmann_json GTest::gtest_main afford::warnings)
 add_dependencies(afford_postprocess_tests afford afford-example-csv ${AFFORD_PLUGINS})
 gtest_discover_tests(afford_postprocess_tests DISCOVERY_MODE PRE_TEST)

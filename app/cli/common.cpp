@@ -1,7 +1,6 @@
 #include "common.hpp"
 
 #include "afford/planning/problem_builder.hpp"
-#include "afford/storage/solve_run.hpp"
 
 #include <unistd.h>
 

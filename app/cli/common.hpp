@@ -15,6 +15,7 @@
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/problem_builder.hpp"
 #include "afford/planning/solve_settings.hpp"
+#include "afford/planning/trajectory_sampling.hpp"
 #include "afford/storage/project_database.hpp"
 #include "afford/storage/project_writer.hpp"
 #include "afford/storage/replay.hpp"
@@ -89,7 +90,6 @@ nlohmann::json parametersJson(const ParameterSet& params);
 void printParameters(std::ostream& out, const ParameterSet& params);
 
 // Shared with the studio (afford::storage): replaying and exporting runs, writing projects.
-using storage::configurationAt;
 using storage::expectSameCoordinates;
 using storage::pickRun;
 using storage::trajectoryExportOf;

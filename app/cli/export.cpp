@@ -9,10 +9,8 @@
 #include "afford/graph/export.hpp"
 #include "afford/io/scene.hpp"
 #include "afford/io/srdf_writer.hpp"
-#include "afford/planning/segment_labels.hpp"
-#include "afford/planning/trajectory_export.hpp"
-#include "afford/storage/cell_hash.hpp"
-#include "afford/storage/program_export.hpp"
+#include "afford/session/program_export.hpp"
+#include "afford/session/trajectory_files.hpp"
 #include "afford/storage/project_database.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -49,13 +47,6 @@ void closeOutput(std::ofstream& out, const std::string& path) {
   if (!out) throw std::invalid_argument("-o '" + path + "': writing failed (disk full?)");
 }
 
-// The events file beside a CSV trajectory: OUT.csv -> OUT.events.csv.
-std::string eventsPath(const std::string& output) {
-  std::filesystem::path p(output);
-  const std::string stem = p.extension() == ".csv" ? p.stem().string() : p.filename().string();
-  return (p.parent_path() / (stem + ".events.csv")).string();
-}
-
 bool isFileFormat(const std::string& format) {
   return format == "json" || format == "csv" || format == "srdf" || format == "dot";
 }
@@ -77,13 +68,13 @@ int runProgramExport(const ExportOptions& o) {
                                 (robots.empty() ? "none" : robots) + ")");
   }
   auto db = storage::ProjectDatabase::open(o.file);
-  storage::ProgramExportRequest request;
+  session::ProgramExportRequest request;
   request.run = o.run;
   request.postProcessor = o.format;
   request.robot = o.robot;
   request.parameters = o.parameters;
   request.outputDirectory = o.outputDirectory.empty() ? "." : o.outputDirectory;
-  const auto result = storage::exportProgram(db, plugins(), request);
+  const auto result = session::exportProgram(db, plugins(), request);
   std::cout << "wrote";
   for (const auto& f : result.files) std::cout << " " << f.string();
   std::cout << ": robot '" << o.robot << "' of run " << result.run << " (" << o.format
@@ -116,34 +107,24 @@ int runExport(const ExportOptions& o) {
   storage::OpenOptions ro;
   ro.readOnly = true;
   const auto db = storage::ProjectDatabase::open(o.file, ro);
-  const CellDescription cell = db.loadCell();
-  if (o.format == "json" || o.format == "csv") {
+  if (const auto format = session::trajectoryFormatFromString(o.format)) {
     const storage::RunRecord run = pickRun(db, o.run, true);
-    if (!run.cellHash.empty() && run.cellHash != storage::cellHash(cell))
-      std::cerr << "afford: warning: run " << run.id
+    const session::WrittenTrajectory w = session::writeRunTrajectory(db, run, *format, o.output);
+    if (w.solvedForAnotherCell)
+      std::cerr << "afford: warning: run " << w.run
                 << " was solved for another cell than the project's current one (edited after "
                    "the solve began); its trajectory may not fit the cell\n";
-    const TrajectoryExport data = trajectoryExportOf(run, cell.name);
-    std::ofstream out = openOutput(o.output);
-    if (o.format == "json") {
-      writeTrajectoryJson(out, data);
-      closeOutput(out, o.output);
-      std::cout << "wrote " << o.output << ": run " << run.id << ", " << data.size() << " samples, "
-                << data.duration << " s, " << data.events.size()
+    if (!w.eventsFile)
+      std::cout << "wrote " << o.output << ": run " << w.run << ", " << w.samples << " samples, "
+                << w.duration << " s, " << w.events
                 << " gripper events (schema: docs/trajectory.schema.json)\n";
-    } else {
-      writeTrajectoryCsv(out, data);
-      closeOutput(out, o.output);
-      const std::string events = eventsPath(o.output);
-      std::ofstream ev = openOutput(events);
-      // The graph the run was solved on names each event's step in plain words.
-      writeGripperEventsCsv(ev, data, eventSteps(*problemOf(cell, 0, 0)->graph, data));
-      closeOutput(ev, events);
-      std::cout << "wrote " << o.output << " (" << data.size() << " samples) and " << events << " ("
-                << data.events.size() << " gripper events): run " << run.id << "\n";
-    }
+    else
+      std::cout << "wrote " << o.output << " (" << w.samples << " samples) and "
+                << w.eventsFile->string() << " (" << w.events << " gripper events): run " << w.run
+                << "\n";
     return 0;
   }
+  const CellDescription cell = db.loadCell();
   if (o.format == "srdf") {
     std::vector<const CellPart*> candidates;
     std::string names;

@@ -7,13 +7,14 @@
 #include "afford/cell/examples.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/planning/diagnostics.hpp"
+#include "afford/planning/outcome_explanation.hpp"
 #include "afford/planning/path.hpp"
 #include "afford/planning/portfolio.hpp"
 #include "afford/planning/race.hpp"
 #include "afford/planning/segment_labels.hpp"
 #include "afford/planning/solve_pipeline.hpp"
+#include "afford/session/solve_and_store.hpp"
 #include "afford/storage/project_database.hpp"
-#include "afford/storage/solve_run.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "diagnostic_output.hpp"
@@ -279,7 +280,7 @@ int runSolve(const SolveCommandOptions& o) {
   }
 
   // A project run is recorded as running before the solve and completed atomically after
-  // (storage::solveAndStore, which the studio's Solve button uses too).
+  // (session::solveAndStore, which the studio's Solve button uses too).
   const bool store = !o.input.file.empty() && !o.noStore;
   ProgressLine line;
   CancelOnInterrupt interrupt;
@@ -291,8 +292,8 @@ int runSolve(const SolveCommandOptions& o) {
     line.update(os.str());
   };
   if (store) {
-    const auto free = storage::freeBytesBeside(o.input.file);
-    if (free && *free < storage::kLowDiskSpaceBytes)
+    const auto free = session::freeBytesBeside(o.input.file);
+    if (free && *free < session::kLowDiskSpaceBytes)
       std::cerr << "afford: warning: only " << *free / (1u << 20) << " MiB are free beside '"
                 << o.input.file
                 << "': the run may not be stored (a solution is then kept in a trajectory file "
@@ -303,7 +304,7 @@ int runSolve(const SolveCommandOptions& o) {
   try {
     if (store) {
       auto db = storage::ProjectDatabase::open(o.input.file);
-      storage::StoredSolve stored = storage::solveAndStore(db, reg, loaded.cell, problem, settings,
+      session::StoredSolve stored = session::solveAndStore(db, reg, loaded.cell, problem, settings,
                                                            &CancelOnInterrupt::flag(), progress);
       run = stored.run;
       out = std::move(stored.outcome);
@@ -328,7 +329,7 @@ int runSolve(const SolveCommandOptions& o) {
     printText(j, loaded.cell.summary);
     if (o.profile) printProfile(j);
     for (const std::string& sentence :
-         storage::explainOutcome(storage::runStatusOf(out.status), out.statistics))
+         explainOutcome(out.status, out.winningPlanner, out.statistics))
       std::cout << sentence << "\n";
     printDiagnostics(diagnostics, std::cout);
   }

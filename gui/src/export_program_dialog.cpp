@@ -15,7 +15,7 @@
 #include <QVBoxLayout>
 #include <functional>
 
-#include "afford/storage/program_export.hpp"
+#include "afford/session/program_export.hpp"
 #include "panels.hpp"
 
 namespace afford::gui {
@@ -163,7 +163,7 @@ class ExportProgramDialog : public QDialog {
   }
 
   void exportProgram() {
-    storage::ProgramExportRequest request;
+    session::ProgramExportRequest request;
     request.postProcessor = postProcessor_->currentText().toStdString();
     request.robot = robot_->currentText().toStdString();
     if (run_->currentIndex() >= 0) request.run = run_->currentData().toLongLong();
@@ -172,7 +172,7 @@ class ExportProgramDialog : public QDialog {
       if (std::string a = read(); !a.empty()) request.parameters.push_back(a);
     try {
       auto db = storage::ProjectDatabase::open(project_);
-      const auto result = storage::exportProgram(db, studioPlugins(), request);
+      const auto result = session::exportProgram(db, studioPlugins(), request);
       QStringList files;
       for (const auto& f : result.files) files << QString::fromStdString(f.string());
       status_->setText(tr("Wrote %1 (export %2 of run %3).")

@@ -1,5 +1,5 @@
 // File > Export > Program for a robot: a solved run of the saved project written as one robot's
-// controller program by a post-processor plugin (storage/program_export.hpp), with an editor
+// controller program by a post-processor plugin (session/program_export.hpp), with an editor
 // per declared parameter of the chosen post-processor (no per-post-processor code).
 #pragma once
 

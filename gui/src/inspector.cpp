@@ -22,7 +22,6 @@
 #include "afford/editor/geometry.hpp"
 #include "afford/model/kinematics.hpp"
 #include "afford/planning/problem_builder.hpp"
-#include "afford/storage/solve_run.hpp"
 #include "panels.hpp"
 
 namespace afford::gui {

@@ -246,6 +246,7 @@ class SolveWorker : public QThread {
   storage::RunId storedRun = 0;
   std::optional<PlannerStatus> status;
   PlannerStatistics statistics;
+  std::string planner;  ///< whose statistics these are (SolveOutcome::winningPlanner)
   QString error;
 
  signals:

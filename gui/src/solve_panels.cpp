@@ -21,11 +21,13 @@
 #include <cmath>
 
 #include "afford/editor/commands.hpp"
+#include "afford/planning/outcome_explanation.hpp"
 #include "afford/planning/parameters.hpp"
 #include "afford/planning/problem_builder.hpp"
 #include "afford/planning/segment_labels.hpp"
+#include "afford/planning/trajectory_sampling.hpp"
+#include "afford/session/solve_and_store.hpp"
 #include "afford/storage/replay.hpp"
-#include "afford/storage/solve_run.hpp"
 #include "panels.hpp"
 
 namespace afford::gui {
@@ -55,7 +57,7 @@ void SolveWorker::run() {
     const auto problem = buildSolveProblem(cell_, kAcmSamples, kCollisionMatrixSeed);
     auto db = storage::ProjectDatabase::open(path_);
     lastReport_.start();
-    const storage::StoredSolve stored = storage::solveAndStore(
+    const session::StoredSolve stored = session::solveAndStore(
         db, studioPlugins(), cell_, problem, settings_, &cancel, [this](const Progress& p) {
           if (lastReport_.elapsed() < 100) return;  // the GUI needs 10 updates a second at most
           lastReport_.restart();
@@ -64,6 +66,7 @@ void SolveWorker::run() {
     storedRun = stored.run;
     status = stored.outcome.status;
     statistics = stored.outcome.statistics;
+    planner = stored.outcome.winningPlanner;
   } catch (const std::exception& e) {
     error = QString::fromStdString(e.what());
   }
@@ -341,7 +344,7 @@ void SolvePanel::finished() {
                               .arg(st.pathLength, 0, 'g', 4)
                               .arg(st.optimizedLength, 0, 'g', 4)
                               .arg(st.duration, 0, 'f', 2));
-  for (const std::string& sentence : storage::explainOutcome(storage::runStatusOf(*w->status), st))
+  for (const std::string& sentence : explainOutcome(*w->status, w->planner, st))
     log_->appendPlainText(QString::fromStdString(sentence));
   if (document_) document_->notifyRunStored();
   emit solveFinished(w->storedRun, solved);
@@ -609,7 +612,8 @@ void TimelinePanel::seek(double time) {
   // People read the step; the graph's name stays at hand for developers (tooltip).
   segment_->setText(step.isEmpty() ? tr("following: ") + graphName : step);
   segment_->setToolTip(tr("graph transition: ") + graphName);
-  emit configurationAt(storage::configurationAt(*model_, *trajectory_, current_));
+  emit configurationAt(
+      afford::configurationAt(*model_, trajectory_->times, trajectory_->configurations, current_));
 }
 
 QString TimelinePanel::currentStep() const {

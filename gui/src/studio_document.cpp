@@ -5,7 +5,6 @@
 
 #include "afford/io/urdf.hpp"
 #include "afford/planning/problem_builder.hpp"
-#include "afford/storage/solve_run.hpp"
 
 namespace afford::gui {
 

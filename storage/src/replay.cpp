@@ -1,10 +1,8 @@
 #include "afford/storage/replay.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <stdexcept>
 
-#include "afford/model/configuration.hpp"
+#include "afford/planning/trajectory_sampling.hpp"
 
 namespace afford::storage {
 
@@ -36,29 +34,8 @@ void expectSameCoordinates(const Model& model, const RunTrajectory& trajectory) 
         "changed after the run); solve again to get a run of the current cell");
 }
 
-namespace {
-// Index k with times[k] <= t < times[k + 1] (the last index when t is at or past the end).
-std::size_t sampleBefore(const RunTrajectory& trajectory, double time) {
-  const auto& times = trajectory.times;
-  if (times.empty()) throw std::invalid_argument("the run's trajectory has no sample");
-  const auto it = std::upper_bound(times.begin(), times.end(), time);
-  return it == times.begin() ? 0 : static_cast<std::size_t>(it - times.begin()) - 1;
-}
-}  // namespace
-
-Vector configurationAt(const Model& model, const RunTrajectory& trajectory, double time) {
-  if (!std::isfinite(time))
-    throw std::invalid_argument("time " + std::to_string(time) + " is not a finite number");
-  const double t = std::clamp(time, 0.0, trajectory.duration);
-  const std::size_t k = sampleBefore(trajectory, t);
-  if (k + 1 >= trajectory.size()) return trajectory.configurations.back();
-  const double t0 = trajectory.times[k], t1 = trajectory.times[k + 1];
-  const double alpha = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
-  return interpolate(model, trajectory.configurations[k], trajectory.configurations[k + 1], alpha);
-}
-
 std::string transitionAt(const RunTrajectory& trajectory, double time) {
-  const std::size_t k = sampleBefore(trajectory, time);
+  const std::size_t k = sampleIndexAt(trajectory.times, time);
   const int t = trajectory.transitions.at(k);
   return t >= 0 ? trajectory.transitionNames.at(static_cast<std::size_t>(t)) : std::string();
 }

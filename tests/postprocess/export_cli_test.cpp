@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "afford/storage/program_export.hpp"
+#include "afford/session/program_export.hpp"
 #include "afford/storage/project_database.hpp"
 #include "test_support.hpp"
 

@@ -1,6 +1,6 @@
 // Programs read back (program_readers.hpp) and compared with the run they were written from:
 // pick-place and handover solved with the mrrt plugin (fixed seed, stored in a real project
-// file), every robot exported by every built-in post-processor through storage::exportProgram,
+// file), every robot exported by every built-in post-processor through session::exportProgram,
 // the joint path within the controller's rounding of the run's (within the waypoint tolerance
 // for waypoint programs), the I/O sequence equal to the one the gripper events and sync points
 // ask for, the timing of timed programs equal to the run's, and the export recorded.
@@ -21,9 +21,9 @@
 #include "afford/io/scene.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/problem_builder.hpp"
-#include "afford/storage/program_export.hpp"
+#include "afford/session/program_export.hpp"
+#include "afford/session/solve_and_store.hpp"
 #include "afford/storage/project_writer.hpp"
-#include "afford/storage/solve_run.hpp"
 #include "program_readers.hpp"
 #include "test_support.hpp"
 
@@ -199,7 +199,7 @@ class ProgramRoundTrip : public ::testing::Test {
       ex.project = folder_ / (name + ".afford");
       storage::writeProject(cell, settings, ex.project.string(), true);
       auto db = storage::ProjectDatabase::open(ex.project);
-      const auto stored = storage::solveAndStore(
+      const auto stored = session::solveAndStore(
           db, *registry_, cell, buildSolveProblem(cell, 500, settings.seed), settings);
       ex.run = db.loadRun(stored.run);
       ex.model = buildCell(db.loadCell(), ImportOptions()).model;
@@ -219,20 +219,20 @@ class ProgramRoundTrip : public ::testing::Test {
     const auto out =
         folder_ / (example + "-" + robot + "-" + format + "-" + std::to_string(counter_++));
     auto db = storage::ProjectDatabase::open(ex.project);
-    storage::ProgramExportRequest request;
+    session::ProgramExportRequest request;
     request.postProcessor = format;
     request.robot = robot;
     request.parameters = parameters;
     request.outputDirectory = out;
-    const auto result = storage::exportProgram(db, *registry_, request);
+    const auto result = session::exportProgram(db, *registry_, request);
     const RobotTrajectory reference =
-        storage::robotTrajectoryOfRun(*ex.model, ex.run, robot, "", "");
+        session::robotTrajectoryOfRun(*ex.model, ex.run, robot, "", "");
     std::vector<bool> prismatic;
     for (const ProgramJoint& j : reference.joints)
       prismatic.push_back(j.type == JointType::Prismatic);
     std::vector<ProgramFile> files;
     for (const auto& f : result.files) files.push_back({f.filename().string(), slurp(f)});
-    EXPECT_EQ(storage::programHash(files), result.outputHash);
+    EXPECT_EQ(session::programHash(files), result.outputHash);
     ReadProgram read;
     if (format == "urscript") read = test::readUrScript(files[0].content);
     if (format == "rapid") read = test::readRapid(files[0].content, prismatic);
@@ -400,9 +400,9 @@ TEST_F(ProgramRoundTrip, HandoverSynchronizesBothRobotsAtTheSharedEvents) {
   for (int k = 0; k < syncs; ++k) given += (k ? "," : "") + std::string("pass") + std::to_string(k);
   auto db = storage::ProjectDatabase::open(ex.project);
   for (const std::string& robot : names) {
-    storage::ProgramExportRequest request{
+    session::ProgramExportRequest request{
         std::nullopt, "rapid", robot, {"sync_names=" + given}, folder_ / ("named-" + robot)};
-    const auto result = storage::exportProgram(db, *registry_, request);
+    const auto result = session::exportProgram(db, *registry_, request);
     const std::string text = slurp(result.files.front());
     EXPECT_NE(text.find("WaitDI di_pass0, 1;"), std::string::npos) << text.substr(0, 2000);
     EXPECT_NE(text.find("SetDO do_pass0, 1;"), std::string::npos);
@@ -413,7 +413,7 @@ TEST_F(ProgramRoundTrip, ExtractionKeepsTheRobotsOwnChainJointsWithTheirValues) 
   const SolvedExample& ex = solved("pick-place");
   if (ex.run.status != storage::RunStatus::Solved) return;
   const Model& model = *ex.model;
-  const RobotTrajectory t = storage::robotTrajectoryOfRun(model, ex.run, "arm", "p", "c");
+  const RobotTrajectory t = session::robotTrajectoryOfRun(model, ex.run, "arm", "p", "c");
   // The six arm joints, base to tool; the finger joints are the gripper's, not axes.
   ASSERT_EQ(t.joints.size(), 6u);
   EXPECT_EQ(t.joints.front().name, "arm/shoulder_pan_joint");
@@ -426,7 +426,7 @@ TEST_F(ProgramRoundTrip, ExtractionKeepsTheRobotsOwnChainJointsWithTheirValues) 
     }
   EXPECT_EQ(t.joints[2].velocityLimit, 2.5);  // elbow_joint in common/arm.urdf
   try {
-    storage::robotTrajectoryOfRun(model, ex.run, "box", "p", "c");
+    session::robotTrajectoryOfRun(model, ex.run, "box", "p", "c");
     FAIL() << "exported an object as a robot";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("robots: arm"), std::string::npos) << e.what();
@@ -438,7 +438,7 @@ TEST_F(ProgramRoundTrip, RefusedExportsWriteNothingAndRecordNothing) {
   auto db = storage::ProjectDatabase::open(ex.project);
   const std::size_t before = db.listExports().size();
   const auto out = folder_ / "refused";
-  const std::vector<storage::ProgramExportRequest> bad = {
+  const std::vector<session::ProgramExportRequest> bad = {
       {std::nullopt, "urscript", "nobody", {}, out},
       {std::nullopt, "urscript", "arm", {"period=5"}, out},
       {std::nullopt, "urscript", "arm", {"no_such=1"}, out},
@@ -446,7 +446,7 @@ TEST_F(ProgramRoundTrip, RefusedExportsWriteNothingAndRecordNothing) {
       {std::nullopt, "joint-trajectory", "arm", {"program_name=two words"}, out},
   };
   for (const auto& request : bad)
-    EXPECT_THROW(storage::exportProgram(db, *registry_, request), std::invalid_argument)
+    EXPECT_THROW(session::exportProgram(db, *registry_, request), std::invalid_argument)
         << request.postProcessor << " " << request.robot;
   EXPECT_FALSE(std::filesystem::exists(out) && !std::filesystem::is_empty(out));
   EXPECT_EQ(db.listExports().size(), before);

@@ -18,8 +18,8 @@
 #include "afford/cell/examples.hpp"
 #include "afford/gui/main_window.hpp"
 #include "afford/planning/problem_builder.hpp"
+#include "afford/session/solve_and_store.hpp"
 #include "afford/storage/project_writer.hpp"
-#include "afford/storage/solve_run.hpp"
 
 namespace {
 
@@ -39,7 +39,7 @@ TEST(StudioExportProgram, TheDialogExportsWithTheParametersSetInIt) {
     registry.loadDefault();
     auto db = afford::storage::ProjectDatabase::open(project);
     const afford::CellDescription cell = afford::exampleCell("pick-place");
-    const auto stored = afford::storage::solveAndStore(
+    const auto stored = afford::session::solveAndStore(
         db, registry, cell, afford::buildSolveProblem(cell, 500, 3), settings);
     ASSERT_EQ(stored.outcome.status, afford::PlannerStatus::Solved);
   }

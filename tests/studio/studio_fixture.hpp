@@ -49,7 +49,7 @@
 #include "afford/gui/viewport.hpp"
 #include "afford/render/picking.hpp"
 #include "afford/storage/project_writer.hpp"
-#include "afford/storage/solve_run.hpp"
+#include "afford/session/solve_and_store.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

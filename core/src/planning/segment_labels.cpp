@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "afford/model/kinematics.hpp"
+#include "afford/planning/trajectory_sampling.hpp"
 
 namespace afford {
 namespace {
@@ -289,10 +290,7 @@ std::vector<std::string> eventSteps(const Graph& graph, const TrajectoryExport& 
 }
 
 std::size_t sampleAt(const TrajectoryExport& data, double time) {
-  if (data.times.empty()) throw std::invalid_argument("sampleAt: the trajectory has no sample");
-  if (std::isnan(time)) throw std::invalid_argument("sampleAt: the time is NaN");
-  const auto it = std::upper_bound(data.times.begin(), data.times.end(), time);
-  return it == data.times.begin() ? 0 : std::size_t(it - data.times.begin()) - 1;
+  return sampleIndexAt(data.times, time);
 }
 
 std::vector<std::string> distinctSteps(const std::vector<std::string>& labels) {

@@ -1,7 +1,9 @@
 /// @file replay.hpp
 /// Reading stored runs back for replay and export, shared by the command line (`afford
 /// render`, `afford export`) and the studio (Runs and Timeline panels): which run to use, the
-/// configuration and transition at a time of its trajectory, and its export form.
+/// transition at a time of its trajectory, and its export form. The configuration at a time is
+/// core's (planning/trajectory_sampling.hpp: configurationAt of the run's times and
+/// configurations).
 ///
 /// Thread safety: pure functions of their arguments (pickRun reads through the caller's
 /// connection, which the caller owns for the duration).
@@ -26,12 +28,8 @@ RunRecord pickRun(const ProjectDatabase& db, std::optional<RunId> id, bool needT
 /// was edited after the run).
 void expectSameCoordinates(const Model& model, const RunTrajectory& trajectory);
 
-/// The configuration at `time` (clamped to [0, duration]), interpolated on the Lie group
-/// between the samples around it. Throws std::invalid_argument for a non-finite time or a
-/// trajectory without samples. Complexity: O(log samples).
-Vector configurationAt(const Model& model, const RunTrajectory& trajectory, double time);
-
-/// The transition name of the sample at or before `time` ("" when unlabelled).
+/// The transition name of the sample at or before `time` ("" when unlabelled). Throws
+/// std::invalid_argument for a non-finite time or a trajectory without samples.
 std::string transitionAt(const RunTrajectory& trajectory, double time);
 
 /// The export form (docs/trajectory-format.md) of a run with a trajectory, with the run's

@@ -1,4 +1,4 @@
-#include "afford/storage/program_export.hpp"
+#include "afford/session/program_export.hpp"
 
 #include <unistd.h>
 
@@ -9,7 +9,9 @@
 #include "afford/storage/replay.hpp"
 #include "afford/storage/sha256.hpp"
 
-namespace afford::storage {
+namespace afford::session {
+
+using namespace storage;
 
 RobotTrajectory robotTrajectoryOfRun(const Model& model, const RunRecord& run,
                                      const std::string& robot, const std::string& project,
@@ -129,4 +131,4 @@ ProgramExportResult exportProgram(ProjectDatabase& db, const PluginRegistry& reg
   return result;
 }
 
-}  // namespace afford::storage
+}  // namespace afford::session

@@ -1,9 +1,8 @@
-/// @file solve_run.hpp
+/// @file solve_and_store.hpp
 /// One solve of a project recorded as a run, exactly as `afford solve FILE` and the studio's
 /// Solve button do it (DESIGN §4 step 5): the run is begun (status running) before planning
 /// and completed in one transaction with its status, statistics, per-transition counts and
-/// trajectory; a solve that throws is stored as failed with the message, then rethrown. Also
-/// the words that explain an unsolved run from its per-transition counts.
+/// trajectory; a solve that throws is stored as failed with the message, then rethrown.
 ///
 /// Thread safety: solveAndStore uses `db` (one connection) on the calling thread for the whole
 /// call; give it a connection of its own when the caller's other threads read the file.
@@ -22,10 +21,10 @@
 #include "afford/planning/solve_pipeline.hpp"
 #include "afford/storage/project_database.hpp"
 
-namespace afford::storage {
+namespace afford::session {
 
 struct StoredSolve {
-  RunId run = 0;
+  storage::RunId run = 0;
   SolveOutcome outcome;
 };
 
@@ -34,8 +33,9 @@ struct StoredSolve {
 /// (after storing the run as failed) and what the database throws. When the run cannot be
 /// completed (a full disk, a file made read-only meanwhile), its solution is first kept in a
 /// trajectory file (docs/trajectory-format.md) beside the project or, when that cannot be
-/// written either, in the temporary folder; the StorageError thrown then names that file.
-StoredSolve solveAndStore(ProjectDatabase& db, const PluginRegistry& registry,
+/// written either, in the temporary folder; the storage::StorageError thrown then names that
+/// file.
+StoredSolve solveAndStore(storage::ProjectDatabase& db, const PluginRegistry& registry,
                           const CellDescription& cell,
                           const std::shared_ptr<const Problem>& problem,
                           const SolveSettings& settings, const std::atomic<bool>* cancel = nullptr,
@@ -48,11 +48,4 @@ std::optional<std::uintmax_t> freeBytesBeside(const std::filesystem::path& file)
 /// run may not be stored (a stored trajectory takes up to a few MiB).
 constexpr std::uintmax_t kLowDiskSpaceBytes = 64ull << 20;
 
-/// Sentences saying why a solve ended without a path: the status in words, then the
-/// transitions that were tried and never succeeded (most tries first, at most `maxItems`),
-/// each with its dominant failure cause (projection, continuity, collision). Empty for a
-/// solved run.
-std::vector<std::string> explainOutcome(RunStatus status, const PlannerStatistics& statistics,
-                                        std::size_t maxItems = 8);
-
-}  // namespace afford::storage
+}  // namespace afford::session

@@ -16,10 +16,10 @@
 #include "afford/planning/robot_trajectory.hpp"
 #include "afford/storage/project_database.hpp"
 
-namespace afford::storage {
+namespace afford::session {
 
 struct ProgramExportRequest {
-  std::optional<RunId> run;  ///< default: the latest solved run
+  std::optional<storage::RunId> run;  ///< default: the latest solved run
   std::string postProcessor;
   std::string robot;
   std::vector<std::string> parameters;    ///< "KEY=VALUE", applied in order
@@ -27,7 +27,7 @@ struct ProgramExportRequest {
 };
 
 struct ProgramExportResult {
-  RunId run = 0;
+  storage::RunId run = 0;
   std::int64_t exportId = 0;
   std::vector<std::filesystem::path> files;  ///< as written, in the post-processor's order
   std::string outputHash;
@@ -37,7 +37,7 @@ struct ProgramExportResult {
 /// The RobotTrajectory of `robot` in a stored run solved on `model` (the project's cell).
 /// Throws std::invalid_argument when the run has no trajectory, its coordinates are not the
 /// model's (the cell was edited since) or the robot is unknown (listing the robots).
-RobotTrajectory robotTrajectoryOfRun(const Model& model, const RunRecord& run,
+RobotTrajectory robotTrajectoryOfRun(const Model& model, const storage::RunRecord& run,
                                      const std::string& robot, const std::string& project,
                                      const std::string& cell);
 
@@ -51,9 +51,9 @@ std::string programHash(const std::vector<ProgramFile>& files);
 /// std::invalid_argument (naming the value) with no file written and nothing recorded. The
 /// files are written to temporary names in the folder, then renamed; the export is recorded
 /// after the renames (when recording fails, the files are removed again). Throws
-/// std::invalid_argument when the folder cannot be created or written, StorageError for a
-/// read-only or locked project.
-ProgramExportResult exportProgram(ProjectDatabase& db, const PluginRegistry& registry,
+/// std::invalid_argument when the folder cannot be created or written, storage::StorageError
+/// for a read-only or locked project.
+ProgramExportResult exportProgram(storage::ProjectDatabase& db, const PluginRegistry& registry,
                                   const ProgramExportRequest& request);
 
-}  // namespace afford::storage
+}  // namespace afford::session

@@ -215,6 +215,7 @@ add_executable(afford_editor_tests
   editor/geometry_test.cpp
   editor/task_test.cpp
   editor/fingers_test.cpp
+  editor/annotation_pose_test.cpp
 )
 target_link_libraries(afford_editor_tests PRIVATE afford::editor afford_test_support
   SQLite::SQLite3 GTest::gtest_main afford::warnings)
@@ -227,17 +228,20 @@ gtest_discover_tests(afford_editor_tests DISCOVERY_MODE PRE_TEST)
 # studio-screenshots).
 add_executable(afford_studio_tests studio/studio_test.cpp studio/backends_test.cpp
   studio/replay_test.cpp studio/graph_panel_test.cpp studio/command_line_test.cpp
-  studio/panels_test.cpp studio/export_program_test.cpp studio/end_effector_test.cpp)
+  studio/panels_test.cpp studio/export_program_test.cpp studio/end_effector_test.cpp
+  studio/export_trajectory_test.cpp)
 # backends_test keeps the two back-ends' pictures and their difference in the build tree.
 target_compile_definitions(afford_studio_tests PRIVATE
   AFFORD_STUDIO="$<TARGET_FILE:afford-studio>"
   AFFORD_STUDIO_SOFTWARE="$<TARGET_FILE:afford-studio-software>"
+  AFFORD_CLI="$<TARGET_FILE:afford>"
   AFFORD_BACKEND_IMAGES="${CMAKE_BINARY_DIR}/backend-comparison")
 # The panels are the studio's own classes (gui/src/panels.hpp), read by the panel tests.
 target_include_directories(afford_studio_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(afford_studio_tests PRIVATE afford::gui_software afford_test_support
   GTest::gtest afford::warnings)
-add_dependencies(afford_studio_tests afford-studio afford-studio-software ${AFFORD_PLUGINS})
+# export_trajectory_test compares the studio's files with `afford export`'s.
+add_dependencies(afford_studio_tests afford-studio afford-studio-software afford ${AFFORD_PLUGINS})
 gtest_discover_tests(afford_studio_tests DISCOVERY_MODE PRE_TEST)
 add_custom_target(studio-screenshots
   COMMAND ${CMAKE_COMMAND} -E env AFFORD_WRITE_SCREENSHOTS=1

@@ -335,6 +335,21 @@ void addEditCommand(CLI::App& app) {
   ah->add_option("--approach", o.approach, "Approach direction X Y Z in the handle frame")
       ->expected(3);
 
+  auto* wp =
+      sub(edit, "set-world-pose",
+          "Put a gripper's or handle's frame at a pose in the world (at the initial "
+          "configuration), as a gizmo drag in the studio does",
+          [] {
+            return applyOne([](const ed::Project&) {
+              return ed::setAnnotationWorldPose(o.prefix, ed::frameAnnotationFromString(o.text),
+                                                o.name, poseOf(o.xyz, o.rpy));
+            });
+          });
+  wp->add_option("prefix", o.prefix)->required();
+  wp->add_option("kind", o.text, "gripper or handle")->required();
+  wp->add_option("name", o.name, "The annotation's name in its part")->required();
+  poseOptions(wp);
+
   auto* ac = sub(edit, "add-contact", "Add a convex contact polygon on a link", [] {
     return applyOne([](const ed::Project&) {
       if (o.points.size() < 9 || o.points.size() % 3 != 0)

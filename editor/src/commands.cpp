@@ -743,6 +743,9 @@ CommandPtr commandFromJson(const json& entry, const MeshStore* meshes) {
                           w.is_null() ? std::nullopt : std::optional(w.get<double>()));
   }
   if (type == "set-planner") return setSolveSettings(settingsFromJson(parameter(p, "settings")));
+  if (type == "set-world-pose")
+    return setAnnotationWorldPose(text("prefix"), frameAnnotationFromString(text("kind")),
+                                  text("name"), poseFromJson(parameter(p, "pose")));
   if (CommandPtr task = taskCommandFromJson(type, p)) return task;
   throw std::invalid_argument("command log: unknown command '" + type + "'");
 }

@@ -3,7 +3,6 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
-#include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -20,7 +19,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include "afford/cell/examples.hpp"
 #include "afford/editor/commands.hpp"
@@ -31,6 +29,7 @@
 #include "afford/model/kinematics.hpp"
 #include "afford/render/collisions.hpp"
 #include "afford/render/scene.hpp"
+#include "afford/session/trajectory_files.hpp"
 #include "afford/storage/project_writer.hpp"
 #include "afford/storage/replay.hpp"
 #include "export_program_dialog.hpp"
@@ -664,28 +663,11 @@ void MainWindow::dragSelectionTo(const SE3& pose) {
       else
         document_->execute(editor::setObjectPose(editor::JointRole::Initial, part->prefix, pose));
     } else if (s.kind == Selection::Kind::Handle || s.kind == Selection::Kind::Gripper) {
-      const Model& model = *document_->model();
-      Data data(model);
-      framesForwardKinematics(model, data, document_->initialConfiguration());
-      auto local = [&](const std::string& link) {
-        const auto frame = model.findFrame(part->prefix + "/" + link);
-        if (!frame) throw std::invalid_argument("link '" + link + "' is not in the model");
-        return data.oMf[std::size_t(*frame)].inverse() * pose;
-      };
-      const PartAnnotations a = annotationsOf(*part);
-      if (s.kind == Selection::Kind::Handle) {
-        for (HandleAnnotation h : a.handles)
-          if (h.name == s.name) {
-            h.position = local(h.link);
-            document_->execute(editor::editHandle(part->prefix, s.name, h));
-          }
-      } else {
-        for (GripperAnnotation g : a.grippers)
-          if (g.name == s.name) {
-            g.position = local(g.link);
-            document_->execute(editor::editGripper(part->prefix, s.name, g));
-          }
-      }
+      document_->execute(editor::setAnnotationWorldPose(part->prefix,
+                                                        s.kind == Selection::Kind::Handle
+                                                            ? editor::FrameAnnotation::Handle
+                                                            : editor::FrameAnnotation::Gripper,
+                                                        s.name, pose));
     }
   } catch (const std::exception& e) {
     statusBar()->showMessage(tr("Move refused: %1").arg(QString::fromStdString(e.what())));
@@ -1032,30 +1014,43 @@ bool MainWindow::saveViewportImage(const QString& path) {
 void MainWindow::exportTrajectory(bool csv) {
   if (!document_) return;
   try {
-    storage::OpenOptions ro;
-    ro.readOnly = true;
-    const auto db = storage::ProjectDatabase::open(document_->path(), ro);
-    const storage::RunRecord run = storage::pickRun(db, std::nullopt, true);
+    const storage::RunRecord run = storage::pickRun(document_->database(), std::nullopt, true);
     const QString path = QFileDialog::getSaveFileName(
         this, tr("Export run %1").arg(run.id), csv ? "trajectory.csv" : "trajectory.json",
         csv ? tr("CSV (*.csv)") : tr("JSON (*.json)"));
-    if (path.isEmpty()) return;
-    const TrajectoryExport data = storage::trajectoryExportOf(run, document_->cell().name);
-    std::ostringstream out;
-    if (csv) {
-      writeTrajectoryCsv(out, data);
-      writeText(path, out.str());
-      std::ostringstream events;
-      writeGripperEventsCsv(events, data);
-      const QFileInfo info(path);
-      writeText(info.dir().filePath(info.completeBaseName() + ".events.csv"), events.str());
-    } else {
-      writeTrajectoryJson(out, data);
-      writeText(path, out.str());
-    }
-    statusBar()->showMessage(tr("Exported run %1 to %2").arg(run.id).arg(path));
+    if (!path.isEmpty()) writeTrajectory(run, path, csv);
   } catch (const std::exception& e) {
     showError(tr("Cannot export the trajectory"), e);
+  }
+}
+
+bool MainWindow::exportTrajectoryTo(const QString& path, bool csv) {
+  if (!document_) return false;
+  try {
+    return writeTrajectory(storage::pickRun(document_->database(), std::nullopt, true), path, csv);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot export the trajectory"), e);
+    return false;
+  }
+}
+
+bool MainWindow::writeTrajectory(const storage::RunRecord& run, const QString& path, bool csv) {
+  try {
+    // What `afford export --format json|csv` writes, through the document's connection.
+    const session::WrittenTrajectory w = session::writeRunTrajectory(
+        document_->database(), run,
+        csv ? session::TrajectoryFormat::Csv : session::TrajectoryFormat::Json, path.toStdString());
+    statusBar()->showMessage(
+        (w.solvedForAnotherCell
+             ? tr("Exported run %1 to %2; it was solved for another cell than the saved one, so "
+                  "it may not fit the cell.")
+             : tr("Exported run %1 to %2."))
+            .arg(w.run)
+            .arg(path));
+    return true;
+  } catch (const std::exception& e) {
+    showError(tr("Cannot export the trajectory"), e);
+    return false;
   }
 }
 

@@ -11,7 +11,10 @@
 #include <iterator>
 
 #include "afford/cell/examples.hpp"
+#include "afford/io/urdf.hpp"
+#include "afford/model/kinematics.hpp"
 #include "afford/storage/project_database.hpp"
+#include "afford/storage/project_writer.hpp"
 
 #include "cli_runner.hpp"
 
@@ -173,6 +176,26 @@ TEST_F(EditCli, FingersAndNamedConfigurations) {
   EXPECT_NE(inspect.out.find("finger arm/left_finger_joint open 0.04 closed 0.025"),
             std::string::npos)
       << inspect.out;
+}
+
+// The studio's gizmo drag of a handle or gripper frame, from the command line: the stored
+// link-local position puts the frame at the world pose given.
+TEST_F(EditCli, SetWorldPoseMovesAHandleFrameToAWorldPose) {
+  storage::writeProject(exampleCell("pick-place"), SolveSettings(), file_, true);
+  edit("set-world-pose box handle top --xyz 0.5 0.05 0.45 --rpy 0 1.4 0.2");
+  const CellDescription cell = open().loadCell();
+  const Cell built = buildCell(cell, ImportOptions());
+  Data data(*built.model);
+  framesForwardKinematics(*built.model, data, built.initialConfiguration);
+  SE3 position;
+  for (const HandleAnnotation& h : annotationsOf(cell.parts[2]).handles)
+    if (h.name == "top") position = data.oMf[*built.model->findFrame("box/" + h.link)] * h.position;
+  const SE3 expected = SE3::fromRpy(Vector3(0.5, 0.05, 0.45), Vector3(0, 1.4, 0.2));
+  EXPECT_LT((position.t - expected.t).norm(), 1e-12);
+  EXPECT_LT((position.R - expected.R).norm(), 1e-12);
+  const CliRun bad = afford("edit " + file_ + " set-world-pose box contact top --xyz 0 0 0");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("gripper or handle"), std::string::npos) << bad.out;
 }
 
 }  // namespace

@@ -103,6 +103,18 @@ std::vector<Case> everyCommand() {
       {"add-contact", [] { return addContact("box", someContact("lid")); }},
       {"edit-contact", [] { return editContact("box", "bottom", someContact("bottom")); }},
       {"remove-contact", [] { return removeContact("table", "top"); }},
+      {"set-world-pose (handle)",
+       [] {
+         return setAnnotationWorldPose(
+             "box", FrameAnnotation::Handle, "top",
+             SE3::fromRpy(Vector3(0.5, 0.05, 0.47), Vector3(0, 1.4, 0.2)));
+       }},
+      {"set-world-pose (gripper)",
+       [] {
+         return setAnnotationWorldPose(
+             "arm", FrameAnnotation::Gripper, "gripper",
+             SE3::fromRpy(Vector3(0.3, 0.2, 0.6), Vector3(0.1, 0.2, 0.3)));
+       }},
       {"set-joint", [] { return setJointValues(JointRole::Initial, "arm/elbow_joint", {0.8}); }},
       {"set-state", [] { return setNamedState("arm", "home", NamedStateRole::Goal); }},
       {"set-state (home)", [] { return setNamedState("arm", "closed", NamedStateRole::Home); }},
@@ -202,6 +214,13 @@ TEST(EditorCommands, RefusedCommandsChangeNothing) {
       [] { return addHandle("box", someHandle("top", 0)); },  // name taken
       [&] { return addContact("box", badPolygon); },
       [] { return removeGripper("arm", "nothing"); },
+      [] { return setAnnotationWorldPose("box", FrameAnnotation::Handle, "nothing", SE3()); },
+      [] { return setAnnotationWorldPose("box", FrameAnnotation::Gripper, "top", SE3()); },
+      [] { return setAnnotationWorldPose("nobody", FrameAnnotation::Handle, "top", SE3()); },
+      [] {
+        return setAnnotationWorldPose("box", FrameAnnotation::Handle, "top",
+                                      SE3::translation(Vector3(std::nan(""), 0, 0)));
+      },
       [] { return setNamedState("arm", "nowhere", NamedStateRole::Initial); },
       [] { return setNamedState("nobody", "home", NamedStateRole::Initial); },
       [] {  // a mimic joint is no finger

@@ -54,6 +54,20 @@ CommandPtr removeGripper(std::string prefix, std::string name);
 CommandPtr removeHandle(std::string prefix, std::string name);
 CommandPtr removeContact(std::string prefix, std::string name);
 
+/// The annotations that have a frame of their own (a position on their link).
+enum class FrameAnnotation { Gripper, Handle };
+const char* toString(FrameAnnotation kind);
+/// "gripper" or "handle"; throws std::invalid_argument naming the text otherwise.
+FrameAnnotation frameAnnotationFromString(const std::string& text);
+/// Puts the frame of gripper or handle `name` of part `prefix` at `worldPose` in the world
+/// ("set-world-pose"): its link-local position becomes world_M_link⁻¹ · worldPose, with
+/// world_M_link the link's pose at the cell's initial configuration (what the studio's view
+/// shows), so it maps back to `worldPose` there within round-off. Merges with the next
+/// set-world-pose of the same annotation (a gizmo drag). Applying refuses an unknown part or
+/// annotation, a link the built cell lacks and a non-finite or non-rotation pose.
+CommandPtr setAnnotationWorldPose(std::string prefix, FrameAnnotation kind, std::string name,
+                                  SE3 worldPose);
+
 // --- task -------------------------------------------------------------------------------------
 
 /// Sets one joint's initial or goal values (layout of CellDescription::initialJointValues);

@@ -81,6 +81,10 @@ class MainWindow : public QMainWindow {
   /// Brings the panel `name` (graph, task, solve or runs) to the front. Returns false for
   /// another name.
   bool raisePanel(const QString& name);
+  /// File > Export > Trajectory without its file dialog: the latest solved run to `path` as
+  /// JSON, or as CSV with the events file beside it (session::writeRunTrajectory, the files
+  /// `afford export` writes). Returns whether it was written; errors as showError.
+  bool exportTrajectoryTo(const QString& path, bool csv);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -129,6 +133,7 @@ class MainWindow : public QMainWindow {
   void openDialog();
   void newFromExample(const QString& example);
   void exportTrajectory(bool csv);
+  bool writeTrajectory(const storage::RunRecord& run, const QString& path, bool csv);
   void exportSrdf();
   void exportDot();
   void exportImage();

@@ -58,6 +58,9 @@ class StudioDocument : public QObject {
   /// The stored runs, oldest first (as last read; notifyRunStored() rereads).
   const std::vector<storage::RunSummary>& runs() const { return runs_; }
   storage::RunRecord loadRun(storage::RunId id) const;
+  /// The document's connection to its file, for reading runs and the stored cell (exports);
+  /// edits go through execute() and save().
+  const storage::ProjectDatabase& database() const { return *db_; }
   /// Another connection (the solve worker) stored a run: tells the Project (a Run change, not
   /// an edit), which rereads the runs and emits runsChanged.
   void notifyRunStored();

@@ -61,6 +61,9 @@ add_library(afford_gui STATIC
   src/export_program_dialog.hpp
   src/export_program_dialog.cpp
   src/main_window.cpp
+  src/main_window_files.cpp
+  src/main_window_view.cpp
+  src/main_window_tree.cpp
 )
 add_library(afford::gui ALIAS afford_gui)
 set_target_properties(afford_gui PROPERTIES AUTOMOC ON)

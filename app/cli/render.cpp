@@ -89,7 +89,8 @@ int runRender(const RenderCommandOptions& o) {
       std::ostringstream label;
       label << std::fixed << std::setprecision(1) << time << " s  "
             << steps.at(sampleAt(samples, time));
-      frames.push_back({configurationAt(*cell.model, t.times, t.configurations, time), label.str()});
+      frames.push_back(
+          {configurationAt(*cell.model, t.times, t.configurations, time), label.str()});
     }
     render::ContactSheetOptions sheet;
     const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(o.frames))));
@@ -103,9 +104,10 @@ int runRender(const RenderCommandOptions& o) {
     what = std::to_string(o.frames) + " frames of run " + std::to_string(run->id);
   } else if (run) {
     const double time = o.at.value_or(run->trajectory->duration);
-    image = render::renderSnapshot(cell.model, configurationAt(*cell.model, run->trajectory->times,
-                                                   run->trajectory->configurations, time),
-                                   snapshot);
+    image = render::renderSnapshot(
+        cell.model,
+        configurationAt(*cell.model, run->trajectory->times, run->trajectory->configurations, time),
+        snapshot);
     std::ostringstream os;
     os << "run " << run->id << " at " << std::min(std::max(time, 0.0), run->trajectory->duration)
        << " s of " << run->trajectory->duration << " s";

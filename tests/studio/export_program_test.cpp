@@ -15,11 +15,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "afford/cell/examples.hpp"
 #include "afford/gui/main_window.hpp"
-#include "afford/planning/problem_builder.hpp"
-#include "afford/session/solve_and_store.hpp"
-#include "afford/storage/project_writer.hpp"
+#include "afford/storage/project_database.hpp"
+#include "solved_project.hpp"
 
 namespace {
 
@@ -30,19 +28,7 @@ TEST(StudioExportProgram, TheDialogExportsWithTheParametersSetInIt) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string project = (dir / "pick-place.afford").string();
-  afford::SolveSettings settings;
-  settings.seed = 3;
-  settings.maxIterations = 20000;
-  afford::storage::writeProject(afford::exampleCell("pick-place"), settings, project, false);
-  {
-    afford::PluginRegistry registry;
-    registry.loadDefault();
-    auto db = afford::storage::ProjectDatabase::open(project);
-    const afford::CellDescription cell = afford::exampleCell("pick-place");
-    const auto stored = afford::session::solveAndStore(
-        db, registry, cell, afford::buildSolveProblem(cell, 500, 3), settings);
-    ASSERT_EQ(stored.outcome.status, afford::PlannerStatus::Solved);
-  }
+  ASSERT_NO_FATAL_FAILURE(writeSolvedPickPlace(project));
 
   afford::gui::MainWindow w;
   w.show();

@@ -9,13 +9,10 @@
 #include <fstream>
 #include <iterator>
 
-#include "afford/cell/examples.hpp"
 #include "afford/gui/main_window.hpp"
-#include "afford/planning/problem_builder.hpp"
-#include "afford/session/solve_and_store.hpp"
 #include "afford/session/trajectory_files.hpp"
-#include "afford/storage/project_writer.hpp"
 #include "afford/storage/replay.hpp"
+#include "solved_project.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -33,19 +30,7 @@ TEST(StudioExportTrajectory, TheStudioAndTheSharedWriterWriteWhatTheCommandLineW
   fs::remove_all(dir);
   for (const char* sub : {"cli", "studio", "session"}) fs::create_directories(dir / sub);
   const std::string project = (dir / "pick-place.afford").string();
-  afford::SolveSettings settings;
-  settings.seed = 3;
-  settings.maxIterations = 20000;
-  afford::storage::writeProject(afford::exampleCell("pick-place"), settings, project, false);
-  {
-    afford::PluginRegistry registry;
-    registry.loadDefault();
-    auto db = afford::storage::ProjectDatabase::open(project);
-    const afford::CellDescription cell = afford::exampleCell("pick-place");
-    const auto stored = afford::session::solveAndStore(
-        db, registry, cell, afford::buildSolveProblem(cell, 500, 3), settings);
-    ASSERT_EQ(stored.outcome.status, afford::PlannerStatus::Solved);
-  }
+  ASSERT_NO_FATAL_FAILURE(writeSolvedPickPlace(project));
   for (const char* format : {"json", "csv"}) {
     const auto run = afford::test::runCommand(std::string(AFFORD_CLI) + " export " + project +
                                               " --format " + format + " -o " +

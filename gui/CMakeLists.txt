@@ -61,11 +61,14 @@ add_library(afford_gui STATIC
   src/export_program_dialog.hpp
   src/export_program_dialog.cpp
   src/main_window.cpp
+  src/main_window_files.cpp
+  src/main_window_view.cpp
+  src/main_window_tree.cpp
 )
 add_library(afford::gui ALIAS afford_gui)
 set_target_properties(afford_gui PROPERTIES AUTOMOC ON)
 target_include_directories(afford_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(afford_gui PUBLIC afford::render_scene afford::editor afford::storage Qt6::Widgets
+target_link_libraries(afford_gui PUBLIC afford::render_scene afford::editor afford::session Qt6::Widgets
   PRIVATE PkgConfig::GVC afford::warnings)
 
 # Object libraries: their createViewport() must be in the executable whatever the link order.

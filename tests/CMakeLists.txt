@@ -101,6 +101,7 @@ add_executable(afford_planning_tests
   planning/solution_checker_test.cpp
   planning/task_model_test.cpp
   planning/segment_labels_test.cpp
+  planning/trajectory_sampling_test.cpp
 )
 target_link_libraries(afford_planning_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_planning_tests DISCOVERY_MODE PRE_TEST)
@@ -143,7 +144,7 @@ endforeach()
 add_custom_target(afford_plugin_fixtures)
 add_dependencies(afford_plugin_fixtures afford-test-straight ${_bad_plugin_targets})
 add_executable(afford_plugin_tests planning/plugin_test.cpp planning/planner_contract_test.cpp
-  planning/portfolio_test.cpp)
+  planning/portfolio_test.cpp planning/outcome_explanation_test.cpp)
 target_compile_definitions(afford_plugin_tests PRIVATE
   AFFORD_TEST_PLUGIN_DIR="${AFFORD_TEST_PLUGIN_DIR}"
   AFFORD_CRASHING_PLUGIN_DIR="${AFFORD_CRASHING_PLUGIN_DIR}"
@@ -216,6 +217,7 @@ add_executable(afford_editor_tests
   editor/geometry_test.cpp
   editor/task_test.cpp
   editor/fingers_test.cpp
+  editor/annotation_pose_test.cpp
 )
 target_link_libraries(afford_editor_tests PRIVATE afford::editor afford_test_support
   SQLite::SQLite3 GTest::gtest_main afford::warnings)
@@ -228,17 +230,20 @@ gtest_discover_tests(afford_editor_tests DISCOVERY_MODE PRE_TEST)
 # suite, so a test that keeps a screenshot cannot be left out of a list).
 add_executable(afford_studio_tests studio/studio_test.cpp studio/backends_test.cpp
   studio/replay_test.cpp studio/graph_panel_test.cpp studio/command_line_test.cpp
-  studio/panels_test.cpp studio/export_program_test.cpp studio/end_effector_test.cpp)
+  studio/panels_test.cpp studio/export_program_test.cpp studio/end_effector_test.cpp
+  studio/export_trajectory_test.cpp)
 # backends_test keeps the two back-ends' pictures and their difference in the build tree.
 target_compile_definitions(afford_studio_tests PRIVATE
   AFFORD_STUDIO="$<TARGET_FILE:afford-studio>"
   AFFORD_STUDIO_SOFTWARE="$<TARGET_FILE:afford-studio-software>"
+  AFFORD_CLI="$<TARGET_FILE:afford>"
   AFFORD_BACKEND_IMAGES="${CMAKE_BINARY_DIR}/backend-comparison")
 # The panels are the studio's own classes (gui/src/panels.hpp), read by the panel tests.
 target_include_directories(afford_studio_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(afford_studio_tests PRIVATE afford::gui_software afford_test_support
   GTest::gtest afford::warnings)
-add_dependencies(afford_studio_tests afford-studio afford-studio-software ${AFFORD_PLUGINS})
+# export_trajectory_test compares the studio's files with `afford export`'s.
+add_dependencies(afford_studio_tests afford-studio afford-studio-software afford ${AFFORD_PLUGINS})
 gtest_discover_tests(afford_studio_tests DISCOVERY_MODE PRE_TEST)
 add_custom_target(studio-screenshots
   COMMAND ${CMAKE_COMMAND} -E env AFFORD_WRITE_SCREENSHOTS=1
@@ -278,7 +283,7 @@ target_compile_definitions(afford_postprocess_tests PRIVATE
   AFFORD_EXAMPLE_PLUGIN_DIR="$<TARGET_FILE_DIR:afford-example-csv>"
   AFFORD_BUILD_PLUGIN_DIR="${AFFORD_PLUGIN_OUTPUT_DIRECTORY}"
   AFFORD_CLI="$<TARGET_FILE:afford>")
-target_link_libraries(afford_postprocess_tests PRIVATE afford::storage afford_test_support yaml-cpp
+target_link_libraries(afford_postprocess_tests PRIVATE afford::session afford_test_support yaml-cpp
   nlohmann_json::nlohmann_json GTest::gtest_main afford::warnings)
 add_dependencies(afford_postprocess_tests afford afford-example-csv ${AFFORD_PLUGINS})
 gtest_discover_tests(afford_postprocess_tests DISCOVERY_MODE PRE_TEST)

@@ -53,8 +53,6 @@ add_library(afford_core SHARED
   src/io/import.cpp
   src/io/srdf_writer.cpp
   src/io/yaml_reader.cpp
-  src/io/scene.cpp
-  src/io/scene_checks.cpp
   # collision
   src/collision/collision.cpp
   src/collision/allowed_collision_matrix.cpp
@@ -77,6 +75,9 @@ add_library(afford_core SHARED
   src/graph/grasp_state.cpp
   src/graph/state_rules.cpp
   src/graph/export.cpp
+  # scene files (above the cell, graph and solve settings they describe)
+  src/scene/scene_file.cpp
+  src/scene/scene_checks.cpp
   # planning
   src/planning/path.cpp
   src/planning/velocity_bound.cpp

@@ -6,11 +6,11 @@
 #include <fstream>
 #include <iostream>
 
+#include "afford/cell/cell.hpp"
 #include "afford/graph/export.hpp"
-#include "afford/io/scene.hpp"
-#include "afford/io/srdf_writer.hpp"
 #include "afford/planning/segment_labels.hpp"
 #include "afford/planning/trajectory_export.hpp"
+#include "afford/scene/scene_file.hpp"
 #include "afford/storage/cell_hash.hpp"
 #include "afford/storage/program_export.hpp"
 #include "afford/storage/project_database.hpp"

@@ -1,6 +1,6 @@
 # A UR5 picks the hpp_tutorial box from one spot of the hpp_tutorial table and puts it down on
 # another. Every model comes from the third-party folder ../shared/data (beside the project
-# root); nothing is copied. It is read by loadSceneFile (afford/io/scene.hpp); when the models
+# root); nothing is copied. It is read by loadSceneFile (afford/scene/scene_file.hpp); when the models
 # are elsewhere, pass their folder in SceneOptions::packageRoots (the command line's
 # --package-path), which is searched before the package_paths below. Every key is described
 # in docs/scene-file.md.

@@ -24,9 +24,9 @@
 #include <vector>
 
 #include "afford/cell/examples.hpp"
-#include "afford/io/scene.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/problem_builder.hpp"
+#include "afford/scene/scene_file.hpp"
 
 namespace afford {
 namespace {

@@ -9,8 +9,8 @@
 #include "afford/editor/commands.hpp"
 #include "afford/editor/geometry.hpp"
 #include "afford/io/import_error.hpp"
-#include "afford/io/scene.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/scene/scene_file.hpp"
 #include "afford/storage/project_database.hpp"
 #include "editor_test_support.hpp"
 

@@ -1,5 +1,5 @@
 // libFuzzer target: scene files (YAML) read against a folder holding one small robot.
-#include "afford/io/scene.hpp"
+#include "afford/scene/scene_file.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -27,9 +27,9 @@
 #include "afford/constraints/balance.hpp"
 #include "afford/constraints/continuity.hpp"
 #include "afford/graph/grasp_state.hpp"
-#include "afford/io/scene.hpp"
 #include "afford/planning/path.hpp"
 #include "afford/planning/problem_builder.hpp"
+#include "afford/scene/scene_file.hpp"
 #include "test_support.hpp"
 
 namespace afford {

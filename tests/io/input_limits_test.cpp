@@ -11,8 +11,8 @@
 
 #include "afford/io/import.hpp"
 #include "afford/io/package_resolver.hpp"
-#include "afford/io/scene.hpp"
 #include "afford/model/builder.hpp"
+#include "afford/scene/scene_file.hpp"
 #include "io_test_util.hpp"
 
 namespace afford {

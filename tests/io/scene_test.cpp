@@ -1,7 +1,7 @@
-// Scene files (afford/io/scene.hpp): the pick-place example described through files and a
+// Scene files (afford/scene/scene_file.hpp): the pick-place example described through files and a
 // scene, annotation edits, planner settings, every error with its line and key, and the
 // documented UR5 + table + box example on the third-party models.
-#include "afford/io/scene.hpp"
+#include "afford/scene/scene_file.hpp"
 
 #include <gtest/gtest.h>
 

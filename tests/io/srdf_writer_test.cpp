@@ -1,6 +1,7 @@
 // The SRDF writer (afford/io/srdf_writer.hpp): parse → write → parse gives every field back,
 // for the built-in examples' SRDF and every SRDF of ../shared/data; a part's edited
-// annotations are written and read back, and the rest of its file is kept.
+// annotations are written and read back (writePartSrdf, afford/cell/cell.hpp), and the rest of
+// its file is kept.
 #include "afford/io/srdf_writer.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "afford/cell/cell.hpp"
 #include "afford/cell/examples.hpp"
 #include "afford/io/srdf.hpp"
 #include "test_support.hpp"

@@ -18,9 +18,9 @@
 
 #include "afford/cell/examples.hpp"
 #include "afford/io/import.hpp"
-#include "afford/io/scene.hpp"
 #include "afford/planning/plugin.hpp"
 #include "afford/planning/problem_builder.hpp"
+#include "afford/scene/scene_file.hpp"
 #include "afford/storage/program_export.hpp"
 #include "afford/storage/project_writer.hpp"
 #include "afford/storage/solve_run.hpp"

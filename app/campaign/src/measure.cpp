@@ -4,7 +4,7 @@
 #include <chrono>
 
 #include "afford/cell/examples.hpp"
-#include "afford/io/scene.hpp"
+#include "afford/scene/scene_file.hpp"
 #include "afford/storage/project_database.hpp"
 
 namespace afford::campaign {

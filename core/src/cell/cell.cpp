@@ -7,6 +7,7 @@
 
 #include "afford/io/input_limits.hpp"
 #include "afford/io/srdf.hpp"
+#include "afford/io/srdf_writer.hpp"
 #include "afford/io/urdf.hpp"
 #include "afford/model/builder.hpp"
 #include "afford/model/finger_joints.hpp"
@@ -74,6 +75,12 @@ PartAnnotations annotationsOf(const CellPart& part) {
   out.handles = std::move(s.handles);
   out.contacts = std::move(s.contacts);
   return out;
+}
+
+std::string writePartSrdf(const CellPart& part) {
+  const PartAnnotations annotations = annotationsOf(part);  // also checks the SRDF
+  return writeAnnotatedSrdf(part.source.srdf, part.source.srdfName, part.source.urdf,
+                            part.source.urdfName, annotations);
 }
 
 Cell buildCell(const CellDescription& cell, const ImportOptions& options) {

@@ -157,12 +157,13 @@ std::string writeSrdf(const SemanticDescription& semantics) {
   return print(doc);
 }
 
-std::string writePartSrdf(const CellPart& part) {
-  const PartAnnotations annotations = annotationsOf(part);  // also checks the SRDF
+std::string writeAnnotatedSrdf(const std::string& srdf, const std::string& srdfName,
+                               const std::string& urdf, const std::string& urdfName,
+                               const PartAnnotations& annotations) {
   XMLDocument doc;
   XMLElement* robot = nullptr;
-  if (!part.source.srdf.empty()) {
-    xml::parseDocument(doc, part.source.srdf, part.source.srdfName);
+  if (!srdf.empty()) {
+    xml::parseDocument(doc, srdf, srdfName);
     robot = doc.RootElement();
     for (XMLElement* e = robot->FirstChildElement(); e;) {
       XMLElement* next = e->NextSiblingElement();
@@ -171,9 +172,9 @@ std::string writePartSrdf(const CellPart& part) {
       e = next;
     }
   } else {
-    XMLDocument urdf;
-    xml::parseDocument(urdf, part.source.urdf, part.source.urdfName);
-    const XMLElement* root = urdf.RootElement();
+    XMLDocument urdfDocument;
+    xml::parseDocument(urdfDocument, urdf, urdfName);
+    const XMLElement* root = urdfDocument.RootElement();
     const char* name = root ? root->Attribute("name") : nullptr;
     robot = newDocument(doc, name ? name : "");
   }

@@ -34,13 +34,6 @@ struct ModelSource {
   std::map<std::string, std::string> meshes;
 };
 
-/// The manipulation annotations of one part, as the editor edits and the project stores them.
-struct PartAnnotations {
-  std::vector<GripperAnnotation> grippers;
-  std::vector<HandleAnnotation> handles;
-  std::vector<ContactAnnotation> contacts;
-};
-
 /// One robot, object or environment model placed in the cell.
 struct CellPart {
   std::string prefix;
@@ -187,6 +180,11 @@ void embedMeshes(ModelSource& source, const ImportOptions& options,
 /// a robot's grippers with the finger joints completeFingerJoints derives, as buildCell uses
 /// them. Throws ImportError for a malformed SRDF or URDF.
 PartAnnotations annotationsOf(const CellPart& part);
+
+/// The part's SRDF with its grippers, handles and contacts replaced by annotationsOf(part)
+/// (writeAnnotatedSrdf, io/srdf_writer.hpp): the integrator's document is kept as written but
+/// for those elements. Throws ImportError for a malformed SRDF or URDF text.
+std::string writePartSrdf(const CellPart& part);
 
 /// Throws std::invalid_argument starting with `what` when `values` (layout as above) put a
 /// coordinate of the joint outside its position limits, or as setJointConfiguration throws.

@@ -18,7 +18,6 @@
 
 #include <string>
 
-#include "afford/cell/cell.hpp"
 #include "afford/model/description.hpp"
 
 namespace afford {
@@ -26,12 +25,14 @@ namespace afford {
 /// The SRDF document of `semantics`.
 std::string writeSrdf(const SemanticDescription& semantics);
 
-/// The part's SRDF with its grippers, handles and contacts replaced by annotationsOf(part):
-/// the part's own SRDF document is kept (comments, groups, virtual joints, end effectors and
-/// every other tag, as written) and only its `<gripper>`, `<handle>` and `<contact>` elements
-/// are replaced, so exporting an annotated part loses nothing of the integrator's file.
-/// Without an SRDF the document holds only the annotations, under the URDF's robot name.
-/// Throws ImportError for a malformed SRDF or URDF text.
-std::string writePartSrdf(const CellPart& part);
+/// The SRDF text `srdf` (named `srdfName` in messages) with its `<gripper>`, `<handle>` and
+/// `<contact>` elements replaced by `annotations`: every other element (comments, groups,
+/// virtual joints, end effectors and every other tag) is kept as written, so exporting an
+/// annotated part loses nothing of the integrator's file. For an empty `srdf` the document
+/// holds only the annotations, under the name of the `<robot>` of the URDF text `urdf` (named
+/// `urdfName`). Throws ImportError for malformed XML.
+std::string writeAnnotatedSrdf(const std::string& srdf, const std::string& srdfName,
+                               const std::string& urdf, const std::string& urdfName,
+                               const PartAnnotations& annotations);
 
 }  // namespace afford

@@ -1,8 +1,9 @@
 /// @file yaml_reader.hpp
 /// Typed reads of a YAML document with the error quality of the scene file: every failure is an
 /// ImportError naming the file, the 1-based line of the offending node and its key path, and
-/// an unknown key suggests the closest valid one. Shared by the scene file (io/scene.hpp) and
-/// the campaign file (afford::campaign), so both report mistakes the same way.
+/// an unknown key suggests the closest valid one. Shared by the scene file
+/// (scene/scene_file.hpp) and the campaign file (afford::campaign), so both report mistakes the
+/// same way.
 ///
 /// Thread safety: a YamlReader is a read-only view of a file name; reentrant.
 #pragma once

@@ -210,4 +210,12 @@ struct SemanticDescription {
   std::vector<std::string> warnings;
 };
 
+/// The manipulation annotations of one part, as the editor edits and the project stores them
+/// (CellPart::annotations) and as an SRDF states them.
+struct PartAnnotations {
+  std::vector<GripperAnnotation> grippers;
+  std::vector<HandleAnnotation> handles;
+  std::vector<ContactAnnotation> contacts;
+};
+
 }  // namespace afford

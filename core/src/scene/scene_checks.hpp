@@ -8,7 +8,7 @@
 
 #include "afford/io/import.hpp"
 #include "afford/io/import_error.hpp"
-#include "afford/io/scene.hpp"
+#include "afford/scene/scene_file.hpp"
 
 namespace afford::detail {
 

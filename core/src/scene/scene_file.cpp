@@ -1,4 +1,4 @@
-#include "afford/io/scene.hpp"
+#include "afford/scene/scene_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 

@@ -1,4 +1,4 @@
-/// @file scene.hpp
+/// @file scene_file.hpp
 /// The human-written scene file (YAML): a cell described by files on disk — robots, objects
 /// and environment models with their placements and annotation edits, the initial
 /// configuration, the goal, the graph rules and the planner settings. `docs/scene-file.md`

@@ -1,4 +1,24 @@
-# afford::core — cell description, math, kinematic model, import, collision. No Qt.
+# Core: everything a solve needs, without storage or Qt, as three shared libraries, each above
+# the one before:
+#   afford::model (model/)  math and the kinematic model                              Eigen
+#   afford::io    (io/)     URDF, SRDF, meshes, package://, value checks, limits, YAML  + urdfdom,
+#                                                                    tinyxml2, assimp, yaml-cpp
+#   afford::core  (here)    collision, cell, constraints, graph, scene files, planning  + FCL,
+#                                                                      RE2, nlohmann-json, dl
+# Each library sees the headers of those below it only (an include the wrong way does not
+# compile) and resolves every symbol when it links (a call the wrong way does not link).
+# Shared: planner plugins loaded at run time and the executables must use one copy of each
+# (one set of type_info, one urdfdom log handler). afford::core links the two below publicly,
+# so its users link afford::core alone.
+
+# Every symbol resolved at link time. Not under sanitizers: clang links no sanitizer runtime
+# into shared libraries, whose instrumentation calls then stay undefined until the executable.
+set(AFFORD_LAYER_LINK_OPTIONS "")
+if(NOT AFFORD_SANITIZE AND NOT AFFORD_FUZZ)
+  set(AFFORD_LAYER_LINK_OPTIONS LINKER:--no-undefined)
+endif()
+add_subdirectory(model)
+add_subdirectory(io)
 
 # The built-in examples' model files, embedded as C++ strings (see examples/embed.cmake).
 # Shared models live in common/, models specific to one example in that example's folder.
@@ -28,31 +48,7 @@ add_custom_command(
   COMMENT "Embedding the built-in example models"
   VERBATIM)
 
-# Shared: planner plugins loaded at run time and the executables must use one copy of core
-# (one set of type_info, one urdfdom log handler).
 add_library(afford_core SHARED
-  src/math/se3.cpp
-  src/math/statistics.cpp
-  src/model/model.cpp
-  src/model/configuration.cpp
-  src/model/finger_joints.cpp
-  src/model/kinematics.cpp
-  src/model/center_of_mass.cpp
-  src/model/builder.cpp
-  src/model/contact_polygons.cpp
-  # io
-  src/io/import_error.cpp
-  src/io/xml_util.cpp
-  src/io/value_check.cpp
-  src/io/input_limits.cpp
-  src/io/mesh_input.cpp
-  src/io/package_resolver.cpp
-  src/io/mesh_loader.cpp
-  src/io/urdf.cpp
-  src/io/srdf.cpp
-  src/io/import.cpp
-  src/io/srdf_writer.cpp
-  src/io/yaml_reader.cpp
   # collision
   src/collision/collision.cpp
   src/collision/allowed_collision_matrix.cpp
@@ -108,13 +104,10 @@ add_library(afford::core ALIAS afford_core)
 target_include_directories(afford_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(afford_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(afford_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC afford::io afford::model Eigen3::Eigen
   PRIVATE afford::warnings fcl)
-# io
-target_include_directories(afford_core PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(afford_core PRIVATE ${urdfdom_TARGETS} tinyxml2::tinyxml2 assimp::assimp)
-# scene files (io/scene.cpp) and trajectory JSON (planning/trajectory_export.cpp)
-target_link_libraries(afford_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+# trajectory JSON (planning/trajectory_export.cpp); scene files read YAML through afford::io
+target_link_libraries(afford_core PRIVATE nlohmann_json::nlohmann_json)
 # graph rule patterns (graph/rule_pattern.cpp)
 target_include_directories(afford_core SYSTEM PRIVATE ${RE2_INCLUDE_DIRS})
 target_link_libraries(afford_core PRIVATE ${RE2_LINK_LIBRARIES})
@@ -124,3 +117,4 @@ target_compile_definitions(afford_core PUBLIC AFFORD_VERSION_STRING="${PROJECT_V
 target_compile_definitions(afford_core PRIVATE
   AFFORD_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/afford/plugins")
 target_link_libraries(afford_core PRIVATE ${CMAKE_DL_LIBS})
+target_link_options(afford_core PRIVATE ${AFFORD_LAYER_LINK_OPTIONS})

@@ -55,6 +55,11 @@ add_executable(afford_io_tests
 )
 target_link_libraries(afford_io_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
 gtest_discover_tests(afford_io_tests DISCOVERY_MODE PRE_TEST)
+# The io library alone: links afford::io and nothing above it, so a reader calling into the
+# algorithms (a wrong-way dependency) fails to link here (core/CMakeLists.txt).
+add_executable(afford_io_layer_tests io/io_layer_test.cpp)
+target_link_libraries(afford_io_layer_tests PRIVATE afford::io GTest::gtest_main afford::warnings)
+gtest_discover_tests(afford_io_layer_tests DISCOVERY_MODE PRE_TEST)
 
 # The command line, run as a real process.
 add_executable(afford_cli_tests app/cli_test.cpp app/project_cli_test.cpp app/edit_cli_test.cpp

@@ -1,6 +1,6 @@
 /// @file xml_util.hpp
 /// Internal helpers shared by the URDF and SRDF readers: element descriptions for messages and
-/// strict number parsing (finite doubles only, C locale). Private to core/src/io.
+/// strict number parsing (finite doubles only, C locale). Private to core/io/src.
 #pragma once
 
 #include <string>

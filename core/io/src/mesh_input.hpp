@@ -2,7 +2,7 @@
 /// What assimp is given: bytes that were read and checked first, never a path it would open
 /// itself. assimp allocates what a header claims and walks node trees recursively (also when
 /// it frees a scene), so counts and nesting are bounded here, before it sees the bytes.
-/// Private to core/src/io.
+/// Private to core/io/src.
 #pragma once
 
 #include <assimp/IOSystem.hpp>

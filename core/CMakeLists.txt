@@ -91,6 +91,9 @@ add_library(afford_core SHARED
   src/planning/solve_settings.cpp
   src/planning/solve_pipeline.cpp
   src/planning/diagnostics.cpp
+  src/planning/diagnose_configurations.cpp
+  src/planning/diagnose_graph.cpp
+  src/planning/diagnose_reachability.cpp
   src/planning/time_parametrization.cpp
   src/planning/finger_motion.cpp
   src/planning/solution_checker.cpp

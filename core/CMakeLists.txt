@@ -52,6 +52,7 @@ add_library(afford_core SHARED
   # collision
   src/collision/collision.cpp
   src/collision/allowed_collision_matrix.cpp
+  src/collision/allowed_collision_sampling.cpp
   src/collision/pair_distance.cpp
   # cell
   src/cell/cell.cpp

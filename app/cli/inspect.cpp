@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "afford/cell/examples.hpp"
+#include "afford/collision/allowed_collision_sampling.hpp"
 #include "afford/collision/collision.hpp"
 #include "afford/io/import.hpp"
 #include "afford/io/urdf.hpp"

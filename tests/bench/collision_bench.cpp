@@ -27,6 +27,7 @@
 
 #include "../collision/collision_cells.hpp"
 #include "../collision/real_cells.hpp"
+#include "afford/collision/allowed_collision_sampling.hpp"
 #include "afford/collision/collision.hpp"
 #include "afford/model/configuration.hpp"
 #include "afford/model/kinematics.hpp"

@@ -6,6 +6,7 @@
 #include <set>
 #include <thread>
 
+#include "afford/collision/allowed_collision_sampling.hpp"
 #include "afford/collision/collision.hpp"
 #include "collision_cells.hpp"
 #include "test_support.hpp"

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "afford/collision/allowed_collision_sampling.hpp"
 #include "afford/collision/collision.hpp"
 #include "real_cells.hpp"
 #include "test_support.hpp"

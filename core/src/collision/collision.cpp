@@ -1,5 +1,4 @@
 #include "afford/collision/collision.hpp"
-#include "afford/collision/pair_distance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -396,6 +395,47 @@ bool narrowphase(const CollisionModel::Impl& impl, CollisionData::Impl& d, int g
   return true;
 }
 
+void pairDistance(const CollisionModel::Impl& impl, CollisionData::Impl& d, int pair,
+                  bool nearestPoints, PairDistance& out) {
+  const CollisionPair& p = impl.active[pair];
+  const Geometry& a = impl.geometries[p.geometry1];
+  const Geometry& b = impl.geometries[p.geometry2];
+  // FCL 0.7's signed distance (libccd EPA) asserts on degenerate box pairs and on mesh
+  // contacts of zero depth: ask for the unsigned distance, and for intersecting pairs take
+  // the penetration depth of an FCL contact (0 for meshes, whose depth FCL does not give).
+  fcl::DistanceRequestd dreq(nearestPoints, false);
+  fcl::DistanceResultd dres;
+  double dist = fcl::distance(a.fcl.get(), d.transforms[p.geometry1], b.fcl.get(),
+                              d.transforms[p.geometry2], dreq, dres);
+  if (dist <= 0.0) {
+    fcl::CollisionRequestd creq(1, !a.isMesh && !b.isMesh);
+    fcl::CollisionResultd cres;
+    dist = 0.0;
+    if (fcl::collide(a.fcl.get(), d.transforms[p.geometry1], b.fcl.get(), d.transforms[p.geometry2],
+                     creq, cres) &&
+        creq.enable_contact && cres.numContacts() > 0) {
+      const auto& c = cres.getContact(0);
+      dist = -c.penetration_depth;
+      dres.nearest_points[0] = dres.nearest_points[1] = c.pos;
+    }
+  }
+  out.geometry1 = p.geometry1;
+  out.geometry2 = p.geometry2;
+  out.body1 = p.body1;
+  out.body2 = p.body2;
+  out.type = p.type;
+  out.margin = p.margin;
+  out.distance = dist;
+  out.clearance = dist - p.margin;
+  if (nearestPoints) {
+    out.point1 = dres.nearest_points[0];
+    out.point2 = dres.nearest_points[1];
+  } else {
+    out.point1.setZero();
+    out.point2.setZero();
+  }
+}
+
 }  // namespace collision_detail
 
 namespace {
@@ -516,7 +556,7 @@ void computeDistance(const CollisionModel& cmodel, CollisionData& cdata, const M
   for (int k = 0; k < static_cast<int>(impl.active.size()); ++k) {
     const CollisionPair& p = impl.active[k];
     PairDistance pd;
-    computePairDistance(cmodel, cdata, k, request.nearestPoints, pd);
+    pairDistance(impl, cdata.impl(), k, request.nearestPoints, pd);
     if (request.perBodyPair) {
       const auto [it, inserted] =
           byBody.emplace(ordered(p.body1, p.body2), static_cast<int>(result.pairs.size()));

@@ -1,5 +1,6 @@
-// Internal tables of CollisionModel and CollisionData, shared by collision.cpp and
-// allowed_collision_matrix.cpp. Not installed; FCL appears only here and in the .cpp files.
+// Internal tables of CollisionModel and CollisionData and the narrow phase on them, shared by
+// collision.cpp (which defines them), pair_distance.cpp and allowed_collision_sampling.cpp. Not
+// installed; FCL appears only here and in the .cpp files.
 #pragma once
 
 #include <fcl/fcl.h>
@@ -86,6 +87,11 @@ void placeGeometries(const CollisionModel::Impl& impl, CollisionData::Impl& d, c
 /// is closer than `margin`; fills `contact` (indices, flags, contact data) when non-null.
 bool narrowphase(const CollisionModel::Impl& impl, CollisionData::Impl& d, int g1, int g2,
                  double margin, bool enableContact, CollisionContact* contact);
+
+/// The distance of active pair `pair` (index into impl.active, in range) at the placement in
+/// `d`, as computePairDistance and computeDistance report it (collision.hpp).
+void pairDistance(const CollisionModel::Impl& impl, CollisionData::Impl& d, int pair,
+                  bool nearestPoints, PairDistance& out);
 
 }  // namespace collision_detail
 }  // namespace afford

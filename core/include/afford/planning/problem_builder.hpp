@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "afford/cell/cell.hpp"
+#include "afford/collision/allowed_collision_sampling.hpp"
 #include "afford/collision/collision.hpp"
 #include "afford/graph/factory.hpp"
 #include "afford/io/urdf.hpp"

@@ -247,11 +247,6 @@ osg::ref_ptr<osg::Geode> clearanceSphere(const Vector3& centre, double radius,
 
 }  // namespace
 
-void AxisAlignedBox::extend(const AxisAlignedBox& other) {
-  min = min.cwiseMin(other.min);
-  max = max.cwiseMax(other.max);
-}
-
 void checkConfiguration(const Model& model, const Vector& q, const char* what) {
   if (q.size() != model.nq) {
     std::ostringstream os;

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "afford/render/scene.hpp"
+#include "afford/render/box.hpp"
 
 namespace afford::render {
 

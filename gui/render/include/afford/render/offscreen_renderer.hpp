@@ -20,6 +20,7 @@
 
 #include "afford/render/camera.hpp"
 #include "afford/render/image.hpp"
+#include "afford/render/scene.hpp"  // Colour
 
 namespace osg {
 class Node;

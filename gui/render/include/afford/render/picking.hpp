@@ -29,10 +29,9 @@
 #include <string>
 
 #include "afford/model/model.hpp"
+#include "afford/render/camera.hpp"
 
 namespace afford::render {
-
-struct Camera;  // camera.hpp (which includes scene.hpp, which includes this file)
 
 using Vector2 = Eigen::Vector2d;
 

@@ -31,19 +31,12 @@
 #include <vector>
 
 #include "afford/model/model.hpp"
+#include "afford/render/box.hpp"
 #include "afford/render/picking.hpp"
 
 namespace afford::render {
 
 using Colour = Eigen::Vector4d;  ///< RGBA, each in [0, 1]
-
-/// An axis-aligned box in world coordinates; empty when min > max on some axis.
-struct AxisAlignedBox {
-  Vector3 min = Vector3::Constant(std::numeric_limits<double>::infinity());
-  Vector3 max = Vector3::Constant(-std::numeric_limits<double>::infinity());
-  bool empty() const { return (min.array() > max.array()).any(); }
-  void extend(const AxisAlignedBox& other);
-};
 
 struct SceneOptions {
   /// Colour of visual geometry, by the kind of its part, where neither the mesh file's

@@ -6,11 +6,14 @@
 #include <fstream>
 #include <iostream>
 
+#include "afford/cell/cell.hpp"
 #include "afford/graph/export.hpp"
-#include "afford/io/scene.hpp"
-#include "afford/io/srdf_writer.hpp"
+#include "afford/planning/segment_labels.hpp"
+#include "afford/planning/trajectory_export.hpp"
+#include "afford/scene/scene_file.hpp"
 #include "afford/session/program_export.hpp"
 #include "afford/session/trajectory_files.hpp"
+#include "afford/storage/cell_hash.hpp"
 #include "afford/storage/project_database.hpp"
 #include "commands.hpp"
 #include "common.hpp"

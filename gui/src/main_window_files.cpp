@@ -11,11 +11,11 @@
 #include <QTreeWidget>
 #include <fstream>
 
+#include "afford/cell/cell.hpp"
 #include "afford/cell/examples.hpp"
 #include "afford/graph/export.hpp"
 #include "afford/gui/main_window.hpp"
 #include "afford/gui/viewport.hpp"
-#include "afford/io/srdf_writer.hpp"
 #include "afford/render/collisions.hpp"
 #include "afford/render/scene.hpp"
 #include "afford/session/trajectory_files.hpp"

@@ -236,6 +236,7 @@ gtest_discover_tests(afford_editor_tests DISCOVERY_MODE PRE_TEST)
 add_executable(afford_studio_tests studio/studio_test.cpp studio/backends_test.cpp
   studio/replay_test.cpp studio/graph_panel_test.cpp studio/command_line_test.cpp
   studio/panels_test.cpp studio/export_program_test.cpp studio/end_effector_test.cpp
+  studio/viewport_edit_test.cpp
   studio/export_trajectory_test.cpp)
 # backends_test keeps the two back-ends' pictures and their difference in the build tree.
 target_compile_definitions(afford_studio_tests PRIVATE

@@ -58,6 +58,16 @@ if(AFFORD_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Our libraries are shared (afford::model, afford::io, afford::core, the plugins): without this
+# flag every call between two functions of one library goes through the PLT and cannot be
+# inlined, because ELF lets another library interpose any exported symbol. Nobody interposes
+# ours; the flag gave the flip benchmark back the 15-20 % the library split had cost it.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-fno-semantic-interposition AFFORD_HAS_NO_SEMANTIC_INTERPOSITION)
+if(AFFORD_HAS_NO_SEMANTIC_INTERPOSITION)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 # Warnings for every target of ours.
 add_library(afford_warnings INTERFACE)
 target_compile_options(afford_warnings INTERFACE -Wall -Wextra)

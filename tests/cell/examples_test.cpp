@@ -1,6 +1,6 @@
 // The built-in example cells: every one builds, is listed, starts and ends with its objects
-// resting on supports and no other contact, and the grasps its task needs are reachable by a
-// collision-free arm configuration.
+// resting on supports (or, where its task's goal holds them, held in the air) and no other
+// contact, and the grasps its task needs are reachable by a collision-free arm configuration.
 #include <gtest/gtest.h>
 #include "afford/model/contact_polygons.hpp"
 
@@ -126,10 +126,10 @@ struct Expected {
 };
 
 const Expected kExpected[] = {
-    {"pick-place", 3, 14, 13, 1, 6, 2}, {"swap", 4, 21, 19, 1, 12, 5},
-    {"flip", 3, 14, 13, 1, 2, 5},       {"flip-crossed", 3, 14, 13, 1, 2, 5},
-    {"drawer", 2, 8, 8, 1, 1, 2},       {"handover", 4, 21, 20, 2, 2, 3},
-    {"stack", 6, 35, 31, 1, 8, 9},
+    {"pick-place", 3, 14, 13, 1, 6, 2},   {"hold-above", 3, 14, 13, 1, 6, 2},
+    {"swap", 4, 21, 19, 1, 12, 5},        {"flip", 3, 14, 13, 1, 2, 5},
+    {"flip-crossed", 3, 14, 13, 1, 2, 5}, {"drawer", 2, 8, 8, 1, 1, 2},
+    {"handover", 4, 21, 20, 2, 2, 3},     {"stack", 6, 35, 31, 1, 8, 9},
 };
 
 void PrintTo(const Expected& e, std::ostream* os) {
@@ -166,6 +166,12 @@ std::vector<GraspCheck> graspChecks(const std::string& example) {
       out.push_back(single("initial", "arm/gripper", (std::string("box/") + h).c_str()));
     for (const char* h : {"top", "top_crossed", "side_x_minus", "side_y_plus"})
       out.push_back(single("goal", "arm/gripper", (std::string("box/") + h).c_str()));
+  } else if (example == "hold-above") {
+    out.push_back(single("initial", "arm/gripper", "box/top"));
+    // The goal: the box in the air, held by its top handle (goalGrasps).
+    GraspCheck goal = single("goal", "arm/gripper", "box/top");
+    goal.objectsRest = false;
+    out.push_back(goal);
   } else if (example == "swap") {
     for (const char* conf : {"initial", "goal"})
       for (const char* box : {"box_a", "box_b"})
@@ -304,8 +310,18 @@ TEST_P(ExampleTest, ObjectsRestOnSupportsAndTouchNothingElse) {
         std::pair<std::string, Vector>("goal", goal_)}) {
     SCOPED_TRACE(label);
     const auto resting = supports(model(), q);
-    for (const auto& [part, bodies] : resting)
-      EXPECT_FALSE(bodies.empty()) << model().parts[part].prefix << " rests on no support";
+    // An object the task holds at the goal (TaskModel::goalGrasps) rests on nothing there.
+    std::set<int> held;
+    if (label == "goal")
+      for (const HeldHandle& g : description_.task.goalGrasps)
+        held.insert(model().frames[model().frameIndex(named(model().handles, g.handle).link)].part);
+    for (const auto& [part, bodies] : resting) {
+      const std::string& prefix = model().parts[part].prefix;
+      if (held.count(part))
+        EXPECT_TRUE(bodies.empty()) << prefix << " is held at the goal but rests on a support";
+      else
+        EXPECT_FALSE(bodies.empty()) << prefix << " rests on no support";
+    }
     const auto bad = unexpectedCollisions(*cmodel_, q, resting);
     EXPECT_TRUE(bad.empty()) << ::testing::PrintToString(bad);
   }

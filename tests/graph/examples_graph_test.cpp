@@ -118,7 +118,15 @@ const std::vector<ExpectedGraph>& expected() {
        {"free", "arm/gripper grasps cube_a/top", "arm/gripper grasps cube_d/top_crossed"},
        {"loop | arm/gripper grasps cube_c/top"}},
   };
-  return e;
+  // hold-above is pick-place's cell with its goal in a grasp state: the same graph.
+  static const std::vector<ExpectedGraph> all = [] {
+    std::vector<ExpectedGraph> out = e;
+    ExpectedGraph hold = out.front();
+    hold.example = "hold-above";
+    out.push_back(hold);
+    return out;
+  }();
+  return all;
 }
 
 /// Σ_m C(n_h, m) n_g! / (n_g − m)!

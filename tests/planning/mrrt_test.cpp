@@ -177,7 +177,8 @@ TEST_P(MrrtExample, SolvesWithValidSolution) {
   EXPECT_GE(solved, 2) << example;
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, MrrtExample, ::testing::Values("pick-place", "drawer"),
+INSTANTIATE_TEST_SUITE_P(Examples, MrrtExample,
+                         ::testing::Values("pick-place", "hold-above", "drawer"),
                          [](const auto& info) {
                            std::string n = info.param;
                            std::replace(n.begin(), n.end(), '-', '_');

@@ -103,6 +103,22 @@ CellDescription pickPlace() {
   return c;
 }
 
+// The pick-place cell whose goal lies in a grasp state: the box, taken from the table, held by
+// its top handle 20 cm above the table top, where no support is. The planner must end in the
+// holding state, at that pose of the box (goal generation in a state with a grasp).
+CellDescription holdAbove() {
+  CellDescription c;
+  c.name = "hold-above";
+  c.summary = "one arm takes a box from the table and holds it by its top handle above the table";
+  c.parts.push_back(arm(c, "arm", SE3()));
+  c.parts.push_back(table(placeAt(0.55, 0.0)));
+  c.parts.push_back(object("box", boxSource(), kOneArmLower, kOneArmUpper));
+  c.initialJointValues["box/root_joint"] = standing(0.45, 0.2, 0.45);
+  c.goalJointValues["box/root_joint"] = standing(0.5, -0.1, 0.65);
+  c.task.goalGrasps = {{"arm/gripper", "box/top"}};
+  return c;
+}
+
 // Three pads on the table, two boxes on pads A and B: exchanging them needs the third pad C
 // as a buffer, the only other place where a box can be put down (the boxes have no top
 // contact, so they cannot be stacked).
@@ -230,13 +246,10 @@ struct Entry {
   const char* name;
   CellDescription (*make)();
 };
-const Entry kExamples[] = {{"pick-place", pickPlace},
-                           {"swap", swapBoxes},
-                           {"flip", flip},
-                           {"flip-crossed", flipCrossed},
-                           {"drawer", drawer},
-                           {"handover", handover},
-                           {"stack", stack}};
+const Entry kExamples[] = {{"pick-place", pickPlace},     {"hold-above", holdAbove},
+                           {"swap", swapBoxes},           {"flip", flip},
+                           {"flip-crossed", flipCrossed}, {"drawer", drawer},
+                           {"handover", handover},        {"stack", stack}};
 
 }  // namespace
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <queue>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -191,42 +190,56 @@ class ChordValidator {
   // Conservative advancement of every pair from s0 (HPP's progressive continuous validation).
   ChordOutcome progressive(double s0) {
     ChordOutcome out;
-    const auto& pairs = cm_.activePairs();
-    using Entry = std::pair<double, int>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
-    for (int k = 0; k < static_cast<int>(pairs.size()); ++k)
-      if (!skipped(k)) heap.emplace(s0, k);
+    const int n = static_cast<int>(cm_.activePairs().size());
+    heap_.clear();
+    // Every pair is due at s0, in index order as the heap would give them; most are certified
+    // there for the whole chord, so only the others enter the heap.
+    if (s0 < 1.0) {
+      int first = 0;
+      while (first < n && skipped(first)) ++first;
+      if (first == n) return out;
+      if (!place(s0, out)) return out;
+      for (int k = first; k < n; ++k)
+        if (!skipped(k) && !advance(k, s0, out)) return out;
+    }
     std::vector<int> due;
-    const double tol = req_.tolerance, half = 0.5 * tol;
-    while (!heap.empty() && heap.top().first < 1.0) {
-      const double u = heap.top().first;
+    while (!heap_.empty() && heap_.front().first < 1.0) {
+      const double u = heap_.front().first;
       due.clear();
-      while (!heap.empty() && heap.top().first <= u) {
-        due.push_back(heap.top().second);
-        heap.pop();
+      while (!heap_.empty() && heap_.front().first <= u) {
+        due.push_back(heap_.front().second);
+        std::pop_heap(heap_.begin(), heap_.end(), std::greater<Entry>());
+        heap_.pop_back();
       }
       if (!place(u, out)) return out;
-      for (int k : due) {
-        const CollisionPair& p = pairs[k];
-        const double V = speed(k);
-        const double rest = 1.0 - u;
-        const double box = aabbDistance(cm_, d_.collision, k) - p.margin;
-        // Advance to where the clearance may have dropped to tol / 2 (never to 0: the
-        // configuration reported at the end of the valid prefix is strictly collision-free).
-        if (box > tol && (V == 0.0 || box - half >= V * rest)) {  // cannot meet before s = 1
-          ++res_.aabbCertified;
-          continue;
-        }
-        const double c = exactClearance(k);
-        if (c <= tol) {
-          collide(k, u, c, out);
-          return out;
-        }
-        if (V == 0.0 || c - half >= V * rest) continue;
-        heap.emplace(u + (c - half) / V, k);
-      }
+      for (int k : due)
+        if (!advance(k, u, out)) return out;
     }
     return out;
+  }
+
+  // Pair k at u (geometry placed there): certified to s = 1, rescheduled where its clearance
+  // may have dropped to tol / 2 (never to 0: the configuration reported at the end of the valid
+  // prefix is strictly collision-free), or false with the collision in `out`.
+  bool advance(int k, double u, ChordOutcome& out) {
+    const double tol = req_.tolerance, half = 0.5 * tol;
+    const CollisionPair& p = cm_.activePairs()[k];
+    const double V = speed(k);
+    const double rest = 1.0 - u;
+    const double box = aabbDistance(cm_, d_.collision, k) - p.margin;
+    if (box > tol && (V == 0.0 || box - half >= V * rest)) {  // cannot meet before s = 1
+      ++res_.aabbCertified;
+      return true;
+    }
+    const double c = exactClearance(k);
+    if (c <= tol) {
+      collide(k, u, c, out);
+      return false;
+    }
+    if (V == 0.0 || c - half >= V * rest) return true;
+    heap_.emplace_back(u + (c - half) / V, k);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<Entry>());
+    return true;
   }
 
   // Radius (in s) certified around the configuration placed last, capped at h; -1 and a
@@ -304,6 +317,8 @@ class ChordValidator {
   PathValidationResult& res_;
   Vector qa_, qb_, v_;
   PairDistance pd_;
+  using Entry = std::pair<double, int>;  ///< (s at which the pair is due, pair index)
+  std::vector<Entry> heap_;              ///< min-heap on s, then index
 };
 
 /// Continuous validation of a leaf path over [offset, offset + length]; returns false at the

@@ -107,13 +107,9 @@ CellDescription pickPlace() {
 // its top handle 20 cm above the table top, where no support is. The planner must end in the
 // holding state, at that pose of the box (goal generation in a state with a grasp).
 CellDescription holdAbove() {
-  CellDescription c;
+  CellDescription c = pickPlace();
   c.name = "hold-above";
   c.summary = "one arm takes a box from the table and holds it by its top handle above the table";
-  c.parts.push_back(arm(c, "arm", SE3()));
-  c.parts.push_back(table(placeAt(0.55, 0.0)));
-  c.parts.push_back(object("box", boxSource(), kOneArmLower, kOneArmUpper));
-  c.initialJointValues["box/root_joint"] = standing(0.45, 0.2, 0.45);
   c.goalJointValues["box/root_joint"] = standing(0.5, -0.1, 0.65);
   c.task.goalGrasps = {{"arm/gripper", "box/top"}};
   return c;

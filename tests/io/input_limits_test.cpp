@@ -129,6 +129,45 @@ TEST(HostileUrdf, MimicCyclesAreRefusedWithTheJointNames) {
   EXPECT_TRUE(contains(unknown.what(), "mimics unknown joint 'ghost'")) << unknown.what();
 }
 
+// Joints that do not make one tree: urdfdom refuses them too, but leaked the links it had
+// connected (found by the URDF fuzz target) and named no line. Each is refused by the scan,
+// at the joint or link to change, with the names involved.
+TEST(HostileUrdf, LinksThatAreNotOneTreeAreRefusedAtTheJointToChange) {
+  const auto refuse = [](std::string urdf, const std::vector<std::string>& words, int line) {
+    SCOPED_TRACE(urdf);
+    const ImportError e = expectImportError([&] { parseUrdfString(urdf, "t.urdf", "."); });
+    for (const std::string& w : words) EXPECT_TRUE(contains(e.what(), w)) << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+  };
+  const auto joint = [](const std::string& name, const std::string& parent,
+                        const std::string& child) {
+    return "<joint name=\"" + name + "\" type=\"fixed\"><parent link=\"" + parent +
+           "\"/><child link=\"" + child + "\"/></joint>\n";
+  };
+  const std::string links =
+      "<robot name=\"t\">\n<link name=\"a\"/>\n<link name=\"b\"/>\n"
+      "<link name=\"c\"/>\n";  // lines 1-4
+  refuse(links + joint("ab", "a", "b") + joint("bb", "b", "b") + "</robot>",
+         {"joint 'bb' connects link 'b' to itself"}, 6);
+  refuse(links + joint("ab", "a", "b") + joint("ghost", "b", "d") + "</robot>",
+         {"joint 'ghost' names unknown child link 'd'"}, 6);
+  refuse(links + joint("ab", "a", "b") + joint("cb", "c", "b") + "</robot>",
+         {"link 'b' is the child of joint 'ab' (line 5) and of joint 'cb'"}, 6);
+  refuse(links + joint("ab", "a", "b") + "</robot>", {"two root links, 'a' (line 2) and 'c'"}, 4);
+  // a is the root; b and c hold each other up. A loop is reported at the parent joint of its
+  // first link in file order.
+  refuse(links + joint("bc", "b", "c") + joint("cb", "c", "b") + "</robot>",
+         {"the joints 'cb' <- 'bc' form a loop", "root link 'a' does not reach"}, 6);
+  refuse(links + joint("ab", "a", "b") + joint("bc", "b", "c") + joint("ca", "c", "a") + "</robot>",
+         {"the joints 'ca' <- 'bc' <- 'ab' form a loop", "no link is left as the root"}, 7);
+  // A tree in any order of its elements is accepted.
+  const RobotDescription tree = parseUrdfString(
+      "<robot name=\"t\">" + joint("bc", "b", "c") + "<link name=\"c\"/><link name=\"b\"/>" +
+          joint("ab", "a", "b") + "<link name=\"a\"/></robot>",
+      "t.urdf", ".");
+  EXPECT_EQ(tree.rootLink, "a");
+}
+
 TEST(HostileUrdf, TheBuilderRefusesAMimicOfAMimicInAnyOrder) {
   // Descriptions built in code bypass the URDF scan: the builder judges on the description.
   for (bool masterFirst : {true, false}) {

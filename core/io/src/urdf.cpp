@@ -40,7 +40,8 @@ struct JointScan {
   std::string name;
   SourceLocation where;
   SE3 origin;
-  std::string mimicked;  ///< the joint named by <mimic joint=...>, empty when none
+  std::string mimicked;       ///< the joint named by <mimic joint=...>, empty when none
+  std::string parent, child;  ///< link names of <parent link=...> and <child link=...>
 };
 struct Scan {
   std::vector<LinkScan> links;
@@ -107,6 +108,7 @@ class Scanner {
     }
     if (scan.links.empty()) fail(robot, "no <link> element; a URDF needs at least one link");
     checkMimics(scan);
+    checkTree(scan);
     return scan;
   }
 
@@ -133,6 +135,78 @@ class Scanner {
   void positiveLengths(const XMLElement* e, const char* attr, std::size_t count) const {
     inRange(e, attr, *numbers(e, attr, count, true), 0.0, io::kMaxLength,
             "a positive length of at most " + xml::formatNumber(io::kMaxLength) + " m");
+  }
+
+  /// The joints must make the links one tree. urdfdom refuses the other cases too, but leaks
+  /// the links it had connected (shared_ptr cycles) and names no line; so they are refused
+  /// here first: an unknown link, a joint from a link to itself, a link with two parent joints,
+  /// more than one root, and links that the root does not reach (they hang in a loop).
+  /// Iterative; O(n log n) in the number of links and joints.
+  void checkTree(const Scan& scan) const {
+    std::map<std::string, const LinkScan*> links;
+    for (const LinkScan& l : scan.links) links.emplace(l.name, &l);
+    std::map<std::string, const JointScan*> parentJoint;       // by child link
+    std::multimap<std::string, const JointScan*> childJoints;  // by parent link
+    for (const JointScan& j : scan.joints) {
+      for (const std::string* link : {&j.parent, &j.child})
+        if (!links.count(*link))
+          throw ImportError(j.where, "joint '" + j.name + "' names unknown " +
+                                         (link == &j.parent ? "parent" : "child") + " link '" +
+                                         *link + "'; name a <link> of this file");
+      if (j.parent == j.child)
+        throw ImportError(j.where, "joint '" + j.name + "' connects link '" + j.child +
+                                       "' to itself; its parent and child must differ");
+      if (auto [it, fresh] = parentJoint.emplace(j.child, &j); !fresh)
+        throw ImportError(j.where, "link '" + j.child + "' is the child of joint '" +
+                                       it->second->name + "' (" + "line " +
+                                       std::to_string(it->second->where.line) + ") and of joint '" +
+                                       j.name +
+                                       "'; a link has one parent joint (a closed chain cannot be "
+                                       "stated in URDF: leave one joint out)");
+      childJoints.emplace(j.parent, &j);
+    }
+    const LinkScan* root = nullptr;
+    for (const LinkScan& l : scan.links) {
+      if (parentJoint.count(l.name)) continue;
+      if (root)
+        throw ImportError(l.where, "two root links, '" + root->name + "' (" + "line " +
+                                       std::to_string(root->where.line) + ") and '" + l.name +
+                                       "': no joint has either as its child; the links must make "
+                                       "one tree, so connect one to the other with a joint");
+      root = &l;
+    }
+    std::size_t reached = 0;
+    if (root) {
+      std::vector<const std::string*> open{&root->name};
+      while (!open.empty()) {
+        const std::string* link = open.back();
+        open.pop_back();
+        ++reached;
+        const auto [first, last] = childJoints.equal_range(*link);
+        for (auto it = first; it != last; ++it) open.push_back(&it->second->child);
+      }
+    }
+    if (reached == scan.links.size()) return;
+    // Every link has a parent joint but some cannot be reached from the root: a loop.
+    for (const LinkScan& l : scan.links) {
+      std::string loop;
+      std::set<std::string> seen;
+      const std::string* at = &l.name;
+      while (parentJoint.count(*at) && seen.insert(*at).second) at = &parentJoint.at(*at)->parent;
+      if (!parentJoint.count(*at)) continue;  // reached a root: this link is in the tree
+      const std::string start = *at;
+      do {
+        const JointScan* j = parentJoint.at(*at);
+        loop += "'" + j->name + "' <- ";
+        at = &j->parent;
+      } while (*at != start);
+      loop.resize(loop.size() - 4);
+      throw ImportError(parentJoint.at(start)->where,
+                        "the joints " + loop + " form a loop" +
+                            (root ? ", which the root link '" + root->name + "' does not reach"
+                                  : " and no link is left as the root") +
+                            "; a URDF is a tree: leave one of these joints out");
+    }
   }
 
   /// A mimic joint must end at a joint that does not mimic: a joint mimicking itself or a
@@ -289,7 +363,7 @@ class Scanner {
     for (const char* rel : {"parent", "child"}) {
       const XMLElement* r = e->FirstChildElement(rel);
       if (!r) fail(e, std::string("missing <") + rel + " link=\"...\"/>");
-      requiredName(r, "link");
+      (std::string_view(rel) == "parent" ? s.parent : s.child) = requiredName(r, "link");
     }
     s.origin = origin(e);
     if (const XMLElement* a = e->FirstChildElement("axis")) {

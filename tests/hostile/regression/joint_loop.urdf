@@ -1,0 +1,4 @@
+<robot name="r"><link name="l0"/><link name="l1"/><link name="l2"/>
+<joint name="a" type="fixed"><parent link="l1"/><child link="l2"/></joint>
+<joint name="b" type="fixed"><parent link="l2"/><child link="l1"/></joint>
+</robot>

@@ -14,6 +14,7 @@ add_executable(afford
   cli/bench.cpp
   cli/render.cpp
   cli/edit.cpp
+  cli/edit_limits.cpp
   cli/suggest.cpp
   cli/campaign.cpp
   cli/campaign_run.cpp

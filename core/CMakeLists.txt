@@ -57,6 +57,7 @@ add_library(afford_core SHARED
   # cell
   src/cell/cell.cpp
   src/cell/examples.cpp
+  src/cell/joint_limits.cpp
   ${AFFORD_EXAMPLE_HEADER}
   # constraints
   src/constraints/function.cpp
@@ -75,6 +76,7 @@ add_library(afford_core SHARED
   # scene files (above the cell, graph and solve settings they describe)
   src/scene/scene_file.cpp
   src/scene/scene_checks.cpp
+  src/scene/scene_limits.cpp
   # planning
   src/planning/path.cpp
   src/planning/velocity_bound.cpp

@@ -47,6 +47,7 @@ add_executable(afford_io_tests
   io/bad_input_test.cpp
   io/ur5_dh_test.cpp
   io/scene_test.cpp
+  io/scene_limits_test.cpp
   io/srdf_writer_test.cpp
   io/input_limits_test.cpp
   io/hpp_examples_test.cpp
@@ -105,6 +106,7 @@ add_executable(afford_planning_tests
   planning/collision_filter_test.cpp
   planning/solution_checker_test.cpp
   planning/task_model_test.cpp
+  planning/joint_limits_test.cpp
   planning/segment_labels_test.cpp
   planning/trajectory_sampling_test.cpp
 )

@@ -17,6 +17,7 @@
 #include "afford/editor/project.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "edit_commands.hpp"
 
 namespace afford::cli {
 namespace {
@@ -180,11 +181,7 @@ int printLog() {
   return 0;
 }
 
-CLI::App* sub(CLI::App* edit, const char* name, const char* help, std::function<int()> run) {
-  CLI::App* c = edit->add_subcommand(name, help);
-  registerCommand(c, std::move(run));
-  return c;
-}
+constexpr auto sub = &editSubcommand;
 
 void poseOptions(CLI::App* c) {
   c->add_option("--xyz", o.xyz, "Translation X Y Z (m)")->expected(3);
@@ -696,6 +693,8 @@ void addEditCommand(CLI::App& app) {
                    "Largest move of the given values when projecting initial/goal");
   proj->add_option("--error-threshold", o.errorThreshold, "Newton error threshold");
   proj->add_option("--max-iterations", o.projectionIterations, "Newton iteration cap");
+
+  addLimitEditCommands(edit, applyOne);
 
   sub(edit, "undo", "Undo the last command of the log", [] {
     return withProject([](ed::Project& project) {

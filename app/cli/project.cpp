@@ -1,9 +1,13 @@
 // Project-file commands: `afford example` (list, or write one as a project), `afford info`,
 // `afford runs` and `afford check`.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <tuple>
 
 #include "afford/cell/examples.hpp"
 #include "afford/constraints/balance.hpp"
@@ -124,7 +128,8 @@ storage::ProjectDatabase openReadOnly(const std::string& file) {
 }
 
 /// The task model (CellDescription::task) with the states it names in the graph.
-nlohmann::json taskJson(const TaskModel& task, const Problem& problem) {
+nlohmann::json taskJson(const CellDescription& cell, const Problem& problem) {
+  const TaskModel& task = cell.task;
   const Graph& graph = *problem.graph;
   nlohmann::json j;
   for (const auto& [key, grasps] : {std::pair{"initial_grasps", &task.initialGrasps},
@@ -174,6 +179,46 @@ nlohmann::json taskJson(const TaskModel& task, const Problem& problem) {
       entry["goal_error"] = errorAt(problem.goalConfigurations.front());
     j["balance"].push_back(entry);
   }
+  // Each override with the limits the model now has (the URDF's where it gives none).
+  const Model& model = *problem.model;
+  const auto finiteOrNull = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  };
+  j["joint_limits"] = nlohmann::json::array();
+  for (const CellPart& part : cell.parts) {
+    if (part.rootJoint == JointType::Fixed) continue;
+    const int n = part.rootJoint == JointType::Planar ? 2 : 3;
+    nlohmann::json lower = nlohmann::json::array(), upper = nlohmann::json::array();
+    for (int k = 0; k < n; ++k) {
+      lower.push_back(finiteOrNull(part.rootLower[k]));
+      upper.push_back(finiteOrNull(part.rootUpper[k]));
+    }
+    j["joint_limits"].push_back(
+        {{"joint", part.prefix + "/root_joint"}, {"lower", lower}, {"upper", upper}});
+  }
+  for (const JointLimitOverride& l : task.jointLimits) {
+    const Joint& joint = model.joints[model.jointIndex(l.joint)];
+    nlohmann::json entry = {{"joint", l.joint}};
+    if (!l.lower.empty()) {
+      entry["lower"] = nlohmann::json::array({model.lowerPositionLimit[joint.idxQ]});
+      entry["upper"] = nlohmann::json::array({model.upperPositionLimit[joint.idxQ]});
+    }
+    for (const auto& [key, given, limits] :
+         {std::tuple{"velocity", &l.velocity, &model.velocityLimit},
+          std::tuple{"acceleration", &l.acceleration, &model.accelerationLimit}}) {
+      if (given->empty()) continue;
+      for (int k = 0; k < joint.nv; ++k)
+        entry[key].push_back(finiteOrNull((*limits)[joint.idxV + k]));
+    }
+    const auto root = std::find_if(j["joint_limits"].begin(), j["joint_limits"].end(),
+                                   [&](const auto& e) { return e["joint"] == l.joint; });
+    if (root != j["joint_limits"].end())
+      root->update(entry);
+    else
+      j["joint_limits"].push_back(entry);
+  }
+  j["speed_scaling"] = {{"velocity", task.velocityScaling},
+                        {"acceleration", task.accelerationScaling}};
   j["projection"] = {{"tolerance", task.projectionTolerance},
                      {"error_threshold", task.errorThreshold ? nlohmann::json(*task.errorThreshold)
                                                              : nlohmann::json()},
@@ -222,6 +267,28 @@ void printTask(const nlohmann::json& t) {
     if (b.contains("goal_error")) std::cout << ", at the goal " << b["goal_error"].get<double>();
     std::cout << "\n";
   }
+  for (const auto& l : t["joint_limits"]) {
+    std::cout << "  limits " << l["joint"].get<std::string>() << ":";
+    const auto list = [](const nlohmann::json& values) {
+      std::string out;
+      for (const auto& v : values) {
+        std::ostringstream number;
+        if (v.is_null())
+          number << "-";
+        else
+          number << v.get<double>();
+        out += (out.empty() ? "" : " ") + number.str();
+      }
+      return out;
+    };
+    if (l.contains("lower"))
+      std::cout << " bounds [" << list(l["lower"]) << "] to [" << list(l["upper"]) << "]";
+    if (l.contains("velocity")) std::cout << " velocity " << list(l["velocity"]);
+    if (l.contains("acceleration")) std::cout << " acceleration " << list(l["acceleration"]);
+    std::cout << "\n";
+  }
+  std::cout << "  speed scaling: velocity " << t["speed_scaling"]["velocity"].get<double>()
+            << ", acceleration " << t["speed_scaling"]["acceleration"].get<double>() << "\n";
   const auto& p = t["projection"];
   std::cout << "  projection: tolerance " << p["tolerance"].get<double>() << ", error threshold "
             << (p["error_threshold"].is_null() ? std::string("default")
@@ -259,7 +326,7 @@ int runInfo(const FileOptions& o) {
                 {"transitions", problem->graph->transitions().size()}};
   for (const auto& [joint, values] : cell.initialJointValues) j["initial"][joint] = values;
   for (const auto& [joint, values] : cell.goalJointValues) j["goal"][joint] = values;
-  j["task"] = taskJson(cell.task, *problem);
+  j["task"] = taskJson(cell, *problem);
   j["settings"] = {{"planner", settings.planner},      {"parameters", settings.plannerParameters},
                    {"optimizer", settings.optimizer},  {"seed", settings.seed},
                    {"time_limit", settings.timeLimit}, {"threads", settings.threads}};

@@ -8,15 +8,14 @@
 # - Path projection and validation: HPP uses its "Progressive" path projector (step 0.2) and
 #   "Dichotomy" path validation; Afford's planner uses its own continuity-certified projection
 #   and continuous collision validation (planner parameters, docs/planner.md).
-# - Joint bounds: HPP clears the configuration validations except collisions, so it does not
-#   check joint bounds; Afford keeps every configuration within the URDF limits.
+# - Joint bounds: the script's two setJointBounds calls are stated as written (joint_limits,
+#   below). HPP then clears the configuration validations except collisions, so it does not
+#   check joint bounds; Afford keeps every configuration within them and the URDF limits.
 # - Finger joints: HPP locks all four finger joints at 0.5; the URDF makes r_finger mimic
 #   l_finger on each gripper, so Afford locks the two masters and the mimics follow (same
 #   values).
 # - Base: HPP locks the planar base with lockPlanarJoint at (-3.2, -4, cos 1, sin 0); the same
-#   lock here (x y theta = -3.2 -4 0). Its bounds are HPP's setJointBounds values.
-# - Box bounds: HPP bounds the box root in x, y and z ([-5.1, -2] x [-5.2, -2.7] x [0, 1.5]);
-#   the same here. HPP leaves the quaternion unbounded, as Afford does.
+#   lock here (x y theta = -3.2 -4 0).
 # - Supports and handles: HPP's factory is given the pancake table top only
 #   (environmentContacts) and the box's handles only (setObjects); the kitchen's SRDF
 #   documents four more contact surfaces (removed here) and handles of its own (kept out of
@@ -39,7 +38,6 @@ robots:
     urdf: package://example-robot-data/robots/pr2_description/urdf/pr2.urdf
     srdf: package://example-robot-data/robots/pr2_description/srdf/pr2_manipulation.srdf
     root_joint: planar
-    bounds: {lower: [-5, -5.2], upper: [-2, -2.7]}
 
 environment:
   - name: kitchen_area
@@ -53,7 +51,6 @@ objects:
   - name: box
     urdf: package://hpp_tutorial/urdf/box.urdf
     srdf: package://hpp_tutorial/srdf/box.srdf
-    bounds: {lower: [-5.1, -5.2, 0], upper: [-2, -2.7, 1.5]}
 
 # q_init of the script: base at (-3.2, -4), fingers 0.5, torso 0.2, the box lying on its side
 # (quaternion (0, c, 0, c): a quarter turn about y) on the pancake table. The script writes
@@ -74,6 +71,11 @@ goal_configuration:
 
 # lockAll = lockhands + lockHeadAndTorso + lockPlanar, added to every state and transition
 # (cg.addConstraints(graph = True, ...)); head, torso and laser at their q_init values.
+# robot.setJointBounds(...) as the script writes it: (lower, upper) per coordinate.
+joint_limits:
+  - {joint: pr2/root_joint, bounds: [-5, -2, -5.2, -2.7]}
+  - {joint: box/root_joint, bounds: [-5.1, -2, -5.2, -2.7, 0, 1.5]}
+
 locked_joints:
   - {joint: pr2/l_gripper_l_finger_joint, value: 0.5}
   - {joint: pr2/r_gripper_l_finger_joint, value: 0.5}

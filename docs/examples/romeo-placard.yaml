@@ -16,8 +16,9 @@
 # - Hand joints: HPP locks every hand joint at leftHandOpen/rightHandOpen; the URDF makes the
 #   finger joints mimic LHand/RHand, so Afford locks LHand and RHand at 1.0 (their open value
 #   in the script) and the fingers follow the mimic relation (1.0 for the 1.06 HPP gives).
-# - Joint bounds: HPP bounds the quaternions of both free roots to [-2, 2] (no effect) and
-#   clears the joint-bound validation; Afford keeps configurations within the URDF limits.
+# - Joint bounds: the script's two setJointBounds calls are stated as written (joint_limits,
+#   below; the quaternion pairs [-2, 2] bound nothing, in HPP as here). HPP then clears the
+#   joint-bound validation; Afford keeps configurations within them and the URDF limits.
 # - Path projection: HPP's "Progressive" projector (step 0.05); Afford's own certified one.
 # - Level-set transitions: Afford's factory adds them (the grasps have a free rotation about
 #   the handle's z axis); HPP's Python factory does not (the conformance test counts the rest).
@@ -32,13 +33,11 @@ robots:
     urdf: package://example-robot-data/robots/romeo_description/urdf/romeo.urdf
     srdf: package://example-robot-data/robots/romeo_description/srdf/romeo_moveit.srdf
     root_joint: floating
-    bounds: {lower: [-1, -1, 0], upper: [1, 1, 2]}   # setJointBounds('romeo/root_joint', ...)
 
 objects:
   - name: placard
     urdf: package://hpp_environments/urdf/placard.urdf
     srdf: package://hpp_environments/srdf/placard.srdf   # handles low and high, no contact
-    bounds: {lower: [-1, -1, 0], upper: [1, 1, 1.5]}
 
 # The script's q_goal, joint by joint (HPP orders joints depth first, children by name), with
 # the placard turned half a turn about z ([0, 0, 1, 0]) as in q_init. The hands hold it; both
@@ -94,6 +93,11 @@ goal_configuration:
             quaternion: [0, 0, 0, 1]}
 
 # HPP: the hands (lockHands) in every state.
+# robot.setJointBounds(...) as the script writes it: (lower, upper) per coordinate.
+joint_limits:
+  - {joint: romeo/root_joint, bounds: [-1, 1, -1, 1, 0, 2, -2., 2, -2., 2, -2., 2, -2., 2]}
+  - {joint: placard/root_joint, bounds: [-1, 1, -1, 1, 0, 1.5, -2., 2, -2., 2, -2., 2, -2., 2]}
+
 locked_joints:
   - {joint: romeo/LHand, value: 1.0}
   - {joint: romeo/RHand, value: 1.0}

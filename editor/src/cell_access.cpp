@@ -136,6 +136,7 @@ void renamePrefixInTask(TaskModel& task, const std::string& from, const std::str
     l.joint = renamePrefixIn(l.joint, from, to);
     for (std::string& state : l.states) state = renamePrefixIn(state, from, to);
   }
+  for (JointLimitOverride& l : task.jointLimits) l.joint = renamePrefixIn(l.joint, from, to);
   for (BalanceConstraint& b : task.balance) {
     if (b.robot == from) b.robot = to;
     for (std::string* name : {&b.leftFoot, &b.rightFoot}) *name = renamePrefixIn(*name, from, to);
@@ -153,6 +154,8 @@ void removePrefixFromTask(TaskModel& task, const std::string& prefix) {
   std::erase_if(task.lockedJoints,
                 [&](const LockedJoint& l) { return mentionsPrefix(l.joint, prefix); });
   std::erase_if(task.balance, [&](const BalanceConstraint& b) { return b.robot == prefix; });
+  std::erase_if(task.jointLimits,
+                [&](const JointLimitOverride& l) { return mentionsPrefix(l.joint, prefix); });
 }
 
 std::vector<double> rootJointValues(const CellPart& part, const SE3& worldPose) {

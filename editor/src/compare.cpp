@@ -154,6 +154,10 @@ std::vector<std::string> differences(const CellDescription& a, const CellDescrip
   r.expect(x.lockedJoints == y.lockedJoints, "task.lockedJoints");
   r.expect(x.stateRules == y.stateRules, "task.stateRules");
   r.expect(x.balance == y.balance, "task.balance");
+  r.expect(x.jointLimits == y.jointLimits, "task.jointLimits");
+  r.expect(same(x.velocityScaling, y.velocityScaling) &&
+               same(x.accelerationScaling, y.accelerationScaling),
+           "task speed scaling");
   r.expect(same(x.projectionTolerance, y.projectionTolerance) &&
                x.errorThreshold == y.errorThreshold &&
                x.maxProjectionIterations == y.maxProjectionIterations,

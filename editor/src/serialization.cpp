@@ -398,8 +398,18 @@ json taskToJson(const TaskModel& t) {
                        {"rightFoot", b.rightFoot},
                        {"comOf", b.comOf},
                        {"comMask", b.comMask}});
+  json limits = json::array();
+  for (const JointLimitOverride& l : t.jointLimits)
+    limits.push_back({{"joint", l.joint},
+                      {"lower", l.lower},
+                      {"upper", l.upper},
+                      {"velocity", l.velocity},
+                      {"acceleration", l.acceleration}});
   return {{"initialGrasps", grasps[0]},
           {"stateRules", stateRules},
+          {"jointLimits", limits},
+          {"velocityScaling", number(t.velocityScaling)},
+          {"accelerationScaling", number(t.accelerationScaling)},
           {"balance", balance},
           {"goalGrasps", grasps[1]},
           {"goalConfiguration", valueMap(t.goalConfiguration)},
@@ -431,6 +441,16 @@ TaskModel taskFromJson(const json& j) {
                            textField(b, "rightFoot"),
                            field(b, "comOf").get<std::vector<std::string>>(),
                            field(b, "comMask").get<std::array<bool, 3>>()});
+  // Absent from documents written before joint limit overrides: none, full speed.
+  if (j.contains("jointLimits"))
+    for (const json& l : j.at("jointLimits"))
+      t.jointLimits.push_back({textField(l, "joint"), field(l, "lower").get<std::vector<double>>(),
+                               field(l, "upper").get<std::vector<double>>(),
+                               field(l, "velocity").get<std::vector<double>>(),
+                               field(l, "acceleration").get<std::vector<double>>()});
+  if (j.contains("velocityScaling")) t.velocityScaling = numberField(j, "velocityScaling");
+  if (j.contains("accelerationScaling"))
+    t.accelerationScaling = numberField(j, "accelerationScaling");
   t.projectionTolerance = numberField(j, "projectionTolerance");
   if (const json& v = field(j, "errorThreshold"); !v.is_null()) t.errorThreshold = v.get<double>();
   if (const json& v = field(j, "maxProjectionIterations"); !v.is_null())

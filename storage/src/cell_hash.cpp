@@ -160,6 +160,23 @@ void addTask(Fingerprint& f, const TaskModel& task) {
       for (bool kept : b.comMask) f.integer(kept);
     }
   }
+  if (!task.jointLimits.empty()) {
+    f.text("joint limits");
+    f.integer(task.jointLimits.size());
+    for (const JointLimitOverride& l : task.jointLimits) {
+      f.text(l.joint);
+      for (const auto* values : {&l.lower, &l.upper, &l.velocity, &l.acceleration})
+        f.numbers(*values);
+    }
+  }
+  if (task.velocityScaling != none.velocityScaling) {
+    f.text("velocity scaling");
+    f.number(task.velocityScaling);
+  }
+  if (task.accelerationScaling != none.accelerationScaling) {
+    f.text("acceleration scaling");
+    f.number(task.accelerationScaling);
+  }
   if (task.projectionTolerance != none.projectionTolerance) {
     f.text("projection tolerance");
     f.number(task.projectionTolerance);

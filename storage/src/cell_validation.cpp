@@ -97,6 +97,13 @@ void validateStoredCell(const CellDescription& cell) {
     expectName(name, "a graph weight's name");
     expect(io::weightProblem(weight), "graph weight of '" + name + "':");
   }
+  for (const JointLimitOverride& l : cell.task.jointLimits) {
+    expectName(l.joint, "a joint of the joint limits");
+    for (const auto* values : {&l.lower, &l.upper, &l.velocity, &l.acceleration})
+      for (double x : *values) expect(io::finiteProblem(x), "joint limit of '" + l.joint + "'");
+  }
+  expect(io::scalingProblem(cell.task.velocityScaling, "the velocity scaling"), "task:");
+  expect(io::scalingProblem(cell.task.accelerationScaling, "the acceleration scaling"), "task:");
 }
 
 }  // namespace afford::storage::detail

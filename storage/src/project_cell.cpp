@@ -6,6 +6,7 @@
 
 #include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/io/value_check.hpp"
 #include "afford/model/finger_joints.hpp"
 #include "afford/storage/cell_hash.hpp"
 #include "afford/storage/sha256.hpp"
@@ -192,11 +193,17 @@ void ProjectDatabase::Impl::writePart(const CellPart& part, int position,
 
 void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
   const char* context = "saving the task";
+  for (const auto& [scaling, what] :
+       {std::pair{task.velocityScaling, "the velocity scaling"},
+        std::pair{task.accelerationScaling, "the acceleration scaling"}})
+    if (const auto problem = io::scalingProblem(scaling, what))
+      throw std::invalid_argument("task: " + *problem);
   connection.execute(
       "DELETE FROM task_grasps; DELETE FROM goal_configuration; "
       "DELETE FROM locked_joint_states; DELETE FROM locked_joints; "
       "DELETE FROM state_rule_patterns; DELETE FROM state_rules; "
-      "DELETE FROM balance_com_joints; DELETE FROM balance_constraints;",
+      "DELETE FROM balance_com_joints; DELETE FROM balance_constraints; "
+      "DELETE FROM joint_limits;",
       context);
   {
     Statement s(connection, kGraspColumns.insertInto("task_grasps", {"role", "position"}), context);
@@ -274,6 +281,15 @@ void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
         kBalanceJointColumns.bind(joint, b.comOf[i]);
         joint.run();
       }
+    }
+  }
+  {
+    Statement limit(connection, kJointLimitColumns.insertInto("joint_limits", {"position"}),
+                    context);
+    for (std::size_t k = 0; k < task.jointLimits.size(); ++k) {
+      limit.bind(":position", int(k));
+      kJointLimitColumns.bind(limit, task.jointLimits[k]);
+      limit.run();
     }
   }
   Statement s(connection,
@@ -355,6 +371,12 @@ TaskModel ProjectDatabase::Impl::readTask() {
       joints.reset();
       task.balance.push_back(std::move(b));
     }
+  }
+  {
+    Statement limits(
+        c, kJointLimitColumns.selectFrom("joint_limits", "ORDER BY position", {"position"}),
+        context);
+    while (limits.step()) task.jointLimits.push_back(kJointLimitColumns.read(limits));
   }
   Statement s(c, kTaskSettingsColumns.selectFrom("task_settings", "WHERE id = 1"), context);
   if (s.step()) kTaskSettingsColumns.read(s, task);

@@ -334,8 +334,8 @@ CREATE TABLE balance_com_joints (
 )sql";
 
 // Version 10: the finger joints of annotated grippers with their open and closed values
-// (GripperAnnotation::fingers). A file of version 9 or older has none: its grippers' fingers come from
-// nothing until they are edited (grippers of an SRDF the part keeps derive theirs again).
+// (GripperAnnotation::fingers). A file of version 9 or older has none: its grippers' fingers come
+// from nothing until they are edited (grippers of an SRDF the part keeps derive theirs again).
 const char* const kVersion10 = R"sql(
 CREATE TABLE gripper_fingers (
   gripper_id INTEGER NOT NULL REFERENCES grippers(id) ON DELETE CASCADE,
@@ -347,12 +347,32 @@ CREATE TABLE gripper_fingers (
 );
 )sql";
 
+// Version 11: joint limit overrides (TaskModel::jointLimits, HPP's setJointBounds): per joint,
+// position bounds and velocity and acceleration limits (little-endian doubles; an empty array:
+// the URDF's), and the velocity and acceleration scaling of the time parametrization. A free
+// root's bounds stay the part's (parts.root_lower/root_upper). Version-10 files overrode
+// nothing and timed at full speed.
+const char* const kVersion11 = R"sql(
+CREATE TABLE joint_limits (
+  position INTEGER PRIMARY KEY,
+  joint TEXT NOT NULL UNIQUE,
+  lower_bounds BLOB NOT NULL,
+  upper_bounds BLOB NOT NULL,
+  velocity BLOB NOT NULL,
+  acceleration BLOB NOT NULL
+);
+ALTER TABLE task_settings ADD COLUMN velocity_scaling REAL NOT NULL DEFAULT 1
+  CHECK (velocity_scaling > 0 AND velocity_scaling <= 1);
+ALTER TABLE task_settings ADD COLUMN acceleration_scaling REAL NOT NULL DEFAULT 1
+  CHECK (acceleration_scaling > 0 AND acceleration_scaling <= 1);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5,
-                                                 kVersion6, kVersion7, kVersion8, kVersion9,
-                                                 kVersion10};
+  static const std::vector<const char*> steps = {kVersion2,  kVersion3, kVersion4, kVersion5,
+                                                 kVersion6,  kVersion7, kVersion8, kVersion9,
+                                                 kVersion10, kVersion11};
   return steps;
 }
 
@@ -380,6 +400,7 @@ std::vector<std::string> requiredTables(int version) {
   if (version >= 9)
     for (const char* t : {"balance_constraints", "balance_com_joints"}) tables.push_back(t);
   if (version >= 10) tables.push_back("gripper_fingers");
+  if (version >= 11) tables.push_back("joint_limits");
   return tables;
 }
 

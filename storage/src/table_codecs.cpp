@@ -133,10 +133,20 @@ const Columns<BalanceConstraint> kBalanceColumns{
 
 const Columns<std::string> kBalanceJointColumns{column<std::string>("joint")};
 
+const Columns<JointLimitOverride> kJointLimitColumns{
+    column<JointLimitOverride>("joint", &JointLimitOverride::joint),
+    column<JointLimitOverride>("lower_bounds", &JointLimitOverride::lower),
+    column<JointLimitOverride>("upper_bounds", &JointLimitOverride::upper),
+    column<JointLimitOverride>("velocity", &JointLimitOverride::velocity),
+    column<JointLimitOverride>("acceleration", &JointLimitOverride::acceleration),
+};
+
 const Columns<TaskModel> kTaskSettingsColumns{
     column<TaskModel>("projection_tolerance", &TaskModel::projectionTolerance),
     column<TaskModel>("error_threshold", &TaskModel::errorThreshold),
     column<TaskModel>("max_projection_iterations", &TaskModel::maxProjectionIterations),
+    column<TaskModel>("velocity_scaling", &TaskModel::velocityScaling),
+    column<TaskModel>("acceleration_scaling", &TaskModel::accelerationScaling),
 };
 
 const Columns<CommandLogEntry> kCommandLogColumns{

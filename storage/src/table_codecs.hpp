@@ -58,7 +58,7 @@ extern const Columns<Vector3> kContactPointColumns;
 extern const Columns<std::vector<int>> kContactPolygonColumns;
 
 // The task (task_grasps, locked_joints, locked_joint_states, state_rules,
-// state_rule_patterns, balance_constraints, balance_com_joints, task_settings).
+// state_rule_patterns, balance_constraints, balance_com_joints, joint_limits, task_settings).
 /// A gripper and a handle: a grasp of task_grasps, or a pattern pair of state_rule_patterns.
 extern const Columns<HeldHandle> kGraspColumns;
 extern const Columns<LockedJoint> kLockedJointColumns;
@@ -66,6 +66,7 @@ extern const Columns<std::string> kLockedJointStateColumns;
 extern const Columns<StateRule> kStateRuleColumns;
 extern const Columns<BalanceConstraint> kBalanceColumns;
 extern const Columns<std::string> kBalanceJointColumns;
+extern const Columns<JointLimitOverride> kJointLimitColumns;
 extern const Columns<TaskModel> kTaskSettingsColumns;
 
 // The editor's command log (command_log, command_log_meshes).

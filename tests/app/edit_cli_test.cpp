@@ -198,5 +198,78 @@ TEST_F(EditCli, SetWorldPoseMovesAHandleFrameToAWorldPose) {
   EXPECT_NE(bad.out.find("gripper or handle"), std::string::npos) << bad.out;
 }
 
+// The task's joint limits and speed scaling from scene to project to edit to undo: a scene's
+// joint_limits and speed_scaling reach the project, `afford edit` changes them, `afford info`
+// shows them, undo gives the imported task back, and bad values exit 2 naming the value.
+TEST_F(EditCli, JointLimitsAndSpeedScalingFromSceneToProjectToEditToUndo) {
+  std::ofstream(in("cell.yaml")) << R"(
+robots:
+  - {name: arm, urdf: arm.urdf, srdf: arm.srdf}
+environment:
+  - {name: table, urdf: table.urdf, srdf: table.srdf, pose: {xyz: [0.55, 0, 0]}}
+objects:
+  - {name: box, urdf: box.urdf, srdf: box.srdf}
+initial:
+  arm/elbow_joint: 1
+  arm/wrist_2_joint: 2.14
+  box: {xyz: [0.45, 0.2, 0.45]}
+goal:
+  box: {xyz: [0.6, -0.2, 0.45]}
+joint_limits:
+  - {joint: box/root_joint, bounds: [0, 1, -0.6, 0.6, 0, 1.2]}
+  - {joint: arm/shoulder_pan_joint, lower: -1, upper: 1, velocity: 1.5}
+speed_scaling: {velocity: 0.5, acceleration: 0.5}
+)";
+  const CliRun imported = afford("import " + in("cell.yaml") + " -o " + file_);
+  ASSERT_EQ(imported.status, 0) << imported.out;
+  const CellDescription scene = open().loadCell();
+  const std::vector<JointLimitOverride> sceneLimits = {
+      {"arm/shoulder_pan_joint", {-1.0}, {1.0}, {1.5}, {}}};
+  EXPECT_EQ(scene.task.jointLimits, sceneLimits);
+  EXPECT_EQ(scene.parts[2].rootUpper, Vector3(1, 0.6, 1.2));
+  EXPECT_EQ(scene.task.velocityScaling, 0.5);
+
+  edit("set-joint-limits arm/elbow_joint --lower -1.5 --upper 1.5 --velocity 1");
+  edit("set-joint-limits box/root_joint --lower 0.2 -0.5 0.3 --upper 0.9 0.5 0.8");
+  edit("set-speed-scaling --velocity 0.25");
+  const CellDescription edited = open().loadCell();
+  ASSERT_EQ(edited.task.jointLimits.size(), 2u);
+  EXPECT_EQ(edited.task.jointLimits[1],
+            (JointLimitOverride{"arm/elbow_joint", {-1.5}, {1.5}, {1.0}, {}}));
+  EXPECT_EQ(edited.parts[2].rootLower, Vector3(0.2, -0.5, 0.3));
+  EXPECT_EQ(edited.task.velocityScaling, 0.25);
+  EXPECT_EQ(edited.task.accelerationScaling, 0.5) << "not given: kept";
+  const CliRun info = afford("info " + file_);
+  ASSERT_EQ(info.status, 0) << info.out;
+  for (const char* shown : {"limits arm/elbow_joint: bounds [-1.5] to [1.5] velocity 1",
+                            "limits box/root_joint: bounds [0.2 -0.5 0.3] to [0.9 0.5 0.8]",
+                            "limits arm/shoulder_pan_joint: bounds [-1] to [1] velocity 1.5",
+                            "speed scaling: velocity 0.25, acceleration 0.5"})
+    EXPECT_NE(info.out.find(shown), std::string::npos) << shown << "\n" << info.out;
+
+  for (const char* bad :
+       {"set-joint-limits arm/elbow_joint --lower 1 --upper -1",
+        "set-joint-limits arm/elbow_joint --lower -0.5 --upper 0.5",  // initial value 1 outside
+        "set-joint-limits arm/elbw_joint --velocity 1", "set-speed-scaling --velocity 2",
+        "clear-joint-limits arm/wrist_1_joint"}) {
+    const CliRun r = afford("edit " + file_ + " " + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.out;
+  }
+  const CliRun swapped =
+      afford("edit " + file_ + " set-joint-limits arm/elbow_joint --lower 1 --upper -1");
+  EXPECT_NE(swapped.out.find("lower 1 is above upper -1"), std::string::npos) << swapped.out;
+  const CliRun typo = afford("edit " + file_ + " set-joint-limits arm/elbw_joint --velocity 1");
+  EXPECT_NE(typo.out.find("did you mean 'arm/elbow_joint'"), std::string::npos) << typo.out;
+  const CliRun fast = afford("edit " + file_ + " set-speed-scaling --velocity 2");
+  EXPECT_NE(fast.out.find("outside (0, 1]"), std::string::npos) << fast.out;
+
+  edit("clear-joint-limits arm/elbow_joint");
+  EXPECT_EQ(open().loadCell().task.jointLimits, sceneLimits);
+  for (int k = 0; k < 4; ++k) edit("undo");
+  const CellDescription undone = open().loadCell();
+  EXPECT_EQ(undone.task, scene.task);
+  EXPECT_EQ(undone.parts[2].rootLower, scene.parts[2].rootLower);
+}
+
 }  // namespace
 }  // namespace afford

@@ -238,6 +238,19 @@ TEST(Diagnostics, JointOutOfLimits) {
   expectFinding(d, "goal-out-of-limits", Severity::Error, {"arm/wrist_1_joint"});
 }
 
+// An override that leaves the task's values outside: the finding says the override narrowed
+// the limits, and the fix points at it rather than at the model.
+TEST(Diagnostics, AnOverrideThatExcludesTheInitialValue) {
+  CellDescription cell = exampleCell("pick-place");
+  cell.task.jointLimits = {{"arm/elbow_joint", {-0.5}, {0.5}, {}, {}}};  // the arm starts at 1
+  const CellDiagnosis d = run(cell);
+  expectFinding(d, "initial-out-of-limits", Severity::Error, {"arm/elbow_joint"});
+  const Diagnostic* f = find(d.diagnostics, "initial-out-of-limits");
+  ASSERT_NE(f, nullptr);
+  EXPECT_NE(f->message.find("outside its limits [-0.5, 0.5]"), std::string::npos) << f->message;
+  EXPECT_NE(f->fix.find("the task's override of its limits"), std::string::npos) << f->fix;
+}
+
 TEST(Diagnostics, NotFiniteJointValue) {
   CellDescription cell = exampleCell("pick-place");
   cell.initialJointValues["arm/elbow_joint"] = {std::numeric_limits<double>::quiet_NaN()};

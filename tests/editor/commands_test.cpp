@@ -152,6 +152,16 @@ std::vector<Case> everyCommand() {
          return setStateRules({{{"arm/gripper"}, {"box/side_.*"}, false}, {{""}, {""}, true}});
        }},
       {"set-projection", [] { return setProjectionSettings(0.02, 1e-6, 30); }},
+      {"set-joint-limits",
+       [] {
+         return setJointLimits({"arm/elbow_joint", {-1.5}, {1.5}, {1.0}, {4.0}});
+       }},
+      // A free root: the bounds go to the part, the velocity stays an override.
+      {"set-joint-limits (free root)",
+       [] {
+         return setJointLimits({"box/root_joint", {0.2, -0.5, 0.3}, {0.9, 0.5, 0.8}, {0.5}, {}});
+       }},
+      {"set-speed-scaling", [] { return setSpeedScaling(0.5, 0.25); }},
       // Any two links of a robot with inertials can be "feet": the command checks names and
       // masses, not whether the robot can stand.
       {"set-balance",
@@ -274,6 +284,30 @@ TEST(EditorCommands, RefusedCommandsChangeNothing) {
       },                                    // a foot off the robot
       [] { return removeBalance("arm"); },  // not balanced
       [] { return setProjectionSettings(-1.0, std::nullopt, std::nullopt); },
+      [] {
+        return setJointLimits({"arm/elbow_jiont", {-1.0}, {1.0}, {}, {}});
+      },  // unknown joint
+      [] {
+        return setJointLimits({"arm/elbow_joint", {1.0}, {-1.0}, {}, {}});
+      },  // lower > upper
+      [] {
+        return setJointLimits({"arm/elbow_joint", {-3.0}, {1.5}, {}, {}});
+      },  // wider than the URDF
+      [] {
+        return setJointLimits({"arm/elbow_joint", {-0.5}, {0.5}, {}, {}});
+      },  // the initial value 1.0 outside
+      [] {
+        return setJointLimits({"arm/elbow_joint", {}, {}, {std::nan("")}, {}});
+      },
+      [] {
+        return setJointLimits({"arm/elbow_joint", {}, {}, {}, {}});
+      },  // sets nothing
+      [] {
+        return setJointLimits({"box/root_joint", {0.5, -0.5, 0.3}, {0.9, 0.5, 0.8}, {}, {}});
+      },                                                   // the box starts at x = 0.45
+      [] { return clearJointLimits("arm/elbow_joint"); },  // no override
+      [] { return setSpeedScaling(0.0, 1.0); },
+      [] { return setSpeedScaling(1.0, 1.5); },
       [] {
         return setStateRules({{{"arm/gripper"}, {"("}, true}});
       },
@@ -404,6 +438,7 @@ TEST(EditorCommands, RenameRewritesTheTaskThatNamedThePart) {
                            {".*", "sandbox/.*", false}};
   Project project(state);
   project.execute(setGraphWeight("arm/gripper > box/top | f #01", 2.0));
+  project.execute(setJointLimits({"box/root_joint", {}, {}, {0.5}, {}}));
   project.execute(renamePart("box", "crate"));
   const CellDescription& cell = project.cell();
   EXPECT_EQ(cell.parts[2].prefix, "crate");
@@ -412,6 +447,8 @@ TEST(EditorCommands, RenameRewritesTheTaskThatNamedThePart) {
   EXPECT_EQ(cell.graphRules[0].handles, "crate/top|crate/side_.*");
   EXPECT_EQ(cell.graphRules[1].handles, "sandbox/.*");  // not a name of part 'box'
   EXPECT_TRUE(cell.graphWeights.count("arm/gripper > crate/top | f #01"));
+  ASSERT_EQ(cell.task.jointLimits.size(), 1u);
+  EXPECT_EQ(cell.task.jointLimits[0].joint, "crate/root_joint");
   EXPECT_NO_THROW(buildProblem(cell, ImportOptions(), [] {
     ProblemOptions o;
     o.computeAcm = false;
@@ -420,6 +457,7 @@ TEST(EditorCommands, RenameRewritesTheTaskThatNamedThePart) {
   project.execute(removePart("crate"));
   EXPECT_FALSE(project.cell().initialJointValues.count("crate/root_joint"));
   EXPECT_TRUE(project.cell().graphWeights.empty());
+  EXPECT_TRUE(project.cell().task.jointLimits.empty());
 }
 
 TEST(EditorCommands, ABareMeshBecomesAFreeFlyingObjectWithItsBytesEmbedded) {

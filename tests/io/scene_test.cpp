@@ -11,59 +11,17 @@
 #include "afford/graph/graph.hpp"
 #include "afford/planning/problem_builder.hpp"
 #include "io_test_util.hpp"
+#include "scene_test_support.hpp"
 #include "test_support.hpp"
 
 namespace afford {
 namespace {
 
 using test::expectImportError;
+using test::kPickPlaceScene;
+using test::loadText;
 using test::TempDir;
-
-// The built-in pick-place cell's model files, written from the texts embedded in the library.
-void writePickPlaceModels(const TempDir& dir) {
-  const CellDescription cell = exampleCell("pick-place");
-  for (const CellPart& part : cell.parts) {
-    dir.write("models/" + part.prefix + ".urdf", part.source.urdf);
-    dir.write("models/" + part.prefix + ".srdf", part.source.srdf);
-  }
-}
-
-// The same cell as exampleCell("pick-place") (core/src/cell/examples.cpp), written by hand.
-constexpr const char* kPickPlaceScene = R"(
-name: pick-place-from-files
-summary: the built-in pick-place cell, from files
-robots:
-  - name: arm
-    urdf: models/arm.urdf
-    srdf: models/arm.srdf
-environment:
-  - name: table
-    urdf: models/table.urdf
-    srdf: models/table.srdf
-    pose: {xyz: [0.55, 0, 0], rpy: [0, 0, 0]}
-objects:
-  - name: box
-    urdf: models/box.urdf
-    srdf: models/box.srdf
-    root_joint: floating
-    bounds: {lower: [0, -0.6, 0], upper: [1, 0.6, 1.2]}
-initial:
-  arm/shoulder_pan_joint: 0
-  arm/shoulder_lift_joint: 0
-  arm/elbow_joint: 1
-  arm/wrist_1_joint: 0
-  arm/wrist_2_joint: 2.14
-  arm/wrist_3_joint: 0
-  arm/left_finger_joint: 0.04
-  box: {xyz: [0.45, 0.2, 0.45]}
-goal:
-  box: {xyz: [0.6, -0.2, 0.45], rpy: [0, 0, 1.5707963267948966]}
-)";
-
-SceneFile loadText(const TempDir& dir, const std::string& text,
-                   const SceneOptions& options = SceneOptions()) {
-  return loadSceneFile(dir.write("cell.yaml", text), options);
-}
+using test::writePickPlaceModels;
 
 void expectNear(const std::vector<double>& a, const std::vector<double>& b, double tolerance,
                 const std::string& what) {

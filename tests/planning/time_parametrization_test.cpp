@@ -100,6 +100,44 @@ TEST(TimeParametrization, MissingAccelerationUsesTheDefault) {
   EXPECT_NEAR(tr.duration, analyticDuration(0.8, 0.5, 1.0), 4.0 * o.step / 0.5);
 }
 
+// The task's speed scaling (TaskModel::velocityScaling, timeParametrizationOptions): on a path
+// the velocity limit decides (acceleration 10^4), velocity scaling s makes it last d / (s·v); with
+// the acceleration scaled by s² the whole profile is the unscaled one slowed down by s.
+TEST(TimeParametrization, SpeedScalingSlowsTheTrajectoryWithinTheScaledLimits) {
+  const double d = 0.8;
+  for (const auto& [amax, squared] : {std::pair{1e4, false}, std::pair{2.0, true}}) {
+    SCOPED_TRACE(amax);
+    const auto model = slider(0.5, amax);
+    const auto path = PathVector::create({StraightPath::create(model, q1(-0.4), q1(-0.4 + d))});
+    TimeParametrizationOptions full;
+    full.step = 0.001;
+    const double unscaled = timeParametrize(*path, nullptr, full).duration;
+    for (double s : {0.5, 0.2}) {
+      SCOPED_TRACE(s);
+      TaskModel task;
+      task.velocityScaling = s;
+      task.accelerationScaling = squared ? s * s : 1.0;
+      TimeParametrizationOptions o = timeParametrizationOptions(task);
+      o.step = full.step;
+      const Trajectory tr = timeParametrize(*path, nullptr, o);
+      for (std::size_t k = 0; k < tr.size(); ++k)
+        ASSERT_LE(std::abs(tr.velocities[k][0]), s * 0.5 * (1 + 1e-9)) << "sample " << k;
+      expectWithinLimits(*model, tr, o);
+      EXPECT_GT(tr.duration, unscaled);
+      if (squared) {
+        EXPECT_GE(tr.duration, unscaled / s * (1 - 1e-9));
+      }
+      if (squared) {
+        EXPECT_NEAR(tr.duration, unscaled / s, 1e-6 * unscaled / s);
+      } else {
+        // Velocity-limited: the cruise at s·v, d / (s·v), within the profile's discretization
+        // near the stops (which does not scale with 1/s: 3 % of the unscaled duration).
+        EXPECT_NEAR(tr.duration, d / (s * 0.5), 0.02 * d / (s * 0.5));
+      }
+    }
+  }
+}
+
 TEST(TimeParametrization, BadOptionsAreRefused) {
   const auto model = slider(0.5, 1.0);
   const auto path = PathVector::create({StraightPath::create(model, q1(0), q1(0.2))});

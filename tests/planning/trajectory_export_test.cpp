@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -39,11 +40,14 @@ class TrajectoryExportTest : public ::testing::Test {
     stop.maxIterations = 3000;
     stop.timeLimit = 60.0;  // a cap only: the iteration count decides
     status_ = planner->solve(stop);
-    if (status_ == PlannerStatus::Solved)
-      trajectory_ = new Trajectory(timeParametrize(*planner->solution(), problem_->graph.get()));
+    if (status_ == PlannerStatus::Solved) {
+      path_ = planner->solution();
+      trajectory_ = new Trajectory(timeParametrize(*path_, problem_->graph.get()));
+    }
   }
   static void TearDownTestSuite() {
     delete trajectory_;
+    path_.reset();
     delete registry_;
     problem_.reset();
   }
@@ -64,6 +68,7 @@ class TrajectoryExportTest : public ::testing::Test {
   static inline PluginRegistry* registry_ = nullptr;
   static inline PlannerStatus status_ = PlannerStatus::Cancelled;
   static inline Trajectory* trajectory_ = nullptr;
+  static inline std::shared_ptr<const PathVector> path_;
 };
 
 /// Checks `value` against the subset of JSON Schema the trajectory schema uses: type, const,
@@ -315,6 +320,41 @@ TEST_F(TrajectoryExportTest, FingersAreOpenUntilAGraspClosedWhileHoldingAndMoveI
   // The finger velocities respect the finger joint's limit (0.1 m/s in arm.urdf).
   const Joint& finger = model.joints[model.jointIndex("arm/left_finger_joint")];
   for (const Vector& v : trajectory_->velocities) EXPECT_LE(std::abs(v[finger.idxV]), 0.1 + 1e-9);
+}
+
+}  // namespace
+}  // namespace afford
+
+namespace afford {
+namespace {
+
+// The task's speed scaling on the solved pick-place (timeParametrizationOptions, as the solve
+// pipeline times a problem built from the task): every sampled velocity within s times its
+// limit, and the motion between the gripper dwells, timed with the acceleration scaled by s²,
+// 1/s times as long as at full speed (the dwells keep their lengths).
+TEST_F(TrajectoryExportTest, TheTasksSpeedScalingSlowsTheMotionWithinScaledLimits) {
+  const Model& model = *problem_->model;
+  const auto movingTime = [](const Trajectory& t) {
+    double dwells = 0.0;
+    for (const GripperEvent& e : t.events) dwells += e.duration;
+    return t.duration - dwells;
+  };
+  const double s = 0.5;
+  TaskModel task;
+  task.velocityScaling = s;
+  task.accelerationScaling = s * s;
+  const Trajectory slow =
+      timeParametrize(*path_, problem_->graph.get(), timeParametrizationOptions(task));
+  ASSERT_EQ(slow.events.size(), trajectory_->events.size());
+  for (std::size_t k = 0; k < slow.size(); ++k)
+    for (int j = 0; j < model.nv; ++j)
+      if (std::isfinite(model.velocityLimit[j]) && model.velocityLimit[j] > 0) {
+        ASSERT_LE(std::abs(slow.velocities[k][j]), s * model.velocityLimit[j] * (1 + 1e-9))
+            << "sample " << k << ", velocity coordinate " << j;
+      }
+  EXPECT_GT(slow.duration, trajectory_->duration);
+  EXPECT_NEAR(movingTime(slow), movingTime(*trajectory_) / s, 0.02 * movingTime(*trajectory_) / s)
+      << "full speed " << trajectory_->duration << " s, scaled " << slow.duration << " s";
 }
 
 }  // namespace

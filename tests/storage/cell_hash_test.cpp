@@ -67,6 +67,20 @@ std::vector<Edit> taskEdits() {
       {"projection tolerance", [](auto& c) { c.task.projectionTolerance = 2e-3; }},
       {"error threshold", [](auto& c) { c.task.errorThreshold = 1e-5; }},
       {"projection iterations", [](auto& c) { c.task.maxProjectionIterations = 40; }},
+      {"joint position bounds",
+       [](auto& c) {
+         c.task.jointLimits.push_back({"arm/elbow_joint", {-1.0}, {1.0}, {}, {}});
+       }},
+      {"joint velocity limit",
+       [](auto& c) {
+         c.task.jointLimits.push_back({"arm/shoulder_pan_joint", {}, {}, {1.0}, {}});
+       }},
+      {"joint acceleration limit",
+       [](auto& c) {
+         c.task.jointLimits.push_back({"arm/wrist_1_joint", {}, {}, {}, {1.0}});
+       }},
+      {"velocity scaling", [](auto& c) { c.task.velocityScaling = 0.5; }},
+      {"acceleration scaling", [](auto& c) { c.task.accelerationScaling = 0.5; }},
       {"finger joints",
        [](auto& c) {
          for (CellPart& part : c.parts) {

@@ -84,6 +84,17 @@ void expectVersion1Data(const ProjectDatabase& db) {
   EXPECT_EQ(db.loadRun(2).status, RunStatus::Interrupted);
 }
 
+/// The file of writeVersion(file, version), opened read-write (so upgraded): at the current
+/// schema, with the version-1 data and nothing check() reports.
+ProjectDatabase openUpgraded(const std::filesystem::path& file, int version) {
+  writeVersion(file, version);
+  auto db = ProjectDatabase::open(file);
+  EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
+  expectVersion1Data(db);
+  EXPECT_TRUE(db.check().empty());
+  return db;
+}
+
 TEST(StorageFiles, Version1FilesAreUpgradedAndKeepTheirData) {
   TempFolder dir;
   const auto file = dir / "v1.afford";
@@ -442,11 +453,7 @@ TEST(StorageFiles, Version7And4FilesAreUpgradedWithoutBalanceAndStoreIt) {
     SCOPED_TRACE(version);
     TempFolder dir;
     const auto file = dir / ("v" + std::to_string(version) + ".afford");
-    writeVersion(file, version);
-    auto db = ProjectDatabase::open(file);
-    EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
-    expectVersion1Data(db);
-    EXPECT_TRUE(db.check().empty());
+    auto db = openUpgraded(file, version);
     CellDescription cell = db.loadCell();
     EXPECT_TRUE(cell.task.balance.empty());
     cell.task.balance = {{"romeo", "romeo/LAnkleRoll", "romeo/RAnkleRoll", {}, {true, true, true}},
@@ -477,7 +484,12 @@ TEST(StorageFiles, Version9FilesAreUpgradedAndStoreGripperFingers) {
   ASSERT_EQ(arm.annotations->grippers.size(), 1u);
   arm.annotations->grippers[0].fingers.clear();
   ProjectDatabase::create(file).saveCell(cell);
-  test::rawSql(file, "DROP TABLE gripper_fingers; PRAGMA user_version = 9;");
+  // What version 10 and 11 added, taken away again.
+  test::rawSql(file,
+               "DROP TABLE gripper_fingers; DROP TABLE joint_limits; "
+               "ALTER TABLE task_settings DROP COLUMN velocity_scaling; "
+               "ALTER TABLE task_settings DROP COLUMN acceleration_scaling; "
+               "PRAGMA user_version = 9;");
   auto db = ProjectDatabase::open(file);
   EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
   EXPECT_TRUE(db.check().empty());
@@ -490,6 +502,34 @@ TEST(StorageFiles, Version9FilesAreUpgradedAndStoreGripperFingers) {
   EXPECT_EQ(back.parts[0].annotations->grippers[0].fingers,
             loaded.parts[0].annotations->grippers[0].fingers);
   EXPECT_NE(cellHash(back), cellHash(cell));  // fingers are part of what a run was solved on
+}
+
+// Version 11 added joint limit overrides and the speed scaling: a version-10 file (and a
+// version-4 one, upgraded through every step) opens with none and full speed, and both survive
+// a save and a reopen; a scaling outside (0, 1] is refused and the stored task stays.
+TEST(StorageFiles, Version10And4FilesAreUpgradedWithoutLimitsAndStoreThem) {
+  for (int version : {10, 4}) {
+    SCOPED_TRACE(version);
+    TempFolder dir;
+    const auto file = dir / ("v" + std::to_string(version) + ".afford");
+    auto db = openUpgraded(file, version);
+    CellDescription cell = db.loadCell();
+    EXPECT_TRUE(cell.task.jointLimits.empty());
+    EXPECT_EQ(cell.task.velocityScaling, 1.0);
+    EXPECT_EQ(cell.task.accelerationScaling, 1.0);
+    cell.task.jointLimits = {{"arm/elbow_joint", {-1.5}, {1.25}, {0.5}, {2.0}},
+                             {"box/root_joint", {}, {}, {0.1, 0.2, 0.3, 1, 1, 1}, {}}};
+    cell.task.velocityScaling = 0.5;
+    cell.task.accelerationScaling = 0.125;
+    db.saveCell(cell);
+    EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
+    for (double bad : {0.0, 1.5}) {
+      CellDescription refused = cell;
+      refused.task.velocityScaling = bad;
+      EXPECT_ANY_THROW(db.saveCell(refused));
+      EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
+    }
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "afford/cell/cell.hpp"
 #include "afford/io/import.hpp"
+#include "afford/planning/problem_builder.hpp"
 #include "afford/storage/replay.hpp"
 #include "afford/storage/sha256.hpp"
 
@@ -15,7 +16,8 @@ using namespace storage;
 
 RobotTrajectory robotTrajectoryOfRun(const Model& model, const RunRecord& run,
                                      const std::string& robot, const std::string& project,
-                                     const std::string& cell) {
+                                     const std::string& cell,
+                                     const TimeParametrizationOptions& timing) {
   if (!run.trajectory)
     throw std::invalid_argument("run " + std::to_string(run.id) + " is " + toString(run.status) +
                                 " and has no trajectory; 'afford runs' lists the solved ones");
@@ -32,8 +34,8 @@ RobotTrajectory robotTrajectoryOfRun(const Model& model, const RunRecord& run,
   header.planner = run.settings.planner;
   header.optimizer = run.settings.optimizer;
   header.affordVersion = run.affordVersion;
-  // The solve pipeline times runs with the default options (solve_pipeline.hpp).
-  return robotTrajectoryOf(model, robot, t.times, t.configurations, t.velocities, events, header);
+  return robotTrajectoryOf(model, robot, t.times, t.configurations, t.velocities, events, header,
+                           timing);
 }
 
 std::string programHash(const std::vector<ProgramFile>& files) {
@@ -89,8 +91,10 @@ ProgramExportResult exportProgram(ProjectDatabase& db, const PluginRegistry& reg
                                 ", not solved; export a solved run ('afford runs' lists them)");
   const CellDescription cell = db.loadCell();
   const Cell built = buildCell(cell, ImportOptions());
-  const RobotTrajectory trajectory = robotTrajectoryOfRun(*built.model, run, request.robot,
-                                                          db.path().filename().string(), cell.name);
+  // The solve pipeline timed the run with the task's scaling (solve_pipeline.hpp).
+  const RobotTrajectory trajectory =
+      robotTrajectoryOfRun(*built.model, run, request.robot, db.path().filename().string(),
+                           cell.name, timeParametrizationOptions(cell.task));
   ProgramExportResult result;
   result.run = run.id;
   result.program = post->write(trajectory);

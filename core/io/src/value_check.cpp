@@ -124,6 +124,12 @@ std::optional<std::string> boundsProblem(const Vector3& lower, const Vector3& up
   return std::nullopt;
 }
 
+std::optional<std::string> scalingProblem(double scaling, const std::string& what) {
+  if (scaling > 0.0 && scaling <= 1.0) return std::nullopt;
+  return what + " " + xml::formatNumber(scaling) +
+         " is outside (0, 1]; give a fraction of the limits such as 0.5 (1 = full speed)";
+}
+
 std::optional<std::string> weightProblem(double weight) {
   return nonNegativeProblem(weight, "weight", "a weight");
 }

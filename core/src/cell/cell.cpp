@@ -112,6 +112,11 @@ Cell buildCell(const CellDescription& cell, const ImportOptions& options) {
   }
   Cell out;
   out.model = builder.build();
+  if (!cell.task.jointLimits.empty()) {
+    auto limited = std::make_shared<Model>(*out.model);
+    applyJointLimits(*limited, cell.task.jointLimits);
+    out.model = std::move(limited);
+  }
   out.initialConfiguration = out.model->neutralConfiguration();
   for (const auto& [name, values] : cell.initialJointValues) {
     const auto joint = out.model->findJoint(name);

@@ -88,12 +88,18 @@ void Diagnoser::checkLimits(Moment m, const Vector& q, const std::vector<JointIn
       if (q[i] >= lo - o_.boundTolerance && q[i] <= hi + o_.boundTolerance) continue;
       const std::string what =
           joint.nq == 1 ? "joint " + quoted(joint.name) : model_.describeQIndex(i);
+      const auto& overrides = cell_.task.jointLimits;
+      const bool overridden = std::any_of(
+          overrides.begin(), overrides.end(),
+          [&](const JointLimitOverride& o) { return o.joint == joint.name && !o.lower.empty(); });
       add(Severity::Error, codeOf(m, "out-of-limits"),
           "the " + std::string(nameOf(m)) + " value of " + what + " is " + shortNumber(q[i]) +
               ", outside its limits [" + shortNumber(lo) + ", " + shortNumber(hi) + "]",
           {joint.name},
           "set " + quoted(joint.name) + " within [" + shortNumber(lo) + ", " + shortNumber(hi) +
-              "] in the " + nameOf(m) + " configuration, or widen its limits in the model");
+              "] in the " + nameOf(m) + " configuration, or " +
+              (overridden ? "widen the task's override of its limits (joint_limits)"
+                          : "widen its limits in the model"));
       break;  // one finding per joint
     }
   }

@@ -8,6 +8,7 @@
 #include "afford/constraints/balance.hpp"
 #include "afford/graph/graph.hpp"
 #include "afford/graph/grasp_state.hpp"
+#include "afford/io/value_check.hpp"
 #include "afford/model/configuration.hpp"
 
 namespace afford {
@@ -94,6 +95,18 @@ SolverOptions projectionOptions(const TaskModel& task) {
   return options;
 }
 
+TimeParametrizationOptions timeParametrizationOptions(const TaskModel& task) {
+  for (const auto& [scaling, what] :
+       {std::pair{task.velocityScaling, "the velocity scaling"},
+        std::pair{task.accelerationScaling, "the acceleration scaling"}})
+    if (const auto problem = io::scalingProblem(scaling, what))
+      throw std::invalid_argument("task: " + *problem);
+  TimeParametrizationOptions options;
+  options.velocityScale = task.velocityScaling;
+  options.accelerationScale = task.accelerationScaling;
+  return options;
+}
+
 std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescription& description,
                                             const ProblemOptions& options) {
   auto problem = std::make_shared<Problem>();
@@ -141,6 +154,9 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
     }
   }
   problem->projection = projectionOptions(task);
+  const TimeParametrizationOptions timing = timeParametrizationOptions(task);
+  problem->velocityScaling = timing.velocityScale;
+  problem->accelerationScaling = timing.accelerationScale;
   go.projection = problem->projection;
   problem->graph = buildGraph(cell.model, go);
   const Graph& graph = *problem->graph;

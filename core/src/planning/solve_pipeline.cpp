@@ -8,7 +8,7 @@ SolveOutcome solveWithSettings(const PluginRegistry& registry,
                                const std::shared_ptr<const Problem>& problem,
                                const SolveSettings& settings, const std::atomic<bool>* cancel,
                                const ProgressCallback& progress,
-                               const TimeParametrizationOptions& timing) {
+                               const std::optional<TimeParametrizationOptions>& timing) {
   validate(settings);
   if (!problem) throw std::invalid_argument("solveWithSettings: the problem is null");
   // Unknown names and misrouted parameters fail here, before any thread starts.
@@ -45,7 +45,10 @@ SolveOutcome solveWithSettings(const PluginRegistry& registry,
     out.statistics.optimizedLength = path->length();
   }
   out.path = path->flatten();
-  out.trajectory = timeParametrize(*out.path, problem->graph.get(), timing);
+  TimeParametrizationOptions scaled;
+  scaled.velocityScale = problem->velocityScaling;
+  scaled.accelerationScale = problem->accelerationScaling;
+  out.trajectory = timeParametrize(*out.path, problem->graph.get(), timing ? *timing : scaled);
   out.statistics.duration = out.trajectory->duration;
   return out;
 }

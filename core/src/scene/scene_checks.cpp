@@ -81,10 +81,13 @@ void checkSceneAgainstModel(
     SceneFile& scene, const std::string& file, const ImportOptions& importOptions,
     const std::vector<ValueEntry>& initial, const std::vector<ValueEntry>& goal,
     const std::vector<ValueEntry>& goalConfiguration, const std::vector<NamedEntry>& grasps,
-    const std::vector<NamedEntry>& locks, const std::vector<SourceLocation>& balanceAt) {
-  CellDescription bare = scene.cell;  // without values: they are checked here, with lines
+    const std::vector<NamedEntry>& locks, const std::vector<SourceLocation>& balanceAt,
+    const std::vector<JointLimitEntry>& limitsAt) {
+  // Without values and overrides: they are checked here, with lines.
+  CellDescription bare = scene.cell;
   bare.initialJointValues.clear();
   bare.goalJointValues.clear();
+  bare.task.jointLimits.clear();
   Cell cell;
   try {
     cell = buildCell(bare, importOptions);
@@ -92,7 +95,22 @@ void checkSceneAgainstModel(
     throw ImportError(SourceLocation{file, 0, ""},
                       std::string("the cell does not build: ") + e.what());
   }
-  const Model& model = *cell.model;
+  Model model = *cell.model;
+  const std::vector<JointLimitOverride>& overrides = scene.cell.task.jointLimits;
+  for (std::size_t i = 0; i < overrides.size(); ++i) {
+    if (!model.findJoint(overrides[i].joint))
+      throw ImportError(limitsAt[i].where, unknownJoint(overrides[i].joint, scene.cell, model));
+    try {
+      applyJointLimits(model, {overrides[i]});
+    } catch (const std::invalid_argument& error) {
+      throw ImportError(limitsAt[i].where, error.what());
+    }
+  }
+  const auto overridden = [&](const std::string& joint) {
+    return std::any_of(overrides.begin(), overrides.end(), [&](const JointLimitOverride& o) {
+      return o.joint == joint && !o.lower.empty();
+    });
+  };
   Vector q = cell.initialConfiguration;
   for (const auto* list : {&initial, &goal, &goalConfiguration})
     for (const ValueEntry& e : *list) {
@@ -100,6 +118,9 @@ void checkSceneAgainstModel(
       if (!joint) throw ImportError(e.where, unknownJoint(e.joint, scene.cell, model));
       try {
         setJointConfiguration(model, *joint, e.values, q);
+        if (overridden(e.joint))
+          checkWithinLimits(model, *joint, e.values,
+                            "'" + e.joint + "' (limits overridden by joint_limits)");
       } catch (const std::invalid_argument& error) {
         throw ImportError(e.where, error.what());
       }

@@ -1,5 +1,5 @@
 // The checks of a scene file that need the built cell (scene.cpp reads the file; these run
-// once the cell builds): joint values, grasps, locks and balance named in the file exist in
+// once the cell builds): joint values, grasps, locks, limits and balance named in the file exist in
 // the model and are within its limits, each refusal naming the line it came from.
 #pragma once
 
@@ -9,6 +9,7 @@
 #include "afford/io/import.hpp"
 #include "afford/io/import_error.hpp"
 #include "afford/scene/scene_file.hpp"
+#include "scene_limits.hpp"
 
 namespace afford::detail {
 
@@ -29,12 +30,16 @@ struct ValueEntry {
   SourceLocation where;
 };
 
-/// Builds `scene.cell` without its values and checks every entry against the model, writing
-/// the values into the cell. Throws ImportError naming the entry's line in `file`.
+/// Builds `scene.cell` without its values and checks every entry against the model (with the
+/// joint limit overrides, each checked at its line: `limitsAt` pairs with
+/// scene.cell.task.jointLimits), writing the values into the cell. The values of an overridden
+/// joint must lie within its overridden limits. Throws ImportError naming the entry's line in
+/// `file`.
 void checkSceneAgainstModel(
     SceneFile& scene, const std::string& file, const ImportOptions& importOptions,
     const std::vector<ValueEntry>& initial, const std::vector<ValueEntry>& goal,
     const std::vector<ValueEntry>& goalConfiguration, const std::vector<NamedEntry>& grasps,
-    const std::vector<NamedEntry>& locks, const std::vector<SourceLocation>& balanceAt);
+    const std::vector<NamedEntry>& locks, const std::vector<SourceLocation>& balanceAt,
+    const std::vector<JointLimitEntry>& limitsAt);
 
 }  // namespace afford::detail

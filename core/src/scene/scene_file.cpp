@@ -22,6 +22,7 @@
 #include "afford/io/yaml_reader.hpp"
 #include "afford/model/finger_joints.hpp"
 #include "scene_checks.hpp"
+#include "scene_limits.hpp"
 
 namespace afford {
 namespace fs = std::filesystem;
@@ -91,6 +92,19 @@ class SceneReader : YamlReader {
     std::vector<SourceLocation> balanceAt;
     if (const Node n = root["balance"]) task.balance = readBalance(n, balanceAt);
     if (const Node n = root["planner"]) scene.settings = readPlanner(n);
+    std::vector<detail::JointLimitEntry> limitsAt;
+    if (const Node n = root["joint_limits"])
+      detail::readJointLimits(n, file(), scene.cell, partBounds_, limitsAt);
+    if (const Node n = root["speed_scaling"]) detail::readSpeedScaling(n, file(), task);
+    for (const auto& [prefix, where] : unboundedRoots_) {
+      const CellPart& part = *std::find_if(scene.cell.parts.begin(), scene.cell.parts.end(),
+                                           [&](const CellPart& c) { return c.prefix == prefix; });
+      if (!part.rootLower.allFinite() || !part.rootUpper.allFinite())
+        scene.warnings.push_back(ImportError::format(
+            where, "the " + std::string(toString(part.rootJoint)) +
+                       " root has no bounds, so its poses cannot be sampled; add bounds "
+                       "{lower: [x, y, z], upper: [x, y, z]}"));
+    }
 
     // Embedded first, so that the check below builds the cell from the embedded bytes as a
     // project will: a mesh missing from them fails here, not later.
@@ -98,7 +112,7 @@ class SceneReader : YamlReader {
       for (CellPart& part : scene.cell.parts)
         embedMeshes(part.source, importOptions_, &scene.warnings);
     detail::checkSceneAgainstModel(scene, file(), importOptions_, initial, goal, goalConfiguration,
-                                   grasps, locks, balanceAt);
+                                   grasps, locks, balanceAt, limitsAt);
     for (const ValueEntry& e : initial) scene.cell.initialJointValues[e.joint] = e.values;
     for (const ValueEntry& e : goal) scene.cell.goalJointValues[e.joint] = e.values;
     for (const ValueEntry& e : goalConfiguration) task.goalConfiguration[e.joint] = e.values;
@@ -122,7 +136,9 @@ class SceneReader : YamlReader {
                                                            "locked_joints",
                                                            "projection",
                                                            "state_rules",
-                                                           "balance"};
+                                                           "balance",
+                                                           "joint_limits",
+                                                           "speed_scaling"};
 
   Vector3 vector3(const Node& n, const std::string& path, const std::string& layout) const {
     const auto v = numbers(n, path, 3, layout);
@@ -270,13 +286,13 @@ class SceneReader : YamlReader {
              "environment parts never move, so their root joint is fixed; list the model "
              "under objects to move it");
     }
-    if (const Node b = n["bounds"])
+    if (const Node b = n["bounds"]) {
       bounds(b, path + ".bounds", part);
-    else if (part.rootJoint != JointType::Fixed)
-      warnings.push_back(ImportError::format(
-          at(n, path), "the " + std::string(toString(part.rootJoint)) +
-                           " root has no bounds, so its poses cannot be sampled; add bounds "
-                           "{lower: [x, y, z], upper: [x, y, z]}"));
+      partBounds_[part.prefix] = at(b, path + ".bounds").line;
+    } else if (part.rootJoint != JointType::Fixed) {
+      // Warned once joint_limits, which may give them, are read.
+      unboundedRoots_.emplace_back(part.prefix, at(n, path));
+    }
 
     // The URDF is parsed here so that annotation links are checked with the scene's line
     // numbers; buildCell would only name the part.
@@ -796,6 +812,9 @@ class SceneReader : YamlReader {
   ImportOptions importOptions_;
   MeshCache meshCache_;
   std::map<std::string, int> partLines_;
+  /// Parts whose `bounds` bound their root, with the key's line.
+  std::map<std::string, int> partBounds_;
+  std::vector<std::pair<std::string, SourceLocation>> unboundedRoots_;
 };
 
 }  // namespace

@@ -40,7 +40,10 @@ struct CellPart {
   PartKind kind = PartKind::Robot;
   JointType rootJoint = JointType::Fixed;
   SE3 basePose;
-  /// Translation bounds of a planar/floating root (needed to sample object poses).
+  /// Translation bounds of a planar/floating root (needed to sample object poses): the one
+  /// place a free root's position bounds are kept. The scene file states them as the part's
+  /// `bounds` or as the root joint's entry of `joint_limits`, the editor through
+  /// set-joint-limits on "<prefix>/root_joint"; TaskModel::jointLimits never holds them.
   Vector3 rootLower = Vector3::Constant(-std::numeric_limits<double>::infinity());
   Vector3 rootUpper = Vector3::Constant(std::numeric_limits<double>::infinity());
   ModelSource source;
@@ -90,6 +93,24 @@ struct LockedJoint {
   friend bool operator==(const LockedJoint&, const LockedJoint&) = default;
 };
 
+/// A joint's limits as the task states them (HPP's setJointBounds, MoveIt's joint_limits.yaml),
+/// in place of the URDF's wherever the model's limits are used: sampling, bound validation,
+/// the solution checker, projections, locked-joint and goal checks, time parametrization.
+/// Overrides only narrow what the URDF documents (a motion outside the manufacturer's limits
+/// cannot be executed); where the URDF gives no limit (every acceleration, a joint without a
+/// velocity) any positive finite value holds. A free root's translation bounds are its part's
+/// (CellPart::rootLower), so an override of a root joint states velocities and accelerations
+/// only.
+struct JointLimitOverride {
+  std::string joint;  ///< prefixed name of a joint with a configuration (not a mimic)
+  /// Position bounds of a revolute or prismatic joint (one value each); both empty: the URDF's.
+  std::vector<double> lower, upper;
+  /// Per velocity coordinate of the joint (nv values), or one value for all of them; empty:
+  /// the URDF's. Units of the coordinate per second (per second squared).
+  std::vector<double> velocity, acceleration;
+  friend bool operator==(const JointLimitOverride&, const JointLimitOverride&) = default;
+};
+
 /// Quasi-static balance of a legged robot in every state (HPP's createStaticStabilityConstraint
 /// after addPartialCom): both feet fixed in the world and the centre of mass fixed in the left
 /// foot's frame, each where the reference configuration puts it. The reference is the initial
@@ -137,6 +158,13 @@ struct TaskModel {
   /// setMaxIterProjection); nullopt: the solver's defaults.
   std::optional<double> errorThreshold;
   std::optional<int> maxProjectionIterations;
+  /// Joint limit overrides, at most one per joint (JointLimitOverride).
+  std::vector<JointLimitOverride> jointLimits;
+  /// Fractions of the velocity and acceleration limits the time parametrization uses, in
+  /// (0, 1] (MoveIt's velocity and acceleration scaling factors): 0.5 runs the trajectory
+  /// within half of every limit.
+  double velocityScaling = 1.0;
+  double accelerationScaling = 1.0;
   friend bool operator==(const TaskModel&, const TaskModel&) = default;
 };
 
@@ -165,8 +193,9 @@ struct Cell {
   Vector initialConfiguration;
 };
 
-/// Parses every part's sources and assembles them. Throws ImportError or
-/// std::invalid_argument (naming the part, file and value) for bad input.
+/// Parses every part's sources and assembles them, with the task's joint limit overrides
+/// applied (applyJointLimits). Throws ImportError or std::invalid_argument (naming the part,
+/// file, joint and value) for bad input.
 Cell buildCell(const CellDescription& cell, const ImportOptions& options);
 
 /// Reads the bytes of every mesh file the part's URDF refers to (resolved as buildCell would,
@@ -185,6 +214,14 @@ PartAnnotations annotationsOf(const CellPart& part);
 /// (writeAnnotatedSrdf, io/srdf_writer.hpp): the integrator's document is kept as written but
 /// for those elements. Throws ImportError for a malformed SRDF or URDF text.
 std::string writePartSrdf(const CellPart& part);
+
+/// Writes `overrides` into `model`'s position, velocity and acceleration limits. Throws
+/// std::invalid_argument naming the joint, the coordinate and the values for an unknown joint
+/// (with the closest name), a joint given twice, a mimic joint, position bounds on a joint
+/// other than revolute or prismatic (a free root's are its part's), a wrong count of values, a
+/// value that is not finite, lower > upper, a velocity or acceleration <= 0, and a limit wider
+/// than the URDF's. `model` is unchanged when it throws.
+void applyJointLimits(Model& model, const std::vector<JointLimitOverride>& overrides);
 
 /// Throws std::invalid_argument starting with `what` when `values` (layout as above) put a
 /// coordinate of the joint outside its position limits, or as setJointConfiguration throws.

@@ -60,6 +60,9 @@ struct Problem {
   double initialProjectionDistance = 0.0, goalProjectionDistance = 0.0;
   /// Weights of the Lie-group distance (size nv, or empty for ones).
   Vector distanceWeights;
+  /// Fractions of the velocity and acceleration limits the solution is timed with
+  /// (TaskModel::velocityScaling and accelerationScaling), in (0, 1].
+  double velocityScaling = 1.0, accelerationScaling = 1.0;
 };
 
 /// Whether planners generate goal configurations (goal joint values or goal states given).

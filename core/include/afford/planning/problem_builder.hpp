@@ -15,6 +15,7 @@
 #include "afford/graph/factory.hpp"
 #include "afford/io/urdf.hpp"
 #include "afford/planning/planner.hpp"
+#include "afford/planning/time_parametrization.hpp"
 
 namespace afford {
 
@@ -40,6 +41,11 @@ std::vector<LockedJoint> planningLocks(const Model& model, const TaskModel& task
 /// threshold and iteration cap where it gives them (Problem::projection, Graph::projection).
 /// Throws std::invalid_argument naming the value for a threshold <= 0 or a cap < 1.
 SolverOptions projectionOptions(const TaskModel& task);
+
+/// The time parametrization of a task's solutions: the default options with the task's
+/// velocity and acceleration scaling (Problem::velocityScaling). Throws std::invalid_argument
+/// naming the value for a scaling outside (0, 1].
+TimeParametrizationOptions timeParametrizationOptions(const TaskModel& task);
 
 /// Throws what buildCell, buildGraph and the collision model throw for bad input.
 std::shared_ptr<const Problem> buildProblem(const CellDescription& cell,

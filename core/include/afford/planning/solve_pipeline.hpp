@@ -41,12 +41,14 @@ struct SolveOutcome {
 /// field; an unknown plugin or parameter throws too, listing the known ones). The optimizer
 /// runs for at most twice the planning time (at least 2 s, at most settings.timeLimit). A cancel
 /// raised during optimization keeps the planner's path (optimizers return a valid path when
-/// stopped). `progress` receives thread 0's reports.
+/// stopped). `progress` receives thread 0's reports. The solution is timed with `timing`, by
+/// default the default options scaled by the problem's velocity and acceleration scaling
+/// (Problem::velocityScaling, the task's).
 SolveOutcome solveWithSettings(const PluginRegistry& registry,
                                const std::shared_ptr<const Problem>& problem,
                                const SolveSettings& settings,
                                const std::atomic<bool>* cancel = nullptr,
                                const ProgressCallback& progress = {},
-                               const TimeParametrizationOptions& timing = {});
+                               const std::optional<TimeParametrizationOptions>& timing = {});
 
 }  // namespace afford

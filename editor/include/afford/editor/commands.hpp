@@ -157,6 +157,22 @@ CommandPtr removeBalance(std::string robot);
 CommandPtr setProjectionSettings(double tolerance, std::optional<double> errorThreshold,
                                  std::optional<int> maxIterations);
 
+/// Overrides a joint's limits, replacing its earlier override ("set-joint-limits",
+/// TaskModel::jointLimits). For a planar or floating root ("<prefix>/root_joint") `lower` and
+/// `upper` (x y, or x y z) become the part's translation bounds (CellPart::rootLower) and only
+/// the velocity and acceleration are kept as an override. Applying refuses an override that
+/// sets nothing, and everything applyJointLimits refuses (an unknown joint with the closest
+/// name, lower > upper naming the joint, coordinate and values, a value that is not finite, a
+/// limit wider than the URDF's), and limits that put the joint's initial, goal, complete-goal
+/// or locked value outside them.
+CommandPtr setJointLimits(JointLimitOverride limits);
+/// Removes a joint's override ("clear-joint-limits"); refused when it has none. A free root's
+/// bounds are its part's and stay (set-joint-limits changes them).
+CommandPtr clearJointLimits(std::string joint);
+/// Sets the velocity and acceleration scaling of the time parametrization
+/// ("set-speed-scaling", TaskModel::velocityScaling); refused outside (0, 1].
+CommandPtr setSpeedScaling(double velocityScaling, double accelerationScaling);
+
 // --- log --------------------------------------------------------------------------------------
 
 /// Recreates a command from its log form {"command": type, "parameters": {...}}; meshes given

@@ -36,10 +36,13 @@ struct ProgramExportResult {
 
 /// The RobotTrajectory of `robot` in a stored run solved on `model` (the project's cell).
 /// Throws std::invalid_argument when the run has no trajectory, its coordinates are not the
-/// model's (the cell was edited since) or the robot is unknown (listing the robots).
+/// model's (the cell was edited since) or the robot is unknown (listing the robots). `timing`:
+/// the options the run was timed with (timeParametrizationOptions of the project's task), whose
+/// scaled limits the program states.
 RobotTrajectory robotTrajectoryOfRun(const Model& model, const storage::RunRecord& run,
                                      const std::string& robot, const std::string& project,
-                                     const std::string& cell);
+                                     const std::string& cell,
+                                     const TimeParametrizationOptions& timing = {});
 
 /// SHA-256 (hex) of a program: for each file in order, its name, a NUL, its length in
 /// decimal, a NUL, its bytes.

@@ -70,6 +70,10 @@ std::optional<std::string> polygonProblem(const std::vector<int>& polygon, std::
 /// each axis.
 std::optional<std::string> boundsProblem(const Vector3& lower, const Vector3& upper);
 
+/// Empty when `scaling` (a velocity or acceleration scaling of the time parametrization) is
+/// in (0, 1]; `what` names it in the phrase ("the velocity scaling").
+std::optional<std::string> scalingProblem(double scaling, const std::string& what);
+
 /// Empty when `weight` (a graph weight) is finite and not negative.
 std::optional<std::string> weightProblem(double weight);
 

@@ -144,6 +144,17 @@ class TaskPanel : public QWidget {
   void refreshNamedStates();
   StudioDocument* document_ = nullptr;
   QTreeWidget* list_ = nullptr;
+  /// The task's velocity and acceleration scaling (set-speed-scaling when applied).
+  QDoubleSpinBox* velocityScaling_ = nullptr;
+  QDoubleSpinBox* accelerationScaling_ = nullptr;
+  /// Refills the joints whose limits can be overridden from the document's model.
+  void refreshLimitJoints();
+  /// Shows the chosen joint's override (a free root: its bounds) in the limit fields.
+  void showLimitsOf(const QString& joint);
+  /// A joint's limit override: the joint, and lower, upper, velocity and acceleration as lists
+  /// of numbers (empty: the URDF's); set-joint-limits or clear-joint-limits when applied.
+  QComboBox* limitJoint_ = nullptr;
+  QLineEdit* limitFields_[4] = {nullptr, nullptr, nullptr, nullptr};
   QComboBox* namedState_ = nullptr;
   QComboBox* namedRole_ = nullptr;
   QTreeWidget* diagnosticsList_ = nullptr;

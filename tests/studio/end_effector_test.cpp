@@ -103,4 +103,53 @@ TEST_F(StudioTest, TheTaskPanelAppliesANamedConfigurationAsGoalOrHome) {
   EXPECT_FALSE(w.document()->isModified());
 }
 
+// The Task panel's speed scaling and joint limits are the task's (one undoable command each),
+// and its joint list shows a free root's bounds and the task's limit overrides.
+TEST_F(StudioTest, TheTaskPanelSetsTheSpeedScalingAndJointLimitsAndShowsThem) {
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
+  ASSERT_TRUE(w.raisePanel("task"));
+  settle();
+  auto* velocity = field<QDoubleSpinBox>(w, "velocityScaling");
+  auto* acceleration = field<QDoubleSpinBox>(w, "accelerationScaling");
+  ASSERT_NE(velocity, nullptr);
+  ASSERT_NE(acceleration, nullptr);
+  EXPECT_DOUBLE_EQ(velocity->value(), 1.0);
+  velocity->setValue(0.5);
+  acceleration->setValue(0.25);
+  field<QPushButton>(w, "speedScalingButton")->click();
+  settle();
+  EXPECT_EQ(w.document()->cell().task.velocityScaling, 0.5);
+  EXPECT_EQ(w.document()->cell().task.accelerationScaling, 0.25);
+  // The elbow's limits through the panel's fields (one set-joint-limits).
+  auto* joint = field<QComboBox>(w, "limitJoint");
+  ASSERT_NE(joint, nullptr);
+  joint->setCurrentText("arm/elbow_joint");
+  field<QLineEdit>(w, "limitLower")->setText("-1.5");
+  field<QLineEdit>(w, "limitUpper")->setText("1.5");
+  field<QLineEdit>(w, "limitVelocity")->setText("1");
+  field<QPushButton>(w, "setLimitsButton")->click();
+  settle();
+  ASSERT_EQ(w.document()->cell().task.jointLimits.size(), 1u);
+  EXPECT_EQ(w.document()->cell().task.jointLimits[0],
+            (afford::JointLimitOverride{"arm/elbow_joint", {-1.5}, {1.5}, {1.0}, {}}));
+  // A free root shows its part's bounds.
+  joint->setCurrentText("box/root_joint");
+  EXPECT_EQ(field<QLineEdit>(w, "limitUpper")->text(), "1 0.6 1.2");
+  auto* list = field<QTreeWidget>(w, "taskList");
+  QString elbow, box;
+  for (int r = 0; r < list->topLevelItemCount(); ++r) {
+    if (list->topLevelItem(r)->text(0) == "arm/elbow_joint") elbow = list->topLevelItem(r)->text(3);
+    if (list->topLevelItem(r)->text(0) == "box/root_joint") box = list->topLevelItem(r)->text(3);
+  }
+  EXPECT_EQ(elbow, "bounds [-1.5] to [1.5], velocity 1");
+  EXPECT_EQ(box, "bounds [0 -0.6 0] to [1 0.6 1.2]");
+  w.document()->undo();
+  w.document()->undo();
+  settle();
+  EXPECT_DOUBLE_EQ(velocity->value(), 1.0) << "the field follows the undone task";
+  EXPECT_FALSE(w.document()->isModified());
+}
+
 }  // namespace

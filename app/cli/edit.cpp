@@ -725,9 +725,20 @@ void addEditCommand(CLI::App& app) {
           // `afford edit FILE log --json` output is accepted too: the entries not undone.
           if (log.is_array() && !log.empty() && log[0].contains("entry")) {
             nlohmann::json commands = nlohmann::json::array();
-            for (const auto& e : log)
-              if (!e.value("undone", false) && e["entry"].value("command", "") != "base")
-                commands.push_back(e["entry"]);
+            for (std::size_t k = 0; k < log.size(); ++k) {
+              const nlohmann::json& e = log[k];
+              const auto entry = e.is_object() ? e.find("entry") : e.end();
+              if (!e.is_object() || entry == e.end() || !entry->is_object())
+                throw std::invalid_argument("'" + o.path + "': entry " + std::to_string(k) +
+                                            " has no \"entry\" object, as `afford edit FILE log "
+                                            "--json` writes");
+              const auto undone = e.find("undone");
+              const auto command = entry->find("command");
+              const bool isBase =
+                  command != entry->end() && command->is_string() && *command == "base";
+              if (!(undone != e.end() && undone->is_boolean() && undone->get<bool>()) && !isBase)
+                commands.push_back(*entry);
+            }
             log = commands;
           }
           project.replay(log);

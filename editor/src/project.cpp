@@ -18,6 +18,14 @@ namespace {
 // start from. Not a command: it is never undone.
 constexpr const char* kBase = "base";
 
+// The "command" of a log entry, or "" when the entry is not an object with a string there
+// (json::value would throw a type_error, which is not a bad-input error).
+std::string commandNameOf(const json& entry) {
+  if (!entry.is_object()) return "";
+  const auto it = entry.find("command");
+  return it != entry.end() && it->is_string() ? it->get<std::string>() : "";
+}
+
 bool isEmpty(const ProjectState& s) {
   return s.cell.parts.empty() && s.cell.name.empty() && s.cell.summary.empty() &&
          s.cell.initialJointValues.empty() && s.cell.goalJointValues.empty() &&
@@ -165,7 +173,7 @@ void Project::undo() {
         c->apply(rebuilt);
       } catch (const std::exception& e) {
         throw std::invalid_argument("undo: replaying command log entry " + std::to_string(k) +
-                                    " ('" + entries_[k].logForm.value("command", "") +
+                                    " ('" + commandNameOf(entries_[k].logForm) +
                                     "') failed: " + e.what());
       }
       live.push_back(std::move(c));
@@ -207,7 +215,11 @@ std::string Project::redoDescription() const {
 void Project::replay(const json& log) {
   if (!log.is_array()) throw std::invalid_argument("replay: the command log is not a JSON array");
   for (std::size_t k = 0; k < log.size(); ++k) {
-    if (log[k].value("command", "") == kBase)
+    if (!log[k].is_object())
+      throw std::invalid_argument("replay: command log entry " + std::to_string(k) + " is " +
+                                  std::string(log[k].type_name()) +
+                                  ", not a JSON object with a \"command\"");
+    if (commandNameOf(log[k]) == kBase)
       throw std::invalid_argument("replay: entry " + std::to_string(k) +
                                   " is a base snapshot, not a command");
     try {
@@ -215,7 +227,7 @@ void Project::replay(const json& log) {
       execute(commandFromJson(log[k], &meshes_));
     } catch (const std::exception& e) {
       throw std::invalid_argument("replay: command log entry " + std::to_string(k) + " ('" +
-                                  log[k].value("command", "") + "') failed: " + e.what());
+                                  commandNameOf(log[k]) + "') failed: " + e.what());
     }
   }
   closeMerge();

@@ -532,6 +532,30 @@ TEST(EditorCommands, ReplayingTheLogRebuildsTheSameProject) {
   EXPECT_TRUE(loaded.canRedo() == byHand.canRedo());
 }
 
+// A damaged log is bad input: every malformed entry is refused as std::invalid_argument
+// naming its index, never a JSON type error (the command-log fuzz target found `[[]]`), and
+// the project keeps the commands before it.
+TEST(EditorCommands, ReplayRefusesMalformedEntriesNamingThem) {
+  Project source(pickPlace());
+  source.execute(setGraphRules({{".*", "box/extra", false}}));
+  const nlohmann::json good = source.doneCommands()[0];
+  for (const char* bad : {R"([[]])", R"([1])", R"(["x"])", R"([{"command": 7}])",
+                          R"([{"command": ["set-graph-rules"]}])", R"([{"parameters": {}}])",
+                          R"([{"command": "no-such-command"}])"}) {
+    SCOPED_TRACE(bad);
+    Project project(pickPlace());
+    nlohmann::json log = nlohmann::json::array({good});
+    for (const auto& e : nlohmann::json::parse(bad)) log.push_back(e);
+    try {
+      project.replay(log);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("entry 1"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(project.doneCommands().size(), 1u);
+  }
+}
+
 TEST(EditorCommands, UndoOfAStoredLogEntryReplaysTheRestFromTheBase) {
   test::TempFolder dir;
   ProjectState start = pickPlace();

@@ -69,12 +69,14 @@ TEST_F(GraphPanelTest, ZoomPanAndFitKeepStateNamesReadable) {
   EXPECT_NEAR(panel->zoom(), fitted, 1e-6 * fitted);
 }
 
-// The on-screen rectangles of the names shown (their backgrounds), by text.
-std::vector<std::pair<QString, QRectF>> shownNames(QGraphicsView* view) {
+// The on-screen rectangles of the names (their backgrounds), by text: those shown, or with
+// `hiddenToo` every name, shown or not.
+std::vector<std::pair<QString, QRectF>> shownNames(QGraphicsView* view, bool hiddenToo = false) {
   std::vector<std::pair<QString, QRectF>> out;
   for (QGraphicsItem* item : view->scene()->items())
     if (auto* text = dynamic_cast<QGraphicsSimpleTextItem*>(item);
-        text && text->isVisible() && text->parentItem() && text->parentItem()->isVisible()) {
+        text && text->parentItem() &&
+        (hiddenToo || (text->isVisible() && text->parentItem()->isVisible()))) {
       QGraphicsItem* background = text->parentItem();
       const QTransform device = background->deviceTransform(view->viewportTransform());
       out.emplace_back(text->text(), device.mapRect(background->boundingRect()));
@@ -114,11 +116,28 @@ TEST_F(GraphPanelTest, NamesShownAtTheFittedZoomDoNotOverlapAndEveryGraspStateIs
         << text.toStdString() << " at " << rect.x() << "," << rect.y() << " " << rect.width() << "x"
         << rect.height() << " leaves the " << viewport.width() << "x" << viewport.height()
         << " view";
-  // Zoomed in, more names fit, still without overlap.
+  // Zoomed in, the view shows less of the graph but in more detail: every grasp state's name
+  // still whole in the view is still shown, names hidden for lack of room appear, and none
+  // overlap. (A transition's name may give its place to one that came into the view.)
   for (int k = 0; k < 4; ++k) panel->findChild<QPushButton*>("graphZoomIn")->click();
   settle();
   const auto zoomed = shownNames(view);
-  EXPECT_GT(zoomed.size(), fitted.size());
+  std::set<QString> shownZoomed, fittedNames;
+  for (const auto& [text, rect] : zoomed) shownZoomed.insert(text);
+  for (const auto& [text, rect] : fitted) fittedNames.insert(text);
+  int appeared = 0;
+  for (const auto& [text, rect] : shownNames(view, true)) {
+    if (!viewport.contains(rect)) continue;
+    if (fittedNames.count(text)) {
+      const auto state = g.findState(text.toStdString());
+      if (state && !g.state(*state).isWaypoint()) {
+        EXPECT_TRUE(shownZoomed.count(text)) << text.toStdString() << " was hidden by zooming in";
+      }
+    } else {
+      appeared += static_cast<int>(shownZoomed.count(text));
+    }
+  }
+  EXPECT_GT(appeared, 0) << "zooming in showed no name that the fitted zoom had no room for";
   expectNoOverlap(zoomed);
 }
 

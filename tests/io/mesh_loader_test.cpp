@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstring>
 #include <sstream>
 
@@ -162,6 +164,36 @@ TEST(MeshLoader, ColladaUnitIsHonoured) {
   expectBounds(*mesh, Vector3::Zero(), Vector3(0.01, 0.02, 0.03), 1e-9);
   const auto noUnit = loadMesh(dir.write("m.dae", dae(1, 2, 3, "", "")));
   expectBounds(*noUnit, Vector3::Zero(), Vector3(1, 2, 3), 1e-9);
+}
+
+// A letter inside a COLLADA number list made assimp push indices until memory ran out
+// (afford_fuzz_mesh): such a list is refused with its line before assimp reads the file.
+TEST(MeshLoader, ColladaNumberListsHoldingOtherCharactersAreRefusedWithTheirLine) {
+  const std::string good = dae(1, 2, 3, "", "Z_UP");
+  EXPECT_EQ(loadMeshFromMemory(good, "box.dae")->triangles.size(), 12u);
+  // The list's start tag, not a longer tag that begins with its name (<p> against <param>).
+  const auto listAt = [](const std::string& text, const std::string& list) {
+    return std::min(text.find("<" + list + ">"), text.find("<" + list + " "));
+  };
+  for (const auto& [list, junk] : std::vector<std::pair<std::string, std::string>>{
+           {"p", "a"}, {"p", "#"}, {"float_array", "x"}, {"float_array", "/"}}) {
+    SCOPED_TRACE(list + " " + junk);
+    std::string bad = good;
+    const std::size_t at = bad.find(' ', bad.find('>', listAt(bad, list)) + 1);
+    bad.insert(at, junk);
+    const int line = 1 + static_cast<int>(std::count(bad.begin(), bad.begin() + at, '\n'));
+    const ImportError e = test::expectImportError([&] { loadMeshFromMemory(bad, "bad.dae"); });
+    EXPECT_NE(std::string(e.what()).find("line " + std::to_string(line) + ": the COLLADA list <" +
+                                         list + "> holds '" + junk + "'"),
+              std::string::npos)
+        << e.what();
+  }
+  // Numbers in every form COLLADA writes them are accepted.
+  std::string forms = good;
+  const std::size_t text = forms.find('>', forms.find("<float_array")) + 1;
+  forms.insert(text, "+0.5e-1 -1E+2 ");
+  forms.replace(forms.find("count=\"24\""), 10, "count=\"26\"");
+  EXPECT_NO_THROW(loadMeshFromMemory(forms, "forms.dae"));
 }
 
 TEST(MeshLoader, ColladaUpAxisIgnoredByDefault) {

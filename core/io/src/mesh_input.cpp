@@ -3,6 +3,7 @@
 #include <assimp/MemoryIOWrapper.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cstdint>
@@ -183,6 +184,54 @@ void checkXmlDepth(std::string_view s, const Refusal& refuse) {
   }
 }
 
+// COLLADA number lists (<p>, <vcount>, <v>, <h>, <int_array>, <float_array>, <bool_array>) hold
+// numbers and white space only. assimp 5.2 reads them with a number parser that does not
+// advance over any other character: one letter in a <p> made it push indices until memory ran
+// out (found by afford_fuzz_mesh). Each list's text is checked before assimp reads it; float
+// lists may also spell NaN and infinity as exporters do ("nan", "INF", "1.#QNAN0", "-1.#IND").
+void checkColladaNumberLists(std::string_view s, const Refusal& refuse) {
+  struct List {
+    std::string_view tag;
+    std::string_view allowed;  // besides white space and digits
+  };
+  static constexpr List kLists[] = {{"p", "+-"},
+                                    {"vcount", "+-"},
+                                    {"v", "+-"},
+                                    {"h", "+-"},
+                                    {"int_array", "+-"},
+                                    {"float_array", "+-.eEnNaAiIfFtTyYqQdD#"},
+                                    {"bool_array", "trueTRUEfalsFALS"}};
+  for (std::size_t i = s.find('<'); i != std::string_view::npos; i = s.find('<', i + 1)) {
+    const std::string_view rest = s.substr(i + 1);
+    for (const List& list : kLists) {
+      if (!startsWith(rest, list.tag)) continue;
+      const std::size_t after = list.tag.size();
+      if (after >= rest.size() ||
+          !(rest[after] == '>' || rest[after] == ' ' || rest[after] == '\t' ||
+            rest[after] == '\n' || rest[after] == '\r'))
+        continue;
+      const std::size_t open = s.find('>', i);
+      if (open == std::string_view::npos || s[open - 1] == '/') break;
+      const std::size_t close = s.find('<', open);
+      const std::size_t end = close == std::string_view::npos ? s.size() : close;
+      for (std::size_t k = open + 1; k < end; ++k) {
+        const char c = s[k];
+        if (std::isdigit(static_cast<unsigned char>(c)) || c == ' ' || c == '\t' || c == '\n' ||
+            c == '\r' || list.allowed.find(c) != std::string_view::npos)
+          continue;
+        const int line = 1 + static_cast<int>(std::count(s.begin(), s.begin() + k, '\n'));
+        std::string shown = std::isprint(static_cast<unsigned char>(c))
+                                ? std::string("'") + c + "'"
+                                : "byte " + std::to_string(static_cast<unsigned char>(c));
+        refuse("line " + std::to_string(line) + ": the COLLADA list <" + std::string(list.tag) +
+               "> holds " + shown + ", which is not part of a number; it must hold numbers " +
+               "separated by white space only");
+      }
+      break;
+    }
+  }
+}
+
 // Array/object nesting of JSON, counted on the bytes outside strings.
 void checkJsonDepth(std::string_view s, const Refusal& refuse) {
   const std::size_t maxDepth = inputLimits().maxMeshDepth;
@@ -227,6 +276,7 @@ void checkMeshBytes(const std::string& bytes, const std::string& name, const std
     checkPly(s, refuse);
   } else if (startsWith(text, "<")) {
     checkXmlDepth(text, refuse);
+    checkColladaNumberLists(text, refuse);
   } else if (startsWith(text, "{") || startsWith(text, "[")) {
     checkJsonDepth(text, refuse);
   } else if (startsWith(s, "glTF") && s.size() >= 20) {

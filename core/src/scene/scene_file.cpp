@@ -96,7 +96,9 @@ class SceneReader : YamlReader {
     if (const Node n = root["joint_limits"])
       detail::readJointLimits(n, file(), scene.cell, partBounds_, limitsAt);
     if (const Node n = root["speed_scaling"]) detail::readSpeedScaling(n, file(), task);
-    for (const auto& [prefix, where] : unboundedRoots_) {
+    for (const auto& [root, where] : unboundedRoots_) {
+      // A named copy: clang 14 does not let a lambda capture a structured binding.
+      const std::string& prefix = root;
       const CellPart& part = *std::find_if(scene.cell.parts.begin(), scene.cell.parts.end(),
                                            [&](const CellPart& c) { return c.prefix == prefix; });
       if (!part.rootLower.allFinite() || !part.rootUpper.allFinite())

@@ -5,7 +5,9 @@
 #include "afford/io/input_limits.hpp"
 
 #include <gtest/gtest.h>
+
 #include <sys/stat.h>
+#include <cctype>
 
 #include <cmath>
 
@@ -306,6 +308,15 @@ TEST(HostileMeshes, HeaderCountsAreCheckedAgainstTheBytes) {
   const ImportError limit =
       expectImportError([&] { loadMeshFromMemory(ply("100000000"), "big.ply"); });
   EXPECT_TRUE(contains(limit.what(), "AFFORD_MAX_MESH_VERTICES")) << limit.what();
+  // assimp reads the magic and the keywords in any case (the mesh fuzz target's "Ply" header
+  // claiming 10^8 vertices hung it): so does the check.
+  std::string shouted = ply("10000000");
+  for (const char* word : {"ply", "format", "element", "property"}) {
+    const std::size_t at = shouted.find(word);
+    shouted[at] = static_cast<char>(std::toupper(static_cast<unsigned char>(shouted[at])));
+  }
+  const ImportError upper = expectImportError([&] { loadMeshFromMemory(shouted, "big.ply"); });
+  EXPECT_TRUE(contains(upper.what(), "PLY element 'vertex' claims 10000000")) << upper.what();
   // The exact count loads.
   EXPECT_EQ(loadMeshFromMemory("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                                "property float y\nproperty float z\nelement face 1\nproperty "

@@ -19,6 +19,16 @@ bool startsWith(std::string_view s, std::string_view prefix) {
   return s.substr(0, prefix.size()) == prefix;
 }
 
+// assimp reads PLY keywords and the magic "ply" in any case; so does the check before it.
+bool equalsNoCase(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  return true;
+}
+
 std::string_view skipSpace(std::string_view s) {
   std::size_t i = 0;
   while (i < s.size() && (s[i] == ' ' || s[i] == '\t' || s[i] == '\r' || s[i] == '\n')) ++i;
@@ -36,7 +46,9 @@ struct Refusal {
   }
 };
 
-std::size_t plyTypeSize(std::string_view type) {
+std::size_t plyTypeSize(std::string_view word) {
+  std::string type(word);
+  for (char& c : type) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
   if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
   if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" ||
@@ -81,8 +93,9 @@ void checkPly(std::string_view bytes, const Refusal& refuse) {
       i = j;
     }
     if (words.empty()) continue;
-    if (words[0] == "format" && words.size() > 1) ascii = words[1] == "ascii";
-    if (words[0] == "element") {
+    if (equalsNoCase(words[0], "format") && words.size() > 1)
+      ascii = equalsNoCase(words[1], "ascii");
+    if (equalsNoCase(words[0], "element")) {
       Element e;
       e.line = line;
       e.name = words.size() > 1 ? std::string(words[1]) : std::string();
@@ -94,8 +107,8 @@ void checkPly(std::string_view bytes, const Refusal& refuse) {
         refuse("line " + std::to_string(line) + ": PLY element count '" + std::string(words[2]) +
                "' is not a non-negative integer");
       elements.push_back(e);
-    } else if (words[0] == "property" && !elements.empty()) {
-      const bool list = words.size() > 1 && words[1] == "list";
+    } else if (equalsNoCase(words[0], "property") && !elements.empty()) {
+      const bool list = words.size() > 1 && equalsNoCase(words[1], "list");
       const std::size_t size = ascii ? 2
                                      : plyTypeSize(words.size() > 2 && list ? words[2]
                                                    : words.size() > 1       ? words[1]
@@ -272,7 +285,7 @@ void checkMeshBytes(const std::string& bytes, const std::string& name, const std
   const Refusal refuse{name, where};
   const std::string_view s(bytes);
   const std::string_view text = skipSpace(s);
-  if (startsWith(s, "ply")) {
+  if (equalsNoCase(s.substr(0, 3), "ply") || extension == "ply") {
     checkPly(s, refuse);
   } else if (startsWith(text, "<")) {
     checkXmlDepth(text, refuse);

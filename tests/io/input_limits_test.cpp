@@ -317,6 +317,12 @@ TEST(HostileMeshes, HeaderCountsAreCheckedAgainstTheBytes) {
   }
   const ImportError upper = expectImportError([&] { loadMeshFromMemory(shouted, "big.ply"); });
   EXPECT_TRUE(contains(upper.what(), "PLY element 'vertex' claims 10000000")) << upper.what();
+  // ... and as tokens, not lines: a keyword glued to the version before it still counts.
+  std::string glued = ply("10000000");
+  glued.erase(glued.find("1.0\n") + 3, 1);
+  const ImportError joined = expectImportError([&] { loadMeshFromMemory(glued, "big.ply"); });
+  EXPECT_TRUE(contains(joined.what(), "line 2: PLY element 'vertex' claims 10000000"))
+      << joined.what();
   // The exact count loads.
   EXPECT_EQ(loadMeshFromMemory("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                                "property float y\nproperty float z\nelement face 1\nproperty "

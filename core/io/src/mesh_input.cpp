@@ -84,36 +84,58 @@ void checkPly(std::string_view bytes, const Refusal& refuse) {
     std::string_view l = bytes.substr(pos, eol - pos);
     pos = eol + 1;
     ++line;
-    std::vector<std::string_view> words;
+    // assimp reads the header as tokens, not lines: a keyword glued to the number before it
+    // ("1.0element") or following other words on a line starts a statement of its own.
+    std::vector<std::string_view> tokens;
     for (std::size_t i = 0; i < l.size();) {
       while (i < l.size() && (l[i] == ' ' || l[i] == '\t' || l[i] == '\r')) ++i;
       std::size_t j = i;
       while (j < l.size() && l[j] != ' ' && l[j] != '\t' && l[j] != '\r') ++j;
-      if (j > i) words.push_back(l.substr(i, j - i));
+      std::string_view t = l.substr(i, j - i);
+      std::size_t number = 0;
+      while (number < t.size() && (std::isdigit(static_cast<unsigned char>(t[number])) ||
+                                   t[number] == '.' || t[number] == '-' || t[number] == '+'))
+        ++number;
+      if (number > 0 && number < t.size() && std::isalpha(static_cast<unsigned char>(t[number]))) {
+        tokens.push_back(t.substr(0, number));
+        t = t.substr(number);
+      }
+      if (!t.empty()) tokens.push_back(t);
       i = j;
     }
-    if (words.empty()) continue;
-    if (equalsNoCase(words[0], "format") && words.size() > 1)
-      ascii = equalsNoCase(words[1], "ascii");
-    if (equalsNoCase(words[0], "element")) {
-      Element e;
-      e.line = line;
-      e.name = words.size() > 1 ? std::string(words[1]) : std::string();
-      if (words.size() < 3)
-        refuse("line " + std::to_string(line) + ": PLY element without a count");
-      const auto [p, ec] =
-          std::from_chars(words[2].data(), words[2].data() + words[2].size(), e.count);
-      if (ec != std::errc() || p != words[2].data() + words[2].size())
-        refuse("line " + std::to_string(line) + ": PLY element count '" + std::string(words[2]) +
-               "' is not a non-negative integer");
-      elements.push_back(e);
-    } else if (equalsNoCase(words[0], "property") && !elements.empty()) {
-      const bool list = words.size() > 1 && equalsNoCase(words[1], "list");
-      const std::size_t size = ascii ? 2
-                                     : plyTypeSize(words.size() > 2 && list ? words[2]
-                                                   : words.size() > 1       ? words[1]
-                                                                            : "");
-      elements.back().minBytes += size;
+    const auto isKeyword = [](std::string_view w) {
+      return equalsNoCase(w, "element") || equalsNoCase(w, "property") ||
+             equalsNoCase(w, "format") || equalsNoCase(w, "end_header");
+    };
+    for (std::size_t first = 0; first < tokens.size();) {
+      std::size_t last = first + 1;
+      const bool comment =
+          equalsNoCase(tokens[first], "comment") || equalsNoCase(tokens[first], "obj_info");
+      while (last < tokens.size() && (comment || !isKeyword(tokens[last]))) ++last;
+      const std::vector<std::string_view> words(tokens.begin() + first, tokens.begin() + last);
+      first = last;
+      if (equalsNoCase(words[0], "format") && words.size() > 1)
+        ascii = equalsNoCase(words[1], "ascii");
+      if (equalsNoCase(words[0], "element")) {
+        Element e;
+        e.line = line;
+        e.name = words.size() > 1 ? std::string(words[1]) : std::string();
+        if (words.size() < 3)
+          refuse("line " + std::to_string(line) + ": PLY element without a count");
+        const auto [p, ec] =
+            std::from_chars(words[2].data(), words[2].data() + words[2].size(), e.count);
+        if (ec != std::errc() || p != words[2].data() + words[2].size())
+          refuse("line " + std::to_string(line) + ": PLY element count '" + std::string(words[2]) +
+                 "' is not a non-negative integer");
+        elements.push_back(e);
+      } else if (equalsNoCase(words[0], "property") && !elements.empty()) {
+        const bool list = words.size() > 1 && equalsNoCase(words[1], "list");
+        const std::size_t size = ascii ? 2
+                                       : plyTypeSize(words.size() > 2 && list ? words[2]
+                                                     : words.size() > 1       ? words[1]
+                                                                              : "");
+        elements.back().minBytes += size;
+      }
     }
   }
   std::uint64_t needed = 0;

@@ -323,6 +323,11 @@ TEST(HostileMeshes, HeaderCountsAreCheckedAgainstTheBytes) {
   const ImportError joined = expectImportError([&] { loadMeshFromMemory(glued, "big.ply"); });
   EXPECT_TRUE(contains(joined.what(), "line 2: PLY element 'vertex' claims 10000000"))
       << joined.what();
+  std::string control = ply("10000000");
+  control[control.find("1.0\n") + 3] = '\x02';  // a control byte separates as a space does
+  const ImportError separated = expectImportError([&] { loadMeshFromMemory(control, "big.ply"); });
+  EXPECT_TRUE(contains(separated.what(), "line 2: PLY element 'vertex' claims 10000000"))
+      << separated.what();
   // The exact count loads.
   EXPECT_EQ(loadMeshFromMemory("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                                "property float y\nproperty float z\nelement face 1\nproperty "

@@ -87,10 +87,12 @@ void checkPly(std::string_view bytes, const Refusal& refuse) {
     // assimp reads the header as tokens, not lines: a keyword glued to the number before it
     // ("1.0element") or following other words on a line starts a statement of its own.
     std::vector<std::string_view> tokens;
+    // Any control byte separates tokens as a space does (assimp skips them alike).
+    const auto separates = [](char c) { return static_cast<unsigned char>(c) <= ' '; };
     for (std::size_t i = 0; i < l.size();) {
-      while (i < l.size() && (l[i] == ' ' || l[i] == '\t' || l[i] == '\r')) ++i;
+      while (i < l.size() && separates(l[i])) ++i;
       std::size_t j = i;
-      while (j < l.size() && l[j] != ' ' && l[j] != '\t' && l[j] != '\r') ++j;
+      while (j < l.size() && !separates(l[j])) ++j;
       std::string_view t = l.substr(i, j - i);
       std::size_t number = 0;
       while (number < t.size() && (std::isdigit(static_cast<unsigned char>(t[number])) ||

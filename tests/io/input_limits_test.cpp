@@ -8,6 +8,7 @@
 
 #include <sys/stat.h>
 #include <cctype>
+#include <tuple>
 
 #include <cmath>
 
@@ -328,6 +329,27 @@ TEST(HostileMeshes, HeaderCountsAreCheckedAgainstTheBytes) {
   const ImportError separated = expectImportError([&] { loadMeshFromMemory(control, "big.ply"); });
   EXPECT_TRUE(contains(separated.what(), "line 2: PLY element 'vertex' claims 10000000"))
       << separated.what();
+  // A header statement outside PLY's grammar is refused with its line, whatever assimp would
+  // make of it; comments may hold anything.
+  for (const auto& [from, to, message] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"element vertex 1", "element v\xe7rtex 1", "outside printable ASCII"},
+           {"element vertex 1", "element vertex 1 2", "element NAME COUNT"},
+           {"property float x", "property flaot x", "property TYPE NAME"},
+           {"property float x", "proprety float x", "is not a PLY header keyword"},
+           {"format binary_little_endian", "format binary_middle_endian", "format ascii|"}}) {
+    std::string text = ply("1");
+    text.replace(text.find(from), from.size(), to);
+    const ImportError refused = expectImportError([&] { loadMeshFromMemory(text, "bad.ply"); });
+    EXPECT_TRUE(contains(refused.what(), message)) << refused.what();
+  }
+  std::string commented = ply("1");
+  commented.insert(commented.find("element"), "comment made by \xe7 with element x 99\n");
+  try {
+    loadMeshFromMemory(commented, "commented.ply");
+  } catch (const ImportError& e) {
+    EXPECT_FALSE(contains(e.what(), "PLY header")) << e.what();
+  }
   // The exact count loads.
   EXPECT_EQ(loadMeshFromMemory("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                                "property float y\nproperty float z\nelement face 1\nproperty "

@@ -58,6 +58,47 @@ std::size_t plyTypeSize(std::string_view word) {
   return 1;
 }
 
+bool isPlyType(std::string_view word) {
+  for (const char* t :
+       {"char", "uchar", "short", "ushort", "int", "uint", "float", "double", "int8", "uint8",
+        "int16", "uint16", "int32", "uint32", "float32", "float64"})
+    if (equalsNoCase(word, t)) return true;
+  return false;
+}
+
+// A header statement must have one of PLY's forms, in printable ASCII, before assimp reads it:
+// assimp reads malformed ones in its own way (a mangled element line made it read a count of
+// 10^8 that no check had seen: afford_fuzz_mesh), so what it reads must be what we checked.
+void checkPlyStatement(const std::vector<std::string_view>& words, int line,
+                       const Refusal& refuse) {
+  const std::string at = "line " + std::to_string(line) + ": ";
+  const std::string_view key = words[0];
+  if (equalsNoCase(key, "comment") || equalsNoCase(key, "obj_info")) return;
+  for (std::string_view w : words)
+    for (char c : w)
+      if (static_cast<unsigned char>(c) > '~')
+        refuse(at + "the PLY header holds a byte outside printable ASCII; only comments may");
+  const auto bad = [&](const std::string& form) {
+    refuse(at + "a PLY header statement must read '" + form + "'");
+  };
+  if (equalsNoCase(key, "format")) {
+    if (words.size() != 3 ||
+        !(equalsNoCase(words[1], "ascii") || equalsNoCase(words[1], "binary_little_endian") ||
+          equalsNoCase(words[1], "binary_big_endian")))
+      bad("format ascii|binary_little_endian|binary_big_endian VERSION");
+  } else if (equalsNoCase(key, "element")) {
+    if (words.size() != 3) bad("element NAME COUNT");
+  } else if (equalsNoCase(key, "property")) {
+    const bool list = words.size() > 1 && equalsNoCase(words[1], "list");
+    if (list ? words.size() != 5 || !isPlyType(words[2]) || !isPlyType(words[3])
+             : words.size() != 3 || !isPlyType(words[1]))
+      bad("property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME");
+  } else if (!equalsNoCase(key, "ply") && !equalsNoCase(key, "end_header")) {
+    refuse(at + "'" + std::string(key) +
+           "' is not a PLY header keyword (format, element, property, comment, obj_info)");
+  }
+}
+
 // Each element of a PLY body takes at least one byte per property in a binary file (its list
 // count or its value) and two characters per property in an ASCII file ("0 "): a header
 // claiming more elements than the body can hold is refused before assimp reserves them.
@@ -116,6 +157,7 @@ void checkPly(std::string_view bytes, const Refusal& refuse) {
       while (last < tokens.size() && (comment || !isKeyword(tokens[last]))) ++last;
       const std::vector<std::string_view> words(tokens.begin() + first, tokens.begin() + last);
       first = last;
+      checkPlyStatement(words, line, refuse);
       if (equalsNoCase(words[0], "format") && words.size() > 1)
         ascii = equalsNoCase(words[1], "ascii");
       if (equalsNoCase(words[0], "element")) {

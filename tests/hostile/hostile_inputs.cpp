@@ -425,6 +425,26 @@ std::vector<HostileCase> meshCases(const ScratchDir& dir) {
   add("an OBJ naming a FIFO as its material library", "obj",
       "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 1000\n");
   add("an empty mesh", "stl", "");
+  // OFF files whose counts, lines, face sizes or indices are not what their header says.
+  const std::string offBody = "0 0 0\n1 0 0\n0 1 0\n";
+  for (const auto& [label, bytes] : std::vector<std::pair<std::string, std::string>>{
+           {"an OFF claiming 10^8 vertices", "OFF\n100000000 1 0\n" + offBody + "3 0 1 2\n"},
+           {"an OFF claiming 4294967296 faces", "OFF\n3 4294967296 0\n" + offBody + "3 0 1 2\n"},
+           {"an OFF with a face of no index", "OFF\n3 2 0\n" + offBody + "3 0 1 2\n0\n"},
+           {"an OFF with a face of 10 indices",
+            "OFF\n3 1 0\n" + offBody + "10 0 1 2 0 1 2 0 1 2 0\n"},
+           {"an OFF face naming vertex 3 of 3", "OFF\n3 1 0\n" + offBody + "3 0 1 3\n"},
+           {"an OFF face naming vertex -1", "OFF\n3 1 0\n" + offBody + "3 0 1 -1\n"},
+           {"an OFF missing its face lines", "OFF\n3 5 0\n" + offBody + "3 0 1 2\n"},
+           {"an OFF vertex with two numbers", "OFF\n3 1 0\n0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+           {"an OFF comment inside the body", "OFF\n3 1 0\n" + offBody + "# faces\n3 0 1 2\n"},
+           {"an OFF with a NUL byte",
+            "OFF\n3 1 0\n0 0 0\n1 0" + std::string(1, '\0') + "0\n0 1 0\n3 0 1 2\n"},
+           {"an OFF line of 5000 bytes",
+            "OFF\n3 1 0\n0 0 0" + std::string(5000, ' ') + "\n1 0 0\n0 1 0\n3 0 1 2\n"},
+           {"an OFF header word that is not OFF", "COFFEE\n3 1 0\n" + offBody + "3 0 1 2\n"},
+           {"an OFF dimension of 4", "nOFF\n4\n3 1 0\n" + offBody + "3 0 1 2\n"}})
+    add(label, "off", bytes);
   // Seeded random bytes, and random mutations of a valid ASCII STL, under each extension.
   std::mt19937 rng(17);
   const std::string stl =

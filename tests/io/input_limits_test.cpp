@@ -366,6 +366,49 @@ TEST(HostileMeshes, HeaderCountsAreCheckedAgainstTheBytes) {
                        "claiming 1000000 triangles"));
 }
 
+TEST(HostileMeshes, OffFilesAreReadWholeBeforeAssimpReadsThem) {
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n1 1 0\n";
+  // What OFF allows loads: comments and blank lines in the header, optional normals, a quad
+  // (triangulated), trailing colour numbers and comments on a line.
+  EXPECT_EQ(
+      loadMeshFromMemory(
+          "# by hand\nOFF\n\n# counts\n4 2 0\n" + body + "3 0 1 2\n3 1 3 2 # upper\n", "ok.off")
+          ->triangles.size(),
+      2u);
+  EXPECT_EQ(loadMeshFromMemory("OFF 4 1 0\n" + body + "4 0 1 3 2 255 0 0\n", "quad.off")
+                ->triangles.size(),
+            2u);
+  EXPECT_EQ(loadMeshFromMemory("NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n+0 1 0 0 0 1\n3 0 1 2\n",
+                               "normals.off")
+                ->triangles.size(),
+            1u);
+  // Each way an OFF file can disagree with its header is refused at its line.
+  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {"OFF\n4 2 0\n" + body + "3 0 1 2\n0\n", "line 8: OFF face 1 has 0 indices"},
+           {"OFF\n4 1 0\n" + body + "10 0 1 2 3 0 1 2 3 0 1\n", "faces of 1 to 9"},
+           {"OFF\n4 1 0\n" + body + "3 0 1 4\n", "names vertex 4 of 4"},
+           {"OFF\n4 1 0\n" + body + "3 0 1\n", "names 2 of its 3 indices"},
+           {"OFF\n4 1 0\n" + body + "3 0 1 x\n", "vertex index 'x' is not a non-negative"},
+           {"OFF\n4 1 0\n0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n", "line 3: OFF vertex 0 has 2"},
+           {"OFF\n4 1 0\n0 0 z\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n", "holds 'z'"},
+           {"NOFF\n4 1 0\n" + body + "3 0 1 2\n", "the header asks for 6"},
+           {"OFF\n4 3 0\n" + body + "3 0 1 2\n", "ends after 1 face lines"},
+           {"OFF\n4 1 0\n" + body + "# the face\n3 0 1 2\n", "line 7: an OFF face line without"},
+           {"OFF\n4 1 0\n0 0 0\n\x01 0 0\n", "line 4: byte 1 in an OFF file"},
+           {"COFFEE\n4 1 0\n", "line 1: an OFF file must start with its header word"},
+           {"4 1 0\n" + body + "3 0 1 2\n", "not '4'"},
+           {"XOFF\n4 1 0\n", "line 1: 'XOFF' is not an OFF header"},
+           {"nOFF 5\n4 1 0\n", "dimension must be 1, 2 or 3"},
+           {"OFF\n0 1 0\n", "needs vertices and faces"},
+           {"OFF\n100000000 1 0\n", "AFFORD_MAX_MESH_VERTICES"},
+           {"OFF\n4000 4000 0\n" + body, "the file is truncated"},
+           {"OFF\n4 1 0\n0 0 0" + std::string(5000, ' ') + "\n", "longer than assimp's limit"}}) {
+    const ImportError e = expectImportError([&] { loadMeshFromMemory(text, "bad.off"); });
+    EXPECT_TRUE(contains(e.what(), "mesh file 'bad.off'")) << e.what();
+    EXPECT_TRUE(contains(e.what(), message)) << "expected '" << message << "' in: " << e.what();
+  }
+}
+
 TEST(HostileMeshes, XmlAndJsonNestingIsBoundedWhateverTheExtension) {
   std::string nodes;
   for (int k = 0; k < 20000; ++k) nodes += "<node>";

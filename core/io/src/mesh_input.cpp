@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string_view>
+#include <vector>
 
 #include "afford/io/input_limits.hpp"
 
@@ -210,6 +211,159 @@ void checkBinaryStl(std::string_view bytes, const Refusal& refuse) {
            limitText(inputLimits().maxMeshVertices / 3, "AFFORD_MAX_MESH_VERTICES (vertices)"));
 }
 
+// OFF is text: "[ST][C][N][4][n]OFF", [dimension], the vertex, face and edge counts,
+// then one line per vertex and one per face ("k i1 … ik"). assimp 5.2 reads it without checking
+// what it reads: a face of zero indices, a missing line, a line past its 4,096-byte buffer or a
+// comment in the body become faces that abort it later (found by afford_fuzz_mesh), and faces of
+// more than 9 indices are dropped without a word. So the whole file is read here first, by the
+// same tokens assimp reads, and refused at the first line that is not what the header says.
+void checkOff(std::string_view s, const Refusal& refuse) {
+  constexpr std::size_t kAssimpLineBuffer = 4095;
+  constexpr unsigned kAssimpMaxFaceIndices = 9;
+  int line = 1;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c == '\n') ++line;
+    if (c < ' ' && c != '\n' && c != '\r' && c != '\t')
+      refuse("line " + std::to_string(line) + ": byte " + std::to_string(c) +
+             " in an OFF file, which is text (assimp reads no binary OFF)");
+  }
+  line = 1;
+  std::size_t pos = 0;
+  const auto at = [&] { return "line " + std::to_string(line) + ": "; };
+  // Skips white space, line ends and whole comment lines, as assimp does between header tokens.
+  const auto skipToToken = [&] {
+    while (pos < s.size()) {
+      if (s[pos] == '\n') {
+        ++line;
+        ++pos;
+      } else if (s[pos] == ' ' || s[pos] == '\t' || s[pos] == '\r') {
+        ++pos;
+      } else if (s[pos] == '#') {
+        while (pos < s.size() && s[pos] != '\n') ++pos;
+      } else {
+        break;
+      }
+    }
+  };
+  const auto token = [&] {
+    skipToToken();
+    const std::size_t start = pos;
+    while (pos < s.size() && s[pos] != ' ' && s[pos] != '\t' && s[pos] != '\r' && s[pos] != '\n')
+      ++pos;
+    return s.substr(start, pos - start);
+  };
+  const auto count = [&](std::string_view word, const char* what) {
+    std::uint64_t n = 0;
+    const auto [p, ec] = std::from_chars(word.data(), word.data() + word.size(), n);
+    if (word.empty() || ec != std::errc() || p != word.data() + word.size())
+      refuse(at() + "the OFF " + what + " '" + std::string(word) +
+             "' is not a non-negative integer");
+    return n;
+  };
+  std::string_view first = token();
+  const std::size_t off = first.size() >= 3 ? first.size() - 3 : 0;
+  unsigned dimensions = 3;
+  unsigned extra = 0;  // numbers a vertex line needs besides its coordinates
+  if (first.size() >= 3 && first.substr(off) == "OFF") {
+    std::string_view prefix = first.substr(0, off);
+    const auto take = [&](std::string_view flag) {
+      if (!startsWith(prefix, flag)) return false;
+      prefix.remove_prefix(flag.size());
+      return true;
+    };
+    const bool texture = take("ST"), colours = take("C"), normals = take("N"),
+               homogeneous = take("4"), dimension = take("n");
+    (void)colours;  // optional on each line: 1 to 4 numbers
+    if (!prefix.empty())
+      refuse(at() + "'" + std::string(first) + "' is not an OFF header ([ST][C][N][4][n]OFF)");
+    extra = (texture ? 2 : 0) + (normals ? 3 : 0) + (homogeneous ? 1 : 0);
+    if (dimension) {
+      const std::uint64_t d = count(token(), "dimension");
+      if (d < 1 || d > 3) refuse(at() + "an OFF dimension must be 1, 2 or 3");
+      dimensions = static_cast<unsigned>(d);
+    }
+    first = token();
+  } else {
+    // OFF allows the counts without the word, but assimp 5.2 then takes a leading 'C', 'N', '4'
+    // or 'n' of the vertex count for a header flag and reads other counts.
+    refuse(at() + "an OFF file must start with its header word (OFF, COFF, NOFF, STOFF, 4OFF, " +
+           "nOFF and their combinations), not '" + std::string(first.substr(0, 40)) + "'");
+  }
+  const std::uint64_t vertices = count(first, "vertex count");
+  const std::uint64_t faces = count(token(), "face count");
+  count(token(), "edge count");
+  const std::uint64_t limit = inputLimits().maxMeshVertices;
+  if (vertices == 0 || faces == 0) refuse(at() + "an OFF mesh needs vertices and faces");
+  if (vertices > limit || faces > limit)
+    refuse(at() + "the OFF header claims " + std::to_string(vertices) + " vertices and " +
+           std::to_string(faces) + " faces, above the limit of " +
+           limitText(limit, "AFFORD_MAX_MESH_VERTICES"));
+  // Each body line holds at least one number and its line end: a header claiming more lines
+  // than the bytes left is refused before anything is read.
+  if (vertices + faces > (s.size() - pos) / 2 + 1)
+    refuse(at() + "the OFF header claims " + std::to_string(vertices) + " vertices and " +
+           std::to_string(faces) + " faces but the file holds only " +
+           std::to_string(s.size() - pos) + " bytes after it; the file is truncated");
+  skipToToken();
+  std::vector<std::string_view> words;
+  const auto nextLine = [&](const char* what, std::uint64_t index) {
+    while (pos < s.size() && (s[pos] == '\n' || s[pos] == '\r')) line += s[pos++] == '\n';
+    if (pos >= s.size())
+      refuse("ends after " + std::to_string(index) + " " + what +
+             " lines; its OFF header claims more (the header is wrong or the file truncated)");
+    std::size_t end = pos;
+    while (end < s.size() && s[end] != '\n' && s[end] != '\r') ++end;
+    const std::string_view text = s.substr(pos, end - pos);
+    pos = end;
+    if (text.size() > kAssimpLineBuffer)
+      refuse(at() + "an OFF line of " + std::to_string(text.size()) +
+             " bytes, longer than assimp's limit of " + std::to_string(kAssimpLineBuffer));
+    const std::string_view data = text.substr(0, text.find('#'));
+    words.clear();
+    for (std::size_t i = 0; i < data.size();) {
+      while (i < data.size() && (data[i] == ' ' || data[i] == '\t')) ++i;
+      std::size_t j = i;
+      while (j < data.size() && data[j] != ' ' && data[j] != '\t') ++j;
+      if (j > i) words.push_back(data.substr(i, j - i));
+      i = j;
+    }
+    if (words.empty())
+      refuse(at() + "an OFF " + what + " line without numbers (assimp reads a comment or blank " +
+             "line in the body as data)");
+  };
+  const unsigned needed = dimensions + extra;
+  for (std::uint64_t v = 0; v < vertices; ++v) {
+    nextLine("vertex", v);
+    if (words.size() < needed)
+      refuse(at() + "OFF vertex " + std::to_string(v) + " has " + std::to_string(words.size()) +
+             " numbers; the header asks for " + std::to_string(needed));
+    for (std::string_view w : words) {
+      if (startsWith(w, "+")) w.remove_prefix(1);
+      double x = 0;
+      const auto [p, ec] = std::from_chars(w.data(), w.data() + w.size(), x);
+      if (ec != std::errc() || p != w.data() + w.size())
+        refuse(at() + "OFF vertex " + std::to_string(v) + " holds '" + std::string(w) +
+               "', which is not a number");
+    }
+  }
+  for (std::uint64_t f = 0; f < faces; ++f) {
+    nextLine("face", f);
+    const std::uint64_t k = count(words[0], "face size");
+    if (k < 1 || k > kAssimpMaxFaceIndices)
+      refuse(at() + "OFF face " + std::to_string(f) + " has " + std::to_string(k) +
+             " indices; assimp reads faces of 1 to " + std::to_string(kAssimpMaxFaceIndices) +
+             " (split larger polygons)");
+    if (words.size() < k + 1)
+      refuse(at() + "OFF face " + std::to_string(f) + " names " + std::to_string(words.size() - 1) +
+             " of its " + std::to_string(k) + " indices");
+    for (std::uint64_t m = 1; m <= k; ++m)
+      if (count(words[m], "vertex index") >= vertices)
+        refuse(at() + "OFF face " + std::to_string(f) + " names vertex " + std::string(words[m]) +
+               " of " + std::to_string(vertices));
+  }
+}
+
 // Element nesting of XML, counted on the bytes: comments, CDATA, processing instructions,
 // declarations and quoted attribute values are skipped.
 void checkXmlDepth(std::string_view s, const Refusal& refuse) {
@@ -353,6 +507,8 @@ void checkMeshBytes(const std::string& bytes, const std::string& name, const std
   const std::string_view text = skipSpace(s);
   if (equalsNoCase(s.substr(0, 3), "ply") || extension == "ply") {
     checkPly(s, refuse);
+  } else if (extension == "off") {
+    checkOff(s, refuse);
   } else if (startsWith(text, "<")) {
     checkXmlDepth(text, refuse);
     checkColladaNumberLists(text, refuse);

@@ -343,6 +343,14 @@ TEST(HostileMeshes, HeaderCountsAreCheckedAgainstTheBytes) {
     const ImportError refused = expectImportError([&] { loadMeshFromMemory(text, "bad.ply"); });
     EXPECT_TRUE(contains(refused.what(), message)) << refused.what();
   }
+  // A header must declare vertices (assimp looped for ever over the body of one without).
+  for (const std::string header : {"ply\nformat ascii 1.0\nend_header\n1 2\n",
+                                   "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\n"
+                                   "end_header\n",
+                                   "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar "
+                                   "int vertex_indices\nend_header\n3 0 1 2\n"})
+    EXPECT_TRUE(contains(expectImportError([&] { loadMeshFromMemory(header, "empty.ply"); }).what(),
+                         "without a 'vertex' element"));
   std::string commented = ply("1");
   commented.insert(commented.find("element"), "comment made by \xe7 with element x 99\n");
   try {

@@ -183,6 +183,13 @@ void checkPly(std::string_view bytes, const Refusal& refuse) {
       }
     }
   }
+  // assimp 5.2 looped for ever over the body of a header without elements (mesh fuzz target);
+  // a mesh needs its vertices anyway.
+  const bool hasVertices = std::any_of(elements.begin(), elements.end(), [](const Element& e) {
+    return equalsNoCase(e.name, "vertex") && e.count > 0 && e.minBytes > 0;
+  });
+  if (!hasVertices)
+    refuse("has a PLY header without a 'vertex' element of at least one vertex and property");
   std::uint64_t needed = 0;
   for (const Element& e : elements) {
     const std::string at = "line " + std::to_string(e.line) + ": PLY element '" + e.name +

@@ -51,6 +51,7 @@ add_custom_command(
 add_library(afford_core SHARED
   # collision
   src/collision/collision.cpp
+  src/collision/convex_hull.cpp
   src/collision/allowed_collision_matrix.cpp
   src/collision/allowed_collision_sampling.cpp
   src/collision/pair_distance.cpp

@@ -23,8 +23,11 @@ gtest_discover_tests(afford_core_tests DISCOVERY_MODE PRE_TEST)
 add_executable(afford_collision_tests
   collision/collision_test.cpp
   collision/real_models_test.cpp
+  collision/convex_hull_test.cpp
 )
 target_link_libraries(afford_collision_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
+# convex_hull_test reads the internal hull header (core/src/collision/convex_hull.hpp).
+target_include_directories(afford_collision_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src/collision)
 gtest_discover_tests(afford_collision_tests DISCOVERY_MODE PRE_TEST)
 add_executable(afford_constraints_tests
   constraints/functions_test.cpp

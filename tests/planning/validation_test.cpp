@@ -359,6 +359,40 @@ TEST(PairDistance, MatchesComputeDistanceAndAabbIsALowerBound) {
   EXPECT_THROW(aabbDistance(cm, cd, -1), std::out_of_range);
 }
 
+TEST(PathValidation, HullBoundsGiveTheSameVerdictsWithFewerExactQueries) {
+  // Random straight motions of the mesh arm over its table, validated with the hull bound in
+  // front of the exact mesh distance and without it: the same verdicts; a collision found by
+  // one is found by the other near the same place, and every certified prefix is free.
+  Cell cell(test::meshArmCell(16, 8));
+  std::mt19937_64 rng(33);
+  PathValidationRequest with, without;
+  without.hullBounds = false;
+  std::size_t exactWith = 0, exactWithout = 0, hullUsed = 0;
+  int collisions = 0;
+  for (int i = 0; i < 30; ++i) {
+    const Vector q0 = randomConfiguration(*cell.model, rng);
+    const Vector q1 = randomConfiguration(*cell.model, rng);
+    if (cell.collides(q0)) continue;
+    const auto path = StraightPath::create(cell.model, q0, q1);
+    PathValidationResult a, b;
+    const bool validA = validatePath(cell.validation, cell.data, *path, with, a);
+    const bool validB = validatePath(cell.validation, cell.data, *path, without, b);
+    ASSERT_EQ(validA, validB) << "path " << i;
+    EXPECT_EQ(b.hullQueries, 0u);
+    exactWith += a.distanceQueries;
+    exactWithout += b.distanceQueries;
+    hullUsed += a.hullUsed;
+    EXPECT_TRUE(cell.freeAtResolution(*path, 0.0, a.validLength, 0.02 * path->length()));
+    if (!validA) {
+      ++collisions;
+      EXPECT_NEAR(a.validLength, b.validLength, 0.05 * path->length()) << "path " << i;
+    }
+  }
+  EXPECT_GT(collisions, 3);
+  EXPECT_GT(hullUsed, 0u);
+  EXPECT_LT(exactWith, exactWithout);
+}
+
 TEST(ValidateConfiguration, ReportsNanBoundsAndCollision) {
   Cell cell(sliderCell(0.5245));
   ConfigurationValidationResult r;

@@ -90,14 +90,21 @@ void makeGeometry(const GeometryObject& o, Geometry& g) {
     void operator()(const Box& b) {
       g.fcl = std::make_shared<fcl::Boxd>(b.size.x(), b.size.y(), b.size.z());
       g.localHalf = 0.5 * b.size.cwiseAbs();
+      g.convex.kind = ConvexShape::Kind::Box;
+      g.convex.half = g.localHalf;
     }
     void operator()(const Cylinder& c) {
       g.fcl = std::make_shared<fcl::Cylinderd>(c.radius, c.length);
       g.localHalf = Vector3(c.radius, c.radius, 0.5 * c.length);
+      g.convex.kind = ConvexShape::Kind::Cylinder;
+      g.convex.radius = c.radius;
+      g.convex.halfLength = 0.5 * c.length;
     }
     void operator()(const Sphere& s) {
       g.fcl = std::make_shared<fcl::Sphered>(s.radius);
       g.localHalf = Vector3::Constant(s.radius);
+      g.convex.kind = ConvexShape::Kind::Sphere;
+      g.convex.radius = s.radius;
     }
     void operator()(const MeshShape& m) {
       if (!m.mesh || m.mesh->triangles.empty() || m.mesh->vertices.empty())
@@ -120,6 +127,9 @@ void makeGeometry(const GeometryObject& o, Geometry& g) {
       bvh->endModel();
       g.fcl = bvh;
       g.isMesh = true;
+      g.hull = std::make_shared<const HullPoints>(convexHull(mesh.vertices));
+      g.convex.kind = ConvexShape::Kind::Points;
+      g.convex.points = g.hull.get();
       Vector3 lo = mesh.vertices[0], hi = mesh.vertices[0];
       for (const Vector3& v : mesh.vertices) {
         lo = lo.cwiseMin(v);
@@ -393,6 +403,17 @@ bool narrowphase(const CollisionModel::Impl& impl, CollisionData::Impl& d, int g
     }
   }
   return true;
+}
+
+double pairHullClearance(const CollisionModel::Impl& impl, const CollisionData::Impl& d, int pair) {
+  const CollisionPair& p = impl.active[pair];
+  const Geometry& a = impl.geometries[p.geometry1];
+  const Geometry& b = impl.geometries[p.geometry2];
+  const fcl::Transform3d& Ta = d.transforms[p.geometry1];
+  const fcl::Transform3d& Tb = d.transforms[p.geometry2];
+  return distanceLowerBound(a.convex, Ta.linear(), Ta.translation(), b.convex, Tb.linear(),
+                            Tb.translation()) -
+         p.margin;
 }
 
 void pairDistance(const CollisionModel::Impl& impl, CollisionData::Impl& d, int pair,

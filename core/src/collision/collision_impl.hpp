@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "afford/collision/collision.hpp"
+#include "convex_hull.hpp"
 
 namespace afford::collision_detail {
 
@@ -28,6 +29,9 @@ struct Geometry {
   FrameIndex body = -1;
   PartKind kind = PartKind::Robot;
   bool isMesh = false;
+  /// The geometry's convex hull as a support function (meshes: their hull vertices, shared).
+  ConvexShape convex;
+  std::shared_ptr<const HullPoints> hull;
   SE3 placement;  ///< joint_M_geometry
   Vector3 localCenter = Vector3::Zero(), localHalf = Vector3::Zero();
   bool isStatic = false;  ///< attached to the universe joint: world pose never changes
@@ -87,6 +91,10 @@ void placeGeometries(const CollisionModel::Impl& impl, CollisionData::Impl& d, c
 /// is closer than `margin`; fills `contact` (indices, flags, contact data) when non-null.
 bool narrowphase(const CollisionModel::Impl& impl, CollisionData::Impl& d, int g1, int g2,
                  double margin, bool enableContact, CollisionContact* contact);
+
+/// A lower bound of active pair `pair`'s clearance at the placement in `d`: the distance
+/// between the convex hulls of its geometries minus the margin (hullClearance, pair_distance.hpp).
+double pairHullClearance(const CollisionModel::Impl& impl, const CollisionData::Impl& d, int pair);
 
 /// The distance of active pair `pair` (index into impl.active, in range) at the placement in
 /// `d`, as computePairDistance and computeDistance report it (collision.hpp).

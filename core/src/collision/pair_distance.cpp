@@ -46,6 +46,11 @@ double aabbDistance(const CollisionModel& cmodel, CollisionData& cdata, int pair
   return gap.norm();
 }
 
+double hullClearance(const CollisionModel& cmodel, CollisionData& cdata, int pair) {
+  checkPair(cmodel, pair, "hullClearance");
+  return pairHullClearance(cmodel.impl(), cdata.impl(), pair);
+}
+
 void computePairDistance(const CollisionModel& cmodel, CollisionData& cdata, int pair,
                          bool nearestPoints, PairDistance& out) {
   checkPair(cmodel, pair, "computePairDistance");

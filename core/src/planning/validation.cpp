@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "afford/collision/pair_distance.hpp"
@@ -47,9 +48,14 @@ ValidationModel::ValidationModel(std::shared_ptr<const CollisionModel> collision
     : collision_(collision ? std::move(collision)
                            : throw std::invalid_argument("ValidationModel: null collision model")),
       bounds_(collision_->sharedModel()) {
-  for (const CollisionPair& p : collision_->activePairs())
+  const auto isMesh = [&](int g) {
+    return std::holds_alternative<MeshShape>(model().collisionGeometries[g].shape);
+  };
+  for (const CollisionPair& p : collision_->activePairs()) {
     pairChains_.emplace_back(bounds_.jointsBelowCommonAncestor(p.geometry1, p.geometry2),
                              bounds_.jointsBelowCommonAncestor(p.geometry2, p.geometry1));
+    meshPairs_.push_back(isMesh(p.geometry1) || isMesh(p.geometry2));
+  }
 }
 
 ValidationData::ValidationData(const ValidationModel& model)
@@ -69,7 +75,7 @@ void PathValidationResult::clear() {
   pair = CollidingPair();
   message.clear();
   validPart.reset();
-  configurations = distanceQueries = aabbCertified = collisionChecks = 0;
+  configurations = distanceQueries = aabbCertified = hullQueries = hullUsed = collisionChecks = 0;
 }
 
 namespace {
@@ -174,6 +180,21 @@ class ChordValidator {
     return true;
   }
 
+  // The clearance to step by: the hull bound where it is above the tolerance (a lower bound,
+  // so the step stays certified, at the price of shorter steps where the mesh is concave),
+  // else the exact query.
+  double clearance(int index) {
+    if (req_.hullBounds && vm_.meshPairs()[index]) {
+      ++res_.hullQueries;
+      const double h = hullClearance(cm_, d_.collision, index);
+      if (h > req_.tolerance) {
+        ++res_.hullUsed;
+        return h;
+      }
+    }
+    return exactClearance(index);
+  }
+
   double exactClearance(int index) {
     ++res_.distanceQueries;
     computePairDistance(cm_, d_.collision, index, false, pd_);
@@ -231,7 +252,7 @@ class ChordValidator {
       ++res_.aabbCertified;
       return true;
     }
-    const double c = exactClearance(k);
+    const double c = clearance(k);
     if (c <= tol) {
       collide(k, u, c, out);
       return false;
@@ -257,7 +278,7 @@ class ChordValidator {
         ++res_.aabbCertified;
         continue;
       }
-      const double c = exactClearance(k);
+      const double c = clearance(k);
       if (c <= tol) {
         collide(k, s, c, out);
         return -1.0;

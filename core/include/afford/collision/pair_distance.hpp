@@ -27,6 +27,15 @@ void placeCollisionGeometries(const CollisionModel& cmodel, CollisionData& cdata
 /// the cost of a few comparisons. Throws std::out_of_range for a bad index.
 double aabbDistance(const CollisionModel& cmodel, CollisionData& cdata, int pair);
 
+/// A lower bound of computePairDistance's clearance that visits no mesh triangle: the
+/// distance between the convex hulls of the pair's geometries (GJK over the hull vertices of
+/// meshes, computed once when the CollisionModel is built; boxes, spheres and cylinders are
+/// their own hulls) minus the margin; -margin or less when the hulls meet. For convex
+/// geometry it equals the distance to within 1e-3 of it (GJK's stopping rule). Costs
+/// microseconds where an exact mesh query costs milliseconds. Throws std::out_of_range for a
+/// bad index.
+double hullClearance(const CollisionModel& cmodel, CollisionData& cdata, int pair);
+
 /// The distance of active pair `pair` at the last placement, exactly as computeDistance
 /// computes it (unsigned FCL distance; minus the penetration depth of intersecting primitives,
 /// 0 for intersecting meshes), with clearance = distance - margin. Throws std::out_of_range for

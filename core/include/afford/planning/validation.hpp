@@ -49,11 +49,15 @@ class ValidationModel {
   const BodyVelocityBounds& velocityBounds() const { return bounds_; }
   /// Per active pair: jointsBelowCommonAncestor of each geometry (for relative bounds).
   const std::vector<std::pair<int, int>>& pairChains() const { return pairChains_; }
+  /// Per active pair: nonzero when one of its geometries is a mesh, whose exact distance costs
+  /// far more than the distance between convex hulls (hullClearance).
+  const std::vector<char>& meshPairs() const { return meshPairs_; }
 
  private:
   std::shared_ptr<const CollisionModel> collision_;
   BodyVelocityBounds bounds_;
   std::vector<std::pair<int, int>> pairChains_;
+  std::vector<char> meshPairs_;
 };
 
 /// Per-thread scratch. Never shared between threads.
@@ -135,6 +139,10 @@ struct PathValidationRequest {
   /// rests there (transitionIgnoredPairs in collision_filter.hpp). Null: all. Must outlive the
   /// call.
   const std::vector<char>* ignoredPairs = nullptr;
+  /// Continuous methods: for a pair with a mesh, first the distance between the convex hulls
+  /// (hullClearance, a lower bound); the exact query runs only when the hulls are within the
+  /// tolerance. Off: every uncertified pair gets the exact query (the same validity, more time).
+  bool hullBounds = true;
 };
 
 struct PathValidationResult {
@@ -150,8 +158,10 @@ struct PathValidationResult {
   /// validatePath only: path.extract(0, validLength) (nullptr when that fails to project).
   PathPtr validPart;
   /// Statistics: configurations evaluated, exact pair distances, pairs certified from their
-  /// AABBs alone, checkCollision calls (Discretized).
-  std::size_t configurations = 0, distanceQueries = 0, aabbCertified = 0, collisionChecks = 0;
+  /// AABBs alone, hull distances (hullBounds) and how many of them stood in for the exact one,
+  /// checkCollision calls (Discretized).
+  std::size_t configurations = 0, distanceQueries = 0, aabbCertified = 0, hullQueries = 0,
+              hullUsed = 0, collisionChecks = 0;
   bool valid() const { return status == Validity::Valid; }
   void clear();
 };

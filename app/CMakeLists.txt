@@ -9,11 +9,13 @@ add_executable(afford
   cli/graph.cpp
   cli/common.cpp
   cli/project.cpp
+  cli/info_collision.cpp
   cli/export.cpp
   cli/post_processors.cpp
   cli/bench.cpp
   cli/render.cpp
   cli/edit.cpp
+  cli/edit_collision.cpp
   cli/suggest.cpp
   cli/campaign.cpp
   cli/campaign_run.cpp

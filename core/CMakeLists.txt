@@ -68,6 +68,7 @@ add_library(afford_core SHARED
   # graph
   src/graph/graph.cpp
   src/graph/factory.cpp
+  src/graph/preplacement_distances.cpp
   src/graph/rule_pattern.cpp
   src/graph/grasp_state.cpp
   src/graph/state_rules.cpp
@@ -75,6 +76,7 @@ add_library(afford_core SHARED
   # scene files (above the cell, graph and solve settings they describe)
   src/scene/scene_file.cpp
   src/scene/scene_checks.cpp
+  src/scene/scene_collision.cpp
   # planning
   src/planning/path.cpp
   src/planning/velocity_bound.cpp

@@ -4,6 +4,7 @@ add_library(afford_editor STATIC
   src/command.cpp
   src/commands.cpp
   src/task_commands.cpp
+  src/collision_commands.cpp
   src/annotation_pose_command.cpp
   src/cell_access.cpp
   src/compare.cpp

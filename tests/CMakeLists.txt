@@ -22,6 +22,7 @@ gtest_discover_tests(afford_core_tests DISCOVERY_MODE PRE_TEST)
 
 add_executable(afford_collision_tests
   collision/collision_test.cpp
+  collision/margin_overrides_test.cpp
   collision/real_models_test.cpp
 )
 target_link_libraries(afford_collision_tests PRIVATE afford_test_support GTest::gtest_main afford::warnings)
@@ -105,6 +106,7 @@ add_executable(afford_planning_tests
   planning/collision_filter_test.cpp
   planning/solution_checker_test.cpp
   planning/task_model_test.cpp
+  planning/task_collision_test.cpp
   planning/segment_labels_test.cpp
   planning/trajectory_sampling_test.cpp
 )

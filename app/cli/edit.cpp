@@ -17,6 +17,7 @@
 #include "afford/editor/project.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "edit_commands.hpp"
 
 namespace afford::cli {
 namespace {
@@ -696,6 +697,8 @@ void addEditCommand(CLI::App& app) {
                    "Largest move of the given values when projecting initial/goal");
   proj->add_option("--error-threshold", o.errorThreshold, "Newton error threshold");
   proj->add_option("--max-iterations", o.projectionIterations, "Newton iteration cap");
+
+  addEditCollisionCommands(edit, sub, applyOne);
 
   sub(edit, "undo", "Undo the last command of the log", [] {
     return withProject([](ed::Project& project) {

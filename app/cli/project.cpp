@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "diagnostic_output.hpp"
+#include "info_collision.hpp"
 
 namespace afford::cli {
 namespace {
@@ -260,6 +261,7 @@ int runInfo(const FileOptions& o) {
   for (const auto& [joint, values] : cell.initialJointValues) j["initial"][joint] = values;
   for (const auto& [joint, values] : cell.goalJointValues) j["goal"][joint] = values;
   j["task"] = taskJson(cell.task, *problem);
+  j["collision"] = collisionJson(cell.task, *problem);
   j["settings"] = {{"planner", settings.planner},      {"parameters", settings.plannerParameters},
                    {"optimizer", settings.optimizer},  {"seed", settings.seed},
                    {"time_limit", settings.timeLimit}, {"threads", settings.threads}};
@@ -295,6 +297,7 @@ int runInfo(const FileOptions& o) {
     std::cout << "\n";
   }
   printTask(j["task"]);
+  printCollision(j["collision"]);
   std::cout << "solve settings: planner " << settings.planner << ", optimizer "
             << settings.optimizer << ", seed " << settings.seed << ", time limit "
             << settings.timeLimit << " s, threads " << settings.threads << "\nruns:\n";

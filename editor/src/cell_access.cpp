@@ -136,6 +136,22 @@ void renamePrefixInTask(TaskModel& task, const std::string& from, const std::str
     l.joint = renamePrefixIn(l.joint, from, to);
     for (std::string& state : l.states) state = renamePrefixIn(state, from, to);
   }
+  // Margin statements name a part by its bare prefix, or a link.
+  const auto rename = [&](std::string& name) {
+    name = name == from ? to : renamePrefixIn(name, from, to);
+  };
+  for (MarginOverride& m : task.marginOverrides) {
+    rename(m.first);
+    if (!m.second.empty()) rename(m.second);
+  }
+  for (DisabledPair& d : task.disabledPairs) {
+    rename(d.link1);
+    rename(d.link2);
+  }
+  for (PreplacementDistance& p : task.preplacementDistances) {
+    rename(p.object);
+    if (!p.contact.empty()) rename(p.contact);
+  }
   for (BalanceConstraint& b : task.balance) {
     if (b.robot == from) b.robot = to;
     for (std::string* name : {&b.leftFoot, &b.rightFoot}) *name = renamePrefixIn(*name, from, to);
@@ -153,6 +169,13 @@ void removePrefixFromTask(TaskModel& task, const std::string& prefix) {
   std::erase_if(task.lockedJoints,
                 [&](const LockedJoint& l) { return mentionsPrefix(l.joint, prefix); });
   std::erase_if(task.balance, [&](const BalanceConstraint& b) { return b.robot == prefix; });
+  const auto names = [&](const std::string& n) { return n == prefix || mentionsPrefix(n, prefix); };
+  std::erase_if(task.marginOverrides,
+                [&](const MarginOverride& m) { return names(m.first) || names(m.second); });
+  std::erase_if(task.disabledPairs,
+                [&](const DisabledPair& d) { return names(d.link1) || names(d.link2); });
+  std::erase_if(task.preplacementDistances,
+                [&](const PreplacementDistance& p) { return names(p.object); });
 }
 
 std::vector<double> rootJointValues(const CellPart& part, const SE3& worldPose) {

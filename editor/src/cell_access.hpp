@@ -89,6 +89,8 @@ const nlohmann::json& parameter(const nlohmann::json& p, const char* name);
 /// The task-model commands (task_commands.cpp) from their log form, or nullptr for another
 /// type.
 CommandPtr taskCommandFromJson(const std::string& type, const nlohmann::json& p);
+/// The collision and preplacement commands (collision_commands.cpp) likewise.
+CommandPtr collisionCommandFromJson(const std::string& type, const nlohmann::json& p);
 
 /// Values of the part's floating or planar root joint for world_M_root = worldPose. Throws
 /// std::invalid_argument when the part's root is fixed or of another type.

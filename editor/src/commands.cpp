@@ -747,6 +747,7 @@ CommandPtr commandFromJson(const json& entry, const MeshStore* meshes) {
     return setAnnotationWorldPose(text("prefix"), frameAnnotationFromString(text("kind")),
                                   text("name"), poseFromJson(parameter(p, "pose")));
   if (CommandPtr task = taskCommandFromJson(type, p)) return task;
+  if (CommandPtr collision = collisionCommandFromJson(type, p)) return collision;
   throw std::invalid_argument("command log: unknown command '" + type + "'");
 }
 

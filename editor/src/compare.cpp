@@ -154,6 +154,10 @@ std::vector<std::string> differences(const CellDescription& a, const CellDescrip
   r.expect(x.lockedJoints == y.lockedJoints, "task.lockedJoints");
   r.expect(x.stateRules == y.stateRules, "task.stateRules");
   r.expect(x.balance == y.balance, "task.balance");
+  r.expect(x.pairTypeMargins == y.pairTypeMargins, "task.pairTypeMargins");
+  r.expect(x.marginOverrides == y.marginOverrides, "task.marginOverrides");
+  r.expect(x.disabledPairs == y.disabledPairs, "task.disabledPairs");
+  r.expect(x.preplacementDistances == y.preplacementDistances, "task.preplacementDistances");
   r.expect(same(x.projectionTolerance, y.projectionTolerance) &&
                x.errorThreshold == y.errorThreshold &&
                x.maxProjectionIterations == y.maxProjectionIterations,

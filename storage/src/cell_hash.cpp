@@ -160,6 +160,36 @@ void addTask(Fingerprint& f, const TaskModel& task) {
       for (bool kept : b.comMask) f.integer(kept);
     }
   }
+  if (task.pairTypeMargins != none.pairTypeMargins) {
+    f.text("pair type margins");
+    for (PairType t : kPairTypes) f.number(task.pairTypeMargins.of(t));
+  }
+  if (!task.marginOverrides.empty()) {
+    f.text("margin overrides");
+    f.integer(task.marginOverrides.size());
+    for (const MarginOverride& m : task.marginOverrides) {
+      f.text(m.first);
+      f.text(m.second);
+      f.number(m.margin);
+    }
+  }
+  if (!task.disabledPairs.empty()) {
+    f.text("disabled pairs");
+    f.integer(task.disabledPairs.size());
+    for (const DisabledPair& d : task.disabledPairs) {
+      f.text(d.link1);
+      f.text(d.link2);
+    }
+  }
+  if (!task.preplacementDistances.empty()) {
+    f.text("preplacement distances");
+    f.integer(task.preplacementDistances.size());
+    for (const PreplacementDistance& p : task.preplacementDistances) {
+      f.text(p.object);
+      f.text(p.contact);
+      f.number(p.distance);
+    }
+  }
   if (task.projectionTolerance != none.projectionTolerance) {
     f.text("projection tolerance");
     f.number(task.projectionTolerance);

@@ -1,6 +1,7 @@
 // ProjectDatabase: the cell (parts with their sources, meshes and annotations, joint values,
 // graph rules and weights) and the task model, written and read through the table codecs.
 #include <atomic>
+#include <cmath>
 #include <optional>
 #include <set>
 
@@ -18,6 +19,28 @@ namespace afford::storage {
 namespace {
 
 std::atomic<std::size_t> storedUrdfParses{0};
+
+/// Writes `items` into `table` with their index as `position`.
+template <typename T>
+void writeList(Connection& connection, const detail::Columns<T>& columns, const char* table,
+               const std::vector<T>& items, const char* context) {
+  Statement s(connection, columns.insertInto(table, {"position"}), context);
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    s.bind(":position", int(k));
+    columns.bind(s, items[k]);
+    s.run();
+  }
+}
+
+/// The rows of `table` in `position` order.
+template <typename T>
+std::vector<T> readList(Connection& connection, const detail::Columns<T>& columns,
+                        const char* table, const char* context) {
+  Statement s(connection, columns.selectFrom(table, "ORDER BY position"), context);
+  std::vector<T> out;
+  while (s.step()) out.push_back(columns.read(s));
+  return out;
+}
 
 /// A part's URDF parsed as buildCell parses it on another machine: meshes from the embedded
 /// bytes only, never from the file system (a collision mesh whose bytes are missing throws).
@@ -192,12 +215,30 @@ void ProjectDatabase::Impl::writePart(const CellPart& part, int position,
 
 void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
   const char* context = "saving the task";
+  const auto distance = [](double d, const std::string& what) {
+    if (!(d >= 0.0) || !std::isfinite(d))
+      throw std::invalid_argument(what + " " + std::to_string(d) + " (must be finite and >= 0)");
+  };
+  for (PairType t : kPairTypes)
+    distance(task.pairTypeMargins.of(t), std::string("the ") + toString(t) + " margin");
+  for (const MarginOverride& m : task.marginOverrides)
+    distance(m.margin,
+             "the margin of '" + m.first + (m.second.empty() ? "" : "' / '" + m.second) + "'");
+  for (const PreplacementDistance& p : task.preplacementDistances)
+    distance(p.distance,
+             "the preplacement distance of '" + (p.contact.empty() ? p.object : p.contact) + "'");
   connection.execute(
       "DELETE FROM task_grasps; DELETE FROM goal_configuration; "
       "DELETE FROM locked_joint_states; DELETE FROM locked_joints; "
       "DELETE FROM state_rule_patterns; DELETE FROM state_rules; "
-      "DELETE FROM balance_com_joints; DELETE FROM balance_constraints;",
+      "DELETE FROM balance_com_joints; DELETE FROM balance_constraints; "
+      "DELETE FROM margin_overrides; DELETE FROM disabled_pairs; "
+      "DELETE FROM preplacement_distances;",
       context);
+  writeList(connection, kMarginOverrideColumns, "margin_overrides", task.marginOverrides, context);
+  writeList(connection, kDisabledPairColumns, "disabled_pairs", task.disabledPairs, context);
+  writeList(connection, kPreplacementColumns, "preplacement_distances", task.preplacementDistances,
+            context);
   {
     Statement s(connection, kGraspColumns.insertInto("task_grasps", {"role", "position"}), context);
     for (const auto& [role, grasps] :
@@ -356,6 +397,9 @@ TaskModel ProjectDatabase::Impl::readTask() {
       task.balance.push_back(std::move(b));
     }
   }
+  task.marginOverrides = readList(c, kMarginOverrideColumns, "margin_overrides", context);
+  task.disabledPairs = readList(c, kDisabledPairColumns, "disabled_pairs", context);
+  task.preplacementDistances = readList(c, kPreplacementColumns, "preplacement_distances", context);
   Statement s(c, kTaskSettingsColumns.selectFrom("task_settings", "WHERE id = 1"), context);
   if (s.step()) kTaskSettingsColumns.read(s, task);
   return task;

@@ -334,8 +334,8 @@ CREATE TABLE balance_com_joints (
 )sql";
 
 // Version 10: the finger joints of annotated grippers with their open and closed values
-// (GripperAnnotation::fingers). A file of version 9 or older has none: its grippers' fingers come from
-// nothing until they are edited (grippers of an SRDF the part keeps derive theirs again).
+// (GripperAnnotation::fingers). A file of version 9 or older has none: its grippers' fingers come
+// from nothing until they are edited (grippers of an SRDF the part keeps derive theirs again).
 const char* const kVersion10 = R"sql(
 CREATE TABLE gripper_fingers (
   gripper_id INTEGER NOT NULL REFERENCES grippers(id) ON DELETE CASCADE,
@@ -347,12 +347,49 @@ CREATE TABLE gripper_fingers (
 );
 )sql";
 
+// Version 11: collision margins and disabled pairs stated by the task, and preplacement
+// distances per object or contact (TaskModel::pairTypeMargins, marginOverrides, disabledPairs,
+// preplacementDistances). A statement's empty `second` (`contact`) means "every pair involving
+// `first`" ("every contact of the object"). Version-10 files had none: margins 0, no pair
+// disabled beyond the SRDFs', the graph's default preplacement distance.
+const char* const kVersion11 = R"sql(
+ALTER TABLE task_settings ADD COLUMN margin_robot_robot REAL NOT NULL DEFAULT 0
+  CHECK (margin_robot_robot >= 0);
+ALTER TABLE task_settings ADD COLUMN margin_robot_object REAL NOT NULL DEFAULT 0
+  CHECK (margin_robot_object >= 0);
+ALTER TABLE task_settings ADD COLUMN margin_robot_environment REAL NOT NULL DEFAULT 0
+  CHECK (margin_robot_environment >= 0);
+ALTER TABLE task_settings ADD COLUMN margin_object_object REAL NOT NULL DEFAULT 0
+  CHECK (margin_object_object >= 0);
+ALTER TABLE task_settings ADD COLUMN margin_object_environment REAL NOT NULL DEFAULT 0
+  CHECK (margin_object_environment >= 0);
+CREATE TABLE margin_overrides (
+  position INTEGER PRIMARY KEY,
+  first TEXT NOT NULL CHECK (first <> ''),
+  second TEXT NOT NULL,
+  margin REAL NOT NULL CHECK (margin >= 0)
+);
+CREATE TABLE disabled_pairs (
+  position INTEGER PRIMARY KEY,
+  link1 TEXT NOT NULL,
+  link2 TEXT NOT NULL,
+  CHECK (link1 <> link2)
+);
+CREATE TABLE preplacement_distances (
+  position INTEGER PRIMARY KEY,
+  object TEXT NOT NULL,
+  contact TEXT NOT NULL,
+  distance REAL NOT NULL CHECK (distance >= 0),
+  UNIQUE (object, contact)
+);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2, kVersion3, kVersion4, kVersion5,
-                                                 kVersion6, kVersion7, kVersion8, kVersion9,
-                                                 kVersion10};
+  static const std::vector<const char*> steps = {kVersion2,  kVersion3, kVersion4, kVersion5,
+                                                 kVersion6,  kVersion7, kVersion8, kVersion9,
+                                                 kVersion10, kVersion11};
   return steps;
 }
 
@@ -380,6 +417,9 @@ std::vector<std::string> requiredTables(int version) {
   if (version >= 9)
     for (const char* t : {"balance_constraints", "balance_com_joints"}) tables.push_back(t);
   if (version >= 10) tables.push_back("gripper_fingers");
+  if (version >= 11)
+    for (const char* t : {"margin_overrides", "disabled_pairs", "preplacement_distances"})
+      tables.push_back(t);
   return tables;
 }
 

@@ -133,10 +133,39 @@ const Columns<BalanceConstraint> kBalanceColumns{
 
 const Columns<std::string> kBalanceJointColumns{column<std::string>("joint")};
 
+const Columns<MarginOverride> kMarginOverrideColumns{
+    column<MarginOverride>("first", &MarginOverride::first),
+    column<MarginOverride>("second", &MarginOverride::second),
+    column<MarginOverride>("margin", &MarginOverride::margin),
+};
+
+const Columns<DisabledPair> kDisabledPairColumns{
+    column<DisabledPair>("link1", &DisabledPair::link1),
+    column<DisabledPair>("link2", &DisabledPair::link2),
+};
+
+const Columns<PreplacementDistance> kPreplacementColumns{
+    column<PreplacementDistance>("object", &PreplacementDistance::object),
+    column<PreplacementDistance>("contact", &PreplacementDistance::contact),
+    column<PreplacementDistance>("distance", &PreplacementDistance::distance),
+};
+
 const Columns<TaskModel> kTaskSettingsColumns{
     column<TaskModel>("projection_tolerance", &TaskModel::projectionTolerance),
     column<TaskModel>("error_threshold", &TaskModel::errorThreshold),
     column<TaskModel>("max_projection_iterations", &TaskModel::maxProjectionIterations),
+    column<TaskModel>(
+        "margin_robot_robot", [](auto& t) -> auto& { return t.pairTypeMargins.robotRobot; }),
+    column<TaskModel>(
+        "margin_robot_object", [](auto& t) -> auto& { return t.pairTypeMargins.robotObject; }),
+    column<TaskModel>(
+        "margin_robot_environment",
+        [](auto& t) -> auto& { return t.pairTypeMargins.robotEnvironment; }),
+    column<TaskModel>(
+        "margin_object_object", [](auto& t) -> auto& { return t.pairTypeMargins.objectObject; }),
+    column<TaskModel>(
+        "margin_object_environment",
+        [](auto& t) -> auto& { return t.pairTypeMargins.objectEnvironment; }),
 };
 
 const Columns<CommandLogEntry> kCommandLogColumns{

@@ -66,6 +66,11 @@ extern const Columns<std::string> kLockedJointStateColumns;
 extern const Columns<StateRule> kStateRuleColumns;
 extern const Columns<BalanceConstraint> kBalanceColumns;
 extern const Columns<std::string> kBalanceJointColumns;
+// The task's collision statements and preplacement distances (margin_overrides,
+// disabled_pairs, preplacement_distances; the pair-type margins are task_settings columns).
+extern const Columns<MarginOverride> kMarginOverrideColumns;
+extern const Columns<DisabledPair> kDisabledPairColumns;
+extern const Columns<PreplacementDistance> kPreplacementColumns;
 extern const Columns<TaskModel> kTaskSettingsColumns;
 
 // The editor's command log (command_log, command_log_meshes).

@@ -178,6 +178,51 @@ TEST_F(EditCli, FingersAndNamedConfigurations) {
       << inspect.out;
 }
 
+// Collision margins, disabled pairs and preplacement distances from the command line, shown
+// by `afford info`; typos get the closest name and exit 2.
+TEST_F(EditCli, MarginsDisabledPairsAndPreplacementDistances) {
+  buildPickPlace();
+  edit("set-margin 0.01 --pair-type robot-environment");
+  edit("set-margin 0.02 arm");
+  edit("set-margin 0 arm/left_finger_link box");
+  edit("disable-collision arm/right_finger_link box/base_link");
+  edit("set-preplacement box 0.1");
+  edit("set-preplacement box 0.03 --contact box/bottom");
+  {
+    const TaskModel task = open().loadCell().task;
+    EXPECT_EQ(task.pairTypeMargins.robotEnvironment, 0.01);
+    EXPECT_EQ(task.marginOverrides,
+              (std::vector<MarginOverride>{{"arm", "", 0.02}, {"arm/left_finger_link", "box", 0}}));
+    EXPECT_EQ(task.disabledPairs,
+              (std::vector<DisabledPair>{{"arm/right_finger_link", "box/base_link"}}));
+    EXPECT_EQ(task.preplacementDistances,
+              (std::vector<PreplacementDistance>{{"box", "", 0.1}, {"box", "box/bottom", 0.03}}));
+  }
+  const CliRun info = afford("info " + file_);
+  ASSERT_EQ(info.status, 0) << info.out;
+  for (const char* line :
+       {"robot-environment 0.01", "margin 0.02 for arm (decides",
+        "margin 0 for arm/left_finger_link / box (decides",
+        "disabled pair arm/right_finger_link / box/base_link: disabled by the task",
+        "disabled by the task", "preplacement 0.1 m for box\n",
+        "preplacement 0.03 m for box, contact box/bottom"})
+    EXPECT_NE(info.out.find(line), std::string::npos) << line << " not in:\n" << info.out;
+  const CliRun typo = afford("edit " + file_ + " disable-collision arm/hand_link box/base_lnk");
+  EXPECT_EQ(typo.status, 2) << typo.out;
+  EXPECT_NE(typo.out.find("did you mean 'box/base_link'?"), std::string::npos) << typo.out;
+  const CliRun type = afford("edit " + file_ + " set-margin 0.01 --pair-type robot-enviroment");
+  EXPECT_EQ(type.status, 2) << type.out;
+  EXPECT_NE(type.out.find("did you mean 'robot-environment'?"), std::string::npos) << type.out;
+  edit("undo");
+  EXPECT_EQ(open().loadCell().task.preplacementDistances.size(), 1u);
+  edit("remove-preplacement box");
+  edit("enable-collision box/base_link arm/right_finger_link");
+  edit("remove-margin box arm/left_finger_link");
+  edit("remove-margin arm");
+  edit("set-margin 0 --pair-type robot-environment");
+  EXPECT_EQ(open().loadCell().task, TaskModel());
+}
+
 // The studio's gizmo drag of a handle or gripper frame, from the command line: the stored
 // link-local position puts the frame at the world pose given.
 TEST_F(EditCli, SetWorldPoseMovesAHandleFrameToAWorldPose) {

@@ -162,6 +162,27 @@ std::vector<Case> everyCommand() {
                             {"arm/elbow_joint"},
                             {true, true, false}});
        }},
+      {"set-type-margin", [] { return setPairTypeMargin(PairType::RobotEnvironment, 0.01); }},
+      {"set-margin",
+       [] {
+         return setMarginOverride({"arm", "", 0.02});
+       }},
+      {"set-margin (link and part)",
+       [] {
+         return setMarginOverride({"arm/left_finger_link", "box", 0.0});
+       }},
+      {"disable-collision",
+       [] {
+         return disableCollisionPair({"arm/right_finger_link", "box/base_link"});
+       }},
+      {"set-preplacement",
+       [] {
+         return setPreplacementDistance({"box", "", 0.1});
+       }},
+      {"set-preplacement (contact)",
+       [] {
+         return setPreplacementDistance({"box", "box/bottom", 0.02});
+       }},
   };
 }
 
@@ -274,6 +295,34 @@ TEST(EditorCommands, RefusedCommandsChangeNothing) {
       },                                    // a foot off the robot
       [] { return removeBalance("arm"); },  // not balanced
       [] { return setProjectionSettings(-1.0, std::nullopt, std::nullopt); },
+      [] { return setPairTypeMargin(PairType::RobotRobot, -0.01); },
+      [] { return setPairTypeMargin(PairType::RobotRobot, std::nan("")); },
+      [] {
+        return setMarginOverride({"bx", "", 0.01});
+      },  // no such part or link
+      [] {
+        return setMarginOverride({"arm", "box", -1.0});
+      },
+      [] { return removeMarginOverride("arm", ""); },  // not stated
+      [] {
+        return disableCollisionPair({"arm/hand_link", "box/base_lnk"});
+      },
+      [] {
+        return disableCollisionPair({"arm/hand_link", "arm/hand_link"});
+      },
+      [] {
+        return enableCollisionPair({"arm/hand_link", "box/base_link"});
+      },  // not disabled
+      [] {
+        return setPreplacementDistance({"table", "", 0.1});
+      },  // not an object
+      [] {
+        return setPreplacementDistance({"box", "table/top", 0.1});
+      },
+      [] {
+        return setPreplacementDistance({"box", "", -0.1});
+      },
+      [] { return removePreplacementDistance("box", ""); },  // not stated
       [] {
         return setStateRules({{{"arm/gripper"}, {"("}, true}});
       },
@@ -420,6 +469,48 @@ TEST(EditorCommands, RenameRewritesTheTaskThatNamedThePart) {
   project.execute(removePart("crate"));
   EXPECT_FALSE(project.cell().initialJointValues.count("crate/root_joint"));
   EXPECT_TRUE(project.cell().graphWeights.empty());
+}
+
+// The removal commands undo what their setting commands did, and a statement set twice for
+// the same bodies (or object and contact) replaces the first.
+TEST(EditorCommands, CollisionStatementsAreReplacedAndRemoved) {
+  Project project(pickPlace());
+  const ProjectState before = project.state();
+  project.execute(setMarginOverride({"arm/left_finger_link", "box", 0.01}));
+  project.execute(setMarginOverride({"box", "arm/left_finger_link", 0.03}));  // same bodies
+  ASSERT_EQ(project.cell().task.marginOverrides.size(), 1u);
+  EXPECT_EQ(project.cell().task.marginOverrides[0].margin, 0.03);
+  project.execute(removeMarginOverride("box", "arm/left_finger_link"));
+  project.execute(disableCollisionPair({"arm/right_finger_link", "box/base_link"}));
+  EXPECT_THROW(project.execute(disableCollisionPair({"box/base_link", "arm/right_finger_link"})),
+               std::invalid_argument);  // already disabled, either order
+  project.execute(enableCollisionPair({"box/base_link", "arm/right_finger_link"}));
+  project.execute(setPreplacementDistance({"box", "", 0.1}));
+  project.execute(setPreplacementDistance({"box", "", 0.2}));
+  ASSERT_EQ(project.cell().task.preplacementDistances.size(), 1u);
+  EXPECT_EQ(project.cell().task.preplacementDistances[0].distance, 0.2);
+  project.execute(removePreplacementDistance("box", ""));
+  EXPECT_SAME_STATE(project.state(), before);
+  // Renaming and removing the part carry the statements along.
+  project.execute(setMarginOverride({"box", "", 0.01}));
+  project.execute(disableCollisionPair({"arm/right_finger_link", "box/base_link"}));
+  project.execute(setPreplacementDistance({"box", "box/bottom", 0.02}));
+  project.execute(renamePart("box", "crate"));
+  const TaskModel& task = project.cell().task;
+  EXPECT_EQ(task.marginOverrides, (std::vector<MarginOverride>{{"crate", "", 0.01}}));
+  EXPECT_EQ(task.disabledPairs,
+            (std::vector<DisabledPair>{{"arm/right_finger_link", "crate/base_link"}}));
+  EXPECT_EQ(task.preplacementDistances,
+            (std::vector<PreplacementDistance>{{"crate", "crate/bottom", 0.02}}));
+  EXPECT_NO_THROW(buildProblem(project.cell(), ImportOptions(), [] {
+    ProblemOptions o;
+    o.computeAcm = false;
+    return o;
+  }()));
+  project.execute(removePart("crate"));
+  EXPECT_TRUE(project.cell().task.marginOverrides.empty());
+  EXPECT_TRUE(project.cell().task.disabledPairs.empty());
+  EXPECT_TRUE(project.cell().task.preplacementDistances.empty());
 }
 
 TEST(EditorCommands, ABareMeshBecomesAFreeFlyingObjectWithItsBytesEmbedded) {

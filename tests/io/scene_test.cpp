@@ -184,6 +184,41 @@ projection: {tolerance: 0.01, error_threshold: 1.0e-6, max_iterations: 25}
   EXPECT_EQ(t.maxProjectionIterations, 25);
 }
 
+TEST(SceneFile, CollisionAndPreplacementKeys) {
+  TempDir dir;
+  writePickPlaceModels(dir);
+  const SceneFile scene = loadText(dir, std::string(kPickPlaceScene) + R"(
+margins:
+  - {pair_type: robot-environment, margin: 0.01}
+  - {pair_type: object-environment, margin: 0.002}
+  - {bodies: arm, margin: 0.02}
+  - {bodies: [arm/left_finger_link, box], margin: 0}
+disabled_collisions:
+  - [arm/right_finger_link, box/base_link]
+  - [arm/base_link, table/table_link]
+preplacement:
+  - {object: box, distance: 0.1}
+  - {object: box, contact: box/bottom, distance: 0.03}
+)");
+  const TaskModel& t = scene.cell.task;
+  SecurityMargins types;
+  types.robotEnvironment = 0.01;
+  types.objectEnvironment = 0.002;
+  EXPECT_EQ(t.pairTypeMargins, types);
+  EXPECT_EQ(t.marginOverrides,
+            (std::vector<MarginOverride>{{"arm", "", 0.02}, {"arm/left_finger_link", "box", 0.0}}));
+  EXPECT_EQ(t.disabledPairs, (std::vector<DisabledPair>{{"arm/right_finger_link", "box/base_link"},
+                                                        {"arm/base_link", "table/table_link"}}));
+  EXPECT_EQ(t.preplacementDistances,
+            (std::vector<PreplacementDistance>{{"box", "", 0.1}, {"box", "box/bottom", 0.03}}));
+  // The problem built from the scene applies them.
+  ProblemOptions o;
+  o.computeAcm = false;
+  const auto problem = buildProblem(scene.cell, ImportOptions(), o);
+  EXPECT_EQ(problem->collision->options().disabledPairs, t.disabledPairs);
+  EXPECT_EQ(problem->collision->options().marginOverrides, t.marginOverrides);
+}
+
 TEST(SceneFile, BalanceKey) {
   TempDir dir;
   writePickPlaceModels(dir);
@@ -528,6 +563,51 @@ objects:
        10,
        "balance.com_mask",
        {"keeps no component"}},
+      {"MarginOfAnUnknownPart",
+       arm + box.substr(1) + "margins:\n  - {bodies: [arm, bx], margin: 0.01}\n",
+       12,
+       "margins[0]",
+       {"'bx' is not a part or a link of the cell", "did you mean 'box'?"}},
+      {"NegativeMargin",
+       arm + "margins:\n  - {bodies: arm, margin: -0.01}\n",
+       7,
+       "margins[0].margin",
+       {"the margin is negative"}},
+      {"UnknownPairType",
+       arm + "margins:\n  - {pair_type: robot-enviroment, margin: 0.01}\n",
+       7,
+       "margins[0].pair_type",
+       {"did you mean 'robot-environment'?"}},
+      {"MarginGivenTwice",
+       arm + "margins:\n  - {bodies: arm, margin: 0.01}\n  - {bodies: arm, margin: 0.02}\n",
+       8,
+       "margins[1]",
+       {"have a margin already", "first at line 7"}},
+      {"UnknownMarginKey",
+       arm + "margins:\n  - {bodys: arm, margin: 0.01}\n",
+       7,
+       "margins[0].bodys",
+       {"did you mean 'bodies'?"}},
+      {"DisabledPairOfAnUnknownLink",
+       arm + box.substr(1) + "disabled_collisions:\n  - [arm/hand_link, box/base_lnk]\n",
+       12,
+       "disabled_collisions[0]",
+       {"'box/base_lnk' is not a link of the cell", "did you mean 'box/base_link'?"}},
+      {"DisabledPairOfOneLink",
+       arm + "disabled_collisions:\n  - [arm/hand_link]\n",
+       7,
+       "disabled_collisions[0]",
+       {"expected two prefixed link names, got 1"}},
+      {"PreplacementOfAnotherPartsContact",
+       arm + box.substr(1) + "preplacement:\n  - {object: box, contact: box/top, distance: 0.1}\n",
+       12,
+       "preplacement[0]",
+       {"'box/top' is not a contact of 'box'", "its contacts: box/bottom"}},
+      {"PreplacementOfARobot",
+       arm + "preplacement:\n  - {object: arm, distance: 0.1}\n",
+       7,
+       "preplacement[0]",
+       {"no object part 'arm'"}},
       {"UnknownProjectionKey",
        arm + "projection: {tolerence: 1}\n",
        6,

@@ -203,6 +203,35 @@ TEST(PathValidation, MarginsCountAsCollision) {
   EXPECT_GT(res.validLength, 0.509 - 0.01 * 0.01 - 1.1 * req.tolerance);
 }
 
+// A pair's own margin (the most specific statement naming it) is what the certified validation
+// keeps the pair away by: the cube's face is at x + 0.005, the plate's at 0.524.
+TEST(PathValidation, APairMarginOverrideIsTheClearanceTheValidatorKeeps) {
+  const auto model = sliderCell(0.5245);
+  const auto pathTo = [&](double x) {
+    return StraightPath::create(model, sliderQ(0.0), sliderQ(x));
+  };
+  const auto valid = [&](const CollisionOptions& o, double x, PathValidationResult& res) {
+    Cell cell(model, o);
+    return validatePath(cell.validation, cell.data, *pathTo(x), PathValidationRequest(), res);
+  };
+  PathValidationResult res;
+  CollisionOptions none;
+  EXPECT_TRUE(valid(none, 0.512, res));  // 7 mm from the plate at the end
+  CollisionOptions pair;
+  pair.marginOverrides = {{"slider/cube", "wall", 0.01}};
+  EXPECT_TRUE(valid(pair, 0.505, res));  // 14 mm at the end: outside the 1 cm margin
+  ASSERT_FALSE(valid(pair, 0.512, res));
+  EXPECT_EQ(res.status, Validity::Collision);
+  EXPECT_LE(res.validLength, 0.509);
+  EXPECT_GT(res.validLength, 0.509 - 0.01 * 0.01 - 1.1 * PathValidationRequest().tolerance);
+  // A less specific statement with a larger margin loses to the link pair's zero margin.
+  CollisionOptions specific;
+  specific.marginOverrides = {{"slider", "", 0.02}, {"slider/cube", "wall/base", 0.0}};
+  EXPECT_TRUE(valid(specific, 0.512, res));
+  specific.marginOverrides.pop_back();
+  EXPECT_FALSE(valid(specific, 0.505, res));  // 14 mm < 2 cm
+}
+
 // Points of a geometry in its own frame whose motion bounds the geometry's: box corners,
 // cylinder rims, sphere poles, mesh vertices.
 std::vector<Vector3> samplePoints(const GeometryObject& g) {

@@ -64,6 +64,33 @@ std::vector<Edit> taskEdits() {
        [](auto& c) {
          c.task.balance.push_back({"arm", "arm/joint1", "arm/joint2", {"arm/joint3"}});
        }},
+      {"pair type margin", [](auto& c) { c.task.pairTypeMargins.robotObject = 0.01; }},
+      {"another pair type margin",
+       [](auto& c) { c.task.pairTypeMargins.objectEnvironment = 0.01; }},
+      {"margin override",
+       [](auto& c) {
+         c.task.marginOverrides.push_back({"arm", "", 0.01});
+       }},
+      {"margin override of a pair",
+       [](auto& c) {
+         c.task.marginOverrides.push_back({"arm", "box", 0.01});
+       }},
+      {"margin override of another size",
+       [](auto& c) {
+         c.task.marginOverrides.push_back({"arm", "", 0.02});
+       }},
+      {"disabled pair",
+       [](auto& c) {
+         c.task.disabledPairs.push_back({"arm/link1", "box/body"});
+       }},
+      {"preplacement distance",
+       [](auto& c) {
+         c.task.preplacementDistances.push_back({"box", "", 0.1});
+       }},
+      {"preplacement distance of a contact",
+       [](auto& c) {
+         c.task.preplacementDistances.push_back({"box", "box/bottom", 0.1});
+       }},
       {"projection tolerance", [](auto& c) { c.task.projectionTolerance = 2e-3; }},
       {"error threshold", [](auto& c) { c.task.errorThreshold = 1e-5; }},
       {"projection iterations", [](auto& c) { c.task.maxProjectionIterations = 40; }},

@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
+#include <functional>
 #include <random>
 
 #include "afford/cell/examples.hpp"
@@ -465,6 +467,15 @@ TEST(StorageFiles, Version7And4FilesAreUpgradedWithoutBalanceAndStoreIt) {
   }
 }
 
+/// What version 11 added, taken out again: a file of today made into a version-10 one.
+constexpr const char* kVersion11Undone =
+    "DROP TABLE margin_overrides; DROP TABLE disabled_pairs; DROP TABLE preplacement_distances; "
+    "ALTER TABLE task_settings DROP COLUMN margin_robot_robot; "
+    "ALTER TABLE task_settings DROP COLUMN margin_robot_object; "
+    "ALTER TABLE task_settings DROP COLUMN margin_robot_environment; "
+    "ALTER TABLE task_settings DROP COLUMN margin_object_object; "
+    "ALTER TABLE task_settings DROP COLUMN margin_object_environment; ";
+
 // A version-9 file had no finger joints: its annotated grippers open with none, and once
 // edited their fingers are stored and read back (the fingers an SRDF derives are not stored:
 // the SRDF is, and derives them again).
@@ -477,7 +488,8 @@ TEST(StorageFiles, Version9FilesAreUpgradedAndStoreGripperFingers) {
   ASSERT_EQ(arm.annotations->grippers.size(), 1u);
   arm.annotations->grippers[0].fingers.clear();
   ProjectDatabase::create(file).saveCell(cell);
-  test::rawSql(file, "DROP TABLE gripper_fingers; PRAGMA user_version = 9;");
+  test::rawSql(file, std::string(kVersion11Undone) +
+                         "DROP TABLE gripper_fingers; PRAGMA user_version = 9;");
   auto db = ProjectDatabase::open(file);
   EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
   EXPECT_TRUE(db.check().empty());
@@ -490,6 +502,40 @@ TEST(StorageFiles, Version9FilesAreUpgradedAndStoreGripperFingers) {
   EXPECT_EQ(back.parts[0].annotations->grippers[0].fingers,
             loaded.parts[0].annotations->grippers[0].fingers);
   EXPECT_NE(cellHash(back), cellHash(cell));  // fingers are part of what a run was solved on
+}
+
+// Version 11 added the task's collision statements and preplacement distances: a version-10
+// file (and a version-4 one, through every step) opens with none, and every field survives a
+// save and a reopen; a negative margin or distance is refused and the file keeps its task.
+TEST(StorageFiles, Version10And4FilesAreUpgradedWithoutCollisionStatementsAndStoreThem) {
+  for (int version : {10, 4}) {
+    SCOPED_TRACE(version);
+    TempFolder dir;
+    const auto file = dir / ("v" + std::to_string(version) + ".afford");
+    writeVersion(file, version);
+    auto db = ProjectDatabase::open(file);
+    EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
+    expectVersion1Data(db);
+    EXPECT_TRUE(db.check().empty());
+    CellDescription cell = db.loadCell();
+    EXPECT_EQ(cell.task, TaskModel());
+    cell.task.pairTypeMargins.robotObject = 0.01;
+    cell.task.pairTypeMargins.objectEnvironment = 0.002;
+    cell.task.marginOverrides = {{"pr2", "", 0.02}, {"pr2/l_gripper_palm_link", "box", 0.0}};
+    cell.task.disabledPairs = {{"pr2/base_link", "floor/floor"}, {"pr2/r_finger", "box/handle"}};
+    cell.task.preplacementDistances = {{"box", "", 0.1}, {"box", "box/bottom", 0.03}};
+    db.saveCell(cell);
+    EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
+    for (const auto& spoil : std::vector<std::function<void(TaskModel&)>>{
+             [](TaskModel& t) { t.marginOverrides[0].margin = -1; },
+             [](TaskModel& t) { t.pairTypeMargins.robotRobot = std::nan(""); },
+             [](TaskModel& t) { t.preplacementDistances[1].distance = -0.5; }}) {
+      CellDescription bad = cell;
+      spoil(bad.task);
+      EXPECT_THROW(db.saveCell(bad), std::invalid_argument);
+      EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
+    }
+  }
 }
 
 }  // namespace

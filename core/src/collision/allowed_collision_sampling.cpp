@@ -95,7 +95,7 @@ AllowedCollisionMatrix computeAllowedCollisionMatrix(const Model& model,
       bp.body1 = key.first;
       bp.body2 = key.second;
       bp.geometries.emplace_back(i, j);
-      bp.margins.push_back(copt.margins.of(impl.pairType(i, j)));
+      bp.margins.push_back(impl.pairMargin(model, copt, i, j));
     }
 
   Data data(model);

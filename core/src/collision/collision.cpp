@@ -5,9 +5,12 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
+#include "afford/io/yaml_reader.hpp"  // closestName
 #include "afford/model/configuration.hpp"
 #include "afford/model/kinematics.hpp"
 #include "collision_impl.hpp"
@@ -46,10 +49,40 @@ const char* toString(PairFilter filter) {
       return "adjacent bodies";
     case PairFilter::Srdf:
       return "disabled by SRDF";
+    case PairFilter::Task:
+      return "disabled by the task";
     case PairFilter::Acm:
       return "allowed by the ACM";
   }
   return "?";
+}
+
+PairType pairTypeFromString(const std::string& text) {
+  std::vector<std::string> names;
+  for (PairType t : kPairTypes) {
+    if (text == toString(t)) return t;
+    names.push_back(toString(t));
+  }
+  const std::string closest = closestName(text, names);
+  throw std::invalid_argument("unknown pair type '" + text + "'" +
+                              (closest.empty() ? "" : " (did you mean '" + closest + "'?)") +
+                              "; pair types: " + joined(names));
+}
+
+double& SecurityMargins::of(PairType type) {
+  switch (type) {
+    case PairType::RobotRobot:
+      return robotRobot;
+    case PairType::RobotObject:
+      return robotObject;
+    case PairType::RobotEnvironment:
+      return robotEnvironment;
+    case PairType::ObjectObject:
+      return objectObject;
+    case PairType::ObjectEnvironment:
+      break;
+  }
+  return objectEnvironment;
 }
 
 double SecurityMargins::of(PairType type) const {
@@ -165,6 +198,53 @@ std::pair<FrameIndex, FrameIndex> ordered(FrameIndex a, FrameIndex b) {
   return a < b ? std::make_pair(a, b) : std::make_pair(b, a);
 }
 
+/// A name of a margin statement resolved: a body frame, or a part.
+struct BodyOrPart {
+  FrameIndex body = -1;
+  int part = -1;
+};
+
+std::vector<std::string> bodyNames(const Model& model) {
+  std::vector<std::string> out;
+  for (const Frame& f : model.frames)
+    if (f.type == FrameType::Body && f.part >= 0) out.push_back(f.name);
+  return out;
+}
+
+/// Resolves `name` as a part prefix, else a body (link) name; nullopt when it is neither.
+std::optional<BodyOrPart> resolveName(const Model& model, const std::string& name) {
+  for (int p = 0; p < static_cast<int>(model.parts.size()); ++p)
+    if (model.parts[p].prefix == name) return BodyOrPart{-1, p};
+  if (const auto f = model.findFrame(name);
+      f && model.frames[*f].type == FrameType::Body && model.frames[*f].part >= 0)
+    return BodyOrPart{*f, -1};
+  return std::nullopt;
+}
+
+bool names(const Model& model, const BodyOrPart& n, FrameIndex body) {
+  return n.body >= 0 ? n.body == body : model.frames[body].part == n.part;
+}
+
+std::string unknownName(const Model& model, const std::string& name, bool partsToo) {
+  std::vector<std::string> valid = bodyNames(model);
+  std::vector<std::string> parts;
+  for (const Part& p : model.parts) parts.push_back(p.prefix);
+  if (partsToo) valid.insert(valid.end(), parts.begin(), parts.end());
+  std::string closest = closestName(name, valid, 4);
+  std::string out =
+      "'" + name + "' is not " + (partsToo ? "a part or a link of the cell" : "a link of the cell");
+  if (!closest.empty()) out += " (did you mean '" + closest + "'?)";
+  out += partsToo ? "; parts: " + joined(parts) + "; links are named part/link"
+                  : "; links are named part/link, the parts are " + joined(parts);
+  return out;
+}
+
+std::string number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 }  // namespace
 
 PairType CollisionModel::Impl::pairType(int g1, int g2) const {
@@ -179,6 +259,21 @@ PairType CollisionModel::Impl::pairType(int g1, int g2) const {
   return PairType::ObjectEnvironment;
 }
 
+double CollisionModel::Impl::pairMargin(const Model& model, const CollisionOptions& options, int g1,
+                                        int g2) const {
+  const FrameIndex b1 = geometries[g1].body, b2 = geometries[g2].body;
+  int best = -1;
+  double margin = options.margins.of(pairType(g1, g2));
+  for (const MarginOverride& s : options.marginOverrides) {
+    const int rank = marginSpecificity(model, s, b1, b2);
+    if (rank > best)
+      best = rank, margin = s.margin;
+    else if (rank == best && rank >= 0)
+      margin = std::max(margin, s.margin);
+  }
+  return margin;
+}
+
 PairFilter CollisionModel::Impl::classify(const Model& model, const CollisionOptions& options,
                                           int g1, int g2) const {
   const Geometry& a = geometries[g1];
@@ -191,21 +286,83 @@ PairFilter CollisionModel::Impl::classify(const Model& model, const CollisionOpt
   if (options.skipAdjacent && std::binary_search(adjacent.begin(), adjacent.end(), key))
     return PairFilter::Adjacent;
   if (options.useSrdf && std::binary_search(srdf.begin(), srdf.end(), key)) return PairFilter::Srdf;
+  if (std::binary_search(disabled.begin(), disabled.end(), key)) return PairFilter::Task;
   if (options.acm && options.acm->isAllowed(model.frames[a.body].name, model.frames[b.body].name))
     return PairFilter::Acm;
   return PairFilter::None;
+}
+
+int marginSpecificity(const Model& model, const MarginOverride& statement, FrameIndex body1,
+                      FrameIndex body2) {
+  const auto a = resolveName(model, statement.first);
+  if (!a) return -1;
+  if (statement.second.empty()) {
+    if (!names(model, *a, body1) && !names(model, *a, body2)) return -1;
+    return a->body >= 0 ? 1 : 0;
+  }
+  const auto b = resolveName(model, statement.second);
+  if (!b) return -1;
+  const bool direct = names(model, *a, body1) && names(model, *b, body2);
+  const bool swapped = names(model, *a, body2) && names(model, *b, body1);
+  if (!direct && !swapped) return -1;
+  return 2 + (a->body >= 0) + (b->body >= 0);
+}
+
+void checkMarginOverrides(const Model& model, const std::vector<MarginOverride>& statements,
+                          const std::string& what) {
+  std::set<std::pair<std::string, std::string>> seen;
+  for (std::size_t k = 0; k < statements.size(); ++k) {
+    const MarginOverride& s = statements[k];
+    const std::string at = what + ", statement " + std::to_string(k + 1) + " (" + s.first +
+                           (s.second.empty() ? "" : " / " + s.second) + "): ";
+    if (s.first.empty())
+      throw std::invalid_argument(at + "no part or link named; give one or two names");
+    for (const std::string* n : {&s.first, &s.second})
+      if (!n->empty() && !resolveName(model, *n))
+        throw std::invalid_argument(at + unknownName(model, *n, true));
+    if (!(s.margin >= 0.0) || !std::isfinite(s.margin))
+      throw std::invalid_argument(at + "margin " + number(s.margin) +
+                                  " (must be finite and >= 0, metres)");
+    const auto key = s.second.empty() || s.first < s.second ? std::pair(s.first, s.second)
+                                                            : std::pair(s.second, s.first);
+    if (!seen.insert(key).second)
+      throw std::invalid_argument(at + "these bodies already have a margin statement; keep one");
+  }
+}
+
+void checkDisabledPairs(const Model& model, const std::vector<DisabledPair>& pairs,
+                        const std::string& what) {
+  std::set<std::pair<FrameIndex, FrameIndex>> seen;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const DisabledPair& d = pairs[k];
+    const std::string at =
+        what + ", pair " + std::to_string(k + 1) + " (" + d.link1 + " / " + d.link2 + "): ";
+    FrameIndex bodies[2];
+    for (int i = 0; i < 2; ++i) {
+      const std::string& n = i == 0 ? d.link1 : d.link2;
+      const auto r = resolveName(model, n);
+      if (!r || r->body < 0) throw std::invalid_argument(at + unknownName(model, n, false));
+      bodies[i] = r->body;
+    }
+    if (bodies[0] == bodies[1])
+      throw std::invalid_argument(at + "the same link twice; name two links");
+    if (!seen.insert(ordered(bodies[0], bodies[1])).second)
+      throw std::invalid_argument(at + "the pair is given twice; keep one");
+  }
 }
 
 CollisionModel::CollisionModel(std::shared_ptr<const Model> model, CollisionOptions options)
     : model_(std::move(model)), options_(std::move(options)) {
   if (!model_) throw std::invalid_argument("CollisionModel: the model is null");
   const SecurityMargins& mg = options_.margins;
-  for (double m :
-       {mg.robotRobot, mg.robotObject, mg.robotEnvironment, mg.objectObject, mg.objectEnvironment})
-    if (!(m >= 0.0) || !std::isfinite(m))
-      throw std::invalid_argument("CollisionModel: security margins must be finite and >= 0, got " +
-                                  std::to_string(m));
+  for (PairType t : kPairTypes)
+    if (!(mg.of(t) >= 0.0) || !std::isfinite(mg.of(t)))
+      throw std::invalid_argument("CollisionModel: the " + std::string(toString(t)) +
+                                  " security margin " + number(mg.of(t)) +
+                                  " must be finite and >= 0");
   const Model& m = *model_;
+  checkMarginOverrides(m, options_.marginOverrides, "CollisionModel: margin overrides");
+  checkDisabledPairs(m, options_.disabledPairs, "CollisionModel: disabled pairs");
   auto impl = std::make_unique<Impl>();
   const int n = static_cast<int>(m.collisionGeometries.size());
   impl->geometries.resize(n);
@@ -248,6 +405,10 @@ CollisionModel::CollisionModel(std::shared_ptr<const Model> model, CollisionOpti
     if (a && b && *a != *b) srdf.insert(ordered(*a, *b));
   }
   impl->srdf.assign(srdf.begin(), srdf.end());
+  std::set<std::pair<FrameIndex, FrameIndex>> disabled;
+  for (const DisabledPair& d : options_.disabledPairs)
+    disabled.insert(ordered(*m.findFrame(d.link1), *m.findFrame(d.link2)));
+  impl->disabled.assign(disabled.begin(), disabled.end());
 
   // Static geometry: world transforms, boxes and the tree.
   const std::size_t ns = impl->statics.size(), nm = impl->moving.size();
@@ -275,7 +436,7 @@ CollisionModel::CollisionModel(std::shared_ptr<const Model> model, CollisionOpti
       p.body1 = impl->geometries[i].body;
       p.body2 = impl->geometries[j].body;
       p.type = impl->pairType(i, j);
-      p.margin = options_.margins.of(p.type);
+      p.margin = impl->pairMargin(m, options_, i, j);
       const int index = static_cast<int>(impl->active.size());
       impl->active.push_back(p);
       const Geometry& a = impl->geometries[i];
@@ -310,6 +471,11 @@ PairFilter CollisionModel::filter(int g1, int g2) const {
                             std::to_string(g2) + ") is invalid for " + std::to_string(n) +
                             " geometries");
   return impl_->classify(*model_, options_, std::min(g1, g2), std::max(g1, g2));
+}
+
+double CollisionModel::pairMargin(int g1, int g2) const {
+  filter(g1, g2);  // throws std::out_of_range for a bad pair
+  return impl_->pairMargin(*model_, options_, std::min(g1, g2), std::max(g1, g2));
 }
 
 const std::vector<std::pair<FrameIndex, FrameIndex>>& CollisionModel::adjacentBodies() const {

@@ -64,11 +64,14 @@ struct CollisionModel::Impl {
   std::vector<fcl::Transform3d> staticTransforms;   ///< per static slot, world
   collision_detail::StaticTree tree;
   std::vector<std::pair<FrameIndex, FrameIndex>> adjacent;
-  std::vector<std::pair<FrameIndex, FrameIndex>> srdf;  ///< sorted, b1 < b2
+  std::vector<std::pair<FrameIndex, FrameIndex>> srdf;      ///< sorted, b1 < b2
+  std::vector<std::pair<FrameIndex, FrameIndex>> disabled;  ///< the task's, sorted, b1 < b2
 
   /// The filter verdict of (g1, g2) under `options` (g1 < g2).
   PairFilter classify(const Model& model, const CollisionOptions& options, int g1, int g2) const;
   PairType pairType(int g1, int g2) const;
+  /// The margin of (g1, g2): its most specific override in `options`, else its type's.
+  double pairMargin(const Model& model, const CollisionOptions& options, int g1, int g2) const;
 };
 
 struct CollisionData::Impl {

@@ -300,10 +300,10 @@ std::string joined(const std::vector<std::string>& names) {
 
 ConstraintSet placementRows(const Model& model, const std::vector<std::string>& objectContacts,
                             const std::vector<std::string>& supportContacts, double margin,
-                            double lift, const char* prefix) {
+                            const std::vector<double>& lifts, const char* prefix) {
   auto f = std::make_shared<ContactPlacement>(std::string(prefix) + joined(objectContacts), model,
                                               findContacts(model, objectContacts),
-                                              findContacts(model, supportContacts), margin, lift);
+                                              findContacts(model, supportContacts), margin, lifts);
   ConstraintSet set;
   set.add(std::make_shared<ImplicitConstraint>(
       f,
@@ -322,7 +322,8 @@ ConstraintSet placement(const Model& model, const std::string& objectContact,
 
 ConstraintSet placement(const Model& model, const std::vector<std::string>& objectContacts,
                         const std::vector<std::string>& supportContacts, double margin) {
-  return placementRows(model, objectContacts, supportContacts, margin, 0.0, "placement ");
+  return placementRows(model, objectContacts, supportContacts, margin,
+                       std::vector<double>(objectContacts.size(), 0.0), "placement ");
 }
 
 ConstraintSet preplacement(const Model& model, const std::string& objectContact,
@@ -335,7 +336,18 @@ ConstraintSet preplacement(const Model& model, const std::string& objectContact,
 ConstraintSet preplacement(const Model& model, const std::vector<std::string>& objectContacts,
                            const std::vector<std::string>& supportContacts, double distance,
                            double margin) {
-  return placementRows(model, objectContacts, supportContacts, margin, distance, "preplacement ");
+  return placementRows(model, objectContacts, supportContacts, margin,
+                       std::vector<double>(objectContacts.size(), distance), "preplacement ");
+}
+
+ConstraintSet preplacement(const Model& model, const std::vector<std::string>& objectContacts,
+                           const std::vector<std::string>& supportContacts,
+                           const std::vector<double>& distances, double margin) {
+  if (distances.size() != objectContacts.size())
+    throw std::invalid_argument("preplacement of " + joined(objectContacts) + ": " +
+                                std::to_string(distances.size()) + " distances for " +
+                                std::to_string(objectContacts.size()) + " contacts");
+  return placementRows(model, objectContacts, supportContacts, margin, distances, "preplacement ");
 }
 
 ConstraintSet placementComplement(const Model& model, const std::string& objectContact,

@@ -214,12 +214,29 @@ ContactPlacement::ContactPlacement(std::string name, const Model& model,
                                    const std::vector<ContactAnnotation>& objects,
                                    const std::vector<ContactAnnotation>& supports, double margin,
                                    double lift)
-    : DifferentiableFunction(std::move(name), placementSpace()), margin_(margin), lift_(lift) {
+    : ContactPlacement(std::move(name), model, objects, supports, margin,
+                       std::vector<double>(objects.size(), lift)) {}
+
+ContactPlacement::ContactPlacement(std::string name, const Model& model,
+                                   const std::vector<ContactAnnotation>& objects,
+                                   const std::vector<ContactAnnotation>& supports, double margin,
+                                   const std::vector<double>& lifts)
+    : DifferentiableFunction(std::move(name), placementSpace()), margin_(margin) {
+  if (lifts.size() != objects.size())
+    throw std::invalid_argument("placement '" + this->name() +
+                                "': " + std::to_string(lifts.size()) + " lifts for " +
+                                std::to_string(objects.size()) + " object contacts");
   std::string names;
-  for (const auto& object : objects) {
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    const ContactAnnotation& object = objects[k];
+    if (!std::isfinite(lifts[k]))
+      throw std::invalid_argument("placement '" + this->name() + "': the lift of contact '" +
+                                  object.name + "' is not finite");
     names += (names.empty() ? "" : ", ") + object.name;
-    for (const auto& poly : object.polygons)
+    for (const auto& poly : object.polygons) {
       object_.push_back(makePolygon(model, object, poly, true));
+      object_.back().lift = lifts[k];
+    }
   }
   for (const auto& s : supports)
     for (const auto& poly : s.polygons) supports_.push_back(makePolygon(model, s, poly, false));
@@ -277,7 +294,7 @@ std::pair<int, int> ContactPlacement::selectPair(const Data& data) const {
       const SE3 Ms = placementOf(data, supports_[s].frame);
       const Vector3 p = Ms.actInv(Mo.t);
       const double out = insideValue(supports_[s], p.head<2>(), nullptr);
-      const double cost = std::abs(p.z()) + std::max(0.0, out) +
+      const double cost = std::abs(p.z() - object_[o].lift) + std::max(0.0, out) +
                           0.1 * (1.0 - Ms.R.col(2).dot(Mo.R.col(2))) + 0.1 * (1.0 - Ms.R(2, 2));
       if (cost < bestCost) {
         bestCost = cost;
@@ -295,7 +312,7 @@ void ContactPlacement::doValue(const Model&, Data& data, const Vector&, Vector& 
   const SE3 M = placementOf(data, supports_[s].frame).inverse() * oMobject;
   out.resize(9);
   out.head<3>() = Mp.t;  // Mp.t.z() == M.t.z(): both frames lie in the support's plane
-  out[2] -= lift_;
+  out[2] -= object_[o].lift;
   setQuaternion(out, 3, Mp.R);
   out[7] = insideValue(supports_[s], M.t.head<2>(), nullptr) + margin_;
   out[8] = surfacePair(o, s);

@@ -1,12 +1,14 @@
 #include "afford/graph/factory.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <set>
 #include <stdexcept>
 
 #include "afford/graph/state_rules.hpp"
+#include "preplacement_distances.hpp"
 
 namespace afford {
 
@@ -176,9 +178,14 @@ void Factory::analyseParts() {
       info.contact = own.front();
       info.placement = placement(model_, own, supports, options_.placementMargin);
       info.placementComplement = placementComplement(model_, own, supports);
-      if (options_.preplacementDistance > 0.0)
-        info.preplacement = preplacement(model_, own, supports, options_.preplacementDistance,
-                                         options_.placementMargin);
+      const std::vector<double> lifts =
+          graph_detail::preplacementDistancesOf(model_, options_, p, own);
+      const auto [lowest, highest] = std::minmax_element(lifts.begin(), lifts.end());
+      if (*highest > 0.0)
+        info.preplacement =
+            *lowest == *highest
+                ? preplacement(model_, own, supports, *highest, options_.placementMargin)
+                : preplacement(model_, own, supports, lifts, options_.placementMargin);
     } else if (!own.empty() && freeRoot) {
       warnings_.push_back("object '" + part.prefix +
                           "' has a contact surface but the cell has no support: its joints are "
@@ -478,6 +485,11 @@ std::shared_ptr<const Graph> Factory::build() {
     throw std::invalid_argument("common constraint '" +
                                 options_.commonConstraints.explicitConstraints.front()->name() +
                                 "' is explicit; give its implicit form");
+  if (!(options_.preplacementDistance >= 0.0) || !std::isfinite(options_.preplacementDistance))
+    throw std::invalid_argument("preplacement distance " +
+                                std::to_string(options_.preplacementDistance) +
+                                " (must be finite and >= 0)");
+  checkPreplacementDistances(model_, options_.preplacementDistances);
   analyseParts();
   enumerate();
   // Grasp states.

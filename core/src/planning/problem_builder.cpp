@@ -103,7 +103,13 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
   const TaskModel& task = description.task;
 
   CollisionOptions co;
-  co.margins = options.margins;
+  co.margins = task.pairTypeMargins;
+  co.marginOverrides = task.marginOverrides;
+  co.disabledPairs = task.disabledPairs;
+  // Checked here too, so that the messages name the cell rather than the collision model.
+  checkMarginOverrides(model, co.marginOverrides, "cell '" + description.name + "': margins");
+  checkDisabledPairs(model, co.disabledPairs,
+                     "cell '" + description.name + "': disabled collision pairs");
   if (options.computeAcm) {
     const CollisionModel unfiltered(cell.model, co);
     AcmOptions acm = options.acm;
@@ -126,6 +132,7 @@ std::shared_ptr<const Problem> buildProblem(const Cell& cell, const CellDescript
     go.lockedJoints.push_back({lock.joint, lock.states});
   }
   go.stateRules = task.stateRules;
+  go.preplacementDistances = task.preplacementDistances;
   if (!task.balance.empty()) {
     // The reference: the initial configuration with the locked joints at their values.
     Vector reference = cell.initialConfiguration;

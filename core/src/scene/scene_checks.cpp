@@ -81,7 +81,8 @@ void checkSceneAgainstModel(
     SceneFile& scene, const std::string& file, const ImportOptions& importOptions,
     const std::vector<ValueEntry>& initial, const std::vector<ValueEntry>& goal,
     const std::vector<ValueEntry>& goalConfiguration, const std::vector<NamedEntry>& grasps,
-    const std::vector<NamedEntry>& locks, const std::vector<SourceLocation>& balanceAt) {
+    const std::vector<NamedEntry>& locks, const std::vector<SourceLocation>& balanceAt,
+    const CollisionPlaces& collisionAt) {
   CellDescription bare = scene.cell;  // without values: they are checked here, with lines
   bare.initialJointValues.clear();
   bare.goalJointValues.clear();
@@ -105,6 +106,7 @@ void checkSceneAgainstModel(
       }
     }
   checkTaskNames(model, scene.cell, grasps, locks);
+  checkCollisionEntries(model, scene.cell.task, collisionAt);
   for (std::size_t i = 0; i < scene.cell.task.balance.size(); ++i) {
     try {
       balanceConstraints(model, scene.cell.task.balance[i], q);

@@ -9,6 +9,7 @@
 #include "afford/io/import.hpp"
 #include "afford/io/import_error.hpp"
 #include "afford/scene/scene_file.hpp"
+#include "scene_collision.hpp"
 
 namespace afford::detail {
 
@@ -35,6 +36,7 @@ void checkSceneAgainstModel(
     SceneFile& scene, const std::string& file, const ImportOptions& importOptions,
     const std::vector<ValueEntry>& initial, const std::vector<ValueEntry>& goal,
     const std::vector<ValueEntry>& goalConfiguration, const std::vector<NamedEntry>& grasps,
-    const std::vector<NamedEntry>& locks, const std::vector<SourceLocation>& balanceAt);
+    const std::vector<NamedEntry>& locks, const std::vector<SourceLocation>& balanceAt,
+    const CollisionPlaces& collisionAt);
 
 }  // namespace afford::detail

@@ -22,6 +22,7 @@
 #include "afford/io/yaml_reader.hpp"
 #include "afford/model/finger_joints.hpp"
 #include "scene_checks.hpp"
+#include "scene_collision.hpp"
 
 namespace afford {
 namespace fs = std::filesystem;
@@ -90,6 +91,13 @@ class SceneReader : YamlReader {
     if (const Node n = root["state_rules"]) task.stateRules = readStateRules(n);
     std::vector<SourceLocation> balanceAt;
     if (const Node n = root["balance"]) task.balance = readBalance(n, balanceAt);
+    detail::CollisionPlaces collisionAt;
+    const YamlReader& reader = *this;
+    if (const Node n = root["margins"]) detail::readMargins(reader, n, task, collisionAt);
+    if (const Node n = root["disabled_collisions"])
+      detail::readDisabledPairs(reader, n, task, collisionAt);
+    if (const Node n = root["preplacement"])
+      detail::readPreplacementDistances(reader, n, task, collisionAt);
     if (const Node n = root["planner"]) scene.settings = readPlanner(n);
 
     // Embedded first, so that the check below builds the cell from the embedded bytes as a
@@ -98,7 +106,7 @@ class SceneReader : YamlReader {
       for (CellPart& part : scene.cell.parts)
         embedMeshes(part.source, importOptions_, &scene.warnings);
     detail::checkSceneAgainstModel(scene, file(), importOptions_, initial, goal, goalConfiguration,
-                                   grasps, locks, balanceAt);
+                                   grasps, locks, balanceAt, collisionAt);
     for (const ValueEntry& e : initial) scene.cell.initialJointValues[e.joint] = e.values;
     for (const ValueEntry& e : goal) scene.cell.goalJointValues[e.joint] = e.values;
     for (const ValueEntry& e : goalConfiguration) task.goalConfiguration[e.joint] = e.values;
@@ -122,7 +130,10 @@ class SceneReader : YamlReader {
                                                            "locked_joints",
                                                            "projection",
                                                            "state_rules",
-                                                           "balance"};
+                                                           "balance",
+                                                           "margins",
+                                                           "disabled_collisions",
+                                                           "preplacement"};
 
   Vector3 vector3(const Node& n, const std::string& path, const std::string& layout) const {
     const auto v = numbers(n, path, 3, layout);

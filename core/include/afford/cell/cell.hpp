@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "afford/collision/collision.hpp"  // SecurityMargins, MarginOverride, DisabledPair
 #include "afford/model/configuration.hpp"  // setJointConfiguration, formerly declared here
 #include "afford/model/description.hpp"
 #include "afford/model/model.hpp"
@@ -108,6 +109,17 @@ struct BalanceConstraint {
   friend bool operator==(const BalanceConstraint&, const BalanceConstraint&) = default;
 };
 
+/// The height of the preplacement waypoint (HPP's factory.setPreplacementDistance): how far
+/// above its support an object is before it is put down or after it is lifted, measured along
+/// the support normal. Stated per object, or per contact of an object (the most specific wins;
+/// GraphOptions::preplacementDistance for objects not named).
+struct PreplacementDistance {
+  std::string object;      ///< the object part's prefix, e.g. "box"
+  std::string contact;     ///< a prefixed contact of the object ("box/bottom"); empty: all of them
+  double distance = 0.05;  ///< metres, finite and >= 0 (0: no preplacement waypoint)
+  friend bool operator==(const PreplacementDistance&, const PreplacementDistance&) = default;
+};
+
 /// What the task states beyond joint values: the graph states of the initial and goal
 /// configurations, a complete goal configuration, locked joints and the projection settings.
 /// Defaults state today's task (start and goal in the grasp-free state, nothing locked).
@@ -130,6 +142,16 @@ struct TaskModel {
   std::vector<StateRule> stateRules;
   /// Legged robots balanced in every state (at most one per robot).
   std::vector<BalanceConstraint> balance;
+  /// Security margins by pair type (CollisionOptions::margins), and per part, link or pair
+  /// of them (CollisionOptions::marginOverrides; the most specific statement wins).
+  SecurityMargins pairTypeMargins;
+  std::vector<MarginOverride> marginOverrides;
+  /// Body pairs never checked for collision, beyond those the parts' SRDFs disable: pairs
+  /// across parts (a finger against an object's handle, a base against the floor).
+  std::vector<DisabledPair> disabledPairs;
+  /// Preplacement distances per object or contact (at most one statement per object and
+  /// contact); objects not named use the graph option's default.
+  std::vector<PreplacementDistance> preplacementDistances;
   /// Largest distance (Lie-group, over the joints the user gave) by which projecting the
   /// initial or the complete goal configuration onto its state may move it.
   double projectionTolerance = 1e-3;

@@ -23,7 +23,13 @@
 ///    same part (the parent link of j, or a link rigidly attached to it) — like MoveIt, which
 ///    also propagates adjacency through fixed joints;
 ///  - the Model's SRDF disabledCollisions name the body pair (CollisionOptions::useSrdf);
+///  - CollisionOptions::disabledPairs name the body pair (pairs the task disables, across
+///    parts too: a finger against an object's handle, a base against the floor);
 ///  - CollisionOptions::acm allows the body pair.
+///
+/// Security margins: an active pair's margin is that of the most specific statement naming
+/// it (CollisionOptions::marginOverrides, see MarginOverride), else that of its type
+/// (CollisionOptions::margins).
 /// FCL types never appear in these headers (pimpl); the core links FCL privately.
 #pragma once
 
@@ -42,6 +48,13 @@ namespace afford {
 /// The kind of a checked pair, from the PartKinds of its two bodies.
 enum class PairType { RobotRobot, RobotObject, RobotEnvironment, ObjectObject, ObjectEnvironment };
 const char* toString(PairType type);
+/// The type `toString` names ("robot-object"); throws std::invalid_argument naming the text and
+/// the valid names otherwise.
+PairType pairTypeFromString(const std::string& text);
+/// Every pair type, in declaration order.
+inline constexpr PairType kPairTypes[] = {PairType::RobotRobot, PairType::RobotObject,
+                                          PairType::RobotEnvironment, PairType::ObjectObject,
+                                          PairType::ObjectEnvironment};
 
 /// Security margins (metres, >= 0): a pair is in collision when its distance is below the
 /// margin of its type. RobotRobot covers self-collision and collisions between robots.
@@ -52,12 +65,55 @@ struct SecurityMargins {
   double objectObject = 0.0;
   double objectEnvironment = 0.0;
   double of(PairType type) const;
+  /// The margin of `type`, for setting it.
+  double& of(PairType type);
+  friend bool operator==(const SecurityMargins&, const SecurityMargins&) = default;
 };
 
+/// A security margin (metres) for the pairs a statement names: HPP's security margin between
+/// two bodies, MoveIt's link padding. `first` and `second` each name a part (its prefix,
+/// "box") or a body (a prefixed link name, "box/handle_link"); an empty `second` means every
+/// pair involving `first`. A pair takes the margin of the most specific statement that names
+/// it: two links > a link and a part > two parts > one link > one part > the pair type
+/// (SecurityMargins); among equally specific statements the largest margin.
+struct MarginOverride {
+  std::string first;
+  std::string second;
+  double margin = 0.0;
+  friend bool operator==(const MarginOverride&, const MarginOverride&) = default;
+};
+
+/// How specific an override is for ranking (0: one part ... 4: two links); -1 when it does not
+/// name the pair of bodies (b1, b2) of `model`. Names are resolved as MarginOverride says.
+int marginSpecificity(const Model& model, const MarginOverride& statement, FrameIndex body1,
+                      FrameIndex body2);
+
+/// A collision pair the task disables, by prefixed link names (both bodies of the Model).
+struct DisabledPair {
+  std::string link1;
+  std::string link2;
+  friend bool operator==(const DisabledPair&, const DisabledPair&) = default;
+};
+
+/// Throws std::invalid_argument when a statement names no part or link of `model` (the
+/// message gives the closest name), has a negative or non-finite margin, or names the same
+/// bodies as an earlier statement; `what` starts the message ("cell 'x'").
+void checkMarginOverrides(const Model& model, const std::vector<MarginOverride>& statements,
+                          const std::string& what = "collision margins");
+/// Throws std::invalid_argument when a pair names a link the model lacks (closest name given),
+/// the same link twice, or a pair given earlier.
+void checkDisabledPairs(const Model& model, const std::vector<DisabledPair>& pairs,
+                        const std::string& what = "disabled collision pairs");
+
 struct CollisionOptions {
+  /// Margins by pair type, for pairs no override names.
   SecurityMargins margins;
+  /// Margins of pairs by part or link (see MarginOverride); checked by the constructor.
+  std::vector<MarginOverride> marginOverrides;
   /// Skip the body pairs named by Model::disabledCollisions.
   bool useSrdf = true;
+  /// Body pairs not to check (PairFilter::Task); checked by the constructor.
+  std::vector<DisabledPair> disabledPairs;
   /// Skip adjacent bodies (see the file comment).
   bool skipAdjacent = true;
   /// Body pairs allowed by this matrix are skipped.
@@ -65,7 +121,7 @@ struct CollisionOptions {
 };
 
 /// Why a geometry pair is not checked (None: it is active).
-enum class PairFilter { None, SameBody, SameJoint, Environment, Adjacent, Srdf, Acm };
+enum class PairFilter { None, SameBody, SameJoint, Environment, Adjacent, Srdf, Task, Acm };
 const char* toString(PairFilter filter);
 
 struct CollisionPair {
@@ -77,8 +133,9 @@ struct CollisionPair {
 
 class CollisionModel {
  public:
-  /// Throws std::invalid_argument for a null model, a negative or non-finite margin, or a
-  /// mesh geometry without triangles (message names the geometry).
+  /// Throws std::invalid_argument for a null model, a negative or non-finite margin, an
+  /// override or disabled pair checkMarginOverrides / checkDisabledPairs refuse, or a mesh
+  /// geometry without triangles (message names the geometry).
   /// Complexity: O(G^2) pair filtering, plus building one BVH per mesh.
   explicit CollisionModel(std::shared_ptr<const Model> model,
                           CollisionOptions options = CollisionOptions());
@@ -94,6 +151,9 @@ class CollisionModel {
   const std::vector<CollisionPair>& activePairs() const;
   /// Why the pair (g1, g2) is filtered, or None when it is active. Throws std::out_of_range.
   PairFilter filter(int geometry1, int geometry2) const;
+  /// The security margin of the pair (g1, g2), active or not: its most specific override,
+  /// else its type's margin. Throws std::out_of_range.
+  double pairMargin(int geometry1, int geometry2) const;
   /// Adjacent body pairs (b1 < b2) as used by the filter (whether or not skipAdjacent is set).
   const std::vector<std::pair<FrameIndex, FrameIndex>>& adjacentBodies() const;
 

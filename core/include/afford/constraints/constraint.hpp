@@ -198,6 +198,11 @@ ConstraintSet placementComplement(const Model& model,
 ConstraintSet preplacement(const Model& model, const std::vector<std::string>& objectContacts,
                            const std::vector<std::string>& supportContacts, double distance,
                            double margin = 0.0);
+/// The same with a distance per object contact: `distances[i]` lifts the polygons of
+/// `objectContacts[i]`. Throws std::invalid_argument when the sizes differ.
+ConstraintSet preplacement(const Model& model, const std::vector<std::string>& objectContacts,
+                           const std::vector<std::string>& supportContacts,
+                           const std::vector<double>& distances, double margin = 0.0);
 /// Locked joint: the joint's value on its own group equals a rhs (Equality rows).
 ConstraintSet lockedJoint(const Model& model, const std::string& joint);
 

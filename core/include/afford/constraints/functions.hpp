@@ -100,6 +100,13 @@ class ContactPlacement : public DifferentiableFunction {
                    const std::vector<ContactAnnotation>& objects,
                    const std::vector<ContactAnnotation>& supports, double margin = 0.0,
                    double lift = 0.0);
+  /// The same with a lift per object annotation (`lifts[i]` for `objects[i]`; preplacement
+  /// distances per contact). Throws std::invalid_argument when the sizes differ or a lift is
+  /// negative or not finite.
+  ContactPlacement(std::string name, const Model& model,
+                   const std::vector<ContactAnnotation>& objects,
+                   const std::vector<ContactAnnotation>& supports, double margin,
+                   const std::vector<double>& lifts);
 
   struct Polygon {
     AttachedFrame frame;                    ///< joint_M_polygon frame (z = normal out of the body)
@@ -112,6 +119,9 @@ class ContactPlacement : public DifferentiableFunction {
     /// Object polygons: the face (same link and normal); support polygons: the support
     /// surface (same parameter frame). Numbered from 0 in each list.
     int surface = 0;
+    /// Object polygons: the height above the support plane the function sets (row kTz is
+    /// the height minus this lift).
+    double lift = 0.0;
   };
   const std::vector<Polygon>& objectPolygons() const { return object_; }
   const std::vector<Polygon>& supportPolygons() const { return supports_; }
@@ -133,7 +143,7 @@ class ContactPlacement : public DifferentiableFunction {
   double insideValue(const Polygon& s, const Eigen::Vector2d& p, int* edge) const;
   std::vector<Polygon> object_, supports_;
   int supportSurfaces_ = 1;
-  double margin_, lift_;
+  double margin_;
 };
 
 }  // namespace afford

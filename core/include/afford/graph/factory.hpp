@@ -30,8 +30,15 @@ struct GraphOptions {
   double levelSetWeight = 1.0;  ///< level-set transitions
   /// Pregrasp / grasp-while-placed / preplace waypoint states; false gives single-edge chains.
   bool waypoints = true;
-  /// Height of the preplace waypoint above the support (0: no preplace waypoint).
+  /// Height of the preplace waypoint above the support (0: no preplace waypoint), for objects
+  /// and contacts `preplacementDistances` does not name.
   double preplacementDistance = 0.05;
+  /// Per object or per contact of an object (TaskModel::preplacementDistances): a contact's
+  /// statement wins over its object's, which wins over `preplacementDistance`. An object whose
+  /// contacts all get 0 has no preplace waypoint. Unknown objects or contacts, a contact of
+  /// another part, a statement given twice and a negative or non-finite distance throw
+  /// std::invalid_argument.
+  std::vector<PreplacementDistance> preplacementDistances;
   /// Margin of the placement 'inside' row (the contact centroid this far inside the support).
   double placementMargin = 0.0;
   /// Joints locked in states (HPP's locked joints added to the graph): each is a constraint of
@@ -85,6 +92,12 @@ class RuleMatcher {
 /// Whether the rules and the explicit list allow `gripper` to hold `handle` (names prefixed).
 bool graspAllowed(const GraphOptions& options, const std::string& gripper,
                   const std::string& handle);
+
+/// Throws std::invalid_argument for a preplacement statement naming no object part of `model`
+/// (closest name given), a contact that is not one of the object's, a negative or non-finite
+/// distance, or an object and contact stated twice (GraphOptions::preplacementDistances).
+void checkPreplacementDistances(const Model& model,
+                                const std::vector<PreplacementDistance>& statements);
 
 /// Builds the graph. Throws std::invalid_argument for an invalid rule regex, an unknown name in
 /// allowedGrasps or weights, or a negative weight.

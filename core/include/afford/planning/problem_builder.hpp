@@ -1,7 +1,8 @@
 /// @file problem_builder.hpp
 /// From a cell description to a planning Problem: the model (buildCell), the collision scene
-/// (SRDF pairs, the sampled self-collision matrix, margins), the constraint graph (the cell's
-/// rules), the initial configuration and the goal constraints.
+/// (SRDF pairs and the task's disabled pairs, the sampled self-collision matrix, the task's
+/// margins), the constraint graph (the cell's rules, the task's preplacement distances), the
+/// initial configuration and the goal constraints.
 ///
 /// Thread safety: reentrant; the Problem it returns is immutable.
 #pragma once
@@ -22,7 +23,6 @@ struct ProblemOptions {
   /// Self-collision matrix by sampling (robots only, see AcmScope); off: SRDF pairs only.
   bool computeAcm = true;
   AcmOptions acm;
-  SecurityMargins margins;
   /// Graph options; the cell's graphRules are appended to `graph.rules`.
   GraphOptions graph;
   /// Also give the goal as a configuration: the initial configuration with the goal joint

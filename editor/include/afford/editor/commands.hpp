@@ -157,6 +157,33 @@ CommandPtr removeBalance(std::string robot);
 CommandPtr setProjectionSettings(double tolerance, std::optional<double> errorThreshold,
                                  std::optional<int> maxIterations);
 
+// --- collision in the task (TaskModel margins, disabled pairs) and preplacement -------------
+
+/// Sets the security margin of one pair type ("set-type-margin"). Applying refuses a negative
+/// or non-finite margin.
+CommandPtr setPairTypeMargin(PairType type, double margin);
+/// States a margin for the pairs of a part or link, or of two of them, replacing a statement
+/// naming the same bodies ("set-margin", MarginOverride). Applying refuses an unknown part or
+/// link (the message gives the closest name) and a negative or non-finite margin.
+CommandPtr setMarginOverride(MarginOverride statement);
+/// Removes the statement naming `first` and `second` (either order; empty `second`: the
+/// statement of `first` alone) ("remove-margin"); refused when there is none.
+CommandPtr removeMarginOverride(std::string first, std::string second);
+/// Disables the collision pair of two links ("disable-collision"), across parts too. Applying
+/// refuses an unknown link (closest name given), the same link twice and a pair already
+/// disabled by the task.
+CommandPtr disableCollisionPair(DisabledPair pair);
+/// Checks the pair again ("enable-collision"); refused when the task does not disable it
+/// (pairs an SRDF disables are edited in the part's SRDF).
+CommandPtr enableCollisionPair(DisabledPair pair);
+/// Sets the preplacement distance of an object or of one of its contacts, replacing the
+/// statement of the same object and contact ("set-preplacement"). Applying refuses an unknown
+/// object, a contact not of that object and a negative or non-finite distance.
+CommandPtr setPreplacementDistance(PreplacementDistance statement);
+/// Removes the statement of the object and contact (empty: the object's own)
+/// ("remove-preplacement"); refused when there is none.
+CommandPtr removePreplacementDistance(std::string object, std::string contact);
+
 // --- log --------------------------------------------------------------------------------------
 
 /// Recreates a command from its log form {"command": type, "parameters": {...}}; meshes given

@@ -31,7 +31,7 @@ namespace afford::storage {
 
 /// The schema version this build writes and the newest it reads (1 → 2 → 3 → 4 → 5 → 6 → 7, see
 /// docs/project-file.md).
-constexpr int kSchemaVersion = 10;
+constexpr int kSchemaVersion = 11;
 
 /// One entry of the editor's command log (schema 4): a JSON object naming a command and its
 /// parameters (the format is the editor's, see docs/editing.md; storage keeps it verbatim).

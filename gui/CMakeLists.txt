@@ -55,6 +55,7 @@ add_library(afford_gui STATIC
   src/viewport.cpp
   src/inspector.cpp
   src/task_panel.cpp
+  src/task_collision_box.cpp
   src/graph_panel.cpp
   src/solve_panels.cpp
   src/import_dialog.cpp

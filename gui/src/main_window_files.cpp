@@ -90,6 +90,9 @@ void MainWindow::setDocument(std::unique_ptr<StudioDocument> document) {
     replayCollisions_.reset();
     graph_->setDocument(document_.get());
     task_->refresh();
+    refreshCollisionModel();  // margins and disabled pairs are task statements
+    updateCollisions();
+    viewport_->refresh();
   });
   connect(d, &StudioDocument::settingsChanged, this, [this] { task_->refresh(); });
   connect(d, &StudioDocument::undoStateChanged, this, [this] {

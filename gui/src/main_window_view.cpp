@@ -48,21 +48,40 @@ void MainWindow::rebuildScene() {
   scene_ = std::make_shared<render::Scene>(
       document_->model(),
       q.size() == document_->model()->nq ? q : document_->initialConfiguration(), options);
-  if (collisionModelOf_ != document_->model()) {
-    collisionData_.reset();
-    collisionKinematics_.reset();
-    collision_.reset();
-    collisionModelOf_ = document_->model();
-    // The model's own pair filters (SRDF disabled collisions, adjacent links), no margins:
-    // red means the geometries intersect.
-    collision_ = std::make_unique<CollisionModel>(collisionModelOf_);
-    collisionData_ = std::make_unique<CollisionData>(*collision_);
-    collisionKinematics_ = std::make_unique<Data>(*collisionModelOf_);
-  }
+  refreshCollisionModel();
   updateCollisions();
   updateSelectionGlow();
   viewport_->setScene(scene_);
   updateGizmo();
+}
+
+void MainWindow::refreshCollisionModel() {
+  if (!document_) return;
+  // The model's own pair filters (SRDF disabled collisions, adjacent links) and the task's
+  // margins and disabled pairs, as the planner checks them: red means closer than the pair's
+  // margin.
+  const TaskModel& task = document_->cell().task;
+  CollisionOptions options;
+  options.margins = task.pairTypeMargins;
+  options.marginOverrides = task.marginOverrides;
+  options.disabledPairs = task.disabledPairs;
+  if (collisionModelOf_ != document_->model() || collisionOptionsOf_.margins != options.margins ||
+      collisionOptionsOf_.marginOverrides != options.marginOverrides ||
+      collisionOptionsOf_.disabledPairs != options.disabledPairs) {
+    collisionData_.reset();
+    collisionKinematics_.reset();
+    collision_.reset();
+    collisionModelOf_ = document_->model();
+    collisionOptionsOf_ = options;
+    try {
+      collision_ = std::make_unique<CollisionModel>(collisionModelOf_, options);
+    } catch (const std::invalid_argument& e) {
+      showError(tr("Collision margins"), e);  // the overlay then uses the model's filters only
+      collision_ = std::make_unique<CollisionModel>(collisionModelOf_);
+    }
+    collisionData_ = std::make_unique<CollisionData>(*collision_);
+    collisionKinematics_ = std::make_unique<Data>(*collisionModelOf_);
+  }
 }
 
 void MainWindow::showConfiguration(const Vector& q) {

@@ -118,6 +118,33 @@ class Inspector : public QWidget {
 /// configurations (SRDF group_states, "arm/home") applied as initial, goal or home values
 /// (editor::setNamedState), and the task diagnostics (core's diagnoseCell, as `afford check`
 /// runs it), recomputed 300 ms after the edits pause.
+/// The Task panel's section for the task's collision statements and preplacement distances
+/// (task_collision_box.cpp): a list of the margins by pair type, the margins of parts, links
+/// and pairs, the disabled pairs and the preplacement distances; a row to set one (kind, names,
+/// value) and to remove the selected one. Every change is an editor command.
+class TaskCollisionBox : public QWidget {
+  Q_OBJECT
+ public:
+  explicit TaskCollisionBox(QWidget* parent = nullptr);
+  void setDocument(StudioDocument* document);
+  /// Reports an edit the document refused (the document is unchanged).
+  std::function<void(const std::exception&)> onError;
+  /// Rereads the task's statements.
+  void refresh();
+
+ private:
+  void run(const std::function<editor::CommandPtr()>& make);
+  /// The command of the Set button; throws std::invalid_argument for names that do not fit.
+  editor::CommandPtr setCommand() const;
+  /// The command removing the selected statement; throws when none is selected.
+  editor::CommandPtr removeCommand() const;
+  StudioDocument* document_ = nullptr;
+  QTreeWidget* list_ = nullptr;
+  QComboBox* kind_ = nullptr;
+  QLineEdit* names_ = nullptr;
+  QDoubleSpinBox* value_ = nullptr;
+};
+
 class TaskPanel : public QWidget {
   Q_OBJECT
  public:
@@ -152,6 +179,7 @@ class TaskPanel : public QWidget {
   QTimer* timer_ = nullptr;
   std::vector<Diagnostic> diagnostics_;
   std::optional<std::uint64_t> diagnosedRevision_;
+  TaskCollisionBox* collision_ = nullptr;
 };
 
 /// The constraint graph laid out by Graphviz (dot) in a view with zoom (wheel, +/-), pan (drag)

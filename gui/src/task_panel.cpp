@@ -1,5 +1,6 @@
 // The Task panel: the initial and goal values of the joints the cell lists, the robots'
-// named configurations (SRDF group_states) to apply as initial, goal or home, and the task
+// named configurations (SRDF group_states) to apply as initial, goal or home, the collision
+// margins, disabled pairs and preplacement distances (task_collision_box.cpp), and the task
 // diagnostics.
 #include <QComboBox>
 #include <QHBoxLayout>
@@ -86,6 +87,11 @@ TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent) {
   topLayout->setContentsMargins(0, 0, 0, 0);
   topLayout->addWidget(namedRow);
   topLayout->addWidget(list_, 1);
+  collision_ = new TaskCollisionBox;
+  collision_->onError = [this](const std::exception& e) {
+    if (onError) onError(e);
+  };
+  topLayout->addWidget(collision_, 1);
   auto* split = new QSplitter(Qt::Vertical);
   split->addWidget(top);
   auto* diagnosticsBox = new QWidget;
@@ -103,6 +109,7 @@ TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent) {
 
 void TaskPanel::setDocument(StudioDocument* document) {
   document_ = document;
+  collision_->setDocument(document);
   diagnostics_.clear();
   diagnosedRevision_.reset();
   diagnosticsList_->setProperty("diagnosedRevision", QVariant());
@@ -128,6 +135,7 @@ void TaskPanel::refreshNamedStates() {
 void TaskPanel::refresh() {
   list_->clear();
   refreshNamedStates();
+  collision_->refresh();
   if (!document_) return;
   const CellDescription& cell = document_->cell();
   auto text = [](const std::vector<double>& v) {
@@ -158,12 +166,13 @@ void TaskPanel::runDiagnostics() {
   diagnostics_.clear();
   try {
     // As `afford check` and Solve: the same problem (collision matrix of 2000 samples).
-    diagnostics_ =
-        diagnoseCell(
-            cell,
-            [&](const CellDescription& c) { return buildSolveProblem(c, 2000, kCollisionMatrixSeed); },
-            options)
-            .diagnostics;
+    diagnostics_ = diagnoseCell(
+                       cell,
+                       [&](const CellDescription& c) {
+                         return buildSolveProblem(c, 2000, kCollisionMatrixSeed);
+                       },
+                       options)
+                       .diagnostics;
   } catch (const std::exception& e) {
     diagnostics_.push_back({Severity::Error, "diagnostics-failed", e.what(), {}, ""});
   }

@@ -103,4 +103,56 @@ TEST_F(StudioTest, TheTaskPanelAppliesANamedConfigurationAsGoalOrHome) {
   EXPECT_FALSE(w.document()->isModified());
 }
 
+// The Task panel's collision section: each Set or Remove is one command, the list shows what
+// the task states, and a typo is refused with the closest name while nothing changes.
+TEST_F(StudioTest, TheTaskPanelSetsMarginsDisabledPairsAndPreplacementDistances) {
+  const auto window = openWindow();
+  ASSERT_TRUE(window);
+  MainWindow& w = *window;
+  ASSERT_TRUE(w.raisePanel("task"));
+  settle();
+  auto* kind = field<QComboBox>(w, "collisionKind");
+  auto* names = field<QLineEdit>(w, "collisionNames");
+  auto* value = field<QDoubleSpinBox>(w, "collisionValue");
+  auto* set = field<QPushButton>(w, "collisionSetButton");
+  auto* remove = field<QPushButton>(w, "collisionRemoveButton");
+  auto* list = field<QTreeWidget>(w, "collisionList");
+  ASSERT_TRUE(kind && names && value && set && remove && list);
+  EXPECT_EQ(list->topLevelItemCount(), 5);  // the five pair types
+  const auto apply = [&](const QString& k, const QString& n, double v) {
+    kind->setCurrentIndex(kind->findData(k));
+    names->setText(n);
+    value->setValue(v);
+    set->click();
+    settle();
+  };
+  apply("type:robot-environment", "", 0.02);
+  apply("margin", "arm/left_finger_link box", 0.01);
+  apply("disable", "arm/right_finger_link box/base_link", 0);
+  apply("preplacement", "box box/bottom", 0.03);
+  const afford::TaskModel& task = w.document()->cell().task;
+  EXPECT_EQ(task.pairTypeMargins.robotEnvironment, 0.02);
+  EXPECT_EQ(task.marginOverrides,
+            (std::vector<afford::MarginOverride>{{"arm/left_finger_link", "box", 0.01}}));
+  EXPECT_EQ(task.disabledPairs,
+            (std::vector<afford::DisabledPair>{{"arm/right_finger_link", "box/base_link"}}));
+  EXPECT_EQ(task.preplacementDistances,
+            (std::vector<afford::PreplacementDistance>{{"box", "box/bottom", 0.03}}));
+  ASSERT_EQ(list->topLevelItemCount(), 8);
+  EXPECT_EQ(list->topLevelItem(6)->text(0), "arm/right_finger_link / box/base_link");
+  // A typo: refused, reported with the closest name, nothing changed.
+  w.setInteractive(false);  // the error goes to lastError(), not to a message box
+  apply("disable", "arm/hand_link box/base_lnk", 0);
+  EXPECT_TRUE(w.lastError().contains("did you mean 'box/base_link'?"))
+      << w.lastError().toStdString();
+  EXPECT_EQ(task.disabledPairs.size(), 1u);
+  // Remove selected: the disabled pair is checked again.
+  list->setCurrentItem(list->topLevelItem(6));
+  remove->click();
+  settle();
+  EXPECT_TRUE(w.document()->cell().task.disabledPairs.empty());
+  for (int k = 0; k < 5; ++k) w.document()->undo();
+  EXPECT_FALSE(w.document()->isModified());
+}
+
 }  // namespace

@@ -10,6 +10,7 @@
 #include <tuple>
 #include <utility>
 
+#include "../planning/short_number.hpp"
 #include "afford/io/yaml_reader.hpp"  // closestName
 #include "afford/model/configuration.hpp"
 #include "afford/model/kinematics.hpp"
@@ -86,19 +87,8 @@ double& SecurityMargins::of(PairType type) {
 }
 
 double SecurityMargins::of(PairType type) const {
-  switch (type) {
-    case PairType::RobotRobot:
-      return robotRobot;
-    case PairType::RobotObject:
-      return robotObject;
-    case PairType::RobotEnvironment:
-      return robotEnvironment;
-    case PairType::ObjectObject:
-      return objectObject;
-    case PairType::ObjectEnvironment:
-      return objectEnvironment;
-  }
-  return 0.0;
+  // Reads only: one switch names the field for both overloads.
+  return const_cast<SecurityMargins*>(this)->of(type);
 }
 
 namespace {
@@ -239,12 +229,6 @@ std::string unknownName(const Model& model, const std::string& name, bool partsT
   return out;
 }
 
-std::string number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 }  // namespace
 
 PairType CollisionModel::Impl::pairType(int g1, int g2) const {
@@ -321,7 +305,7 @@ void checkMarginOverrides(const Model& model, const std::vector<MarginOverride>&
       if (!n->empty() && !resolveName(model, *n))
         throw std::invalid_argument(at + unknownName(model, *n, true));
     if (!(s.margin >= 0.0) || !std::isfinite(s.margin))
-      throw std::invalid_argument(at + "margin " + number(s.margin) +
+      throw std::invalid_argument(at + "margin " + shortNumber(s.margin) +
                                   " (must be finite and >= 0, metres)");
     const auto key = s.second.empty() || s.first < s.second ? std::pair(s.first, s.second)
                                                             : std::pair(s.second, s.first);
@@ -358,7 +342,7 @@ CollisionModel::CollisionModel(std::shared_ptr<const Model> model, CollisionOpti
   for (PairType t : kPairTypes)
     if (!(mg.of(t) >= 0.0) || !std::isfinite(mg.of(t)))
       throw std::invalid_argument("CollisionModel: the " + std::string(toString(t)) +
-                                  " security margin " + number(mg.of(t)) +
+                                  " security margin " + shortNumber(mg.of(t)) +
                                   " must be finite and >= 0");
   const Model& m = *model_;
   checkMarginOverrides(m, options_.marginOverrides, "CollisionModel: margin overrides");

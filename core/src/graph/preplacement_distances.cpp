@@ -6,17 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../planning/short_number.hpp"
 #include "afford/io/yaml_reader.hpp"  // closestName, joined
 
 namespace afford {
 
 namespace {
-
-std::string number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
 
 /// The object's contacts: those whose link is on the part.
 std::vector<std::string> contactsOf(const Model& model, int part) {
@@ -58,7 +53,7 @@ void checkPreplacementDistances(const Model& model,
       }
     }
     if (!(s.distance >= 0.0) || !std::isfinite(s.distance))
-      throw std::invalid_argument(at + "distance " + number(s.distance) +
+      throw std::invalid_argument(at + "distance " + shortNumber(s.distance) +
                                   " (must be finite and >= 0, metres; 0: no waypoint)");
     if (!seen.emplace(s.object, s.contact).second)
       throw std::invalid_argument(at + "given twice; keep one statement");

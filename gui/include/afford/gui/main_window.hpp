@@ -113,6 +113,9 @@ class MainWindow : public QMainWindow {
   /// (touching within 1e-6 m is not colliding) highlighted; while a run replays, without the
   /// pairs the transition being followed allows (render::ReplayCollisions).
   void updateCollisions();
+  /// (Re)builds the collision model of the overlay when the document's model or the task's
+  /// margins or disabled pairs changed.
+  void refreshCollisionModel();
   /// The selection's bodies glow (a part: all its bodies; a link; an annotation: its link).
   void updateSelectionGlow();
   /// The gizmo at the selection: an object's initial pose, a robot's or environment's base
@@ -166,8 +169,10 @@ class MainWindow : public QMainWindow {
   std::size_t followedIndex_ = 0;
   QComboBox* snapTranslation_ = nullptr;
   QComboBox* snapRotation_ = nullptr;
-  /// For the colliding pairs: built with the document's model (the same Model pointer).
+  /// For the colliding pairs: built with the document's model (the same Model pointer) and the
+  /// task's margins and disabled pairs (rebuilt when they change).
   std::shared_ptr<const Model> collisionModelOf_;
+  CollisionOptions collisionOptionsOf_;
   std::unique_ptr<CollisionModel> collision_;
   std::unique_ptr<CollisionData> collisionData_;
   std::unique_ptr<Data> collisionKinematics_;

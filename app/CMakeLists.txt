@@ -16,6 +16,7 @@ add_executable(afford
   cli/render.cpp
   cli/edit.cpp
   cli/edit_collision.cpp
+  cli/edit_limits.cpp
   cli/suggest.cpp
   cli/campaign.cpp
   cli/campaign_run.cpp

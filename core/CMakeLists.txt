@@ -57,6 +57,7 @@ add_library(afford_core SHARED
   # cell
   src/cell/cell.cpp
   src/cell/examples.cpp
+  src/cell/joint_limits.cpp
   ${AFFORD_EXAMPLE_HEADER}
   # constraints
   src/constraints/function.cpp
@@ -77,6 +78,7 @@ add_library(afford_core SHARED
   src/scene/scene_file.cpp
   src/scene/scene_checks.cpp
   src/scene/scene_collision.cpp
+  src/scene/scene_limits.cpp
   # planning
   src/planning/path.cpp
   src/planning/velocity_bound.cpp

@@ -48,6 +48,7 @@ add_executable(afford_io_tests
   io/bad_input_test.cpp
   io/ur5_dh_test.cpp
   io/scene_test.cpp
+  io/scene_limits_test.cpp
   io/srdf_writer_test.cpp
   io/input_limits_test.cpp
   io/hpp_examples_test.cpp
@@ -107,6 +108,7 @@ add_executable(afford_planning_tests
   planning/solution_checker_test.cpp
   planning/task_model_test.cpp
   planning/task_collision_test.cpp
+  planning/joint_limits_test.cpp
   planning/segment_labels_test.cpp
   planning/trajectory_sampling_test.cpp
 )

@@ -1,6 +1,8 @@
 // The collision statements and preplacement distances of `afford edit FILE ...`: pair-type
 // margins, margins per part, link or pair, disabled pairs, preplacement per object or contact.
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "afford/editor/commands.hpp"
 #include "edit_commands.hpp"
@@ -17,9 +19,11 @@ struct CollisionEditOptions {
   std::string object, contact, link1, link2;
 } c;
 
+constexpr auto sub = &editSubcommand;
+
 }  // namespace
 
-void addEditCollisionCommands(CLI::App* edit, const EditSubcommand& sub, const ApplyEdit& apply) {
+void addEditCollisionCommands(CLI::App* edit, const ApplyEdit& apply) {
   auto* sm =
       sub(edit, "set-margin",
           "Set a security margin: of a pair type (--pair-type), or of the pairs of a part or link, "

@@ -1,6 +1,5 @@
-// Subcommands of `afford edit` kept in files of their own (edit.cpp holds the rest): each gets
-// the function that registers a subcommand and the one that applies an editor command to the
-// project the invocation names, in one transaction.
+// Subcommands of `afford edit` kept in files of their own (edit.cpp holds the rest and runs
+// them all through one transaction per invocation).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -8,18 +7,28 @@
 
 #include "afford/editor/command.hpp"
 #include "afford/editor/project.hpp"
+#include "commands.hpp"
 
 namespace afford::cli {
 
-/// Adds subcommand `name` to `edit` with `help`, run by `run`.
-using EditSubcommand = std::function<CLI::App*(CLI::App* edit, const char* name, const char* help,
-                                               std::function<int()> run)>;
-/// Applies the command `make` returns (given the project as loaded) and stores the project.
+/// Applies the command `make` builds from the loaded project to the project file of the
+/// `afford edit` invocation, in one write transaction, and prints what it did (edit.cpp).
 using ApplyEdit =
-    std::function<int(const std::function<editor::CommandPtr(const editor::Project&)>& make)>;
+    std::function<int(const std::function<editor::CommandPtr(const editor::Project&)>&)>;
+
+/// A subcommand `name` of `afford edit` that runs `run`.
+inline CLI::App* editSubcommand(CLI::App* edit, const char* name, const char* help,
+                                std::function<int()> run) {
+  CLI::App* c = edit->add_subcommand(name, help);
+  registerCommand(c, std::move(run));
+  return c;
+}
 
 /// edit_collision.cpp: set-margin, remove-margin, disable-collision, enable-collision,
 /// set-preplacement, remove-preplacement.
-void addEditCollisionCommands(CLI::App* edit, const EditSubcommand& sub, const ApplyEdit& apply);
+void addEditCollisionCommands(CLI::App* edit, const ApplyEdit& apply);
+
+/// edit_limits.cpp: set-joint-limits, clear-joint-limits, set-speed-scaling.
+void addLimitEditCommands(CLI::App* edit, const ApplyEdit& apply);
 
 }  // namespace afford::cli

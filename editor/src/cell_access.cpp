@@ -136,6 +136,7 @@ void renamePrefixInTask(TaskModel& task, const std::string& from, const std::str
     l.joint = renamePrefixIn(l.joint, from, to);
     for (std::string& state : l.states) state = renamePrefixIn(state, from, to);
   }
+  for (JointLimitOverride& l : task.jointLimits) l.joint = renamePrefixIn(l.joint, from, to);
   // Margin statements name a part by its bare prefix, or a link.
   const auto rename = [&](std::string& name) {
     name = name == from ? to : renamePrefixIn(name, from, to);
@@ -169,6 +170,8 @@ void removePrefixFromTask(TaskModel& task, const std::string& prefix) {
   std::erase_if(task.lockedJoints,
                 [&](const LockedJoint& l) { return mentionsPrefix(l.joint, prefix); });
   std::erase_if(task.balance, [&](const BalanceConstraint& b) { return b.robot == prefix; });
+  std::erase_if(task.jointLimits,
+                [&](const JointLimitOverride& l) { return mentionsPrefix(l.joint, prefix); });
   const auto names = [&](const std::string& n) { return n == prefix || mentionsPrefix(n, prefix); };
   std::erase_if(task.marginOverrides,
                 [&](const MarginOverride& m) { return names(m.first) || names(m.second); });

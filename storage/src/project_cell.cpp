@@ -7,6 +7,7 @@
 
 #include "afford/io/srdf.hpp"
 #include "afford/io/urdf.hpp"
+#include "afford/io/value_check.hpp"
 #include "afford/model/finger_joints.hpp"
 #include "afford/storage/cell_hash.hpp"
 #include "afford/storage/sha256.hpp"
@@ -215,6 +216,11 @@ void ProjectDatabase::Impl::writePart(const CellPart& part, int position,
 
 void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
   const char* context = "saving the task";
+  for (const auto& [scaling, what] :
+       {std::pair{task.velocityScaling, "the velocity scaling"},
+        std::pair{task.accelerationScaling, "the acceleration scaling"}})
+    if (const auto problem = io::scalingProblem(scaling, what))
+      throw std::invalid_argument("task: " + *problem);
   const auto distance = [](double d, const std::string& what) {
     if (!(d >= 0.0) || !std::isfinite(d))
       throw std::invalid_argument(what + " " + std::to_string(d) + " (must be finite and >= 0)");
@@ -232,9 +238,10 @@ void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
       "DELETE FROM locked_joint_states; DELETE FROM locked_joints; "
       "DELETE FROM state_rule_patterns; DELETE FROM state_rules; "
       "DELETE FROM balance_com_joints; DELETE FROM balance_constraints; "
-      "DELETE FROM margin_overrides; DELETE FROM disabled_pairs; "
+      "DELETE FROM joint_limits; DELETE FROM margin_overrides; DELETE FROM disabled_pairs; "
       "DELETE FROM preplacement_distances;",
       context);
+  writeList(connection, kJointLimitColumns, "joint_limits", task.jointLimits, context);
   writeList(connection, kMarginOverrideColumns, "margin_overrides", task.marginOverrides, context);
   writeList(connection, kDisabledPairColumns, "disabled_pairs", task.disabledPairs, context);
   writeList(connection, kPreplacementColumns, "preplacement_distances", task.preplacementDistances,
@@ -397,6 +404,7 @@ TaskModel ProjectDatabase::Impl::readTask() {
       task.balance.push_back(std::move(b));
     }
   }
+  task.jointLimits = readList(c, kJointLimitColumns, "joint_limits", context);
   task.marginOverrides = readList(c, kMarginOverrideColumns, "margin_overrides", context);
   task.disabledPairs = readList(c, kDisabledPairColumns, "disabled_pairs", context);
   task.preplacementDistances = readList(c, kPreplacementColumns, "preplacement_distances", context);

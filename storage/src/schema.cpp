@@ -347,12 +347,32 @@ CREATE TABLE gripper_fingers (
 );
 )sql";
 
-// Version 11: collision margins and disabled pairs stated by the task, and preplacement
+// Version 11: joint limit overrides (TaskModel::jointLimits, HPP's setJointBounds): per joint,
+// position bounds and velocity and acceleration limits (little-endian doubles; an empty array:
+// the URDF's), and the velocity and acceleration scaling of the time parametrization. A free
+// root's bounds stay the part's (parts.root_lower/root_upper). Version-10 files overrode
+// nothing and timed at full speed.
+const char* const kVersion11 = R"sql(
+CREATE TABLE joint_limits (
+  position INTEGER PRIMARY KEY,
+  joint TEXT NOT NULL UNIQUE,
+  lower_bounds BLOB NOT NULL,
+  upper_bounds BLOB NOT NULL,
+  velocity BLOB NOT NULL,
+  acceleration BLOB NOT NULL
+);
+ALTER TABLE task_settings ADD COLUMN velocity_scaling REAL NOT NULL DEFAULT 1
+  CHECK (velocity_scaling > 0 AND velocity_scaling <= 1);
+ALTER TABLE task_settings ADD COLUMN acceleration_scaling REAL NOT NULL DEFAULT 1
+  CHECK (acceleration_scaling > 0 AND acceleration_scaling <= 1);
+)sql";
+
+// Version 12: collision margins and disabled pairs stated by the task, and preplacement
 // distances per object or contact (TaskModel::pairTypeMargins, marginOverrides, disabledPairs,
 // preplacementDistances). A statement's empty `second` (`contact`) means "every pair involving
-// `first`" ("every contact of the object"). Version-10 files had none: margins 0, no pair
+// `first`" ("every contact of the object"). Version-11 files had none: margins 0, no pair
 // disabled beyond the SRDFs', the graph's default preplacement distance.
-const char* const kVersion11 = R"sql(
+const char* const kVersion12 = R"sql(
 ALTER TABLE task_settings ADD COLUMN margin_robot_robot REAL NOT NULL DEFAULT 0
   CHECK (margin_robot_robot >= 0);
 ALTER TABLE task_settings ADD COLUMN margin_robot_object REAL NOT NULL DEFAULT 0
@@ -387,9 +407,9 @@ CREATE TABLE preplacement_distances (
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2,  kVersion3, kVersion4, kVersion5,
-                                                 kVersion6,  kVersion7, kVersion8, kVersion9,
-                                                 kVersion10, kVersion11};
+  static const std::vector<const char*> steps = {kVersion2,  kVersion3,  kVersion4, kVersion5,
+                                                 kVersion6,  kVersion7,  kVersion8, kVersion9,
+                                                 kVersion10, kVersion11, kVersion12};
   return steps;
 }
 
@@ -417,7 +437,8 @@ std::vector<std::string> requiredTables(int version) {
   if (version >= 9)
     for (const char* t : {"balance_constraints", "balance_com_joints"}) tables.push_back(t);
   if (version >= 10) tables.push_back("gripper_fingers");
-  if (version >= 11)
+  if (version >= 11) tables.push_back("joint_limits");
+  if (version >= 12)
     for (const char* t : {"margin_overrides", "disabled_pairs", "preplacement_distances"})
       tables.push_back(t);
   return tables;

@@ -133,6 +133,14 @@ const Columns<BalanceConstraint> kBalanceColumns{
 
 const Columns<std::string> kBalanceJointColumns{column<std::string>("joint")};
 
+const Columns<JointLimitOverride> kJointLimitColumns{
+    column<JointLimitOverride>("joint", &JointLimitOverride::joint),
+    column<JointLimitOverride>("lower_bounds", &JointLimitOverride::lower),
+    column<JointLimitOverride>("upper_bounds", &JointLimitOverride::upper),
+    column<JointLimitOverride>("velocity", &JointLimitOverride::velocity),
+    column<JointLimitOverride>("acceleration", &JointLimitOverride::acceleration),
+};
+
 const Columns<MarginOverride> kMarginOverrideColumns{
     column<MarginOverride>("first", &MarginOverride::first),
     column<MarginOverride>("second", &MarginOverride::second),
@@ -154,6 +162,8 @@ const Columns<TaskModel> kTaskSettingsColumns{
     column<TaskModel>("projection_tolerance", &TaskModel::projectionTolerance),
     column<TaskModel>("error_threshold", &TaskModel::errorThreshold),
     column<TaskModel>("max_projection_iterations", &TaskModel::maxProjectionIterations),
+    column<TaskModel>("velocity_scaling", &TaskModel::velocityScaling),
+    column<TaskModel>("acceleration_scaling", &TaskModel::accelerationScaling),
     column<TaskModel>(
         "margin_robot_robot", [](auto& t) -> auto& { return t.pairTypeMargins.robotRobot; }),
     column<TaskModel>(

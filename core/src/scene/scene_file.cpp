@@ -23,6 +23,7 @@
 #include "afford/model/finger_joints.hpp"
 #include "scene_checks.hpp"
 #include "scene_collision.hpp"
+#include "scene_limits.hpp"
 
 namespace afford {
 namespace fs = std::filesystem;
@@ -99,6 +100,19 @@ class SceneReader : YamlReader {
     if (const Node n = root["preplacement"])
       detail::readPreplacementDistances(reader, n, task, collisionAt);
     if (const Node n = root["planner"]) scene.settings = readPlanner(n);
+    std::vector<detail::JointLimitEntry> limitsAt;
+    if (const Node n = root["joint_limits"])
+      detail::readJointLimits(n, file(), scene.cell, partBounds_, limitsAt);
+    if (const Node n = root["speed_scaling"]) detail::readSpeedScaling(n, file(), task);
+    for (const auto& [prefix, where] : unboundedRoots_) {
+      const CellPart& part = *std::find_if(scene.cell.parts.begin(), scene.cell.parts.end(),
+                                           [&](const CellPart& c) { return c.prefix == prefix; });
+      if (!part.rootLower.allFinite() || !part.rootUpper.allFinite())
+        scene.warnings.push_back(ImportError::format(
+            where, "the " + std::string(toString(part.rootJoint)) +
+                       " root has no bounds, so its poses cannot be sampled; add bounds "
+                       "{lower: [x, y, z], upper: [x, y, z]}"));
+    }
 
     // Embedded first, so that the check below builds the cell from the embedded bytes as a
     // project will: a mesh missing from them fails here, not later.
@@ -106,7 +120,7 @@ class SceneReader : YamlReader {
       for (CellPart& part : scene.cell.parts)
         embedMeshes(part.source, importOptions_, &scene.warnings);
     detail::checkSceneAgainstModel(scene, file(), importOptions_, initial, goal, goalConfiguration,
-                                   grasps, locks, balanceAt, collisionAt);
+                                   grasps, locks, balanceAt, limitsAt, collisionAt);
     for (const ValueEntry& e : initial) scene.cell.initialJointValues[e.joint] = e.values;
     for (const ValueEntry& e : goal) scene.cell.goalJointValues[e.joint] = e.values;
     for (const ValueEntry& e : goalConfiguration) task.goalConfiguration[e.joint] = e.values;
@@ -131,6 +145,8 @@ class SceneReader : YamlReader {
                                                            "projection",
                                                            "state_rules",
                                                            "balance",
+                                                           "joint_limits",
+                                                           "speed_scaling",
                                                            "margins",
                                                            "disabled_collisions",
                                                            "preplacement"};
@@ -281,13 +297,13 @@ class SceneReader : YamlReader {
              "environment parts never move, so their root joint is fixed; list the model "
              "under objects to move it");
     }
-    if (const Node b = n["bounds"])
+    if (const Node b = n["bounds"]) {
       bounds(b, path + ".bounds", part);
-    else if (part.rootJoint != JointType::Fixed)
-      warnings.push_back(ImportError::format(
-          at(n, path), "the " + std::string(toString(part.rootJoint)) +
-                           " root has no bounds, so its poses cannot be sampled; add bounds "
-                           "{lower: [x, y, z], upper: [x, y, z]}"));
+      partBounds_[part.prefix] = at(b, path + ".bounds").line;
+    } else if (part.rootJoint != JointType::Fixed) {
+      // Warned once joint_limits, which may give them, are read.
+      unboundedRoots_.emplace_back(part.prefix, at(n, path));
+    }
 
     // The URDF is parsed here so that annotation links are checked with the scene's line
     // numbers; buildCell would only name the part.
@@ -807,6 +823,9 @@ class SceneReader : YamlReader {
   ImportOptions importOptions_;
   MeshCache meshCache_;
   std::map<std::string, int> partLines_;
+  /// Parts whose `bounds` bound their root, with the key's line.
+  std::map<std::string, int> partBounds_;
+  std::vector<std::pair<std::string, SourceLocation>> unboundedRoots_;
 };
 
 }  // namespace

@@ -405,11 +405,28 @@ json taskToJson(const TaskModel& t) {
                       {"upper", l.upper},
                       {"velocity", l.velocity},
                       {"acceleration", l.acceleration}});
+  json pairTypeMargins = json::object();
+  for (PairType type : kPairTypes)
+    pairTypeMargins[toString(type)] = number(t.pairTypeMargins.of(type));
+  json margins = json::array();
+  for (const MarginOverride& m : t.marginOverrides)
+    margins.push_back({{"first", m.first}, {"second", m.second}, {"margin", number(m.margin)}});
+  json disabledPairs = json::array();
+  for (const DisabledPair& d : t.disabledPairs)
+    disabledPairs.push_back({{"link1", d.link1}, {"link2", d.link2}});
+  json preplacement = json::array();
+  for (const PreplacementDistance& d : t.preplacementDistances)
+    preplacement.push_back(
+        {{"object", d.object}, {"contact", d.contact}, {"distance", number(d.distance)}});
   return {{"initialGrasps", grasps[0]},
           {"stateRules", stateRules},
           {"jointLimits", limits},
           {"velocityScaling", number(t.velocityScaling)},
           {"accelerationScaling", number(t.accelerationScaling)},
+          {"pairTypeMargins", pairTypeMargins},
+          {"marginOverrides", margins},
+          {"disabledPairs", disabledPairs},
+          {"preplacementDistances", preplacement},
           {"balance", balance},
           {"goalGrasps", grasps[1]},
           {"goalConfiguration", valueMap(t.goalConfiguration)},
@@ -451,6 +468,22 @@ TaskModel taskFromJson(const json& j) {
   if (j.contains("velocityScaling")) t.velocityScaling = numberField(j, "velocityScaling");
   if (j.contains("accelerationScaling"))
     t.accelerationScaling = numberField(j, "accelerationScaling");
+  // Absent from documents written before the task's collision statements: margins 0, no pair
+  // disabled, the default preplacement distances.
+  if (j.contains("pairTypeMargins"))
+    for (const auto& [type, margin] : j.at("pairTypeMargins").items())
+      t.pairTypeMargins.of(pairTypeFromString(type)) = numberFrom(margin, "pairTypeMargins");
+  if (j.contains("marginOverrides"))
+    for (const json& m : j.at("marginOverrides"))
+      t.marginOverrides.push_back(
+          {textField(m, "first"), textField(m, "second"), numberField(m, "margin")});
+  if (j.contains("disabledPairs"))
+    for (const json& d : j.at("disabledPairs"))
+      t.disabledPairs.push_back({textField(d, "link1"), textField(d, "link2")});
+  if (j.contains("preplacementDistances"))
+    for (const json& d : j.at("preplacementDistances"))
+      t.preplacementDistances.push_back(
+          {textField(d, "object"), textField(d, "contact"), numberField(d, "distance")});
   t.projectionTolerance = numberField(j, "projectionTolerance");
   if (const json& v = field(j, "errorThreshold"); !v.is_null()) t.errorThreshold = v.get<double>();
   if (const json& v = field(j, "maxProjectionIterations"); !v.is_null())

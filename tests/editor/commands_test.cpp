@@ -668,6 +668,18 @@ TEST(EditorSerialization, Base64AndPartsRoundTripExactly) {
   EXPECT_THROW(base64Decode("a*b"), std::invalid_argument);
   const ProjectState state = pickPlace();
   EXPECT_SAME_STATE(stateFromJson(nlohmann::json::parse(toJson(state).dump())), state);
+  // A task stating limits, speed scaling, margins, disabled pairs and preplacement distances
+  // survives the snapshot too (an undo of a stored entry rebuilds from it).
+  ProjectState stated = pickPlace();
+  TaskModel& task = stated.cell.task;
+  task.jointLimits = {{"arm/elbow_joint", {-1.5}, {1.5}, {1.0}, {4.0}}};
+  task.velocityScaling = 0.5;
+  task.accelerationScaling = 0.25;
+  task.pairTypeMargins.robotEnvironment = 0.02;
+  task.marginOverrides = {{"arm", "", 0.01}, {"arm/left_finger_link", "box", 0.0}};
+  task.disabledPairs = {{"arm/right_finger_link", "box/base_link"}};
+  task.preplacementDistances = {{"box", "", 0.1}, {"box", "box/bottom", 0.03}};
+  EXPECT_SAME_STATE(stateFromJson(nlohmann::json::parse(toJson(stated).dump())), stated);
   EXPECT_THROW(commandFromJson({{"command", "teleport"}}), std::invalid_argument);
   EXPECT_THROW(commandFromJson({{"command", "remove"}, {"parameters", nlohmann::json::object()}}),
                std::invalid_argument);

@@ -5,7 +5,10 @@
 #include "afford/io/input_limits.hpp"
 
 #include <gtest/gtest.h>
+
 #include <sys/stat.h>
+#include <cctype>
+#include <tuple>
 
 #include <cmath>
 
@@ -306,6 +309,47 @@ TEST(HostileMeshes, HeaderCountsAreCheckedAgainstTheBytes) {
   const ImportError limit =
       expectImportError([&] { loadMeshFromMemory(ply("100000000"), "big.ply"); });
   EXPECT_TRUE(contains(limit.what(), "AFFORD_MAX_MESH_VERTICES")) << limit.what();
+  // assimp reads the magic and the keywords in any case (the mesh fuzz target's "Ply" header
+  // claiming 10^8 vertices hung it): so does the check.
+  std::string shouted = ply("10000000");
+  for (const char* word : {"ply", "format", "element", "property"}) {
+    const std::size_t at = shouted.find(word);
+    shouted[at] = static_cast<char>(std::toupper(static_cast<unsigned char>(shouted[at])));
+  }
+  const ImportError upper = expectImportError([&] { loadMeshFromMemory(shouted, "big.ply"); });
+  EXPECT_TRUE(contains(upper.what(), "PLY element 'vertex' claims 10000000")) << upper.what();
+  // ... and as tokens, not lines: a keyword glued to the version before it still counts.
+  std::string glued = ply("10000000");
+  glued.erase(glued.find("1.0\n") + 3, 1);
+  const ImportError joined = expectImportError([&] { loadMeshFromMemory(glued, "big.ply"); });
+  EXPECT_TRUE(contains(joined.what(), "line 2: PLY element 'vertex' claims 10000000"))
+      << joined.what();
+  std::string control = ply("10000000");
+  control[control.find("1.0\n") + 3] = '\x02';  // a control byte separates as a space does
+  const ImportError separated = expectImportError([&] { loadMeshFromMemory(control, "big.ply"); });
+  EXPECT_TRUE(contains(separated.what(), "line 2: PLY element 'vertex' claims 10000000"))
+      << separated.what();
+  // A header statement outside PLY's grammar is refused with its line, whatever assimp would
+  // make of it; comments may hold anything.
+  for (const auto& [from, to, message] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"element vertex 1", "element v\xe7rtex 1", "outside printable ASCII"},
+           {"element vertex 1", "element vertex 1 2", "element NAME COUNT"},
+           {"property float x", "property flaot x", "property TYPE NAME"},
+           {"property float x", "proprety float x", "is not a PLY header keyword"},
+           {"format binary_little_endian", "format binary_middle_endian", "format ascii|"}}) {
+    std::string text = ply("1");
+    text.replace(text.find(from), from.size(), to);
+    const ImportError refused = expectImportError([&] { loadMeshFromMemory(text, "bad.ply"); });
+    EXPECT_TRUE(contains(refused.what(), message)) << refused.what();
+  }
+  std::string commented = ply("1");
+  commented.insert(commented.find("element"), "comment made by \xe7 with element x 99\n");
+  try {
+    loadMeshFromMemory(commented, "commented.ply");
+  } catch (const ImportError& e) {
+    EXPECT_FALSE(contains(e.what(), "PLY header")) << e.what();
+  }
   // The exact count loads.
   EXPECT_EQ(loadMeshFromMemory("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                                "property float y\nproperty float z\nelement face 1\nproperty "

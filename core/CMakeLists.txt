@@ -70,6 +70,7 @@ add_library(afford_core SHARED
   # graph
   src/graph/graph.cpp
   src/graph/factory.cpp
+  src/graph/preplacement_distances.cpp
   src/graph/rule_pattern.cpp
   src/graph/grasp_state.cpp
   src/graph/state_rules.cpp
@@ -77,6 +78,7 @@ add_library(afford_core SHARED
   # scene files (above the cell, graph and solve settings they describe)
   src/scene/scene_file.cpp
   src/scene/scene_checks.cpp
+  src/scene/scene_collision.cpp
   src/scene/scene_limits.cpp
   # planning
   src/planning/path.cpp

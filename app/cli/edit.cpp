@@ -695,6 +695,7 @@ void addEditCommand(CLI::App& app) {
   proj->add_option("--max-iterations", o.projectionIterations, "Newton iteration cap");
 
   addLimitEditCommands(edit, applyOne);
+  addEditCollisionCommands(edit, applyOne);
 
   sub(edit, "undo", "Undo the last command of the log", [] {
     return withProject([](ed::Project& project) {

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+#include "afford/editor/command.hpp"
 #include "afford/editor/project.hpp"
 #include "commands.hpp"
 
@@ -22,6 +23,10 @@ inline CLI::App* editSubcommand(CLI::App* edit, const char* name, const char* he
   registerCommand(c, std::move(run));
   return c;
 }
+
+/// edit_collision.cpp: set-margin, remove-margin, disable-collision, enable-collision,
+/// set-preplacement, remove-preplacement.
+void addEditCollisionCommands(CLI::App* edit, const ApplyEdit& apply);
 
 /// edit_limits.cpp: set-joint-limits, clear-joint-limits, set-speed-scaling.
 void addLimitEditCommands(CLI::App* edit, const ApplyEdit& apply);

@@ -92,6 +92,8 @@ CommandPtr taskCommandFromJson(const std::string& type, const nlohmann::json& p)
 /// The joint-limit commands (limit_commands.cpp) from their log form, or nullptr for another
 /// type.
 CommandPtr limitCommandFromJson(const std::string& type, const nlohmann::json& p);
+/// The collision and preplacement commands (collision_commands.cpp) likewise.
+CommandPtr collisionCommandFromJson(const std::string& type, const nlohmann::json& p);
 
 /// Values of the part's floating or planar root joint for world_M_root = worldPose. Throws
 /// std::invalid_argument when the part's root is fixed or of another type.

@@ -748,6 +748,7 @@ CommandPtr commandFromJson(const json& entry, const MeshStore* meshes) {
                                   text("name"), poseFromJson(parameter(p, "pose")));
   if (CommandPtr task = taskCommandFromJson(type, p)) return task;
   if (CommandPtr limits = limitCommandFromJson(type, p)) return limits;
+  if (CommandPtr collision = collisionCommandFromJson(type, p)) return collision;
   throw std::invalid_argument("command log: unknown command '" + type + "'");
 }
 

@@ -1,6 +1,7 @@
 // The Task panel: the initial and goal values of the joints the cell lists, the robots'
 // named configurations (SRDF group_states) to apply as initial, goal or home, the speed
-// scaling of the time parametrization, and the task diagnostics.
+// scaling of the time parametrization, the collision margins, disabled pairs and preplacement
+// distances (task_collision_box.cpp), and the task diagnostics.
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
@@ -194,6 +195,11 @@ TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent) {
   topLayout->addWidget(scalingRow);
   topLayout->addWidget(limitRow);
   topLayout->addWidget(list_, 1);
+  collision_ = new TaskCollisionBox;
+  collision_->onError = [this](const std::exception& e) {
+    if (onError) onError(e);
+  };
+  topLayout->addWidget(collision_, 1);
   auto* split = new QSplitter(Qt::Vertical);
   split->addWidget(top);
   auto* diagnosticsBox = new QWidget;
@@ -211,6 +217,7 @@ TaskPanel::TaskPanel(QWidget* parent) : QWidget(parent) {
 
 void TaskPanel::setDocument(StudioDocument* document) {
   document_ = document;
+  collision_->setDocument(document);
   diagnostics_.clear();
   diagnosedRevision_.reset();
   diagnosticsList_->setProperty("diagnosedRevision", QVariant());
@@ -268,6 +275,7 @@ void TaskPanel::refresh() {
   refreshNamedStates();
   refreshLimitJoints();
   showLimitsOf(limitJoint_->currentText());
+  collision_->refresh();
   if (!document_) return;
   const CellDescription& cell = document_->cell();
   velocityScaling_->setValue(cell.task.velocityScaling);

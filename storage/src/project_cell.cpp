@@ -1,6 +1,7 @@
 // ProjectDatabase: the cell (parts with their sources, meshes and annotations, joint values,
 // graph rules and weights) and the task model, written and read through the table codecs.
 #include <atomic>
+#include <cmath>
 #include <optional>
 #include <set>
 
@@ -19,6 +20,28 @@ namespace afford::storage {
 namespace {
 
 std::atomic<std::size_t> storedUrdfParses{0};
+
+/// Writes `items` into `table` with their index as `position`.
+template <typename T>
+void writeList(Connection& connection, const detail::Columns<T>& columns, const char* table,
+               const std::vector<T>& items, const char* context) {
+  Statement s(connection, columns.insertInto(table, {"position"}), context);
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    s.bind(":position", int(k));
+    columns.bind(s, items[k]);
+    s.run();
+  }
+}
+
+/// The rows of `table` in `position` order.
+template <typename T>
+std::vector<T> readList(Connection& connection, const detail::Columns<T>& columns,
+                        const char* table, const char* context) {
+  Statement s(connection, columns.selectFrom(table, "ORDER BY position"), context);
+  std::vector<T> out;
+  while (s.step()) out.push_back(columns.read(s));
+  return out;
+}
 
 /// A part's URDF parsed as buildCell parses it on another machine: meshes from the embedded
 /// bytes only, never from the file system (a collision mesh whose bytes are missing throws).
@@ -198,13 +221,31 @@ void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
         std::pair{task.accelerationScaling, "the acceleration scaling"}})
     if (const auto problem = io::scalingProblem(scaling, what))
       throw std::invalid_argument("task: " + *problem);
+  const auto distance = [](double d, const std::string& what) {
+    if (!(d >= 0.0) || !std::isfinite(d))
+      throw std::invalid_argument(what + " " + std::to_string(d) + " (must be finite and >= 0)");
+  };
+  for (PairType t : kPairTypes)
+    distance(task.pairTypeMargins.of(t), std::string("the ") + toString(t) + " margin");
+  for (const MarginOverride& m : task.marginOverrides)
+    distance(m.margin,
+             "the margin of '" + m.first + (m.second.empty() ? "" : "' / '" + m.second) + "'");
+  for (const PreplacementDistance& p : task.preplacementDistances)
+    distance(p.distance,
+             "the preplacement distance of '" + (p.contact.empty() ? p.object : p.contact) + "'");
   connection.execute(
       "DELETE FROM task_grasps; DELETE FROM goal_configuration; "
       "DELETE FROM locked_joint_states; DELETE FROM locked_joints; "
       "DELETE FROM state_rule_patterns; DELETE FROM state_rules; "
       "DELETE FROM balance_com_joints; DELETE FROM balance_constraints; "
-      "DELETE FROM joint_limits;",
+      "DELETE FROM joint_limits; DELETE FROM margin_overrides; DELETE FROM disabled_pairs; "
+      "DELETE FROM preplacement_distances;",
       context);
+  writeList(connection, kJointLimitColumns, "joint_limits", task.jointLimits, context);
+  writeList(connection, kMarginOverrideColumns, "margin_overrides", task.marginOverrides, context);
+  writeList(connection, kDisabledPairColumns, "disabled_pairs", task.disabledPairs, context);
+  writeList(connection, kPreplacementColumns, "preplacement_distances", task.preplacementDistances,
+            context);
   {
     Statement s(connection, kGraspColumns.insertInto("task_grasps", {"role", "position"}), context);
     for (const auto& [role, grasps] :
@@ -281,15 +322,6 @@ void ProjectDatabase::Impl::writeTask(const TaskModel& task) {
         kBalanceJointColumns.bind(joint, b.comOf[i]);
         joint.run();
       }
-    }
-  }
-  {
-    Statement limit(connection, kJointLimitColumns.insertInto("joint_limits", {"position"}),
-                    context);
-    for (std::size_t k = 0; k < task.jointLimits.size(); ++k) {
-      limit.bind(":position", int(k));
-      kJointLimitColumns.bind(limit, task.jointLimits[k]);
-      limit.run();
     }
   }
   Statement s(connection,
@@ -372,12 +404,10 @@ TaskModel ProjectDatabase::Impl::readTask() {
       task.balance.push_back(std::move(b));
     }
   }
-  {
-    Statement limits(
-        c, kJointLimitColumns.selectFrom("joint_limits", "ORDER BY position", {"position"}),
-        context);
-    while (limits.step()) task.jointLimits.push_back(kJointLimitColumns.read(limits));
-  }
+  task.jointLimits = readList(c, kJointLimitColumns, "joint_limits", context);
+  task.marginOverrides = readList(c, kMarginOverrideColumns, "margin_overrides", context);
+  task.disabledPairs = readList(c, kDisabledPairColumns, "disabled_pairs", context);
+  task.preplacementDistances = readList(c, kPreplacementColumns, "preplacement_distances", context);
   Statement s(c, kTaskSettingsColumns.selectFrom("task_settings", "WHERE id = 1"), context);
   if (s.step()) kTaskSettingsColumns.read(s, task);
   return task;

@@ -367,12 +367,49 @@ ALTER TABLE task_settings ADD COLUMN acceleration_scaling REAL NOT NULL DEFAULT 
   CHECK (acceleration_scaling > 0 AND acceleration_scaling <= 1);
 )sql";
 
+// Version 12: collision margins and disabled pairs stated by the task, and preplacement
+// distances per object or contact (TaskModel::pairTypeMargins, marginOverrides, disabledPairs,
+// preplacementDistances). A statement's empty `second` (`contact`) means "every pair involving
+// `first`" ("every contact of the object"). Version-11 files had none: margins 0, no pair
+// disabled beyond the SRDFs', the graph's default preplacement distance.
+const char* const kVersion12 = R"sql(
+ALTER TABLE task_settings ADD COLUMN margin_robot_robot REAL NOT NULL DEFAULT 0
+  CHECK (margin_robot_robot >= 0);
+ALTER TABLE task_settings ADD COLUMN margin_robot_object REAL NOT NULL DEFAULT 0
+  CHECK (margin_robot_object >= 0);
+ALTER TABLE task_settings ADD COLUMN margin_robot_environment REAL NOT NULL DEFAULT 0
+  CHECK (margin_robot_environment >= 0);
+ALTER TABLE task_settings ADD COLUMN margin_object_object REAL NOT NULL DEFAULT 0
+  CHECK (margin_object_object >= 0);
+ALTER TABLE task_settings ADD COLUMN margin_object_environment REAL NOT NULL DEFAULT 0
+  CHECK (margin_object_environment >= 0);
+CREATE TABLE margin_overrides (
+  position INTEGER PRIMARY KEY,
+  first TEXT NOT NULL CHECK (first <> ''),
+  second TEXT NOT NULL,
+  margin REAL NOT NULL CHECK (margin >= 0)
+);
+CREATE TABLE disabled_pairs (
+  position INTEGER PRIMARY KEY,
+  link1 TEXT NOT NULL,
+  link2 TEXT NOT NULL,
+  CHECK (link1 <> link2)
+);
+CREATE TABLE preplacement_distances (
+  position INTEGER PRIMARY KEY,
+  object TEXT NOT NULL,
+  contact TEXT NOT NULL,
+  distance REAL NOT NULL CHECK (distance >= 0),
+  UNIQUE (object, contact)
+);
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> steps = {kVersion2,  kVersion3, kVersion4, kVersion5,
-                                                 kVersion6,  kVersion7, kVersion8, kVersion9,
-                                                 kVersion10, kVersion11};
+  static const std::vector<const char*> steps = {kVersion2,  kVersion3,  kVersion4, kVersion5,
+                                                 kVersion6,  kVersion7,  kVersion8, kVersion9,
+                                                 kVersion10, kVersion11, kVersion12};
   return steps;
 }
 
@@ -401,6 +438,9 @@ std::vector<std::string> requiredTables(int version) {
     for (const char* t : {"balance_constraints", "balance_com_joints"}) tables.push_back(t);
   if (version >= 10) tables.push_back("gripper_fingers");
   if (version >= 11) tables.push_back("joint_limits");
+  if (version >= 12)
+    for (const char* t : {"margin_overrides", "disabled_pairs", "preplacement_distances"})
+      tables.push_back(t);
   return tables;
 }
 

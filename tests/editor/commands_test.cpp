@@ -172,6 +172,27 @@ std::vector<Case> everyCommand() {
                             {"arm/elbow_joint"},
                             {true, true, false}});
        }},
+      {"set-type-margin", [] { return setPairTypeMargin(PairType::RobotEnvironment, 0.01); }},
+      {"set-margin",
+       [] {
+         return setMarginOverride({"arm", "", 0.02});
+       }},
+      {"set-margin (link and part)",
+       [] {
+         return setMarginOverride({"arm/left_finger_link", "box", 0.0});
+       }},
+      {"disable-collision",
+       [] {
+         return disableCollisionPair({"arm/right_finger_link", "box/base_link"});
+       }},
+      {"set-preplacement",
+       [] {
+         return setPreplacementDistance({"box", "", 0.1});
+       }},
+      {"set-preplacement (contact)",
+       [] {
+         return setPreplacementDistance({"box", "box/bottom", 0.02});
+       }},
   };
 }
 
@@ -284,6 +305,34 @@ TEST(EditorCommands, RefusedCommandsChangeNothing) {
       },                                    // a foot off the robot
       [] { return removeBalance("arm"); },  // not balanced
       [] { return setProjectionSettings(-1.0, std::nullopt, std::nullopt); },
+      [] { return setPairTypeMargin(PairType::RobotRobot, -0.01); },
+      [] { return setPairTypeMargin(PairType::RobotRobot, std::nan("")); },
+      [] {
+        return setMarginOverride({"bx", "", 0.01});
+      },  // no such part or link
+      [] {
+        return setMarginOverride({"arm", "box", -1.0});
+      },
+      [] { return removeMarginOverride("arm", ""); },  // not stated
+      [] {
+        return disableCollisionPair({"arm/hand_link", "box/base_lnk"});
+      },
+      [] {
+        return disableCollisionPair({"arm/hand_link", "arm/hand_link"});
+      },
+      [] {
+        return enableCollisionPair({"arm/hand_link", "box/base_link"});
+      },  // not disabled
+      [] {
+        return setPreplacementDistance({"table", "", 0.1});
+      },  // not an object
+      [] {
+        return setPreplacementDistance({"box", "table/top", 0.1});
+      },
+      [] {
+        return setPreplacementDistance({"box", "", -0.1});
+      },
+      [] { return removePreplacementDistance("box", ""); },  // not stated
       [] {
         return setJointLimits({"arm/elbow_jiont", {-1.0}, {1.0}, {}, {}});
       },  // unknown joint
@@ -460,6 +509,48 @@ TEST(EditorCommands, RenameRewritesTheTaskThatNamedThePart) {
   EXPECT_TRUE(project.cell().task.jointLimits.empty());
 }
 
+// The removal commands undo what their setting commands did, and a statement set twice for
+// the same bodies (or object and contact) replaces the first.
+TEST(EditorCommands, CollisionStatementsAreReplacedAndRemoved) {
+  Project project(pickPlace());
+  const ProjectState before = project.state();
+  project.execute(setMarginOverride({"arm/left_finger_link", "box", 0.01}));
+  project.execute(setMarginOverride({"box", "arm/left_finger_link", 0.03}));  // same bodies
+  ASSERT_EQ(project.cell().task.marginOverrides.size(), 1u);
+  EXPECT_EQ(project.cell().task.marginOverrides[0].margin, 0.03);
+  project.execute(removeMarginOverride("box", "arm/left_finger_link"));
+  project.execute(disableCollisionPair({"arm/right_finger_link", "box/base_link"}));
+  EXPECT_THROW(project.execute(disableCollisionPair({"box/base_link", "arm/right_finger_link"})),
+               std::invalid_argument);  // already disabled, either order
+  project.execute(enableCollisionPair({"box/base_link", "arm/right_finger_link"}));
+  project.execute(setPreplacementDistance({"box", "", 0.1}));
+  project.execute(setPreplacementDistance({"box", "", 0.2}));
+  ASSERT_EQ(project.cell().task.preplacementDistances.size(), 1u);
+  EXPECT_EQ(project.cell().task.preplacementDistances[0].distance, 0.2);
+  project.execute(removePreplacementDistance("box", ""));
+  EXPECT_SAME_STATE(project.state(), before);
+  // Renaming and removing the part carry the statements along.
+  project.execute(setMarginOverride({"box", "", 0.01}));
+  project.execute(disableCollisionPair({"arm/right_finger_link", "box/base_link"}));
+  project.execute(setPreplacementDistance({"box", "box/bottom", 0.02}));
+  project.execute(renamePart("box", "crate"));
+  const TaskModel& task = project.cell().task;
+  EXPECT_EQ(task.marginOverrides, (std::vector<MarginOverride>{{"crate", "", 0.01}}));
+  EXPECT_EQ(task.disabledPairs,
+            (std::vector<DisabledPair>{{"arm/right_finger_link", "crate/base_link"}}));
+  EXPECT_EQ(task.preplacementDistances,
+            (std::vector<PreplacementDistance>{{"crate", "crate/bottom", 0.02}}));
+  EXPECT_NO_THROW(buildProblem(project.cell(), ImportOptions(), [] {
+    ProblemOptions o;
+    o.computeAcm = false;
+    return o;
+  }()));
+  project.execute(removePart("crate"));
+  EXPECT_TRUE(project.cell().task.marginOverrides.empty());
+  EXPECT_TRUE(project.cell().task.disabledPairs.empty());
+  EXPECT_TRUE(project.cell().task.preplacementDistances.empty());
+}
+
 TEST(EditorCommands, ABareMeshBecomesAFreeFlyingObjectWithItsBytesEmbedded) {
   test::TempFolder dir;
   test::writeBoxStl(dir / "part.stl", Vector3(0.04, 0.06, 0.08));
@@ -601,6 +692,18 @@ TEST(EditorSerialization, Base64AndPartsRoundTripExactly) {
   EXPECT_THROW(base64Decode("a*b"), std::invalid_argument);
   const ProjectState state = pickPlace();
   EXPECT_SAME_STATE(stateFromJson(nlohmann::json::parse(toJson(state).dump())), state);
+  // A task stating limits, speed scaling, margins, disabled pairs and preplacement distances
+  // survives the snapshot too (an undo of a stored entry rebuilds from it).
+  ProjectState stated = pickPlace();
+  TaskModel& task = stated.cell.task;
+  task.jointLimits = {{"arm/elbow_joint", {-1.5}, {1.5}, {1.0}, {4.0}}};
+  task.velocityScaling = 0.5;
+  task.accelerationScaling = 0.25;
+  task.pairTypeMargins.robotEnvironment = 0.02;
+  task.marginOverrides = {{"arm", "", 0.01}, {"arm/left_finger_link", "box", 0.0}};
+  task.disabledPairs = {{"arm/right_finger_link", "box/base_link"}};
+  task.preplacementDistances = {{"box", "", 0.1}, {"box", "box/bottom", 0.03}};
+  EXPECT_SAME_STATE(stateFromJson(nlohmann::json::parse(toJson(stated).dump())), stated);
   EXPECT_THROW(commandFromJson({{"command", "teleport"}}), std::invalid_argument);
   EXPECT_THROW(commandFromJson({{"command", "remove"}, {"parameters", nlohmann::json::object()}}),
                std::invalid_argument);

@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
+#include <functional>
 #include <random>
 
 #include "afford/cell/examples.hpp"
@@ -472,6 +474,18 @@ TEST(StorageFiles, Version7And4FilesAreUpgradedWithoutBalanceAndStoreIt) {
   }
 }
 
+/// What versions 12 and 11 added, taken out again: a file of today made into a version-10 one.
+constexpr const char* kVersions12And11Undone =
+    "DROP TABLE margin_overrides; DROP TABLE disabled_pairs; DROP TABLE preplacement_distances; "
+    "ALTER TABLE task_settings DROP COLUMN margin_robot_robot; "
+    "ALTER TABLE task_settings DROP COLUMN margin_robot_object; "
+    "ALTER TABLE task_settings DROP COLUMN margin_robot_environment; "
+    "ALTER TABLE task_settings DROP COLUMN margin_object_object; "
+    "ALTER TABLE task_settings DROP COLUMN margin_object_environment; "
+    "DROP TABLE joint_limits; "
+    "ALTER TABLE task_settings DROP COLUMN velocity_scaling; "
+    "ALTER TABLE task_settings DROP COLUMN acceleration_scaling; ";
+
 // A version-9 file had no finger joints: its annotated grippers open with none, and once
 // edited their fingers are stored and read back (the fingers an SRDF derives are not stored:
 // the SRDF is, and derives them again).
@@ -484,12 +498,9 @@ TEST(StorageFiles, Version9FilesAreUpgradedAndStoreGripperFingers) {
   ASSERT_EQ(arm.annotations->grippers.size(), 1u);
   arm.annotations->grippers[0].fingers.clear();
   ProjectDatabase::create(file).saveCell(cell);
-  // What version 10 and 11 added, taken away again.
-  test::rawSql(file,
-               "DROP TABLE gripper_fingers; DROP TABLE joint_limits; "
-               "ALTER TABLE task_settings DROP COLUMN velocity_scaling; "
-               "ALTER TABLE task_settings DROP COLUMN acceleration_scaling; "
-               "PRAGMA user_version = 9;");
+  // What versions 10, 11 and 12 added, taken away again.
+  test::rawSql(file, std::string(kVersions12And11Undone) +
+                         "DROP TABLE gripper_fingers; PRAGMA user_version = 9;");
   auto db = ProjectDatabase::open(file);
   EXPECT_EQ(db.schemaVersion(), kSchemaVersion);
   EXPECT_TRUE(db.check().empty());
@@ -527,6 +538,36 @@ TEST(StorageFiles, Version10And4FilesAreUpgradedWithoutLimitsAndStoreThem) {
       CellDescription refused = cell;
       refused.task.velocityScaling = bad;
       EXPECT_ANY_THROW(db.saveCell(refused));
+      EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
+    }
+  }
+}
+
+// Version 12 added the task's collision statements and preplacement distances: a version-11
+// file (and a version-4 one, through every step) opens with none, and every field survives a
+// save and a reopen; a negative margin or distance is refused and the file keeps its task.
+TEST(StorageFiles, Version11And4FilesAreUpgradedWithoutCollisionStatementsAndStoreThem) {
+  for (int version : {11, 4}) {
+    SCOPED_TRACE(version);
+    TempFolder dir;
+    const auto file = dir / ("v" + std::to_string(version) + ".afford");
+    auto db = openUpgraded(file, version);
+    CellDescription cell = db.loadCell();
+    EXPECT_EQ(cell.task, TaskModel());
+    cell.task.pairTypeMargins.robotObject = 0.01;
+    cell.task.pairTypeMargins.objectEnvironment = 0.002;
+    cell.task.marginOverrides = {{"pr2", "", 0.02}, {"pr2/l_gripper_palm_link", "box", 0.0}};
+    cell.task.disabledPairs = {{"pr2/base_link", "floor/floor"}, {"pr2/r_finger", "box/handle"}};
+    cell.task.preplacementDistances = {{"box", "", 0.1}, {"box", "box/bottom", 0.03}};
+    db.saveCell(cell);
+    EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
+    for (const auto& spoil : std::vector<std::function<void(TaskModel&)>>{
+             [](TaskModel& t) { t.marginOverrides[0].margin = -1; },
+             [](TaskModel& t) { t.pairTypeMargins.robotRobot = std::nan(""); },
+             [](TaskModel& t) { t.preplacementDistances[1].distance = -0.5; }}) {
+      CellDescription bad = cell;
+      spoil(bad.task);
+      EXPECT_THROW(db.saveCell(bad), std::invalid_argument);
       EXPECT_EQ(ProjectDatabase::open(file).loadCell().task, cell.task);
     }
   }

@@ -82,7 +82,7 @@ void checkSceneAgainstModel(
     const std::vector<ValueEntry>& initial, const std::vector<ValueEntry>& goal,
     const std::vector<ValueEntry>& goalConfiguration, const std::vector<NamedEntry>& grasps,
     const std::vector<NamedEntry>& locks, const std::vector<SourceLocation>& balanceAt,
-    const std::vector<JointLimitEntry>& limitsAt) {
+    const std::vector<JointLimitEntry>& limitsAt, const CollisionPlaces& collisionAt) {
   // Without values and overrides: they are checked here, with lines.
   CellDescription bare = scene.cell;
   bare.initialJointValues.clear();
@@ -126,6 +126,7 @@ void checkSceneAgainstModel(
       }
     }
   checkTaskNames(model, scene.cell, grasps, locks);
+  checkCollisionEntries(model, scene.cell.task, collisionAt);
   for (std::size_t i = 0; i < scene.cell.task.balance.size(); ++i) {
     try {
       balanceConstraints(model, scene.cell.task.balance[i], q);

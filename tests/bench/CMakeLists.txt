@@ -19,6 +19,8 @@ endfunction()
 afford_add_benchmark(collision_bench collision_bench.cpp)
 target_link_libraries(collision_bench PRIVATE fcl)
 afford_add_benchmark(kinematics_bench kinematics_bench.cpp)
+# planning: continuous path validation with and without the convex-hull bound
+afford_add_benchmark(validation_bench validation_bench.cpp)
 # constraints: projection and continuity benchmarks; OMPL (benchmark-only dependency) gives the
 # comparison with ompl::base::Constraint::project.
 afford_add_benchmark(constraints_bench constraints_bench.cpp)

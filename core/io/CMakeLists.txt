@@ -8,6 +8,7 @@ add_library(afford_io SHARED
   src/xml_util.cpp
   src/value_check.cpp
   src/input_limits.cpp
+  src/mesh_format_checks.cpp
   src/mesh_input.cpp
   src/package_resolver.cpp
   src/mesh_loader.cpp

@@ -417,6 +417,34 @@ TEST(HostileMeshes, OffFilesAreReadWholeBeforeAssimpReadsThem) {
   }
 }
 
+TEST(HostileMeshes, BinaryGltfHeadersAndChunksAreCheckedBeforeAssimp) {
+  const auto glb = [](std::uint32_t version, std::uint32_t total, std::uint32_t chunk,
+                      const char* type, const std::string& json) {
+    std::string s = "glTF";
+    for (std::uint32_t w : {version, total, chunk}) s.append(reinterpret_cast<const char*>(&w), 4);
+    return s + type + json;
+  };
+  const std::string json = R"({"asset":{"version":"2.0"}})";
+  const std::uint32_t size = static_cast<std::uint32_t>(20 + json.size());
+  for (const auto& [bytes, message] : std::vector<std::pair<std::string, std::string>>{
+           {glb(1, size, json.size(), "JSON", json), "glTF of version 1"},
+           {glb(0x12f35ff, size, json.size(), "JSON", json), "of version 19871231"},
+           {glb(2, size + 4, json.size(), "JSON", json), "header gives"},
+           {glb(2, size, json.size() + 100, "JSON", json), "claims"},
+           {glb(2, size, json.size(), "BIN.", json), "first chunk is not its JSON"},
+           {std::string("glTF\x02\0\0\0"), "too short"}}) {
+    const ImportError e = expectImportError([&] { loadMeshFromMemory(bytes, "bad.glb"); });
+    EXPECT_TRUE(contains(e.what(), "mesh file 'bad.glb'")) << e.what();
+    EXPECT_TRUE(contains(e.what(), message)) << "expected '" << message << "' in: " << e.what();
+  }
+  // A well-formed header passes the check (assimp then finds no mesh in it).
+  try {
+    loadMeshFromMemory(glb(2, size, json.size(), "JSON", json), "empty.glb");
+  } catch (const ImportError& e) {
+    EXPECT_FALSE(contains(e.what(), "binary glTF")) << e.what();
+  }
+}
+
 TEST(HostileMeshes, XmlAndJsonNestingIsBoundedWhateverTheExtension) {
   std::string nodes;
   for (int k = 0; k < 20000; ++k) nodes += "<node>";

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "afford/graph/graph.hpp"
+#include "afford/graph/membership.hpp"
 #include "afford/model/configuration.hpp"
 #include "afford/planning/path.hpp"
 #include "afford/planning/planner.hpp"
@@ -30,7 +31,6 @@ namespace {
 
 using namespace graph_search;
 
-constexpr double kStateTolerance = 1e-6;
 constexpr double kReportPeriod = 0.05;  // seconds between progress reports
 
 /// The extender's settings: the projector, validation and Hessian bound of graph-search's own.
@@ -178,14 +178,14 @@ PlannerStatus GraphSearch::doSolve(const StopCondition& stop, const ProgressCall
     return PlannerStatus::Cancelled;
   }
   if (!s.finder) {
-    const auto s0 = s.graph.stateOf(p.initial, kStateTolerance);
+    const auto s0 = s.graph.stateOf(p.initial, membershipTolerance(s.graph));
     if (!s0 || !s.extender.validConfiguration(p.initial, *s0)) {
       finish(watch, nullptr);
       return PlannerStatus::InvalidStart;
     }
     for (std::size_t g = 0; g < p.goalConfigurations.size(); ++g) {
       const Vector& q = p.goalConfigurations[g];
-      const auto sg = s.graph.stateOf(q, kStateTolerance);
+      const auto sg = s.graph.stateOf(q, membershipTolerance(s.graph));
       if (sg && s.extender.validConfiguration(q, *sg))
         s.targets.push_back({*sg, static_cast<int>(g), objectsMoved(*p.model, p.initial, q)});
     }
@@ -339,7 +339,8 @@ bool GraphSearch::validWaypoints(const StateSequence& seq, const std::vector<Vec
   const Model& m = *problem().model;
   for (std::size_t i = 0; i < qs.size(); ++i) {
     const StateIndex st = seq.states[i + 1];
-    if (!withinBounds(m, qs[i], 1e-9) || !s.graph.contains(st, qs[i], kStateTolerance) ||
+    if (!withinBounds(m, qs[i], 1e-9) ||
+        !s.graph.contains(st, qs[i], membershipTolerance(s.graph)) ||
         !s.extender.validConfiguration(qs[i], st))
       return false;
   }
@@ -359,7 +360,7 @@ ConstrainedPath::Ptr GraphSearch::planLeg(TransitionIndex t, const Vector& a, co
   stopped = r.stopped;
   if (stopped) return nullptr;
   const Transition& tr = s.graph.transition(t);
-  bool ok = r.path && s.graph.contains(tr.to, r.path->end(), kStateTolerance);
+  bool ok = r.path && s.graph.contains(tr.to, r.path->end(), membershipTolerance(s.graph));
   if (ok && tr.isLevelSet()) {
     // Level-set legs are checked once more as a whole (their contact is made at the end).
     PathValidationResult vres;

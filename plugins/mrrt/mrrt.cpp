@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "afford/graph/graph.hpp"
+#include "afford/graph/membership.hpp"
 #include "afford/model/configuration.hpp"
 #include "afford/planning/planner.hpp"
 #include "afford/planning/plugin.hpp"
@@ -25,8 +26,6 @@ namespace afford {
 namespace {
 
 using namespace mrrt;
-
-constexpr double kStateTolerance = 1e-6;
 
 class MRRT final : public Planner {
  public:
@@ -72,14 +71,14 @@ class MRRT final : public Planner {
     }
     // The start and the goals (a later solve() goes on growing the same roadmap).
     if (s.roadmap.empty()) {
-      const auto s0 = p.graph->stateOf(p.initial, kStateTolerance);
+      const auto s0 = p.graph->stateOf(p.initial, membershipTolerance(*p.graph));
       if (!s0 || !s.extender.validConfiguration(p.initial, *s0)) {
         finish(watch, iteration, nullptr);
         return PlannerStatus::InvalidStart;
       }
       s.roadmap.addNode(p.initial, *s0, -1);
       for (const Vector& g : p.goalConfigurations) {
-        const auto sg = p.graph->stateOf(g, kStateTolerance);
+        const auto sg = p.graph->stateOf(g, membershipTolerance(*p.graph));
         if (sg && s.extender.validConfiguration(g, *sg)) s.roadmap.addNode(g, *sg, s.goalCount++);
       }
       s.initialConnectionsPending = true;
@@ -411,7 +410,7 @@ void MRRT::Search::connectNode(int n) {
           r, qn,
           [&](const Neighbor& m) {
             const Vector& qm = roadmap.node(m.id).q;
-            if (!pathSolver.isSatisfied(pdata, qm, kStateTolerance)) return true;
+            if (!pathSolver.isSatisfied(pdata, qm, membershipTolerance(graph))) return true;
             ++tries;
             int a = n, b = m.id;
             TransitionIndex label = t;

@@ -138,6 +138,10 @@ bool Solver::substituteExplicit(SolverData& data, Vector& q) const {
 }
 
 namespace {
+// A converged solve above this error takes up to kPolishSteps more Newton steps (Solver::solve).
+constexpr double kPolishedError = 1e-10;
+constexpr int kPolishSteps = 4;
+
 // Inequality rows that hold, and discrete rows at their value, are inactive: error and
 // Jacobian row set to zero.
 void filterInactiveRows(const ImplicitConstraint& c, Vector& e, Matrix* J, char* active = nullptr) {
@@ -200,14 +204,40 @@ SolverResult Solver::solve(SolverData& data, Vector& q) const {
   if (options_.respectBounds) clampToBounds(m, q);
   bool inBounds = substituteExplicit(data, q);
   double alpha = options_.lineSearch == LineSearch::Adaptive ? options_.alpha0 : 1.0;
-  int stalled = 0;
+  int stalled = 0, polished = 0;
   std::vector<int> saturatedV;
+  auto trial = [&](double a) {
+    data.vFull.setZero(m.nv);
+    for (int k = 0; k < nf; ++k) data.vFull[free_[k]] = a * data.step[k];
+    data.qTrial = integrate(m, q, data.vFull);
+    if (options_.respectBounds) clampToBounds(m, data.qTrial);
+    return substituteExplicit(data, data.qTrial);
+  };
   for (int it = 0;; ++it) {
     result.iterations = it;
     reducedJacobian(data, q, data.e, data.Jred);
     const double err = data.e.norm();
     result.error = err;
     if (err <= options_.errorThreshold) {
+      // Converged. Below a coarse threshold (HPP's problems give 1e-3), a few more full Newton
+      // steps, each kept only when it lowers the error, make the configuration precise at the
+      // cost of one or two iterations (quadratic convergence): what planners build on it
+      // (leaf parameters, continuity balls, the grasp a release starts from) then does not
+      // inherit the threshold's millimetre.
+      if (inBounds && err > kPolishedError && polished < kPolishSteps) {
+        data.cod.setThreshold(options_.rankThreshold);
+        data.cod.compute(data.Jred);
+        if (data.cod.rank() > 0) {
+          data.step = -data.cod.solve(data.e);
+          const bool trialInBounds = trial(1.0);
+          implicitError(data, data.qTrial, data.eTrial);
+          if (trialInBounds && data.eTrial.norm() < err) {
+            ++polished;
+            q.swap(data.qTrial);
+            continue;
+          }
+        }
+      }
       result.status = inBounds ? SolverStatus::Converged : SolverStatus::OutOfBounds;
       break;
     }
@@ -249,13 +279,6 @@ SolverResult Solver::solve(SolverData& data, Vector& q) const {
     const double sn = data.step.norm();
     if (sn > options_.maxStepNorm) data.step *= options_.maxStepNorm / sn;
 
-    auto trial = [&](double a) {
-      data.vFull.setZero(m.nv);
-      for (int k = 0; k < nf; ++k) data.vFull[free_[k]] = a * data.step[k];
-      data.qTrial = integrate(m, q, data.vFull);
-      if (options_.respectBounds) clampToBounds(m, data.qTrial);
-      return substituteExplicit(data, data.qTrial);
-    };
     switch (options_.lineSearch) {
       case LineSearch::Constant:
         inBounds = trial(1.0);

@@ -12,6 +12,7 @@
 #include "afford/cell/cell.hpp"
 #include "afford/collision/collision.hpp"
 #include "afford/graph/graph.hpp"
+#include "afford/graph/membership.hpp"
 #include "afford/model/configuration.hpp"
 #include "afford/model/kinematics.hpp"
 #include "afford/planning/path.hpp"
@@ -178,13 +179,23 @@ struct SegmentContext {
   std::unique_ptr<SolverData> solverData;
 };
 
+// The state and constraint tolerances, at least the precision the graph's projections work to
+// (a task's error threshold of 1e-3 leaves errors of 1e-3 in every projected configuration).
+SolutionCheckOptions atGraphPrecision(SolutionCheckOptions o, const Graph& graph) {
+  const double precision = membershipTolerance(graph);
+  o.stateTolerance = std::max(o.stateTolerance, precision);
+  o.constraintTolerance = std::max(o.constraintTolerance, precision);
+  o.rigidTolerance = std::max(o.rigidTolerance, precision);
+  return o;
+}
+
 class Checker {
  public:
   Checker(const Problem& problem, const SolutionCheckOptions& options, SolutionReport& report)
       : problem_(problem),
         model_(*problem.model),
         graph_(*problem.graph),
-        o_(options),
+        o_(atGraphPrecision(options, *problem.graph)),
         report_(report),
         out_(report),
         cdata_(*problem.collision),
@@ -510,7 +521,7 @@ class Checker {
   const Problem& problem_;
   const Model& model_;
   const Graph& graph_;
-  const SolutionCheckOptions& o_;
+  const SolutionCheckOptions o_;  // a copy: the tolerances are raised (atGraphPrecision)
   SolutionReport& report_;
   Collector out_;
   CollisionData cdata_;

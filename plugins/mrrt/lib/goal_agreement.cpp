@@ -2,15 +2,16 @@
 
 #include <algorithm>
 
+#include "afford/graph/membership.hpp"
 #include "afford/math/se3.hpp"
 
 namespace afford::mrrt {
 
 namespace {
-constexpr double kStateTolerance = 1e-6;
 
-bool sameValue(const Vector& a, const Vector& b) {
-  return a.size() > 0 && a.size() == b.size() && (a - b).norm() <= 1e-6;
+// Leaf values agree within the precision the graph's projections work to.
+bool sameValue(const Vector& a, const Vector& b, double tolerance) {
+  return a.size() > 0 && a.size() == b.size() && (a - b).norm() <= tolerance;
 }
 }  // namespace
 
@@ -48,7 +49,7 @@ std::vector<Vector> GoalAgreement::partValues(const Vector& q) const {
   std::vector<Vector> values;
   for (const TargetPart& part : parts_) {
     SolverData data(*part.condition);
-    values.push_back(part.condition->isSatisfied(data, q, kStateTolerance)
+    values.push_back(part.condition->isSatisfied(data, q, membershipTolerance(*graph_))
                          ? flattenLeaf(graph_->leafOf(*part.targetLeaf, q))
                          : Vector());
   }
@@ -92,15 +93,16 @@ void GoalAgreement::update(const Roadmap& roadmap, int goalCount) {
     forwardKinematics(*model_, kinematics_, node.q);
     const std::vector<SE3> poses = partPoses(kinematics_);
     int score = 0;
+    const double poseTolerance = std::max(1e-5, membershipTolerance(*graph_));
     for (const GoalParts& g : goals_) {
       int agree = 0;
       for (std::size_t p = 0; p < v.size(); ++p) {
         if (v[p].size() == 0 || g.values[p].size() == 0) continue;
         if (parts_[p].placement)
-          agree += (poses[p].t - g.poses[p].t).norm() <= 1e-5 &&
-                   log3(g.poses[p].R.transpose() * poses[p].R).norm() <= 1e-5;
+          agree += (poses[p].t - g.poses[p].t).norm() <= poseTolerance &&
+                   log3(g.poses[p].R.transpose() * poses[p].R).norm() <= poseTolerance;
         else
-          agree += sameValue(v[p], g.values[p]);
+          agree += sameValue(v[p], g.values[p], membershipTolerance(*graph_));
       }
       score = std::max(score, agree);
     }
@@ -111,7 +113,7 @@ void GoalAgreement::update(const Roadmap& roadmap, int goalCount) {
 bool GoalAgreement::isGoalValue(TransitionIndex t, const Vector& rhs) const {
   const int p = partOf_[t];
   for (const GoalParts& g : goals_)
-    if (sameValue(rhs, g.values[p])) return true;
+    if (sameValue(rhs, g.values[p], membershipTolerance(*graph_))) return true;
   return false;
 }
 

@@ -1,13 +1,12 @@
 #include "goal_generation.hpp"
 
 #include "afford/constraints/solver.hpp"
+#include "afford/graph/membership.hpp"
 #include "afford/model/configuration.hpp"
 
 namespace afford::mrrt {
 
-namespace {
-constexpr double kStateTolerance = 1e-6;
-}
+namespace {}
 
 GoalGenerator::GoalGenerator(const Problem& problem) : problem_(&problem) {
   if (!generatesGoals(problem)) return;
@@ -32,7 +31,7 @@ std::optional<GoalConfiguration> GoalGenerator::generate(
     solver.setRightHandSideFromConfiguration(q);
     SolverData data(solver);
     if (!solver.solve(data, q).converged()) continue;
-    if (graph.stateOf(q, kStateTolerance) != s) continue;
+    if (graph.stateOf(q, membershipTolerance(graph)) != s) continue;
     if (!isValid(q, s)) continue;
     return GoalConfiguration{q, s};
   }

@@ -3,13 +3,12 @@
 #include <algorithm>
 
 #include "afford/constraints/solver.hpp"
+#include "afford/graph/membership.hpp"
 #include "afford/model/configuration.hpp"
 
 namespace afford::mrrt {
 
-namespace {
-constexpr double kStateTolerance = 1e-6;
-}
+namespace {}
 
 LeafTracker::LeafTracker(const Graph& graph, std::shared_ptr<const Model> model)
     : graph_(&graph),
@@ -31,10 +30,10 @@ void LeafTracker::update(TransitionIndex t, const Roadmap& roadmap) {
        ++l) {
     const Vector& q = roadmap.node(leaves[l].representative).q;
     int group = -1;
-    if (condition.isSatisfied(cdata, q, kStateTolerance)) {
+    if (condition.isSatisfied(cdata, q, membershipTolerance(*graph_))) {
       const Vector rhs = flattenLeaf(graph_->leafOf(tr.levelSet->targetLeaf, q));
       for (int g = 0; g < static_cast<int>(targets.groups.size()) && group < 0; ++g)
-        if ((targets.groups[g].rhs - rhs).norm() <= 1e-6) group = g;
+        if ((targets.groups[g].rhs - rhs).norm() <= membershipTolerance(*graph_)) group = g;
       if (group < 0) {
         group = static_cast<int>(targets.groups.size());
         targets.groups.push_back({rhs, {}});

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "afford/graph/membership.hpp"
+
 namespace afford::mrrt {
 
 Vector flattenLeaf(const std::vector<Vector>& parts) {
@@ -24,7 +26,7 @@ int Roadmap::leafIndex(StateIndex state, const Vector& q) {
   const Vector rhs = flattenLeaf(graph_->leafOf(graph_->state(state).parametrization, q));
   for (int i = 0; i < static_cast<int>(leaves_.size()); ++i)
     if (leaves_[i].state == state && leaves_[i].rhs.size() == rhs.size() &&
-        (leaves_[i].rhs - rhs).norm() <= 1e-6)
+        (leaves_[i].rhs - rhs).norm() <= membershipTolerance(*graph_))
       return i;
   leaves_.push_back(RoadmapLeaf{state, rhs, -1, 0});
   return static_cast<int>(leaves_.size()) - 1;

@@ -4,12 +4,12 @@
 #include <random>
 
 #include "afford/constraints/continuity.hpp"
+#include "afford/graph/membership.hpp"
 #include "afford/model/configuration.hpp"
 
 namespace afford::mrrt {
 
 namespace {
-constexpr double kStateTolerance = 1e-6;
 /// Samples of a release's landing, and the depth the solution checker accepts for an object
 /// resting on its support (SolutionCheckOptions::restingDepth).
 constexpr int kLandingSamples = 200;
@@ -133,7 +133,10 @@ ConstrainedPath::Ptr TransitionExtender::projectPath(TransitionIndex t, const So
                                ? projectDichotomy(solver, data, q0, q1, o)
                                : projectProgressive(solver, data, q0, q1, o);
   complete = pp.complete();
-  if (complete && distance(*model_, pp.configurations.back(), q1) > 1e-6) complete = false;
+  // The projector re-projects the target onto the path constraints: it may move it by about
+  // the projection's error threshold (1e-3 in HPP's problems), so "reached" allows that much.
+  const double reached = std::max(1e-6, 10.0 * membershipTolerance(*graph_));
+  if (complete && distance(*model_, pp.configurations.back(), q1) > reached) complete = false;
   if (pp.configurations.size() < 2) return nullptr;
   return ConstrainedPath::fromProjection(solver, pp, t, problem_->distanceWeights);
 }
@@ -221,7 +224,11 @@ std::optional<Extension> TransitionExtender::extend(const Vector& qNear, Transit
   if (!complete) {
     // A prefix lies in the containing state: labelled by the transition into it, if any.
     if (tr.isShort || prefix_[t] < 0) {
-      ++st.collisionFailures;
+      // Stopped short of the target: by a collision, or by the projection.
+      if (valid)
+        ++st.continuityFailures;
+      else
+        ++st.collisionFailures;
       return std::nullopt;
     }
     label = prefix_[t];
@@ -233,11 +240,11 @@ std::optional<Extension> TransitionExtender::extend(const Vector& qNear, Transit
     // grasp-while-placed waypoint of the chain realizing the same grasp or release, whose
     // edges (lift, retreat) are the ones that may leave it; the node is put in that state.
     const auto& chainStates = graph_->chain(tr.realizedBy).states;
-    const auto s = graph_->stateOf(qEnd, kStateTolerance);
+    const auto s = graph_->stateOf(qEnd, membershipTolerance(*graph_));
     if (s && std::find(chainStates.begin(), chainStates.end(), *s) != chainStates.end())
       endState = *s;
   }
-  if (!graph_->contains(endState, qEnd, kStateTolerance)) {
+  if (!graph_->contains(endState, qEnd, membershipTolerance(*graph_))) {
     ++st.projectionFailures;
     return std::nullopt;
   }

@@ -102,6 +102,9 @@ struct Violation {
   std::string details;
 };
 
+/// The state, constraint and rigid tolerances are raised to the graph's membershipTolerance
+/// (afford/graph/membership.hpp) when they are below it: a path is checked to the precision its
+/// problem states.
 struct SolutionCheckOptions {
   double step = 0.005;  ///< sample spacing in path parameter (> 0)
   /// Start, goal and joins between segments: Lie-group distance (weights: Problem's).

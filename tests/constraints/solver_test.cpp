@@ -72,6 +72,33 @@ TEST(Solver, ImplicitGraspConvergesAndAgreesWithTheExplicitFormulation) {
   EXPECT_GE(converged, 95);
 }
 
+TEST(Solver, ACoarseThresholdDecidesConvergenceButTheResultIsPolished) {
+  // HPP's problems give 1e-3: the solve is accepted there, then a few more Newton steps (kept
+  // only when they lower the error) leave the grasp precise; from the same start, the result
+  // is the one the fine threshold reaches.
+  const auto model = ur5BoxTableModel();
+  SolverOptions coarse;
+  coarse.errorThreshold = 1e-3;
+  const ConstraintSet set = grasp(*model, "ur5/gripper", "box/handle", true);
+  const Solver coarseSolver(model, set, coarse), fineSolver(model, set);
+  SolverData dc(coarseSolver), df(fineSolver);
+  std::mt19937_64 rng(13);
+  int converged = 0;
+  for (int i = 0; i < 40; ++i) {
+    Vector qc = randomConfiguration(*model, rng), qf = qc;
+    const SolverResult rc = coarseSolver.solve(dc, qc);
+    const SolverResult rf = fineSolver.solve(df, qf);
+    ASSERT_EQ(rc.converged(), rf.converged()) << "start " << i;
+    if (!rc.converged()) continue;
+    ++converged;
+    EXPECT_LT(rc.error, 1e-10);
+    EXPECT_LT(graspResidual(*model, qc), 1e-9);
+    EXPECT_LT(difference(*model, qc, qf).norm(), 1e-8);
+    EXPECT_LE(rc.iterations, rf.iterations);
+  }
+  EXPECT_GE(converged, 35);
+}
+
 TEST(Solver, LineSearchesConvergeOnTheImplicitGrasp) {
   const auto model = ur5BoxTableModel();
   for (LineSearch ls : {LineSearch::Constant, LineSearch::Backtracking, LineSearch::Adaptive}) {

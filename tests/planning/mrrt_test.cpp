@@ -185,6 +185,33 @@ INSTANTIATE_TEST_SUITE_P(Examples, MrrtExample,
                            return n;
                          });
 
+// HPP's problems project to 1e-3 (setErrorThreshold): the examples solve with that threshold
+// as with the default, and their paths pass the checker at the precision the problem states.
+TEST(Mrrt, HppsCoarseErrorThresholdStillGivesValidSolutions) {
+  for (const std::string example : {"pick-place", "hold-above"}) {
+    CellDescription cell = exampleCell(example);
+    cell.task.errorThreshold = 1e-3;
+    cell.task.maxProjectionIterations = 40;
+    ProblemOptions o;
+    o.acm.samples = 500;
+    const auto problem = buildProblem(cell, ImportOptions(), o);
+    ASSERT_EQ(problem->projection.errorThreshold, 1e-3);
+    int solved = 0;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const SolveRun r = solveProblem(problem, seed, 3000);
+      print(example + " (1e-3)", seed, r);
+      if (r.status != PlannerStatus::Solved) continue;
+      ++solved;
+      SCOPED_TRACE(example + " seed " + std::to_string(seed));
+      expectSolutionValid(*problem, *r.path);
+      const SolutionReport report =
+          afford::checkSolution(*problem, *r.path, SolutionCheckOptions());
+      EXPECT_TRUE(report.valid()) << report.toString();
+    }
+    EXPECT_GE(solved, 2) << example;
+  }
+}
+
 // The search options that change how q_near is chosen and how resting objects are treated
 // along motions: each setting still gives checker-valid solutions of the examples with
 // unheld objects (pick-place, swap's boxes stay on their pads while the other is carried).

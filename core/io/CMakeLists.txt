@@ -24,5 +24,6 @@ target_include_directories(afford_io PRIVATE ${urdfdom_INCLUDE_DIRS})
 # yaml_reader.hpp takes YAML::Node: its users compile against yaml-cpp.
 target_link_libraries(afford_io
   PUBLIC afford::model yaml-cpp
-  PRIVATE afford::warnings ${urdfdom_TARGETS} tinyxml2::tinyxml2 assimp::assimp)
+  PRIVATE afford::warnings ${urdfdom_TARGETS} tinyxml2::tinyxml2 assimp::assimp
+          nlohmann_json::nlohmann_json)
 target_link_options(afford_io PRIVATE ${AFFORD_LAYER_LINK_OPTIONS})

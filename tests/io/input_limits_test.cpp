@@ -437,6 +437,20 @@ TEST(HostileMeshes, BinaryGltfHeadersAndChunksAreCheckedBeforeAssimp) {
     EXPECT_TRUE(contains(e.what(), "mesh file 'bad.glb'")) << e.what();
     EXPECT_TRUE(contains(e.what(), message)) << "expected '" << message << "' in: " << e.what();
   }
+  // A .gltf must be JSON (assimp 5.2 read past the end of one that is not), checked with its
+  // line; so must the JSON chunk of a .glb.
+  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {"p~indexarrayOf ", "line 1: the glTF JSON does not parse"},
+           {"{\"asset\":\n{\"version\": }}", "line 2: the glTF JSON does not parse"}}) {
+    const ImportError e = expectImportError([&] { loadMeshFromMemory(text, "bad.gltf"); });
+    EXPECT_TRUE(contains(e.what(), message)) << "expected '" << message << "' in: " << e.what();
+  }
+  const std::string broken = R"({"asset":{"version":"2.0"})";
+  EXPECT_TRUE(contains(expectImportError([&] {
+                         loadMeshFromMemory(
+                             glb(2, 20 + broken.size(), broken.size(), "JSON", broken), "bad.glb");
+                       }).what(),
+                       "does not parse"));
   // A well-formed header passes the check (assimp then finds no mesh in it).
   try {
     loadMeshFromMemory(glb(2, size, json.size(), "JSON", json), "empty.glb");

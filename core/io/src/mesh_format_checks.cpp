@@ -7,6 +7,8 @@
 #include <cstring>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "afford/io/input_limits.hpp"
 
 namespace afford::io::mesh_checks {
@@ -463,6 +465,22 @@ void checkJsonDepth(std::string_view s, const Refusal& refuse) {
   }
 }
 
+void checkJson(std::string_view s, const Refusal& refuse) {
+  checkJsonDepth(s, refuse);
+  if (nlohmann::json::accept(s.begin(), s.end())) return;
+  std::size_t at = 0;
+  try {
+    const nlohmann::json parsed = nlohmann::json::parse(s.begin(), s.end());
+    (void)parsed;  // accept() said it fails: only the position is wanted
+  } catch (const nlohmann::json::parse_error& e) {
+    at = e.byte > 0 ? e.byte - 1 : 0;
+  }
+  const int line =
+      1 + static_cast<int>(std::count(s.begin(), s.begin() + std::min(at, s.size()), '\n'));
+  refuse("line " + std::to_string(line) + ": the glTF JSON does not parse (byte " +
+         std::to_string(at + 1) + "); a glTF file must be JSON");
+}
+
 // Binary glTF 2.0: a 12-byte header (magic, version 2, total length), then chunks (length, type,
 // bytes), the first one JSON. assimp 5.2 trusts these fields: a 40-byte file with another
 // version made it read past its buffer (mesh fuzz target). Every field is checked here first.
@@ -492,7 +510,7 @@ void checkGlb(std::string_view s, const Refusal& refuse) {
              " remain");
     if (index == 0) {
       if (word(at + 4) != kJson) refuse("is a binary glTF whose first chunk is not its JSON");
-      checkJsonDepth(s.substr(at + 8, length), refuse);
+      checkJson(s.substr(at + 8, length), refuse);
     }
     at += 8 + length;
   }

@@ -49,6 +49,9 @@ void checkXmlDepth(std::string_view s, const Refusal& refuse);
 void checkColladaNumberLists(std::string_view s, const Refusal& refuse);
 /// JSON array/object nesting outside strings.
 void checkJsonDepth(std::string_view s, const Refusal& refuse);
+/// JSON (glTF): its nesting, then its syntax (assimp 5.2 read past the end of a .gltf that is
+/// not JSON: mesh fuzz target).
+void checkJson(std::string_view s, const Refusal& refuse);
 /// Binary glTF 2.0: header, chunk lengths, the JSON chunk first (and its nesting).
 void checkGlb(std::string_view s, const Refusal& refuse);
 

@@ -46,8 +46,8 @@ void checkMeshBytes(const std::string& bytes, const std::string& name, const std
   } else if (startsWith(text, "<")) {
     checkXmlDepth(text, refuse);
     checkColladaNumberLists(text, refuse);
-  } else if (startsWith(text, "{") || startsWith(text, "[")) {
-    checkJsonDepth(text, refuse);
+  } else if (startsWith(text, "{") || startsWith(text, "[") || extension == "gltf") {
+    checkJson(text, refuse);
   } else if (startsWith(s, "glTF")) {
     checkGlb(s, refuse);
   } else if (extension == "stl" && !startsWith(text, "solid")) {

@@ -234,51 +234,63 @@ Vector3 ConvexShape::support(const Vector3& d) const {
 
 namespace {
 
+// A GJK simplex: up to four points of the Minkowski difference.
+struct Simplex {
+  Vector3 p[4];
+  int n = 0;
+};
+
 // The point of conv(simplex) nearest the origin; the simplex is reduced to the vertices whose
 // face holds it. Brute force over the (at most 15) faces of the simplex: the nearest point is
 // the projection onto the affine hull of the face in whose relative interior it lies, and it is
-// the nearest of those projections that lie inside their face. Returns false when the origin is
-// inside a full tetrahedron.
-bool nearestToOrigin(std::vector<Vector3>& simplex, Vector3& nearest) {
-  const int n = static_cast<int>(simplex.size());
+// the nearest of those projections that lie inside their face (barycentric coordinates >= 0).
+// Returns false when the origin is inside a full tetrahedron. No heap: GJK calls this for every
+// pair of every configuration of a path.
+bool nearestToOrigin(Simplex& s, Vector3& nearest) {
   double best = std::numeric_limits<double>::infinity();
   int bestMask = 0;
   Vector3 bestPoint = Vector3::Zero();
-  for (int mask = 1; mask < (1 << n); ++mask) {
-    int idx[4], k = 0;
-    for (int i = 0; i < n; ++i)
+  for (int mask = 1; mask < (1 << s.n); ++mask) {
+    int idx[4] = {0, 0, 0, 0}, k = 0;
+    for (int i = 0; i < s.n; ++i)
       if (mask & (1 << i)) idx[k++] = i;
-    const Vector3& p0 = simplex[idx[0]];
-    Eigen::Matrix<double, 3, Eigen::Dynamic> E(3, k - 1);
-    for (int j = 1; j < k; ++j) E.col(j - 1) = simplex[idx[j]] - p0;
-    Eigen::VectorXd mu = Eigen::VectorXd::Zero(k - 1);
-    if (k > 1) {
-      const Eigen::MatrixXd G = E.transpose() * E;
-      const Eigen::LDLT<Eigen::MatrixXd> ldlt(G);
-      if (ldlt.info() != Eigen::Success ||
-          !(std::abs(G.determinant()) > 1e-24 * std::pow(G.trace(), k - 1)))
-        continue;  // a degenerate face: its points lie on a smaller one
-      mu = ldlt.solve(-E.transpose() * p0);
+    const Vector3& p0 = s.p[idx[0]];
+    Vector3 x = p0;
+    if (k == 2) {
+      const Vector3 e = s.p[idx[1]] - p0;
+      const double ee = e.squaredNorm();
+      if (!(ee > 0.0)) continue;
+      const double t = -p0.dot(e) / ee;
+      if (t < 0.0 || t > 1.0) continue;
+      x = p0 + t * e;
+    } else if (k == 3) {
+      const Vector3 e1 = s.p[idx[1]] - p0, e2 = s.p[idx[2]] - p0;
+      const double a = e1.squaredNorm(), b = e1.dot(e2), c = e2.squaredNorm();
+      const double det = a * c - b * b;
+      if (!(det > 1e-24 * (a + c) * (a + c))) continue;  // a degenerate triangle
+      const double r1 = -p0.dot(e1), r2 = -p0.dot(e2);
+      const double mu1 = (r1 * c - r2 * b) / det, mu2 = (a * r2 - b * r1) / det;
+      if (mu1 < 0.0 || mu2 < 0.0 || mu1 + mu2 > 1.0) continue;
+      x = p0 + mu1 * e1 + mu2 * e2;
+    } else if (k == 4) {
+      const Vector3 e1 = s.p[idx[1]] - p0, e2 = s.p[idx[2]] - p0, e3 = s.p[idx[3]] - p0;
+      const double det = e1.dot(e2.cross(e3));
+      const double scale = e1.squaredNorm() + e2.squaredNorm() + e3.squaredNorm();
+      if (!(det * det > 1e-24 * scale * scale * scale)) continue;  // a flat tetrahedron
+      // Cramer: e1 mu1 + e2 mu2 + e3 mu3 = -p0.
+      const Vector3 r = -p0;
+      const double mu1 = r.dot(e2.cross(e3)) / det, mu2 = e1.dot(r.cross(e3)) / det,
+                   mu3 = e1.dot(e2.cross(r)) / det;
+      if (mu1 < 0.0 || mu2 < 0.0 || mu3 < 0.0 || mu1 + mu2 + mu3 > 1.0) continue;
+      return false;  // the origin is inside the tetrahedron
     }
-    const double lambda0 = 1.0 - mu.sum();
-    if (lambda0 < 0 || (mu.array() < 0).any()) continue;
-    const Vector3 x = p0 + E * mu;
-    if (k == 4) return false;  // the origin is inside the tetrahedron
     const double d = x.squaredNorm();
     if (d < best) best = d, bestMask = mask, bestPoint = x;
   }
-  if (bestMask == 0) {  // only degenerate faces: keep the nearest vertex
-    int i = 0;
-    for (int j = 1; j < n; ++j)
-      if (simplex[j].squaredNorm() < simplex[i].squaredNorm()) i = j;
-    nearest = simplex[i];
-    simplex = {simplex[i]};
-    return true;
-  }
-  std::vector<Vector3> kept;
-  for (int i = 0; i < n; ++i)
-    if (bestMask & (1 << i)) kept.push_back(simplex[i]);
-  simplex.swap(kept);
+  int kept = 0;
+  for (int i = 0; i < s.n; ++i)
+    if (bestMask & (1 << i)) s.p[kept++] = s.p[i];
+  s.n = kept;
   nearest = bestPoint;
   return true;
 }
@@ -293,8 +305,9 @@ double distanceLowerBound(const ConvexShape& a, const Matrix3& Ra, const Vector3
     return (Ra * a.support(Ra.transpose() * d) + ta) - (Rb * b.support(-(Rb.transpose() * d)) + tb);
   };
   const double shrink = a.inflation() + b.inflation();
-  std::vector<Vector3> simplex{support(tb - ta)};
-  Vector3 v = simplex.front();
+  Simplex simplex;
+  simplex.p[simplex.n++] = support(tb - ta);
+  Vector3 v = simplex.p[0];
   double lower = 0.0;
   for (int it = 0; it < maxIterations; ++it) {
     const double upper = v.norm();
@@ -303,7 +316,8 @@ double distanceLowerBound(const ConvexShape& a, const Matrix3& Ra, const Vector3
     // Every point x of A - B has v·x ≥ v·w: |x| ≥ v·w / |v|.
     lower = std::max(lower, v.dot(w) / upper);
     if (upper - lower <= std::max(absolute, relative * upper)) break;
-    simplex.push_back(w);
+    if (simplex.n == 4) break;  // cannot happen: a full simplex holds the origin or shrinks
+    simplex.p[simplex.n++] = w;
     if (!nearestToOrigin(simplex, v)) return 0.0;
     if (v.norm() >= upper) break;  // no progress (rounding): the bound so far stands
   }

@@ -99,6 +99,32 @@ TEST(Solver, ACoarseThresholdDecidesConvergenceButTheResultIsPolished) {
   EXPECT_GE(converged, 35);
 }
 
+TEST(Solver, SmallestSingularValueMatchesAnSvdAndNeverExceedsIt) {
+  const auto model = ur5BoxTableModel();
+  // 6 rows on 12 free variables (implicit grasp) and a placement (fewer rows than variables).
+  for (const ConstraintSet& set : {grasp(*model, "ur5/gripper", "box/handle", true),
+                                   grasp(*model, "ur5/gripper", "box/handle")}) {
+    const Solver solver(model, set);
+    SolverData data(solver);
+    std::mt19937_64 rng(14);
+    for (int i = 0; i < 30; ++i) {
+      const Vector q = randomConfiguration(*model, rng);
+      const double sigma = solver.smallestSingularValue(data, q);
+      if (solver.dimension() == 0) {
+        EXPECT_TRUE(std::isinf(sigma));
+        continue;
+      }
+      Vector e;
+      Matrix J;
+      solver.reducedJacobian(data, q, e, J);
+      const Eigen::JacobiSVD<Matrix> svd(J);
+      const double reference = svd.singularValues().minCoeff();
+      EXPECT_LE(sigma, reference + 1e-14);
+      EXPECT_NEAR(sigma, reference, 1e-9 * svd.singularValues().maxCoeff());
+    }
+  }
+}
+
 TEST(Solver, LineSearchesConvergeOnTheImplicitGrasp) {
   const auto model = ur5BoxTableModel();
   for (LineSearch ls : {LineSearch::Constant, LineSearch::Backtracking, LineSearch::Adaptive}) {

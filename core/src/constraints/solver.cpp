@@ -1,5 +1,7 @@
 #include "afford/constraints/solver.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -371,11 +373,19 @@ double Solver::smallestSingularValue(SolverData& data, const Vector& q) const {
   if (active.empty() || reducedSize() == 0) return std::numeric_limits<double>::infinity();
   Matrix A(active.size(), reducedSize());
   for (std::size_t k = 0; k < active.size(); ++k) A.row(k) = data.Jred.row(active[k]);
-  data.svd.compute(A);
-  const auto& s = data.svd.singularValues();
   // Rows beyond the number of free variables cannot all be satisfied locally: σ is the
-  // min(m, n)-th singular value either way.
-  return s[s.size() - 1];
+  // min(m, n)-th singular value either way, the square root of the smallest eigenvalue of the
+  // smaller Gram matrix (A Aᵀ or AᵀA). A symmetric eigensolve of that matrix costs a fraction
+  // of a Jacobi SVD of A (continuity certification asks this at every step of every path:
+  // Romeo's 40 free joints); its rounding (about ε λ_max per eigenvalue) is taken off, so the
+  // value returned is never above σ.
+  const Matrix gram = A.rows() <= A.cols() ? Matrix(A * A.transpose()) : Matrix(A.transpose() * A);
+  const Eigen::SelfAdjointEigenSolver<Matrix> eigen(gram, Eigen::EigenvaluesOnly);
+  const Vector& lambda = eigen.eigenvalues();  // increasing
+  const double rounding = 4.0 * std::numeric_limits<double>::epsilon() *
+                          static_cast<double>(gram.rows()) *
+                          std::max(lambda[lambda.size() - 1], 0.0);
+  return std::sqrt(std::max(lambda[0] - rounding, 0.0));
 }
 
 double Solver::freeDistance(const Vector& q0, const Vector& q1) const {

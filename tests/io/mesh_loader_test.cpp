@@ -188,6 +188,17 @@ TEST(MeshLoader, ColladaNumberListsHoldingOtherCharactersAreRefusedWithTheirLine
               std::string::npos)
         << e.what();
   }
+  // assimp falls back on any importer whose signature it finds (the COLLADA token in the first
+  // 200 bytes): the same list behind a control byte, named .glb or .stl, is refused too (the
+  // mesh fuzz target's mutated Blender export made assimp 5.2 allocate 3 GB).
+  std::string hidden = good;
+  hidden.insert(hidden.find(' ', hidden.find('>', listAt(hidden, "p")) + 1), "!");
+  for (const char* name : {"bad.glb", "bad.stl", "bad.obj"}) {
+    const ImportError e =
+        test::expectImportError([&] { loadMeshFromMemory("\x01" + hidden, name); });
+    EXPECT_NE(std::string(e.what()).find("the COLLADA list <p> holds '!'"), std::string::npos)
+        << name << ": " << e.what();
+  }
   // Numbers in every form COLLADA writes them are accepted.
   std::string forms = good;
   const std::size_t text = forms.find('>', forms.find("<float_array")) + 1;

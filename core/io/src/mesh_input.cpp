@@ -39,20 +39,25 @@ void checkMeshBytes(const std::string& bytes, const std::string& name, const std
   const Refusal refuse{name, where};
   const std::string_view s(bytes);
   const std::string_view text = skipSpace(s);
-  if (equalsNoCase(s.substr(0, 3), "ply") || extension == "ply") {
-    checkPly(s, refuse);
-  } else if (extension == "off") {
-    checkOff(s, refuse);
-  } else if (startsWith(text, "<")) {
-    checkXmlDepth(text, refuse);
-    checkColladaNumberLists(text, refuse);
-  } else if (startsWith(text, "{") || startsWith(text, "[") || extension == "gltf") {
-    checkJson(text, refuse);
-  } else if (startsWith(s, "glTF")) {
-    checkGlb(s, refuse);
-  } else if (extension == "stl" && !startsWith(text, "solid")) {
-    checkBinaryStl(s, refuse);
+  // assimp tries the extension's importer, then every importer whose signature it finds (the
+  // COLLADA token anywhere in the first 200 bytes): each check runs when its format could be
+  // read, by extension or by content, not only the first that matches (a .glb holding COLLADA
+  // after a control byte was read as COLLADA unchecked: mesh fuzz target).
+  std::string head(s.substr(0, 1024));
+  for (char& c : head) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (startsWith(head, "ply") || extension == "ply") checkPly(s, refuse);
+  if (startsWith(head, "off") || extension == "off") checkOff(s, refuse);
+  const std::size_t markup = s.find('<');
+  if (markup != std::string_view::npos &&
+      (startsWith(text, "<") || head.find("<collada") != std::string::npos ||
+       head.find("<?xml") != std::string::npos)) {
+    checkXmlDepth(s.substr(markup), refuse);
+    checkColladaNumberLists(s.substr(markup), refuse);
   }
+  if (startsWith(text, "{") || startsWith(text, "[") || extension == "gltf")
+    checkJson(text, refuse);
+  if (startsWith(s, "glTF")) checkGlb(s, refuse);
+  if (extension == "stl" && !startsWith(text, "solid")) checkBinaryStl(s, refuse);
 }
 
 CheckedIOSystem::CheckedIOSystem(std::string mainPath, const std::string& mainBytes,

@@ -441,6 +441,7 @@ TEST(HostileMeshes, BinaryGltfHeadersAndChunksAreCheckedBeforeAssimp) {
   // line; so must the JSON chunk of a .glb.
   for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
            {"p~indexarrayOf ", "line 1: the glTF JSON does not parse"},
+           {"31E436", "line 1: the glTF JSON does not parse"},
            {"{\"asset\":\n{\"version\": }}", "line 2: the glTF JSON does not parse"}}) {
     const ImportError e = expectImportError([&] { loadMeshFromMemory(text, "bad.gltf"); });
     EXPECT_TRUE(contains(e.what(), message)) << "expected '" << message << "' in: " << e.what();

@@ -468,13 +468,30 @@ void checkJsonDepth(std::string_view s, const Refusal& refuse) {
 void checkJson(std::string_view s, const Refusal& refuse) {
   checkJsonDepth(s, refuse);
   if (nlohmann::json::accept(s.begin(), s.end())) return;
-  std::size_t at = 0;
-  try {
-    const nlohmann::json parsed = nlohmann::json::parse(s.begin(), s.end());
-    (void)parsed;  // accept() said it fails: only the position is wanted
-  } catch (const nlohmann::json::parse_error& e) {
-    at = e.byte > 0 ? e.byte - 1 : 0;
-  }
+  // Only the position of the error is wanted: parse again with a SAX that builds nothing
+  // (a DOM parse may meet a number out of range before the syntax error, and throw that).
+  struct Position : nlohmann::json_sax<nlohmann::json> {
+    std::size_t byte = 0;
+    bool null() override { return true; }
+    bool boolean(bool) override { return true; }
+    bool number_integer(number_integer_t) override { return true; }
+    bool number_unsigned(number_unsigned_t) override { return true; }
+    bool number_float(number_float_t, const string_t&) override { return true; }
+    bool string(string_t&) override { return true; }
+    bool binary(binary_t&) override { return true; }
+    bool start_object(std::size_t) override { return true; }
+    bool key(string_t&) override { return true; }
+    bool end_object() override { return true; }
+    bool start_array(std::size_t) override { return true; }
+    bool end_array() override { return true; }
+    bool parse_error(std::size_t position, const std::string&,
+                     const nlohmann::detail::exception&) override {
+      byte = position;
+      return false;
+    }
+  } position;
+  nlohmann::json::sax_parse(s.begin(), s.end(), &position);
+  const std::size_t at = position.byte > 0 ? position.byte - 1 : 0;
   const int line =
       1 + static_cast<int>(std::count(s.begin(), s.begin() + std::min(at, s.size()), '\n'));
   refuse("line " + std::to_string(line) + ": the glTF JSON does not parse (byte " +

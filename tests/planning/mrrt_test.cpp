@@ -144,6 +144,14 @@ void expectSolutionValid(const Problem& p, const PathVector& path) {
   }
 }
 
+/// The test's own checks (expectSolutionValid) and core's independent solution checker (its
+/// own code paths, stricter on contacts).
+void expectValidByBothCheckers(const Problem& p, const PathVector& path) {
+  expectSolutionValid(p, path);
+  const SolutionReport report = afford::checkSolution(p, path, SolutionCheckOptions());
+  EXPECT_TRUE(report.valid()) << report.toString();
+}
+
 TEST(Mrrt, PluginIsLoadedWithItsParameters) {
   ASSERT_TRUE(registry().hasPlanner("mrrt"));
   auto planner = makePlanner();
@@ -169,10 +177,7 @@ TEST_P(MrrtExample, SolvesWithValidSolution) {
     ++solved;
     ASSERT_TRUE(r.path);
     SCOPED_TRACE(example + " seed " + std::to_string(seed));
-    expectSolutionValid(*problem, *r.path);
-    // And the independent checker of core (its own code paths, stricter on contacts).
-    const SolutionReport report = afford::checkSolution(*problem, *r.path, SolutionCheckOptions());
-    EXPECT_TRUE(report.valid()) << report.toString();
+    expectValidByBothCheckers(*problem, *r.path);
   }
   EXPECT_GE(solved, 2) << example;
 }
@@ -203,10 +208,7 @@ TEST(Mrrt, HppsCoarseErrorThresholdStillGivesValidSolutions) {
       if (r.status != PlannerStatus::Solved) continue;
       ++solved;
       SCOPED_TRACE(example + " seed " + std::to_string(seed));
-      expectSolutionValid(*problem, *r.path);
-      const SolutionReport report =
-          afford::checkSolution(*problem, *r.path, SolutionCheckOptions());
-      EXPECT_TRUE(report.valid()) << report.toString();
+      expectValidByBothCheckers(*problem, *r.path);
     }
     EXPECT_GE(solved, 2) << example;
   }
@@ -230,10 +232,7 @@ TEST(Mrrt, LeafFirstAndRestingObjectSettingsGiveValidSolutions) {
       if (r.status != PlannerStatus::Solved) continue;
       ++solved;
       SCOPED_TRACE(example + " seed " + std::to_string(seed));
-      expectSolutionValid(*problem, *r.path);
-      const SolutionReport report =
-          afford::checkSolution(*problem, *r.path, SolutionCheckOptions());
-      EXPECT_TRUE(report.valid()) << report.toString();
+      expectValidByBothCheckers(*problem, *r.path);
     }
     EXPECT_EQ(solved, 1) << example;
   }

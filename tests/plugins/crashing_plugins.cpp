@@ -31,7 +31,11 @@ const AffordPluginFactory factories[] = {{AFFORD_CRASHING_NAME, AFFORD_PLUGIN_PL
 // provable null store into a trap instruction, SIGILL).
 volatile std::uintptr_t nowhere = 0;
 struct CrashesWhenConstructed {
-  CrashesWhenConstructed() { *reinterpret_cast<volatile int*>(nowhere) = 1; }
+  // A real SIGSEGV also in sanitizer builds: UBSan would report the null store and exit first,
+  // which is not the crash the registry's tests expect (docs/sanitizers.md).
+  __attribute__((no_sanitize("undefined"))) CrashesWhenConstructed() {
+    *reinterpret_cast<volatile int*>(nowhere) = 1;
+  }
 } crashes;
 #endif
 

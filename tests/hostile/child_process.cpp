@@ -43,8 +43,12 @@ ChildRun runLimited(const std::string& executable, const std::vector<std::string
     ::dup2(devNull, 0);
     ::dup2(pipeFd[1], 1);
     ::dup2(pipeFd[1], 2);
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+    // Sanitizer runtimes reserve terabytes of shadow address space at start: under them the
+    // memory bound is left to the sanitizer (the CPU and wall-clock bounds stay).
     const rlimit as{limits.addressSpaceBytes, limits.addressSpaceBytes};
     ::setrlimit(RLIMIT_AS, &as);
+#endif
     const rlimit cpu{static_cast<rlim_t>(limits.cpuSeconds),
                      static_cast<rlim_t>(limits.cpuSeconds) + 1};
     ::setrlimit(RLIMIT_CPU, &cpu);

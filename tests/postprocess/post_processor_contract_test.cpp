@@ -87,7 +87,10 @@ class PostProcessorContract : public ::testing::TestWithParam<std::string> {
  protected:
   std::shared_ptr<PostProcessor> make() { return registry().createPostProcessor(GetParam()); }
   std::size_t jointCount() {
-    const auto& s = make()->specs();
+    // The post-processor must outlive the reference to its specs (ASan: heap-use-after-free
+    // when the temporary from make() held them).
+    const auto p = make();
+    const auto& s = p->specs();
     return std::clamp<std::size_t>(6, s.minJoints, s.maxJoints);
   }
 };

@@ -81,6 +81,17 @@ inline RobotDescription environment(const std::string& name,
   return r;
 }
 
+inline JointDescription fixedJoint(const std::string& name, const std::string& parent,
+                                   const std::string& child, const SE3& origin) {
+  JointDescription j;
+  j.name = name;
+  j.type = JointType::Fixed;
+  j.parentLink = parent;
+  j.childLink = child;
+  j.origin = origin;
+  return j;
+}
+
 inline JointDescription revolute(const std::string& name, const std::string& parent,
                                  const std::string& child, const SE3& origin, const Vector3& axis,
                                  double lo = -3.1, double hi = 3.1) {
@@ -234,13 +245,8 @@ inline RobotDescription mobileManipulator(int segments = 16, int stacks = 8) {
   lift.limits.lower = {0.0};
   lift.limits.upper = {0.3};
   r.joints.push_back(lift);
-  JointDescription mount;
-  mount.name = "arm_mount";
-  mount.type = JointType::Fixed;
-  mount.parentLink = "torso";
-  mount.childLink = "link0";
-  mount.origin = SE3::translation(Vector3(0.1, 0, 0.7));
-  r.joints.push_back(mount);
+  r.joints.push_back(
+      fixedJoint("arm_mount", "torso", "link0", SE3::translation(Vector3(0.1, 0, 0.7))));
   r.joints.push_back(revolute("head_pan", "torso", "head", SE3::translation(Vector3(-0.1, 0, 0.95)),
                               Vector3::UnitZ()));
   r.rootLink = "base";

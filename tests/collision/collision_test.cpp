@@ -27,13 +27,7 @@ RobotDescription twoLinkArm() {
   r.joints.push_back(revolute("joint1", "link0", "link1", SE3(), Vector3::UnitY()));
   r.joints.push_back(
       revolute("joint2", "link1", "link2", SE3::translation({0.5, 0, 0}), Vector3::UnitY()));
-  JointDescription fixed;
-  fixed.name = "tool_mount";
-  fixed.type = JointType::Fixed;
-  fixed.parentLink = "link2";
-  fixed.childLink = "tool";
-  fixed.origin = SE3::translation({0.46, 0, 0});
-  r.joints.push_back(fixed);
+  r.joints.push_back(fixedJoint("tool_mount", "link2", "tool", SE3::translation({0.46, 0, 0})));
   return r;
 }
 

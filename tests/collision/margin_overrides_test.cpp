@@ -26,13 +26,7 @@ std::shared_ptr<const Model> boxOverTable() {
   box.links.push_back(boxLink("body", Vector3(0.1, 0.1, 0.1)));
   // The knob sits on the box's +x face, 5 cm above the box's bottom: as high as the centre.
   box.links.push_back(boxLink("knob", Vector3(0.02, 0.02, 0.02)));
-  JointDescription mount;
-  mount.name = "knob_mount";
-  mount.type = JointType::Fixed;
-  mount.parentLink = "body";
-  mount.childLink = "knob";
-  mount.origin = SE3::translation({0.06, 0, 0});
-  box.joints.push_back(mount);
+  box.joints.push_back(fixedJoint("knob_mount", "body", "knob", SE3::translation({0.06, 0, 0})));
   ModelBuilder b;
   PartOptions robot;
   robot.basePose = SE3::translation({-1, 0, 1.5});
